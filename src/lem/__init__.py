@@ -1,0 +1,18 @@
+"""lem: the lattice element method (Topin, Delenne & Radjai) for fracture of heterogeneous
+quasi-brittle materials on 2D lattices of 1D elements."""
+
+__version__ = "0.1.0"
+
+from .scene import Scene, SceneError, load_scene, scene_from_dict  # noqa: E402
+from .loading import simulate  # noqa: E402
+from .measure import measure  # noqa: E402
+from .result import to_dataset, write_atomic  # noqa: E402
+
+
+def run_scene(scene: Scene, progress=None):
+    """Simulate a scene and return its result as an xarray Dataset (the netCDF contract)."""
+    return to_dataset(simulate(scene, progress=progress))
+
+
+__all__ = ["Scene", "SceneError", "load_scene", "scene_from_dict", "simulate", "measure",
+           "to_dataset", "write_atomic", "run_scene"]

@@ -1,0 +1,78 @@
+"""Command line: ``lem run SCENE.yaml -o OUT.nc [--set section.key=value ...]``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from .scene import SceneError, load_scene, spec_text
+
+RESULT_TEXT = """\
+result (netCDF, written atomically; read with xarray.open_dataset):
+  scalars   young_modulus, poisson_ratio, failure_stress, failure_strain
+  step      strain, stress, elastic_stress, n_broken, iterations, cycles, residual,
+            converged, step_wall_time   (step 0 = unloaded state)
+  node      x, y (reference), ux, uy (last step)
+  element   node_i, node_j, axis, broken_step (-1 if intact)
+  attrs     scene (resolved, JSON), solver_method, solver_method_reason, status,
+            converged, factorisations, wall_time_s, L_x, L_y, n_nodes, n_elements
+  A run whose solver did not converge keeps converged = 0 on the failing step, NaN
+  scalars and says why in 'status'; lem then exits with status 3.
+"""
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="lem", formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Lattice element method: fracture of a 2D lattice of springs under "
+                    "uniaxial load (Topin, Delenne & Radjai).",
+        epilog="scene keys (YAML; any key may be omitted):\n" + spec_text() + "\n\n" + RESULT_TEXT)
+    sub = p.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="run one scene and write its netCDF result",
+                       formatter_class=argparse.RawDescriptionHelpFormatter,
+                       epilog=RESULT_TEXT)
+    r.add_argument("scene", help="scene YAML file ('-' for all defaults)")
+    r.add_argument("-o", "--output", required=True, help="netCDF result to write")
+    r.add_argument("--set", dest="overrides", action="append", default=[],
+                   metavar="SECTION.KEY=VALUE", help="override one scene key (repeatable)")
+    r.add_argument("--progress", choices=("auto", "on", "off"), default="auto",
+                   help="progress bar on stderr (auto: only on a terminal)")
+    return p
+
+
+def main(argv=None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        scene = load_scene(None if args.scene == "-" else args.scene, args.overrides)
+    except SceneError as exc:
+        print(f"lem: error: {exc}", file=sys.stderr)
+        return 2
+    from . import run_scene, write_atomic  # heavy imports only after validation
+
+    show = args.progress == "on" or (args.progress == "auto" and sys.stderr.isatty())
+    progress = _progress_bar if show else None
+    ds = run_scene(scene, progress=progress)
+    try:
+        write_atomic(ds, args.output)
+    except OSError as exc:
+        print(f"lem: error: cannot write '{args.output}': {exc.strerror}", file=sys.stderr)
+        return 2
+    if not ds.attrs["converged"]:
+        print(f"lem: warning: {ds.attrs['status']}", file=sys.stderr)
+        return 3
+    print(f"lem: {args.output}: E = {float(ds.young_modulus):.6g}, nu = "
+          f"{float(ds.poisson_ratio):.4g}, sigma_Y = {float(ds.failure_stress):.6g} "
+          f"({ds.attrs['status']}, {ds.attrs['wall_time_s']:.2f} s)")
+    return 0
+
+
+def _progress_bar(step: int, steps: int) -> None:
+    width = 40
+    done = int(width * step / steps)
+    end = "\n" if step == steps else ""
+    sys.stderr.write(f"\r[{'#' * done}{'.' * (width - done)}] step {step}/{steps}{end}")
+    sys.stderr.flush()
+
+
+if __name__ == "__main__":
+    sys.exit(main())

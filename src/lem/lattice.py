@@ -1,0 +1,175 @@
+"""Triangular lattice geometry and indexing (paper sec. 2, eq. 1-3).
+
+Rows ``l = 0 .. ny-1``; even rows hold ``nx`` nodes at ``x = c a``, odd rows ``nx - 1`` nodes
+shifted by ``a/2``. Nodes are numbered row by row, which is eq. 3 with the column ``k`` counted
+in half spacings. With that numbering the three lattice axes have *constant* index offsets
+(derivation in docs/derivations.md): an element is the slot ``(d, i)`` joining node ``i`` to node
+``i + offset[d]`` with ``offset = (1, nx, nx - 1)`` for the axes at 0, 60 and 120 degrees. A slot
+exists unless it runs off a row end or off the top row; no neighbour search is ever made.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+SQRT3_2 = np.sqrt(3.0) / 2.0
+
+
+def node_count(nx: int, ny: int) -> int:
+    """Eq. 1: ``N = nx ny - floor(ny / 2)`` (odd rows hold one node fewer)."""
+    return nx * ny - ny // 2
+
+
+def dimensions(nx: int, ny: int, spacing: float) -> tuple[float, float]:
+    """Eq. 2: ``L_x = nx a`` and ``L_y = sqrt(3)/2 ny a`` (one cell of area sqrt(3)/2 a^2 per node)."""
+    return nx * spacing, SQRT3_2 * ny * spacing
+
+
+def node_index(k, l, nx: int):
+    """Eq. 3: index of the node at half-spacing column ``k`` (``k + l`` even) of row ``l``."""
+    return (np.asarray(k) + np.asarray(l) * (2 * nx - 1)) // 2
+
+
+def axis_offsets(nx: int) -> np.ndarray:
+    """Index offsets of the neighbour along the axes e0 (0 deg), e1 (60 deg), e2 (120 deg)."""
+    return np.array([1, nx, nx - 1], dtype=np.int64)
+
+
+def row_and_column(nx: int, ny: int) -> tuple[np.ndarray, np.ndarray]:
+    """Row ``l`` and in-row column ``c`` of every node, by inverting eq. 3."""
+    i = np.arange(node_count(nx, ny), dtype=np.int64)
+    pair = 2 * nx - 1  # nodes in one even + odd pair of rows
+    row = 2 * (i // pair)
+    rest = i % pair
+    odd = rest >= nx
+    row = row + odd
+    col = np.where(odd, rest - nx, rest)
+    return row, col
+
+
+def regular_positions(nx: int, ny: int, spacing: float) -> np.ndarray:
+    """Reference positions ``(N, 2)`` of the regular lattice, node 0 at the origin."""
+    row, col = row_and_column(nx, ny)
+    pos = np.empty((row.size, 2))
+    pos[:, 0] = spacing * (col + 0.5 * (row % 2))
+    pos[:, 1] = spacing * SQRT3_2 * row
+    return pos
+
+
+def slot_exists(nx: int, ny: int) -> np.ndarray:
+    """Boolean ``(3, N)``: does the element from node ``i`` along axis ``d`` exist."""
+    row, col = row_and_column(nx, ny)
+    odd = (row % 2) == 1
+    rowlen = np.where(odd, nx - 1, nx)
+    below_top = row < ny - 1
+    exists = np.empty((3, row.size), dtype=bool)
+    exists[0] = col < rowlen - 1
+    exists[1] = below_top & (odd | (col < nx - 1))  # up-right: even rows need col <= nx-2
+    exists[2] = below_top & (odd | (col > 0))  # up-left: even rows need col >= 1
+    return exists
+
+
+@dataclass(frozen=True)
+class Lattice:
+    """A sample: reference node positions and the lattice slots that hold an element.
+
+    ``positions`` may be perturbed (geometric disorder); connectivity never changes, so the
+    index arithmetic of sec. 2 stays valid. ``present[d, i]`` is False for slots that do not exist
+    geometrically or were removed (random removal of a fraction beta, notch).
+    """
+
+    nx: int
+    ny: int
+    spacing: float
+    positions: np.ndarray  # (N, 2) reference positions
+    present: np.ndarray  # (3, N) bool
+
+    @property
+    def n_nodes(self) -> int:
+        return self.positions.shape[0]
+
+    @property
+    def offsets(self) -> np.ndarray:
+        return axis_offsets(self.nx)
+
+    @property
+    def size(self) -> tuple[float, float]:
+        return dimensions(self.nx, self.ny, self.spacing)
+
+    def element_slots(self) -> np.ndarray:
+        """Flat slot ids ``d * N + i`` of the present elements, axis-major (the sweep order)."""
+        return np.flatnonzero(self.present.ravel())
+
+    def element_nodes(self, slots: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """End nodes ``(node_i, node_j)`` of the given (default: present) slots."""
+        if slots is None:
+            slots = self.element_slots()
+        d, i = np.divmod(slots, self.n_nodes)
+        return i, i + self.offsets[d]
+
+
+def all_slot_nodes(nx: int, ny: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Slot ids and end nodes of every element of the full lattice."""
+    exists = slot_exists(nx, ny)
+    slots = np.flatnonzero(exists.ravel())
+    d, i = np.divmod(slots, node_count(nx, ny))
+    return slots, i, i + axis_offsets(nx)[d]
+
+
+def perturb_positions(positions: np.ndarray, alpha: float, spacing: float,
+                      rng: np.random.Generator) -> np.ndarray:
+    """Geometric disorder (sec. 5.2): each node uniform in a square of side ``2 alpha a``."""
+    shift = rng.uniform(-1.0, 1.0, size=positions.shape)
+    return positions + alpha * spacing * shift
+
+
+def removal_mask(n_elements: int, beta: float, rng: np.random.Generator) -> np.ndarray:
+    """Boolean mask of exactly ``round(beta n)`` removed elements (sec. 5.2, Fig. 7).
+
+    The removal order is one random permutation, so for one seed the sets removed at
+    increasing beta are nested: a beta sweep compares like with like.
+    """
+    n_remove = int(round(beta * n_elements))
+    order = rng.permutation(n_elements)
+    mask = np.zeros(n_elements, dtype=bool)
+    mask[order[:n_remove]] = True
+    return mask
+
+
+def segments_cross(p: np.ndarray, q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Vectorised test: does segment ``p[m]-q[m]`` properly cross segment ``a-b``."""
+
+    def orient(u, v, w):
+        return (v[..., 0] - u[..., 0]) * (w[..., 1] - u[..., 1]) - (v[..., 1] - u[..., 1]) * (
+            w[..., 0] - u[..., 0]
+        )
+
+    o1 = orient(a, b, p)
+    o2 = orient(a, b, q)
+    o3 = orient(p, q, a)
+    o4 = orient(p, q, b)
+    return (o1 * o2 < 0) & (o3 * o4 < 0)
+
+
+def build_lattice(nx: int, ny: int, spacing: float, alpha: float, beta: float,
+                  notches: tuple[tuple[float, float, float, float], ...],
+                  seed: int) -> Lattice:
+    """Build a sample. All randomness comes from ``seed`` through two independent streams
+    (disorder, removal), so changing alpha does not change which elements beta removes.
+    """
+    disorder_seq, removal_seq = np.random.SeedSequence(seed).spawn(2)
+    positions = regular_positions(nx, ny, spacing)
+    positions = perturb_positions(positions, alpha, spacing, np.random.default_rng(disorder_seq))
+    slots, node_i, node_j = all_slot_nodes(nx, ny)
+    keep = ~removal_mask(slots.size, beta, np.random.default_rng(removal_seq))
+    span = np.array([(nx - 1) * spacing, (ny - 1) * SQRT3_2 * spacing])
+    for x0, y0, x1, y1 in notches:
+        a = np.array([x0, y0]) * span
+        b = np.array([x1, y1]) * span
+        keep &= ~segments_cross(positions[node_i], positions[node_j], a, b)
+    present = np.zeros(3 * positions.shape[0], dtype=bool)
+    present[slots[keep]] = True
+    return Lattice(nx=nx, ny=ny, spacing=spacing, positions=positions,
+                   present=present.reshape(3, -1))

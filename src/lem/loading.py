@@ -1,0 +1,297 @@
+"""Uniaxial loading by imposed displacement and brittle failure (paper sec. 4.3).
+
+The loaded grip (top row for ``axis: y``, the last node of every row for ``axis: x``) moves by
+``strain * L`` (L from eq. 2 along the load); the opposite grip is held along the load.
+Frictionless grips leave the grip nodes free across the load, with one node pinned against rigid
+translation; clamped grips fix them. After each step's equilibrium, elements whose radial force
+exceeds their threshold break, by one of the paper's two rules, with relaxation cycles at the same
+imposed strain until no intact element exceeds its threshold.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .lattice import Lattice, build_lattice, row_and_column
+from .model import SpringModel
+from .scene import Scene
+from .solvers import Constraints, StiffnessCache, solve_cg, solve_linear
+
+
+@dataclass(frozen=True)
+class Grips:
+    """Node sets of the two grips and the imposed-displacement pattern per unit strain."""
+
+    fixed_grip: np.ndarray  # nodes held along the load
+    loaded_grip: np.ndarray  # nodes displaced along the load
+    load_axis: int  # 0 = x, 1 = y
+    length: float  # L along the load (eq. 2): strain = displacement / length
+    width: float  # L across the load (eq. 2): stress = force / width
+    constraints: Constraints
+
+
+def make_grips(lattice: Lattice, axis: str, grips: str) -> Grips:
+    row, col = row_and_column(lattice.nx, lattice.ny)
+    lx, ly = lattice.size
+    if axis == "y":
+        low = np.flatnonzero(row == 0)
+        high = np.flatnonzero(row == lattice.ny - 1)
+        load_axis, length, width = 1, ly, lx
+    else:
+        rowlen = np.where(row % 2 == 1, lattice.nx - 1, lattice.nx)
+        low = np.flatnonzero(col == 0)
+        high = np.flatnonzero(col == rowlen - 1)
+        load_axis, length, width = 0, lx, ly
+    cross = 1 - load_axis
+    n_dofs = 2 * lattice.n_nodes
+    fixed = np.zeros(n_dofs, dtype=bool)
+    template = np.zeros(n_dofs)
+    fixed[2 * low + load_axis] = True
+    fixed[2 * high + load_axis] = True
+    template[2 * high + load_axis] = length
+    if grips == "clamped":
+        fixed[2 * low + cross] = True
+        fixed[2 * high + cross] = True
+    else:
+        fixed[2 * low[low.size // 2] + cross] = True  # pin against rigid translation
+    return Grips(low, high, load_axis, length, width, Constraints(fixed, template))
+
+
+@dataclass
+class History:
+    """What one load path recorded, step by step (step 0 is the unloaded state)."""
+
+    strain: list = field(default_factory=lambda: [0.0])
+    stress: list = field(default_factory=lambda: [0.0])
+    elastic_stress: list = field(default_factory=lambda: [0.0])  # before the step's breaks
+    n_broken: list = field(default_factory=lambda: [0])
+    iterations: list = field(default_factory=lambda: [0])
+    cycles: list = field(default_factory=lambda: [0])
+    residual: list = field(default_factory=lambda: [0.0])
+    converged: list = field(default_factory=lambda: [True])
+    wall_time: list = field(default_factory=lambda: [0.0])
+
+
+@dataclass
+class Run:
+    """A finished simulation: the sample, its history and final state."""
+
+    scene: Scene
+    lattice: Lattice
+    model: SpringModel
+    grips: Grips
+    history: History
+    broken_step: np.ndarray  # (3, N) int, -1 where intact
+    u_final: np.ndarray
+    u_elastic: np.ndarray  # equilibrium of the first step, before any break there
+    method: str
+    method_reason: str
+    status: str
+    factorisations: int
+    wall_time: float
+
+
+def choose_method(scene: Scene) -> tuple[str, str]:
+    """The solver for ``method: auto`` and why."""
+    if scene.solver.method != "auto":
+        return scene.solver.method, "requested in the scene"
+    return "linear", ("auto: small-displacement solve; at the strains of brittle failure "
+                      "(|strain| <= 0.5) it is the robust and fast choice; ask for 'cg' for the "
+                      "geometrically exact energy of eq. 15 (see docs/solvers.md)")
+
+
+def build_model(scene: Scene, linear: bool) -> tuple[Lattice, SpringModel]:
+    lat_s = scene.lattice
+    lattice = build_lattice(lat_s.nx, lat_s.ny, lat_s.spacing, lat_s.alpha, lat_s.beta,
+                            lat_s.notch, lat_s.seed)
+    shape = lattice.present.shape
+    model = SpringModel(lattice, np.full(shape, scene.element.stiffness),
+                        np.full(shape, scene.element.threshold), linear=linear)
+    return lattice, model
+
+
+def reaction(grad: np.ndarray, grips: Grips) -> float:
+    """Force the loaded grip applies along the load: sum of the energy gradient on its nodes."""
+    return float(grad[grips.loaded_grip, grips.load_axis].sum())
+
+
+def critical_slots(model: SpringModel, u: np.ndarray, rule: str) -> np.ndarray:
+    """Slots to break now: all with ``f > f_c`` or only the one with the largest ``f / f_c``."""
+    ratio = model.forces(u) / model.threshold
+    ratio[~model.intact()] = -np.inf
+    flat = ratio.reshape(-1)
+    if rule == "most-critical":
+        best = int(np.argmax(flat))
+        return np.array([best]) if flat[best] > 1.0 else np.empty(0, dtype=np.int64)
+    return np.flatnonzero(flat > 1.0)
+
+
+def stabilise(model: SpringModel, grips: Grips, u: np.ndarray, scale: float) -> Constraints:
+    """Constraints that leave no zero-energy mode the load cannot reach (sec. 4.3 aftermath).
+
+    Cracks and removed elements leave (1) nodes held by at most one element, whose element then
+    carries no force at equilibrium: they are pruned, repeatedly, their element made dormant and
+    the node held where it is; (2) fragments with rigid-body modes the grips do not block (a piece
+    cut loose, or the upper half of a cut sample with frictionless grips): one or two of their
+    nodes are held where they are. Neither changes the equilibrium or any element force; both make
+    the stiffness definite so that the solvers converge. Returns the constraints at ``scale``.
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    base = grips.constraints
+    lat = model.lattice
+    n = lat.n_nodes
+    fixed = base.fixed.copy()
+    template = base.template.copy()
+    slots = np.flatnonzero(model.intact().reshape(-1))
+    node_i, node_j = lat.element_nodes(slots)
+    held = fixed.reshape(-1, 2).any(axis=1)
+    alive = np.ones(slots.size, dtype=bool)
+    while True:
+        degree = np.bincount(node_i[alive], minlength=n) + np.bincount(node_j[alive], minlength=n)
+        loose = (degree <= 1) & ~held
+        drop = alive & (loose[node_i] | loose[node_j])
+        if not drop.any():
+            break
+        alive &= ~drop
+    free_node = degree == 0
+    free_node &= ~(fixed.reshape(-1, 2).all(axis=1))
+    dormant = np.zeros(model.stiffness.size, dtype=bool)
+    dormant[slots[~alive]] = True
+    if dormant.any() or model.active.reshape(-1)[slots].min(initial=1.0) == 0.0:
+        model.set_dormant(dormant.reshape(model.stiffness.shape))
+    # nodes with no active element: held in place
+    for c in range(2):
+        dofs = 2 * np.flatnonzero(free_node) + c
+        newly = dofs[~fixed[dofs]]
+        fixed[newly] = True
+        template[newly] = (u.reshape(-1)[newly] / scale if scale else 0.0)
+    # rigid modes of every connected piece must be blocked by its fixed dofs
+    graph = coo_matrix((np.ones(alive.sum()), (node_i[alive], node_j[alive])), shape=(n, n))
+    n_comp, label = connected_components(graph, directed=False)
+    fixed_nodes = fixed.reshape(-1, 2)
+    pos = lat.positions
+    for comp in range(n_comp):
+        members = np.flatnonzero(label == comp)
+        if members.size == 1 and free_node[members[0]]:
+            continue
+        rows = _rigid_rows(members, fixed_nodes, pos)
+        if rows.shape[0] >= 3 and np.linalg.matrix_rank(rows) == 3:
+            continue
+        a = members[0]
+        b = members[np.argmax(np.hypot(*(pos[members] - pos[a]).T))]
+        for node, c in ((a, 0), (a, 1), (b, 0), (b, 1)):
+            if fixed_nodes[node, c]:
+                continue
+            trial = fixed_nodes.copy()
+            trial[node, c] = True
+            if np.linalg.matrix_rank(_rigid_rows(members, trial, pos)) > (
+                    np.linalg.matrix_rank(rows) if rows.size else 0):
+                fixed_nodes[node, c] = True
+                template[2 * node + c] = u[node, c] / scale if scale else 0.0
+                rows = _rigid_rows(members, fixed_nodes, pos)
+            if rows.size and np.linalg.matrix_rank(rows) == 3:
+                break
+    return Constraints(fixed_nodes.reshape(-1), template, scale)
+
+
+def _rigid_rows(members, fixed_nodes, pos):
+    """Rigid modes (x, y translation, rotation) seen by the fixed dofs of a piece."""
+    fx = members[fixed_nodes[members, 0]]
+    fy = members[fixed_nodes[members, 1]]
+    rx = np.column_stack([np.ones(fx.size), np.zeros(fx.size), -pos[fx, 1]])
+    ry = np.column_stack([np.zeros(fy.size), np.ones(fy.size), pos[fy, 0]])
+    return np.vstack([rx, ry])
+
+
+def simulate(scene: Scene, progress=None) -> Run:
+    """Run the load path of a scene: strain steps, equilibria, failure rule (sec. 4.3)."""
+    start = time.perf_counter()
+    method, reason = choose_method(scene)
+    lattice, model = build_model(scene, linear=(method == "linear"))
+    grips = make_grips(lattice, scene.loading.axis, scene.loading.grips)
+    constraints = stabilise(model, grips, np.zeros_like(lattice.positions), 0.0)
+    cache = StiffnessCache(model, constraints)
+    factorisations = 0
+    precondition = method == "linear" or scene.solver.preconditioner == "stiffness"
+    sign = 1.0 if scene.loading.mode == "tension" else -1.0
+    k_mean = float(model.stiffness[model.intact()].mean()) if model.intact().any() else 1.0
+    hist = History()
+    broken_step = np.full(model.stiffness.shape, -1, dtype=np.int64)
+    u = np.zeros_like(lattice.positions)
+    u_elastic = None
+    status = "completed"
+    peak = 0.0
+    steps = scene.loading.steps
+    for step in range(1, steps + 1):
+        t_step = time.perf_counter()
+        strain = sign * scene.loading.max_strain * step / steps
+        prev = hist.strain[-1]
+        if prev != 0.0:
+            u = u * (strain / prev)  # the linear response to the same stiffness scales with load
+        constraints = Constraints(constraints.fixed, constraints.template, strain)
+        force_scale = k_mean * scene.lattice.spacing * abs(strain)
+        its = 0
+        cycles = 0
+        ok = True
+        elastic = None
+        while True:
+            if method == "linear":
+                eq = solve_linear(model, constraints, u, cache, scene.solver.tol, force_scale,
+                                  scene.solver.max_iter)
+            else:
+                eq = solve_cg(model, constraints, u, cache if precondition else None,
+                              scene.solver.tol, force_scale, scene.solver.max_iter)
+            u = eq.u
+            its += eq.iterations
+            if not eq.converged:
+                ok = False
+                status = f"not converged at step {step}, cycle {cycles}: {eq.message}"
+                break
+            if elastic is None:
+                elastic = reaction(eq.grad, grips) / grips.width
+                if u_elastic is None:
+                    u_elastic = u.copy()
+            slots = critical_slots(model, u, scene.failure.rule)
+            if slots.size == 0:
+                break
+            if cycles >= scene.failure.max_cycles:
+                ok = False
+                status = (f"step {step}: still elements over threshold after "
+                          f"{cycles} relaxation cycles (failure.max_cycles)")
+                break
+            broken_step.reshape(-1)[slots] = step
+            model.break_slots(slots)
+            new = stabilise(model, grips, u, strain)
+            if not np.array_equal(new.fixed, constraints.fixed):
+                factorisations += cache.factorisations
+                cache = StiffnessCache(model, new)
+            constraints = new
+            cycles += 1
+        stress = reaction(eq.grad, grips) / grips.width
+        hist.strain.append(strain)
+        hist.stress.append(stress)
+        hist.elastic_stress.append(np.nan if elastic is None else elastic)
+        hist.n_broken.append(int((broken_step >= 0).sum()))
+        hist.iterations.append(its)
+        hist.cycles.append(cycles)
+        hist.residual.append(eq.residual)
+        hist.converged.append(ok)
+        hist.wall_time.append(time.perf_counter() - t_step)
+        if progress is not None:
+            progress(step, steps)
+        if not ok:
+            break
+        peak = max(peak, abs(stress))
+        ratio = scene.failure.stop_stress_ratio
+        if ratio > 0 and peak > 0 and hist.n_broken[-1] > 0 and abs(stress) <= ratio * peak:
+            status = f"sample failed: stress fell below {ratio:g} of its peak at step {step}"
+            break
+    if u_elastic is None:
+        u_elastic = np.full_like(u, np.nan)
+    return Run(scene, lattice, model, grips, hist, broken_step, u, u_elastic, method, reason,
+               status, factorisations + cache.factorisations, time.perf_counter() - start)

@@ -1,0 +1,49 @@
+"""Macroscopic measurements of a run (issue contract; paper sec. 5).
+
+Stress is the grip reaction over the width, strain the grip displacement over the length, both
+from eq. 2 (see loading.py). The Young modulus is the initial slope, taken as the secant of the
+first step's elastic equilibrium (before any break in that step): its geometric nonlinearity is
+of the order of that strain. The Poisson ratio comes from the homogeneous strain fitted by least
+squares to the same displacement field.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .loading import Run
+
+
+@dataclass(frozen=True)
+class Measures:
+    young_modulus: float
+    poisson_ratio: float
+    failure_stress: float
+    failure_strain: float
+
+
+def fitted_strain(positions: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Least-squares displacement gradient ``H`` of ``u ~ c + H X``; returns the symmetric part."""
+    design = np.column_stack([np.ones(len(positions)), positions - positions.mean(axis=0)])
+    coef, *_ = np.linalg.lstsq(design, u, rcond=None)
+    grad = coef[1:].T  # H[a, b] = d u_a / d X_b
+    return 0.5 * (grad + grad.T)
+
+
+def measure(run: Run) -> Measures:
+    hist = run.history
+    strain = np.asarray(hist.strain)
+    stress = np.asarray(hist.stress)
+    ok = np.asarray(hist.converged)
+    nan = math.nan
+    if not ok.all() or len(strain) < 2:
+        return Measures(nan, nan, nan, nan)
+    young = hist.elastic_stress[1] / strain[1]
+    eps = fitted_strain(run.lattice.positions, run.u_elastic)
+    a = run.grips.load_axis
+    poisson = -eps[1 - a, 1 - a] / eps[a, a] if eps[a, a] != 0 else nan
+    peak = int(np.argmax(np.abs(stress)))
+    return Measures(float(young), float(poisson), float(stress[peak]), float(strain[peak]))

@@ -1,0 +1,78 @@
+"""Element layer: what the solvers see of a sample (paper sec. 3.1, 4.1).
+
+A model owns the per-slot element arrays (stiffness, threshold; shape ``(3, N)`` in the lattice's
+slot layout) and offers the few operations every solver is written against: energy and gradient,
+derivatives along a line, element forces, the small-displacement stiffness. Breaking an element
+sets its stiffness to zero and bumps ``version`` so cached factorisations know they are stale.
+Beams (3 dofs per node, sec. 3.2/4.2) or phases with their own k and f_c arrays are other
+models with the same methods; the solvers do not change.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from . import kernels
+from .lattice import Lattice
+
+
+class SpringModel:
+    """Elastic-brittle springs on a lattice; ``linear`` selects the small-displacement energy."""
+
+    dofs_per_node = 2
+
+    def __init__(self, lattice: Lattice, stiffness: np.ndarray, threshold: np.ndarray,
+                 linear: bool):
+        if stiffness.shape != lattice.present.shape or threshold.shape != lattice.present.shape:
+            raise ValueError("stiffness and threshold must have the slot shape (3, N)")
+        self.lattice = lattice
+        self.positions = np.ascontiguousarray(lattice.positions)
+        self.offsets = lattice.offsets
+        self.stiffness = np.where(lattice.present, stiffness, 0.0)
+        self.threshold = np.where(lattice.present, threshold, np.inf)
+        self.linear = bool(linear)
+        self.version = 0
+        # Dormant elements hang from a node that no other element holds: at equilibrium they carry
+        # no force, so the solvers leave them (and their free node) out. See loading.stabilise.
+        self.active = self.stiffness.copy()
+
+    @property
+    def n_dofs(self) -> int:
+        return 2 * self.positions.shape[0]
+
+    def energy_gradient(self, u: np.ndarray, grad: np.ndarray) -> float:
+        """Eq. 17 and eq. 16; ``u`` and ``grad`` are ``(N, 2)``."""
+        return kernels.energy_gradient(self.positions, u, self.offsets, self.active,
+                                       self.linear, grad)
+
+    def line_derivatives(self, u: np.ndarray, direction: np.ndarray, t: float):
+        return kernels.line_derivatives(self.positions, u, direction, t, self.offsets,
+                                        self.active, self.linear)
+
+    def forces(self, u: np.ndarray) -> np.ndarray:
+        """Radial force of every slot, ``(3, N)``, tension positive (eq. 4)."""
+        out = np.empty_like(self.stiffness)
+        kernels.element_forces(self.positions, u, self.offsets, self.active, self.linear, out)
+        return out
+
+    def stiffness_matrix(self, free_index: np.ndarray, prescribed: np.ndarray):
+        """Small-displacement stiffness on the free dofs (CSR) and ``-K_fp u_p``."""
+        indptr, indices, data, rhs = kernels.stiffness_csr(
+            self.positions, self.offsets, self.active, free_index, prescribed)
+        n = rhs.size
+        return sp.csr_matrix((data, indices, indptr), shape=(n, n)), rhs
+
+    def break_slots(self, slots: np.ndarray) -> None:
+        """Rupture (sec. 4.3): the stiffness of the element becomes zero."""
+        self.stiffness.reshape(-1)[slots] = 0.0
+        self.active.reshape(-1)[slots] = 0.0
+        self.version += 1
+
+    def set_dormant(self, dormant: np.ndarray) -> None:
+        """Leave the given slots out of the solves (they stay intact)."""
+        self.active = np.where(dormant, 0.0, self.stiffness)
+        self.version += 1
+
+    def intact(self) -> np.ndarray:
+        return self.stiffness != 0.0

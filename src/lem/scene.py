@@ -1,0 +1,321 @@
+"""Scenes: what one simulation is, validated once, as frozen dataclasses.
+
+One table (``SPEC``) holds every key with its type, default, allowed values and meaning. It drives
+validation, the defaults, ``lem --help`` and the JSON schema of the workflow, so they cannot
+drift apart. Any key may be omitted. A bad value raises :class:`SceneError` naming the key and
+what is allowed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+
+class SceneError(ValueError):
+    """An invalid scene: the message names the key and the allowed values."""
+
+
+@dataclass(frozen=True)
+class Key:
+    kind: str  # "int", "float", "choice", "notch"
+    default: Any
+    help: str
+    low: float | None = None  # inclusive lower bound
+    high: float | None = None  # inclusive upper bound
+    low_open: bool = False  # lower bound excluded
+    high_open: bool = False  # upper bound excluded
+    choices: tuple[str, ...] = ()
+    allow_inf: bool = False
+
+
+SPEC: dict[str, dict[str, Key]] = {
+    "lattice": {
+        "nx": Key("int", 50, "nodes in even rows (odd rows hold nx-1), sec. 2", low=2),
+        "ny": Key("int", 50, "number of rows, sec. 2", low=2),
+        "spacing": Key("float", 1.0, "element rest length a of the regular lattice", low=0,
+                       low_open=True),
+        "alpha": Key("float", 0.0, "geometric disorder: node moved uniformly in a square of side "
+                     "2 alpha a, sec. 5.2", low=0, high=0.5),
+        "beta": Key("float", 0.0, "fraction of elements removed at random, sec. 5.2", low=0,
+                    high=1, high_open=True),
+        "seed": Key("int", 1, "integer seed of every random draw of the sample", low=0),
+        "notch": Key("notch", None, "null, one segment [x0, y0, x1, y1] or a list of them, in "
+                     "fractions of the node span; elements crossing a segment are removed"),
+    },
+    "element": {
+        "type": Key("choice", "spring", "element model (sec. 3.1)", choices=("spring",)),
+        "stiffness": Key("float", 1.0, "spring stiffness k (force/length), eq. 4", low=0,
+                         low_open=True),
+        "threshold": Key("float", 0.01, "rupture force f_c (tension), eq. 4; .inf = unbreakable",
+                         low=0, low_open=True, allow_inf=True),
+    },
+    "loading": {
+        "mode": Key("choice", "tension", "uniaxial tension or compression, sec. 4.3",
+                    choices=("tension", "compression")),
+        "axis": Key("choice", "y", "loading direction", choices=("x", "y")),
+        "grips": Key("choice", "frictionless", "frictionless: grip nodes slide freely across the "
+                     "load, one node pinned; clamped: grip nodes fixed across the load",
+                     choices=("frictionless", "clamped")),
+        "max_strain": Key("float", 0.02, "imposed strain at the last step", low=0, high=0.5,
+                          low_open=True),
+        "steps": Key("int", 100, "number of equal strain steps", low=1),
+    },
+    "failure": {
+        "rule": Key("choice", "all-above", "all-above: break every element over its threshold; "
+                    "most-critical: break only the one with the largest f/f_c; either way with "
+                    "relaxation cycles until none exceeds it, sec. 4.3",
+                    choices=("all-above", "most-critical")),
+        "max_cycles": Key("int", 100000, "relaxation cycles allowed in one strain step", low=1),
+        "stop_stress_ratio": Key("float", 1.0e-2, "stop once elements broke and the stress fell "
+                                 "below this fraction of its peak (0: run every step)", low=0,
+                                 high=1, high_open=True),
+    },
+    "solver": {
+        "method": Key("choice", "auto", "cg: geometrically exact energy minimisation by "
+                      "nonlinear conjugate gradient (sec. 4.1); linear: small-displacement sparse "
+                      "solve; auto: chosen for the scene, reason in the result",
+                      choices=("auto", "cg", "linear")),
+        "tol": Key("float", 1.0e-8, "equilibrium tolerance: largest free-dof force over the "
+                   "typical element force k a |strain|", low=0, high=1, low_open=True,
+                   high_open=True),
+        "max_iter": Key("int", 20000, "iterations allowed to one equilibrium", low=1),
+        "preconditioner": Key("choice", "stiffness", "cg preconditioner: stiffness (factorised "
+                              "small-displacement stiffness) or none (plain NCG)",
+                              choices=("stiffness", "none")),
+    },
+}
+
+
+@dataclass(frozen=True)
+class LatticeScene:
+    nx: int
+    ny: int
+    spacing: float
+    alpha: float
+    beta: float
+    seed: int
+    notch: tuple[tuple[float, float, float, float], ...]
+
+
+@dataclass(frozen=True)
+class ElementScene:
+    type: str
+    stiffness: float
+    threshold: float
+
+
+@dataclass(frozen=True)
+class LoadingScene:
+    mode: str
+    axis: str
+    grips: str
+    max_strain: float
+    steps: int
+
+
+@dataclass(frozen=True)
+class FailureScene:
+    rule: str
+    max_cycles: int
+    stop_stress_ratio: float
+
+
+@dataclass(frozen=True)
+class SolverScene:
+    method: str
+    tol: float
+    max_iter: int
+    preconditioner: str
+
+
+@dataclass(frozen=True)
+class Scene:
+    lattice: LatticeScene
+    element: ElementScene
+    loading: LoadingScene
+    failure: FailureScene
+    solver: SolverScene
+
+    def to_dict(self) -> dict:
+        """Plain nested dict (lists, not tuples) that ``scene_from_dict`` reads back."""
+        d = asdict(self)
+        notch = d["lattice"]["notch"]
+        d["lattice"]["notch"] = [list(s) for s in notch] if notch else None
+        return d
+
+
+_SECTIONS = {"lattice": LatticeScene, "element": ElementScene, "loading": LoadingScene,
+             "failure": FailureScene, "solver": SolverScene}
+
+
+def _describe(key: Key) -> str:
+    if key.kind == "choice":
+        return "one of " + ", ".join(repr(c) for c in key.choices)
+    if key.kind == "notch":
+        return "null, [x0, y0, x1, y1] or a list of such, each in [0, 1]"
+    parts = ["an integer" if key.kind == "int" else "a number"]
+    if key.low is not None:
+        parts.append(f"{'>' if key.low_open else '>='} {key.low:g}")
+    if key.high is not None:
+        parts.append(f"{'<' if key.high_open else '<='} {key.high:g}")
+    if key.allow_inf:
+        parts.append("or .inf")
+    return " ".join(parts)
+
+
+def _check(name: str, key: Key, value: Any) -> Any:
+    allowed = _describe(key)
+    if key.kind == "choice":
+        if not isinstance(value, str) or value not in key.choices:
+            raise SceneError(f"scene key '{name}': got {value!r}; allowed: {allowed}")
+        return value
+    if key.kind == "notch":
+        return _check_notch(name, value, allowed)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise SceneError(f"scene key '{name}': got {value!r} ({type(value).__name__}); "
+                         f"allowed: {allowed}")
+    if key.kind == "int":
+        if not isinstance(value, int):
+            raise SceneError(f"scene key '{name}': got {value!r}, not an integer; allowed: {allowed}")
+    else:
+        value = float(value)
+        if math.isnan(value) or (math.isinf(value) and not (key.allow_inf and value > 0)):
+            raise SceneError(f"scene key '{name}': got {value!r}; allowed: {allowed}")
+    if math.isinf(value):
+        return value
+    if key.low is not None and (value < key.low or (key.low_open and value == key.low)):
+        raise SceneError(f"scene key '{name}': {value!r} is out of range; allowed: {allowed}")
+    if key.high is not None and (value > key.high or (key.high_open and value == key.high)):
+        raise SceneError(f"scene key '{name}': {value!r} is out of range; allowed: {allowed}")
+    return value
+
+
+def _check_notch(name: str, value: Any, allowed: str):
+    if value is None:
+        return ()
+    if not isinstance(value, (list, tuple)) or not value:
+        raise SceneError(f"scene key '{name}': got {value!r}; allowed: {allowed}")
+    segments = [value] if not isinstance(value[0], (list, tuple)) else value
+    out = []
+    for seg in segments:
+        ok = (isinstance(seg, (list, tuple)) and len(seg) == 4
+              and all(isinstance(c, (int, float)) and not isinstance(c, bool) and 0 <= c <= 1
+                      for c in seg))
+        if not ok:
+            raise SceneError(f"scene key '{name}': segment {seg!r} is invalid; allowed: {allowed}")
+        out.append(tuple(float(c) for c in seg))
+    return tuple(out)
+
+
+def scene_from_dict(data: dict | None) -> Scene:
+    """Validate a nested mapping (any key may be missing) into a :class:`Scene`."""
+    data = {} if data is None else data
+    if not isinstance(data, dict):
+        raise SceneError(f"a scene must be a mapping of sections {sorted(SPEC)}; got "
+                         f"{type(data).__name__}")
+    unknown = sorted(set(data) - set(SPEC))
+    if unknown:
+        raise SceneError(f"unknown scene section '{unknown[0]}'; allowed: {', '.join(SPEC)}")
+    sections = {}
+    for section, keys in SPEC.items():
+        given = data.get(section) or {}
+        if not isinstance(given, dict):
+            raise SceneError(f"scene key '{section}' must be a mapping of {', '.join(keys)}")
+        unknown = sorted(set(given) - set(keys))
+        if unknown:
+            raise SceneError(f"unknown scene key '{section}.{unknown[0]}'; allowed: "
+                             f"{', '.join(keys)}")
+        values = {name: _check(f"{section}.{name}", key, given.get(name, key.default))
+                  for name, key in keys.items()}
+        sections[section] = _SECTIONS[section](**values)
+    return Scene(**sections)
+
+
+def apply_overrides(data: dict, overrides: list[str]) -> dict:
+    """Apply ``section.key=value`` strings (value parsed as YAML) to a nested mapping."""
+    out = {s: dict(v) if isinstance(v, dict) else v for s, v in (data or {}).items()}
+    for item in overrides:
+        path, sep, text = item.partition("=")
+        section, dot, name = path.strip().partition(".")
+        if not sep or not dot or not name:
+            raise SceneError(f"override {item!r} must read section.key=value, e.g. lattice.nx=80")
+        if section not in SPEC:
+            raise SceneError(f"unknown scene section '{section}'; allowed: {', '.join(SPEC)}")
+        if name not in SPEC[section]:
+            raise SceneError(f"unknown scene key '{section}.{name}'; allowed: "
+                             f"{', '.join(SPEC[section])}")
+        try:
+            value = yaml.safe_load(text)
+        except yaml.YAMLError as exc:
+            raise SceneError(f"override {item!r}: value is not valid YAML ({exc})") from None
+        sec = out.setdefault(section, {})
+        if not isinstance(sec, dict):
+            raise SceneError(f"scene key '{section}' must be a mapping")
+        sec[name] = value
+    return out
+
+
+def read_scene_file(path: str | Path) -> dict:
+    """Read a YAML scene file into a mapping; an unreadable or malformed file is a SceneError."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise SceneError(f"cannot read scene file '{path}': {exc.strerror}") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise SceneError(f"scene file '{path}' is not valid YAML: {exc}") from None
+    if data is not None and not isinstance(data, dict):
+        raise SceneError(f"scene file '{path}' must hold a mapping of sections {', '.join(SPEC)}")
+    return data or {}
+
+
+def load_scene(path: str | Path | None, overrides: list[str] = ()) -> Scene:
+    """Scene from a YAML file (or defaults if ``path`` is None) with ``--set`` overrides."""
+    data = read_scene_file(path) if path is not None else {}
+    return scene_from_dict(apply_overrides(data, list(overrides)))
+
+
+def json_schema() -> dict:
+    """JSON schema of a scene (draft 2020-12), generated from ``SPEC``."""
+    sections = {}
+    for section, keys in SPEC.items():
+        props = {}
+        for name, key in keys.items():
+            if key.kind == "choice":
+                prop = {"type": "string", "enum": list(key.choices)}
+            elif key.kind == "notch":
+                seg = {"type": "array", "items": {"type": "number", "minimum": 0, "maximum": 1},
+                       "minItems": 4, "maxItems": 4}
+                prop = {"anyOf": [{"type": "null"}, seg, {"type": "array", "items": seg,
+                                                          "minItems": 1}]}
+            else:
+                prop = {"type": "integer" if key.kind == "int" else "number"}
+                if key.low is not None:
+                    prop["exclusiveMinimum" if key.low_open else "minimum"] = key.low
+                if key.high is not None:
+                    prop["exclusiveMaximum" if key.high_open else "maximum"] = key.high
+            prop["description"] = key.help
+            prop["default"] = key.default
+            props[name] = prop
+        sections[section] = {"type": "object", "properties": props, "additionalProperties": False,
+                             "default": {}}
+    return {"$schema": "https://json-schema.org/draft/2020-12/schema", "type": "object",
+            "properties": sections, "additionalProperties": False}
+
+
+def spec_text() -> str:
+    """Every scene key with its default and allowed values, for ``lem --help``."""
+    lines = []
+    for section, keys in SPEC.items():
+        lines.append(f"  {section}:")
+        for name, key in keys.items():
+            default = "null" if key.default is None else key.default
+            lines.append(f"    {name} (default {default}; {_describe(key)}): {key.help}")
+    return "\n".join(lines)
