@@ -165,7 +165,7 @@ def _describe(key: Key) -> str:
         parts.append(f"{'<' if key.high_open else '<='} {key.high:g}")
     if key.allow_inf:
         parts.append("or .inf")
-    return " ".join(parts)
+    return " ".join(parts[:2]) + "".join(" and " + p for p in parts[2:])
 
 
 def _check(name: str, key: Key, value: Any) -> Any:
@@ -176,6 +176,11 @@ def _check(name: str, key: Key, value: Any) -> Any:
         return value
     if key.kind == "notch":
         return _check_notch(name, value, allowed)
+    if key.kind == "float" and isinstance(value, str):
+        try:  # PyYAML reads 1e-4 (no dot) as a string: accept what is plainly a number
+            value = float(value)
+        except ValueError:
+            pass
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise SceneError(f"scene key '{name}': got {value!r} ({type(value).__name__}); "
                          f"allowed: {allowed}")

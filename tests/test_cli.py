@@ -1,0 +1,135 @@
+"""Command line, result contract, bad input, atomic writes, determinism."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from lem import run_scene
+from lem.cli import main
+from lem.result import write_atomic
+
+SMALL = ["--set", "lattice.nx=10", "--set", "lattice.ny=10", "--set", "loading.steps=20",
+         "--set", "loading.max_strain=0.03"]
+
+
+def test_run_writes_the_contract(tmp_path):
+    scene = tmp_path / "s.yaml"
+    scene.write_text("lattice: {nx: 12, ny: 10, alpha: 0.2, seed: 4}\nloading: {steps: 30}\n"
+                     "element: {threshold: 0.01}\n")
+    out = tmp_path / "r.nc"
+    assert main(["run", str(scene), "-o", str(out), "--set", "loading.max_strain=0.03"]) == 0
+    ds = xr.open_dataset(out)
+    for name in ("young_modulus", "poisson_ratio", "failure_stress", "failure_strain"):
+        assert ds[name].dims == () and np.isfinite(ds[name])
+    for name in ("strain", "stress", "n_broken", "iterations", "residual", "converged"):
+        assert ds[name].dims == ("step",)
+    for name in ("x", "y", "ux", "uy"):
+        assert ds[name].dims == ("node",) and ds.sizes["node"] == 12 * 10 - 5
+    for name in ("node_i", "node_j", "broken_step"):
+        assert ds[name].dims == ("element",)
+    for name, var in ds.variables.items():
+        assert "units" in var.attrs and "long_name" in var.attrs, name
+    resolved = json.loads(ds.attrs["scene"])
+    assert resolved["lattice"]["alpha"] == 0.2 and resolved["loading"]["max_strain"] == 0.03
+    assert resolved["solver"]["method"] == "auto" and ds.attrs["solver_method"] == "linear"
+    assert ds.attrs["solver_method_reason"]
+
+
+def test_same_scene_and_seed_give_the_same_result_bit_for_bit(scene):
+    sc = scene("lattice.nx=14", "lattice.ny=12", "lattice.alpha=0.4", "lattice.beta=0.1",
+               "lattice.seed=7", "loading.steps=30", "loading.max_strain=0.03")
+    a, b = run_scene(sc), run_scene(sc)
+    for name in ("x", "y", "ux", "uy", "stress", "broken_step"):
+        assert np.array_equal(a[name].values, b[name].values, equal_nan=True)
+    c = run_scene(scene("lattice.nx=14", "lattice.ny=12", "lattice.alpha=0.4",
+                        "lattice.beta=0.1", "lattice.seed=8", "loading.steps=30",
+                        "loading.max_strain=0.03"))
+    assert not np.array_equal(a.x.values, c.x.values)
+
+
+BAD = [
+    ("lattice.alpha=0.7", "lattice.alpha"),
+    ("lattice.alpha=-0.1", "lattice.alpha"),
+    ("lattice.beta=1.0", "lattice.beta"),
+    ("lattice.nx=1", "lattice.nx"),
+    ("lattice.ny=0", "lattice.ny"),
+    ("lattice.nx=10.5", "lattice.nx"),
+    ("lattice.nx=abc", "lattice.nx"),
+    ("element.stiffness=0", "element.stiffness"),
+    ("element.stiffness=-1", "element.stiffness"),
+    ("element.threshold=-1", "element.threshold"),
+    ("element.type=beam", "element.type"),
+    ("loading.mode=shear", "loading.mode"),
+    ("solver.method=newton", "solver.method"),
+    ("lattice.colour=red", "lattice.colour"),
+    ("lattice.notch=[0, 0.5, 2, 0.5]", "lattice.notch"),
+    ("loading.steps=true", "loading.steps"),
+]
+
+
+@pytest.mark.parametrize("override, key", BAD)
+def test_bad_value_names_the_key_and_writes_nothing(tmp_path, capsys, override, key):
+    out = tmp_path / "r.nc"
+    assert main(["run", "-", "-o", str(out), "--set", override]) == 2
+    err = capsys.readouterr().err
+    assert key in err and "allowed" in err
+    assert not out.exists() and not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("text, key", [("lattice: {nx: 10}\nmesh: {}\n", "mesh"),
+                                       ("lattice: [1, 2]\n", "lattice"),
+                                       ("lattice: {nx: 10\n", "not valid YAML"),
+                                       ("- 1\n- 2\n", "mapping")])
+def test_bad_scene_file(tmp_path, capsys, text, key):
+    scene = tmp_path / "s.yaml"
+    scene.write_text(text)
+    out = tmp_path / "r.nc"
+    assert main(["run", str(scene), "-o", str(out)]) == 2
+    assert key in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_missing_scene_file(tmp_path, capsys):
+    assert main(["run", str(tmp_path / "nope.yaml"), "-o", str(tmp_path / "r.nc")]) == 2
+    assert "cannot read scene file" in capsys.readouterr().err
+    assert not (tmp_path / "r.nc").exists()
+
+
+def test_console_script_exit_codes(tmp_path):
+    bad = subprocess.run([sys.executable, "-m", "lem.cli", "run", "-", "-o",
+                          str(tmp_path / "x.nc"), "--set", "lattice.beta=2"],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "lattice.beta" in bad.stderr
+    assert not (tmp_path / "x.nc").exists()
+    unconverged = subprocess.run([sys.executable, "-m", "lem.cli", "run", "-", "-o",
+                                  str(tmp_path / "u.nc"), *SMALL, "--set", "solver.method=cg",
+                                  "--set", "solver.preconditioner=none",
+                                  "--set", "solver.max_iter=2"], capture_output=True, text=True)
+    assert unconverged.returncode == 3 and "not converged" in unconverged.stderr
+    assert xr.open_dataset(tmp_path / "u.nc").attrs["converged"] == 0
+    helptext = subprocess.run([sys.executable, "-m", "lem.cli", "--help"],
+                              capture_output=True, text=True).stdout
+    for word in ("young_modulus", "broken_step", "alpha", "most-critical"):
+        assert word in helptext
+
+
+def test_write_is_atomic(tmp_path, monkeypatch, scene):
+    ds = run_scene(scene("lattice.nx=6", "lattice.ny=6", "loading.steps=2"))
+    out = tmp_path / "r.nc"
+
+    def boom(self, path, **kw):
+        with open(path, "wb") as fh:
+            fh.write(b"half a file")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", boom)
+    with pytest.raises(KeyboardInterrupt):
+        write_atomic(ds, out)
+    assert list(tmp_path.iterdir()) == []
+    monkeypatch.undo()
+    write_atomic(ds, out)
+    assert xr.open_dataset(out).sizes["step"] == 3
