@@ -1,0 +1,263 @@
+"""Core benchmarks (issue 2): kernel throughput against memory bandwidth, the linear path on a
+~1M-element lattice, NCG against LAMMPS ``minimize cg``, first-call compile time.
+
+    python benchmarks/bench_core.py [--quick] [--out docs/benchmarks.md]
+
+Medians of repeated runs, all measured side by side in one process run. LAMMPS (PyPI ``lammps``
+with the ``mpich`` wheel; ``pip install -e '.[bench]'``) runs in a subprocess with the wheel's
+library folder on ``LD_LIBRARY_PATH``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import textwrap
+import time
+from pathlib import Path
+
+import numpy as np
+
+from lem import load_scene, simulate
+from lem.lattice import build_lattice
+from lem.loading import make_grips
+from lem.model import SpringModel
+from lem.solvers import Constraints, StiffnessCache, solve_cg
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def median_time(fn, repeats):
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
+
+
+def bandwidth(repeats):
+    """Memory bandwidth of ``c = a + b`` on 200 MB arrays (read 2, write 1), GB/s."""
+    n = 25_000_000
+    a, b, c = np.ones(n), np.ones(n), np.empty(n)
+    t = median_time(lambda: np.add(a, b, out=c), repeats)
+    return 3 * 8 * n / t / 1e9
+
+
+def spring_model(n, alpha=0.0, linear=False):
+    lat = build_lattice(n, n, 1.0, alpha, 0.0, (), 1)
+    shape = lat.present.shape
+    return SpringModel(lat, np.ones(shape), np.full(shape, np.inf), linear=linear)
+
+
+def kernel_throughput(n, repeats):
+    model = spring_model(n)
+    u = 1e-3 * np.random.default_rng(0).standard_normal(model.positions.shape)
+    g = np.empty_like(u)
+    model.energy_gradient(u, g)
+    n_el = int(model.lattice.present.sum())
+    t = median_time(lambda: model.energy_gradient(u, g), repeats)
+    n_nodes = model.positions.shape[0]
+    # bytes that must cross memory once per call: stiffness (8 B/slot, 3 slots per node),
+    # positions and u read (32 B/node), gradient zeroed and accumulated (2 x 16 B/node)
+    bytes_moved = 3 * 8 * n_nodes + 32 * n_nodes + 32 * n_nodes
+    return n_el, t, bytes_moved
+
+
+def linear_path(n, repeats):
+    scene = load_scene(None, [f"lattice.nx={n}", f"lattice.ny={n}", "element.threshold=.inf",
+                              "loading.steps=1", "loading.max_strain=1.0e-3",
+                              "solver.method=linear"])
+    runs = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        run = simulate(scene)
+        runs.append((time.perf_counter() - t, run))
+    wall = statistics.median(r[0] for r in runs)
+    run = runs[0][1]
+    assert all(run.history.converged)
+    return int(run.lattice.present.sum()), wall, run.history.residual[-1]
+
+
+def cg_state(n, strain):
+    """Regular lattice, frictionless grips, top row displaced: the LAMMPS comparison scene."""
+    model = spring_model(n)
+    grips = make_grips(model.lattice, "y", "frictionless")
+    c = grips.constraints
+    constraints = Constraints(c.fixed, c.template, strain)
+    u0 = np.zeros_like(model.positions)
+    u0.reshape(-1)[c.fixed] = constraints.values[c.fixed]
+    return model, constraints, u0
+
+
+def ours_cg(n, strain, tol, precondition, repeats):
+    model, constraints, u0 = cg_state(n, strain)
+    force_scale = 1.0 * 1.0 * strain
+    times, eq = [], None
+    for _ in range(repeats):
+        t = time.perf_counter()
+        cache = StiffnessCache(model, constraints) if precondition else None
+        eq = solve_cg(model, constraints, u0, cache, tol, force_scale, 200000)
+        times.append(time.perf_counter() - t)
+    assert eq.converged, eq.message
+    gfree = eq.grad.reshape(-1)[~constraints.fixed]
+    return statistics.median(times), eq.iterations, float(np.linalg.norm(gfree)), eq
+
+
+LAMMPS_SCRIPT = """
+import sys, time, numpy as np
+from lammps import lammps
+data, ftol, ny, nx = sys.argv[1], float(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
+lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+cmds = '''
+units lj
+dimension 2
+boundary f f p
+atom_style bond
+read_data {data}
+mass 1 1.0
+bond_style harmonic
+bond_coeff 1 0.5 1.0
+pair_style zero 0.5 nocoeff
+pair_coeff * *
+neighbor 0.1 bin
+neigh_modify every 1000000 delay 1000000 check no
+group bottom type 2
+group top type 3
+group pin type 4
+fix b bottom setforce NULL 0.0 0.0
+fix t top setforce NULL 0.0 0.0
+fix p pin setforce 0.0 0.0 0.0
+fix e all enforce2d
+min_style cg
+min_modify line quadratic
+thermo_modify norm no
+'''.format(data=data)
+lmp.commands_string(cmds)
+t = time.perf_counter()
+lmp.command(f"minimize 0.0 {ftol} 10000000 100000000")
+wall = time.perf_counter() - t
+its = lmp.extract_global("niter") if hasattr(lmp, "extract_global") else -1
+f = np.array(lmp.numpy.extract_atom("f"))[:, :2]
+print(wall, lmp.get_thermo("step"), float(np.linalg.norm(f)))
+"""
+
+
+def write_lammps_data(path, model, constraints):
+    """Atoms typed 1 free, 2 bottom grip, 3 top grip, 4 pinned bottom node; bonds = elements."""
+    lat = model.lattice
+    fixed = constraints.fixed.reshape(-1, 2)
+    u = constraints.values.reshape(-1, 2)
+    typ = np.ones(lat.n_nodes, dtype=int)
+    y = lat.positions[:, 1]
+    typ[fixed[:, 1] & (y < y.mean())] = 2
+    typ[fixed[:, 1] & (y > y.mean())] = 3
+    typ[fixed[:, 0] & fixed[:, 1] & (y < y.mean())] = 4
+    pos = lat.positions + np.where(fixed, u, 0.0)
+    i, j = lat.element_nodes()
+    lo, hi = pos.min(axis=0) - 5.0, pos.max(axis=0) + 5.0
+    with open(path, "w") as fh:
+        fh.write(f"lem lattice\n\n{lat.n_nodes} atoms\n{i.size} bonds\n4 atom types\n"
+                 f"1 bond types\n\n{lo[0]} {hi[0]} xlo xhi\n{lo[1]} {hi[1]} ylo yhi\n"
+                 f"-0.5 0.5 zlo zhi\n\nMasses\n\n1 1\n2 1\n3 1\n4 1\n\nAtoms # bond\n\n")
+        for a in range(lat.n_nodes):
+            fh.write(f"{a + 1} 1 {typ[a]} {pos[a, 0]:.17g} {pos[a, 1]:.17g} 0\n")
+        fh.write("\nBonds\n\n")
+        for b in range(i.size):
+            fh.write(f"{b + 1} 1 {i[b] + 1} {j[b] + 1}\n")
+
+
+def lammps_cg(n, strain, ftol):
+    model, constraints, _ = cg_state(n, strain)
+    libdir = Path(sys.prefix) / "lib"
+    env = dict(os.environ, LD_LIBRARY_PATH=f"{libdir}:{os.environ.get('LD_LIBRARY_PATH', '')}",
+               OMP_NUM_THREADS="1")
+    with tempfile.TemporaryDirectory() as tmp:
+        data = Path(tmp) / "lattice.data"
+        write_lammps_data(data, model, constraints)
+        script = Path(tmp) / "run.py"
+        script.write_text(LAMMPS_SCRIPT)
+        out = subprocess.run([sys.executable, str(script), str(data), repr(ftol), str(n),
+                              str(n)], capture_output=True, text=True, env=env, check=True)
+    wall, steps, fnorm = out.stdout.split()
+    return float(wall), int(float(steps)), float(fnorm)
+
+
+def compile_time():
+    """First call of the kernels in a fresh process with an empty numba cache, then cached."""
+    code = textwrap.dedent("""
+        import time, numpy as np
+        t = time.perf_counter()
+        from lem import load_scene, simulate
+        sc = load_scene(None, ["lattice.nx=8", "lattice.ny=8", "loading.steps=3",
+                               "solver.method=cg"])
+        simulate(sc)
+        sc = load_scene(None, ["lattice.nx=8", "lattice.ny=8", "loading.steps=3",
+                               "solver.method=linear"])
+        simulate(sc)
+        print(time.perf_counter() - t)
+    """)
+    out = []
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        for _ in range(2):  # cold cache, then warm cache
+            r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                               env=env, check=True)
+            out.append(float(r.stdout.strip().splitlines()[-1]))
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="small sizes, few repeats (smoke)")
+    ap.add_argument("--out", default=None, help="write the markdown table here")
+    args = ap.parse_args()
+    big, cg_n, reps = (120, 60, 2) if args.quick else (580, 200, 5)
+    rows = []
+    cold, warm = compile_time()
+    rows.append(("first call, empty numba cache (import + compile + 2 tiny runs)", f"{cold:.1f} s"))
+    rows.append(("same, cache warm (`cache=True`)", f"{warm:.1f} s"))
+    bw = bandwidth(reps)
+    n_el, t, nbytes = kernel_throughput(big, 4 * reps)
+    rows.append((f"energy+gradient kernel, {n_el:,} elements", f"{t * 1e3:.2f} ms = "
+                 f"{n_el / t / 1e6:.0f} M elements/s"))
+    rows.append(("memory bandwidth (numpy a+b, 3 x 200 MB)", f"{bw:.1f} GB/s"))
+    rows.append(("kernel bytes / call (lower bound) / bandwidth-bound rate",
+                 f"{nbytes / 1e6:.0f} MB, {bw * 1e9 / nbytes * n_el / 1e6:.0f} M elements/s "
+                 f"({t / (nbytes / (bw * 1e9)):.1f}x the bound)"))
+    n_el, wall, res = linear_path(big, max(2, reps // 2))
+    rows.append((f"linear path, {big}x{big} ({n_el:,} elements): build + assemble + factor + "
+                 "solve one step", f"{wall:.2f} s (residual {res:.1e})"))
+    strain, tol = 1e-3, 1e-6
+    t_pre, it_pre, fn_pre, _ = ours_cg(cg_n, strain, tol, True, reps)
+    t_plain, it_plain, fn_plain, _ = ours_cg(cg_n, strain, tol, False, max(1, reps // 2))
+    ftol = max(fn_pre, fn_plain)  # LAMMPS must reach what both of ours reached (or tighter)
+    rows.append((f"lem NCG, stiffness-preconditioned, {cg_n}x{cg_n}, ||f||_2 = {fn_pre:.2e}",
+                 f"{t_pre:.3f} s, {it_pre} iterations"))
+    rows.append((f"lem NCG, plain (as LAMMPS), ||f||_2 = {fn_plain:.2e}",
+                 f"{t_plain:.2f} s, {it_plain} iterations"))
+    try:
+        lt, lsteps, lfn = lammps_cg(cg_n, strain, ftol)
+        rows.append((f"LAMMPS minimize cg, same lattice, ftol = {ftol:.2e} (reached "
+                     f"{lfn:.2e})", f"{lt:.2f} s, {lsteps} iterations"))
+        rows.append(("speed-up of lem NCG (preconditioned / plain) over LAMMPS",
+                     f"{lt / t_pre:.0f}x / {lt / t_plain:.1f}x"))
+    except Exception as exc:  # LAMMPS not installed: say so in the table
+        rows.append(("LAMMPS minimize cg", f"not run: {type(exc).__name__}: {exc}"[:120]))
+    table = ["| measurement | result |", "|---|---|"] + [f"| {a} | {b} |" for a, b in rows]
+    head = (f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python "
+            f"{platform.python_version()}; medians of {reps} runs; "
+            f"`python benchmarks/bench_core.py{' --quick' if args.quick else ''}`.")
+    text = head + "\n\n" + "\n".join(table) + "\n"
+    print(text)
+    if args.out:
+        Path(args.out).write_text(text)
+
+
+if __name__ == "__main__":
+    main()
