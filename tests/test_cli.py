@@ -133,3 +133,19 @@ def test_write_is_atomic(tmp_path, monkeypatch, scene):
     monkeypatch.undo()
     write_atomic(ds, out)
     assert xr.open_dataset(out).sizes["step"] == 3
+
+
+def test_json_schema_mirrors_the_scene_table():
+    """The workflow validates configs with this schema: same keys, defaults and bounds."""
+    from lem.scene import SPEC, json_schema
+
+    schema = json_schema()
+    assert schema["additionalProperties"] is False
+    for section, keys in SPEC.items():
+        props = schema["properties"][section]["properties"]
+        assert set(props) == set(keys)
+        for name, key in keys.items():
+            assert props[name]["default"] == key.default and props[name]["description"]
+    alpha = schema["properties"]["lattice"]["properties"]["alpha"]
+    assert alpha["minimum"] == 0 and alpha["maximum"] == 0.5
+    assert schema["properties"]["lattice"]["properties"]["beta"]["exclusiveMaximum"] == 1
