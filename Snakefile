@@ -1,0 +1,40 @@
+# lem mesh-influence study (paper sec. 5.1-5.2): sweeps -> netCDF datasets -> figures.
+#   snakemake --cores 2                                   # the default sweeps (config.yaml)
+#   snakemake --cores 2 --configfile workflow/presets/paper.yaml
+# The workflow only calls lem; everything a rule does can be done from Python with `import lem`.
+
+import os
+
+from snakemake.utils import min_version, validate
+
+min_version("8.0")
+
+
+# the repository's config.yaml is the base, wherever the working directory (-d) is;
+# --configfile and --config merge on top of it as usual
+configfile: os.path.join(workflow.basedir, "config.yaml")
+
+
+import lem.sweep
+
+config.update(lem.sweep.coerce_numbers(dict(config)))
+validate(config, "workflow/schemas/config.schema.yaml", set_default=False)
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/run.smk"
+include: "workflow/rules/collect.smk"
+include: "workflow/rules/plot.smk"
+
+
+localrules:
+    all,
+    collect_sweep,
+    plot_sweep,
+
+
+rule all:
+    input:
+        expand("results/{sweep}.nc", sweep=SWEEPS),
+        expand("results/figures/{sweep}.{ext}", sweep=SWEEPS, ext=("png", "pdf")),
+    default_target: True

@@ -1,0 +1,35 @@
+# lem workflow config: `snakemake --cores 2` runs every sweep below.
+# defaults: the scene every sweep starts from (keys and allowed values: `lem --help`).
+# sweeps: name -> lists nx (= ny), alpha, beta, seeds; figure: curves | cracks; and any scene
+# keys to override for that sweep, in the scene's nested form. A point's lattice.seed is its
+# seed value. Validated against workflow/schemas/config.schema.yaml before any job runs.
+defaults:
+  lattice: {spacing: 1.0}
+  element: {type: spring, stiffness: 1.0, threshold: 0.01}
+  loading: {mode: tension, axis: y, grips: frictionless, max_strain: 0.02, steps: 200}
+  failure: {rule: all-above}
+  solver: {method: auto, tol: 1.0e-8}
+
+sweeps:
+  size:        # Fig. 3: E and sigma_Y versus N_x, regular lattice
+    nx: [10, 20, 30, 40, 60, 80, 120, 160]
+    alpha: [0.0]
+    beta: [0.0]
+    seeds: [1]   # the regular lattice has no randomness: one seed is the whole story
+  disorder:    # Fig. 6: versus alpha at fixed N_x
+    nx: [50]
+    alpha: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5]
+    beta: [0.0]
+    seeds: [1, 2, 3, 4, 5, 6, 7, 8]
+  removal:     # Fig. 7: versus beta at fixed N_x
+    nx: [50]
+    alpha: [0.0]
+    beta: [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3]
+    seeds: [1, 2, 3, 4, 5, 6, 7, 8]
+  notch:       # Fig. 5: crack of a doubly notched sample, regular against irregular mesh
+    nx: [80]
+    alpha: [0.0, 0.3]
+    beta: [0.0]
+    seeds: [1]
+    figure: cracks
+    lattice: {notch: [[0.0, 0.5, 0.2, 0.5], [0.8, 0.5, 1.0, 0.5]]}

@@ -1,0 +1,91 @@
+"""Figures of the mesh-influence study (paper Figs. 3, 5, 6, 7)."""
+
+from __future__ import annotations
+
+import json
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
+
+E_REGULAR = 2.0 / np.sqrt(3.0)  # Young modulus of the regular spring lattice / k (derivations.md)
+K_BULK = np.sqrt(3.0) / 2.0  # eq. 5's value: the bulk modulus / k
+LABELS = {"nx": "sample size $N_x$ (= $N_y$)", "alpha": r"disorder $\alpha$",
+          "beta": r"removed fraction $\beta$"}
+
+
+def varied_dim(ds) -> str:
+    for d in ("nx", "alpha", "beta"):
+        if ds.sizes[d] > 1:
+            return d
+    return "nx"
+
+
+def plot_curves(ds, path_png, path_pdf):
+    """E and sigma_Y against the varied parameter: mean and spread (min-max and +-1 std)
+    over seeds, with the theory lines that exist."""
+    dim = varied_dim(ds)
+    other = [d for d in ("nx", "alpha", "beta") if d != dim]
+    sub = ds.isel({d: 0 for d in other})
+    k = json.loads(ds.attrs["scene_example"])["element"]["stiffness"]
+    x = sub[dim].values
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    for ax, name, title in ((axes[0], "young_modulus", "(a) Young modulus"),
+                            (axes[1], "failure_stress", "(b) failure stress")):
+        v = sub[name].where(sub.converged == 1)
+        mean, std = v.mean("seed").values, v.std("seed").values
+        ax.fill_between(x, v.min("seed").values, v.max("seed").values, alpha=0.2,
+                        label=f"min-max over {ds.sizes['seed']} seed(s)")
+        ax.errorbar(x, mean, yerr=std, marker="o", capsize=3, label="mean $\\pm$ 1 std")
+        ax.set_xlabel(LABELS[dim])
+        ax.set_ylabel(f"{v.attrs.get('long_name', name).split(' (')[0]} "
+                      f"[{v.attrs.get('units', '').split(' (')[0]}]")
+        ax.set_title(title)
+    ax = axes[0]
+    if dim == "nx" or (dim == "alpha" and sub.beta.item() == 0):
+        ax.axhline(E_REGULAR * k, color="k", ls="-", lw=1,
+                   label=r"regular lattice $E = 2k/\sqrt{3}$")
+    if dim == "nx":
+        ax.axhline(K_BULK * k, color="r", ls="--", lw=1,
+                   label=r"$\sqrt{3}k/2$: the paper's 'E' = bulk modulus (eq. 5)")
+    if dim == "beta":
+        e0 = float(sub.young_modulus.sel(beta=0.0).mean()) if 0.0 in x else E_REGULAR * k
+        xs = np.linspace(0, min(1 / 3, x.max()), 50)
+        ax.plot(xs, e0 * (1 - 3 * xs), "k-", lw=1,
+                label=r"effective medium $E_0(1-3\beta)$")
+    for a in axes:
+        a.legend(fontsize=8)
+    fixed = ", ".join(f"{d} = {sub[d].item():g}" for d in other)
+    fig.suptitle(f"sweep '{ds.attrs['sweep']}' ({fixed})")
+    fig.savefig(path_png, dpi=150)
+    fig.savefig(path_pdf)
+    plt.close(fig)
+
+
+def draw_lattice(ax, run, title):
+    """Intact elements thin grey, broken ones thick red (the crack)."""
+    x, y = run.x.values, run.y.values
+    i, j = run.node_i.values, run.node_j.values
+    broken = run.broken_step.values >= 0
+    seg = np.stack([np.column_stack([x[i], y[i]]), np.column_stack([x[j], y[j]])], axis=1)
+    ax.add_collection(LineCollection(seg[~broken], colors="0.6", linewidths=0.3))
+    ax.add_collection(LineCollection(seg[broken], colors="tab:red", linewidths=1.5))
+    ax.set_aspect("equal")
+    ax.autoscale()
+    ax.set_xlabel("x [length]")
+    ax.set_ylabel("y [length]")
+    ax.set_title(title, fontsize=9)
+
+
+def plot_cracks(runs, labels, path_png, path_pdf, suptitle):
+    n = len(runs)
+    fig, axes = plt.subplots(1, n, figsize=(5 * n, 5), constrained_layout=True, squeeze=False)
+    for ax, run, label in zip(axes[0], runs, labels):
+        draw_lattice(ax, run, label)
+    fig.suptitle(suptitle)
+    fig.savefig(path_png, dpi=150)
+    fig.savefig(path_pdf)
+    plt.close(fig)

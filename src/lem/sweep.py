@@ -1,0 +1,172 @@
+"""Parameter sweeps (the workflow's logic, usable without Snakemake).
+
+A workflow config has ``defaults`` (a scene) and ``sweeps``: name -> lists ``nx``, ``alpha``,
+``beta``, ``seeds``, a ``figure`` kind, and any scene keys to override for that sweep in the
+scene's nested form. A point is one (nx, alpha, beta, seed); its scene is the defaults, updated
+by the sweep's overrides, then ``lattice.nx = lattice.ny = nx`` (square samples, as in the
+paper), ``alpha``, ``beta`` and ``lattice.seed = seed``. The seed of a point is its own seed
+value: it depends on nothing else (not job order, not ``--cores``), and one seed gives common
+random numbers across nx, alpha and beta.
+"""
+
+from __future__ import annotations
+
+import copy
+import itertools
+import json
+
+import numpy as np
+import xarray as xr
+
+from .scene import SPEC, Scene, json_schema, scene_from_dict
+
+POINT_DIMS = ("nx", "alpha", "beta", "seed")
+FIGURES = ("curves", "cracks")
+
+SCALARS = ("young_modulus", "failure_stress", "poisson_ratio", "failure_strain")
+
+
+def config_schema() -> dict:
+    """JSON schema of the workflow config, built on the scene schema."""
+    scene = json_schema()
+    sweep_props = {
+        "nx": {"type": "array", "items": {"type": "integer", "minimum": 2}, "minItems": 1,
+               "uniqueItems": True, "description": "sample sizes N_x (= N_y)"},
+        "alpha": {"type": "array", "items": {"type": "number", "minimum": 0, "maximum": 0.5},
+                  "minItems": 1, "uniqueItems": True, "description": "geometric disorder values"},
+        "beta": {"type": "array", "items": {"type": "number", "minimum": 0,
+                                            "exclusiveMaximum": 1},
+                 "minItems": 1, "uniqueItems": True, "description": "removed fractions"},
+        "seeds": {"type": "array", "items": {"type": "integer", "minimum": 0}, "minItems": 1,
+                  "uniqueItems": True, "description": "random seeds (lattice.seed) per point"},
+        "figure": {"type": "string", "enum": list(FIGURES), "default": "curves",
+                   "description": "curves: E and sigma_Y with spread over seeds; cracks: the "
+                                  "lattice with its broken elements, one panel per point"},
+    }
+    sweep_props.update(copy.deepcopy(scene["properties"]))
+    for section in SPEC:
+        sweep_props[section]["description"] = f"overrides of the scene's {section} keys"
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "description": "lem workflow config: a default scene and named sweeps",
+        "type": "object",
+        "properties": {
+            "defaults": {**scene, "description": "the scene every sweep starts from",
+                         "default": {}},
+            "sweeps": {"type": "object", "description": "name -> sweep",
+                       "additionalProperties": {
+                           "type": "object", "properties": sweep_props,
+                           "required": ["nx", "alpha", "beta", "seeds"],
+                           "additionalProperties": False},
+                       "propertyNames": {"pattern": "^[A-Za-z0-9_-]+$"}},
+        },
+        "required": ["sweeps"],
+        "additionalProperties": False,
+    }
+
+
+def coerce_numbers(obj):
+    """Strings that are plainly numbers become numbers, recursively. Snakemake's ``--config``
+    hands nested values over as strings (``defaults={'element': {'threshold': 0.02}}``)."""
+    if isinstance(obj, dict):
+        return {k: coerce_numbers(v) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [coerce_numbers(v) for v in obj]
+    if isinstance(obj, str):
+        for kind in (int, float):
+            try:
+                return kind(obj)
+            except ValueError:
+                pass
+    return obj
+
+
+def _merge(base: dict, over: dict) -> dict:
+    out = copy.deepcopy(base)
+    for key, value in over.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = _merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def sweep_overrides(sweep: dict) -> dict:
+    """The scene sections a sweep overrides."""
+    return {k: v for k, v in sweep.items() if k in SPEC}
+
+
+def point_scene(defaults: dict, sweep: dict, nx: int, alpha: float, beta: float,
+                seed: int) -> Scene:
+    data = _merge(defaults or {}, sweep_overrides(sweep))
+    lattice = data.setdefault("lattice", {})
+    lattice.update(nx=int(nx), ny=int(nx), alpha=float(alpha), beta=float(beta), seed=int(seed))
+    return scene_from_dict(data)
+
+
+def points(sweep: dict):
+    """Every (nx, alpha, beta, seed) of a sweep, in a fixed order."""
+    return list(itertools.product(sweep["nx"], sweep["alpha"], sweep["beta"], sweep["seeds"]))
+
+
+def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
+    """One Dataset of the sweep: dims nx, alpha, beta, seed. ``runs`` maps each point to the
+    Dataset of its run (the netCDF contract of lem.result)."""
+    coords = {"nx": np.asarray(sweep["nx"], dtype=np.int64),
+              "alpha": np.asarray(sweep["alpha"], dtype=float),
+              "beta": np.asarray(sweep["beta"], dtype=float),
+              "seed": np.asarray(sweep["seeds"], dtype=np.int64)}
+    shape = tuple(len(v) for v in coords.values())
+    names = list(SCALARS) + ["wall_time", "iterations", "converged", "n_broken"]
+    arrays = {n: np.full(shape, np.nan) for n in names}
+    attrs = {}
+    for index in np.ndindex(shape):
+        point = tuple(coords[d][i].item() for d, i in zip(POINT_DIMS, index))
+        ds = runs[point]
+        for n in SCALARS:
+            arrays[n][index] = float(ds[n])
+            attrs.setdefault(n, dict(ds[n].attrs))
+        arrays["wall_time"][index] = float(ds.attrs["wall_time_s"])
+        arrays["iterations"][index] = float(ds["iterations"].sum())
+        arrays["converged"][index] = float(ds.attrs["converged"])
+        arrays["n_broken"][index] = float(ds["n_broken"][-1])
+    dims = POINT_DIMS
+    out = xr.Dataset(coords=coords)
+    for n in SCALARS:
+        out[n] = (dims, arrays[n], attrs[n])
+    out["wall_time"] = (dims, arrays["wall_time"], {"units": "s",
+                                                    "long_name": "wall time of the run"})
+    out["iterations"] = (dims, arrays["iterations"].astype(np.int64),
+                         {"units": "1", "long_name": "solver iterations, all steps"})
+    out["converged"] = (dims, arrays["converged"].astype(np.int8),
+                        {"units": "1", "long_name": "1 if every equilibrium converged"})
+    out["n_broken"] = (dims, arrays["n_broken"].astype(np.int64),
+                       {"units": "1", "long_name": "elements broken at the end of the run"})
+    for d, (units, long) in {"nx": ("1", "nodes per row N_x (= N_y)"),
+                             "alpha": ("1", "geometric disorder alpha"),
+                             "beta": ("1", "fraction of elements removed beta"),
+                             "seed": ("1", "random seed of the sample")}.items():
+        out[d].attrs = {"units": units, "long_name": long}
+    out.attrs = {"title": f"lem sweep '{name}'",
+                 "sweep": name,
+                 "sweep_config": json.dumps(sweep),
+                 "defaults": json.dumps(defaults),
+                 "scene_example": json.dumps(point_scene(defaults, sweep, *points(sweep)[0])
+                                             .to_dict())}
+    return out
+
+
+def schema_yaml() -> str:
+    """The committed workflow/schemas/config.schema.yaml (a test checks they agree)."""
+    import yaml
+
+    return ("# Generated by: python -m lem.sweep --schema (do not edit; a test checks it)\n"
+            + yaml.safe_dump(config_schema(), sort_keys=False))
+
+
+if __name__ == "__main__":
+    import sys
+
+    if sys.argv[1:] != ["--schema"]:
+        sys.exit("usage: python -m lem.sweep --schema")
+    sys.stdout.write(schema_yaml())

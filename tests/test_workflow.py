@@ -1,0 +1,199 @@
+"""The Snakemake pipeline end to end on a tiny config, its schema, restarts, the notebook."""
+
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+from lem.sweep import schema_yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+SWEEPS = ("size", "disorder", "removal", "notch")
+TINY = {
+    "defaults": {"loading": {"steps": 60, "max_strain": 0.03}},
+    "sweeps": {
+        "size": {"nx": [6, 12, 18], "alpha": [0.0], "beta": [0.0], "seeds": [1]},
+        "disorder": {"nx": [14], "alpha": [0.0, 0.5], "beta": [0.0], "seeds": [1, 2]},
+        "removal": {"nx": [14], "alpha": [0.0], "beta": [0.0, 0.2], "seeds": [1, 2]},
+        "notch": {"nx": [16], "alpha": [0.0, 0.3], "beta": [0.0], "seeds": [1],
+                  "lattice": {"notch": [[0.0, 0.5, 0.3, 0.5]]}},
+    },
+}
+
+
+def snakemake(workdir, *args, check=True, **kw):
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(workdir),
+           *args]
+    return subprocess.run(cmd, capture_output=True, text=True, check=check, **kw)
+
+
+def write_config(tmp, data, name="tiny.yaml"):
+    path = Path(tmp) / name
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    work = tmp_path_factory.mktemp("wf")
+    cfg = write_config(work, TINY)
+    snakemake(work, "--cores", "2", "--configfile", str(cfg))
+    return work
+
+
+def test_lint_is_clean():
+    out = subprocess.run([sys.executable, "-m", "snakemake", "--lint"], cwd=ROOT,
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stdout + out.stderr
+
+
+def test_committed_schema_is_generated_from_the_scene_table():
+    assert (ROOT / "workflow/schemas/config.schema.yaml").read_text() == schema_yaml()
+
+
+def test_datasets_have_the_contract_and_the_expected_trends(tiny_run):
+    for name in SWEEPS:
+        ds = xr.open_dataset(tiny_run / "results" / f"{name}.nc")
+        assert ds.young_modulus.dims == ("nx", "alpha", "beta", "seed")
+        for var in ("young_modulus", "failure_stress", "poisson_ratio", "failure_strain",
+                    "wall_time", "iterations", "converged"):
+            assert "units" in ds[var].attrs and "long_name" in ds[var].attrs
+            assert np.all(np.isfinite(ds[var].values))
+        assert np.all(ds.converged == 1)
+        assert yaml.safe_load(ds.attrs["sweep_config"])["nx"] == TINY["sweeps"][name]["nx"]
+    size = xr.open_dataset(tiny_run / "results/size.nc")
+    assert list(size.nx.values) == [6, 12, 18]
+    E = size.young_modulus.squeeze().values
+    assert np.all(np.diff(E) > 0) and E[-1] < 2 / np.sqrt(3)  # rises towards 2k/sqrt(3)
+    dis = xr.open_dataset(tiny_run / "results/disorder.nc").mean("seed").squeeze()
+    assert dis.failure_stress.sel(alpha=0.5) < 0.75 * dis.failure_stress.sel(alpha=0.0)
+    rem = xr.open_dataset(tiny_run / "results/removal.nc").mean("seed").squeeze()
+    assert float(rem.young_modulus.sel(beta=0.2) / rem.young_modulus.sel(beta=0.0)) == \
+        pytest.approx(1 - 3 * 0.2, abs=0.12)
+    # the notch sweep keeps its crack: broken elements in every run
+    for alpha in (0.0, 0.3):
+        run = xr.open_dataset(tiny_run / f"results/runs/notch/nx~16/alpha~{alpha!r}/beta~0.0/"
+                              "seed~1.nc")
+        assert (run.broken_step >= 0).sum() > 0
+
+
+def test_figures_exist(tiny_run):
+    for name in SWEEPS:
+        for ext in ("png", "pdf"):
+            f = tiny_run / "results" / "figures" / f"{name}.{ext}"
+            assert f.stat().st_size > 5000
+
+
+def test_nothing_left_to_do_after_a_complete_run(tiny_run):
+    cfg = tiny_run / "tiny.yaml"
+    out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(cfg))
+    assert "Nothing to be done" in out.stdout + out.stderr
+
+
+def test_config_override_adds_only_the_new_points(tiny_run):
+    """A new value in a sweep is a config edit: one new point, that sweep re-collected."""
+    data = yaml.safe_load((tiny_run / "tiny.yaml").read_text())
+    data["sweeps"]["size"]["nx"].append(24)
+    more = write_config(tiny_run, data, "more.yaml")
+    out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(more))
+    text = out.stdout + out.stderr
+    assert int(re.search(r"run_point\s+(\d+)", text).group(1)) == 1
+    assert int(re.search(r"collect_sweep\s+(\d+)", text).group(1)) == 1
+    # --config overrides a scalar as Snakemake users expect: every point of every sweep reruns
+    out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(tiny_run / "tiny.yaml"),
+                    "--config", "defaults={'element': {'threshold': 0.02}}")
+    n = int(re.search(r"run_point\s+(\d+)", out.stdout + out.stderr).group(1))
+    assert n == 3 + 4 + 4 + 2
+
+
+@pytest.mark.parametrize("edit, key", [
+    ({"sweeps": {"disorder": {"alpah": [0.1]}}}, "alpah"),
+    ({"sweeps": {"disorder": {"alpha": [0.0, 0.7]}}}, "0.7"),
+    ({"sweeps": {"size": {"nx": [1]}}}, "nx"),
+    ({"defaults": {"element": {"stifness": 1.0}}}, "stifness"),
+    ({"defaults": {"loading": {"mode": "shear"}}}, "shear"),
+])
+def test_schema_rejects_before_any_job(tmp_path, edit, key):
+    cfg = write_config(tmp_path, edit, "bad.yaml")
+    out = snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(cfg), check=False)
+    assert out.returncode != 0
+    assert key in out.stdout + out.stderr
+    assert not (tmp_path / "results").exists()
+
+
+def _start_and_kill(tmp_path, cfg, sig, group):
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d",
+           str(tmp_path), "--cores", "2", "--configfile", str(cfg)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    runs = tmp_path / "results" / "runs"
+    deadline = time.time() + 120
+    while time.time() < deadline and len(list(runs.rglob("*.nc"))) < 3:
+        time.sleep(0.1)
+    if group:
+        os.killpg(proc.pid, sig)
+    else:
+        proc.send_signal(sig)
+    proc.wait(timeout=60)
+    if not group:
+        os.killpg(proc.pid, signal.SIGKILL) if _alive(proc.pid) else None
+    done = {p: p.stat().st_mtime_ns for p in runs.rglob("*.nc")}
+    for path in done:  # every result file present is whole
+        xr.open_dataset(path).close()
+    assert 0 < len(done) < 13
+    return done
+
+
+def _alive(pgid):
+    try:
+        os.killpg(pgid, 0)
+        return True
+    except ProcessLookupError:
+        return False
+
+
+@pytest.mark.parametrize("how", ["SIGTERM", "SIGKILL"])
+def test_killed_run_resumes_to_the_same_datasets(tmp_path, tiny_run, how):
+    """Kill snakemake mid-sweep (SIGTERM as `kill` or a scheduler sends it; SIGKILL of the
+    whole process group, after which Snakemake's lock must be lifted with --unlock): running it
+    again recomputes only what is missing, and the datasets equal those of the uninterrupted run
+    (wall times aside)."""
+    cfg = write_config(tmp_path, TINY)
+    sig = getattr(signal, how)
+    done = _start_and_kill(tmp_path, cfg, sig, group=(how == "SIGKILL"))
+    again = ["--cores", "2", "--configfile", str(cfg)]
+    if how == "SIGKILL":
+        snakemake(tmp_path, "--unlock", "--configfile", str(cfg))
+        again.append("--rerun-incomplete")
+    snakemake(tmp_path, *again)
+    redone = [p for p, mtime in done.items() if p.stat().st_mtime_ns != mtime]
+    # finished points are not recomputed; after SIGKILL, at most the jobs that were running
+    # (2 cores) may have written their file but not told Snakemake, and are redone
+    assert len(redone) <= (2 if how == "SIGKILL" else 0)
+    for name in SWEEPS:
+        a = xr.open_dataset(tmp_path / "results" / f"{name}.nc").drop_vars("wall_time")
+        b = xr.open_dataset(tiny_run / "results" / f"{name}.nc").drop_vars("wall_time")
+        xr.testing.assert_identical(a, b)
+
+
+def test_notebook_executes_on_the_datasets(tiny_run):
+    import nbclient
+    import nbformat
+
+    nb = nbformat.read(ROOT / "notebooks" / "explore_sweeps.ipynb", as_version=4)
+    os.environ["LEM_RESULTS"] = str(tiny_run / "results")
+    try:
+        nbclient.NotebookClient(nb, timeout=300, kernel_name="python3",
+                                resources={"metadata": {"path": str(ROOT)}}).execute()
+    finally:
+        del os.environ["LEM_RESULTS"]
+    outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])]
+    assert not any(o.get("output_type") == "error" for o in outputs)

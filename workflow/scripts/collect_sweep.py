@@ -1,0 +1,26 @@
+"""Collect a sweep.
+
+Inputs: the run files of every point, in ``lem.sweep.points`` order. Output:
+``results/{sweep}.nc``. Params: ``sweep`` (that sweep's config), ``defaults`` (the scene).
+"""
+
+import xarray as xr
+
+from lem.result import write_atomic
+from lem.sweep import collect, points
+
+
+def main(smk):
+    sweep = dict(smk.params.sweep)
+    runs = {}
+    for point, path in zip(points(sweep), smk.input):
+        with xr.open_dataset(path) as ds:
+            runs[point] = ds.load()
+    name = smk.wildcards.sweep
+    out = collect(name, sweep, dict(smk.params.defaults), runs)
+    write_atomic(out, smk.output[0])
+    with open(smk.log[0], "w") as log:
+        log.write(f"{name}: {len(runs)} points, {int((out.converged == 0).sum())} unconverged\n")
+
+
+main(snakemake)  # noqa: F821

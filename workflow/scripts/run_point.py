@@ -1,0 +1,20 @@
+"""Run one sweep point.
+
+Inputs: none. Output: ``snakemake.output[0]``, the run's netCDF (lem.result contract).
+Params: ``scene``, the resolved scene of the point (built in common.smk from ``defaults``,
+the sweep's overrides and the point's nx, alpha, beta, seed). Log: status of the run.
+"""
+
+from lem import run_scene, scene_from_dict, write_atomic
+
+
+def main(smk):
+    scene = scene_from_dict(smk.params.scene)
+    ds = run_scene(scene)
+    write_atomic(ds, smk.output[0])
+    with open(smk.log[0], "w") as log:
+        log.write(f"{ds.attrs['status']}; converged={ds.attrs['converged']}; "
+                  f"wall_time={ds.attrs['wall_time_s']:.3f} s\n")
+
+
+main(snakemake)  # noqa: F821
