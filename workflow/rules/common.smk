@@ -39,10 +39,15 @@ def point_scene(wildcards):
 
 
 def point_mem_mb(wildcards):
-    """Measured ~3 kB per node at N_x = 580 (1M elements), with a 400 MB floor."""
-    return 400 + int(int(wildcards.nx) ** 2 * 0.003)
+    """Measured peak RSS: ~210 MB for Python + numba + MKL, then 3-6 kB per node (1.30 GB at
+    N_x = 580, 0.57 GB at 250, 0.37 GB at 160); 8 kB per node leaves a margin."""
+    nx = int(wildcards.nx)
+    return 300 + int(8e-3 * nx * nx)
 
 
 def point_runtime(wildcards):
-    """Minutes: generous for a 200-step failure run (~1 s at N_x = 40, ~1 min at 200)."""
-    return 10 + int(int(wildcards.nx) ** 2 / 500)
+    """Minutes. Measured: 18.8 s for N_x = 250 with 1000 steps to failure, 5.3 s for 160 with
+    200: ~3e-7 s per step and node; 5 min plus 20 times that."""
+    nx = int(wildcards.nx)
+    steps = point_scene(wildcards)["loading"]["steps"]
+    return 5 + int(1e-7 * steps * nx * nx)

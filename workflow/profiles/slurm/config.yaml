@@ -1,11 +1,24 @@
-# SLURM through snakemake-executor-plugin-slurm (pip install -e '.[cluster]').
+# SLURM through snakemake-executor-plugin-slurm (pip install -e '.[cluster]'):
 #   snakemake --workflow-profile workflow/profiles/slurm --configfile workflow/presets/paper.yaml
-# Per-rule threads, mem_mb and runtime are declared in the rules; only site settings live here.
+# Per-rule threads, mem_mb and runtime are declared in the rules (workflow/rules/common.smk);
+# this file holds site settings only. tests/test_slurm.py runs it on a real one-node cluster.
 executor: slurm
-jobs: 200
-latency-wait: 60
-retries: 1
-rerun-incomplete: true
+jobs: 100
+latency-wait: 30
+retries: 1                      # a failed or pre-empted job is resubmitted once
+rerun-incomplete: true          # resubmit what a killed run left half-done
+slurm-no-account: true          # sites with accounting: delete this line, set slurm_account
+slurm-status-command: squeue    # sacct needs accounting; squeue works on every cluster
+slurm-init-seconds-before-status-checks: 5
+# Small points share one cluster job: 20 points of ~1-10 s each make a job of minutes, so the
+# ~5-20 s a scheduler takes to start a job stays under ~10 % of its run time.
+groups:
+  run_point: points
+group-components:
+  points: 20
+cores: 2                        # a group job asks for 2 cores and runs its points 2 at a time
 default-resources:
-  slurm_partition: "compute"    # your site's partition
-  # slurm_account: "myproject"  # your site's account, if it needs one
+  # slurm_partition: "compute"  # your site's partition (default: the cluster's default)
+  # slurm_account: "myproject"  # with accounting enabled
+  mem_mb: 1000
+  runtime: 30

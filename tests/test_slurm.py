@@ -1,0 +1,65 @@
+"""The cluster path on a real SLURM: a one-node cluster (Debian's slurm-wlm and munge, started
+here and stopped by pid) runs a small sweep through the repository's SLURM profile, and the
+datasets must equal those of a local `--cores 2` run of the same config."""
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import xarray as xr
+import yaml
+
+from slurm_cluster import OneNodeCluster, ensure_installed
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = {
+    "defaults": {"loading": {"steps": 40, "max_strain": 0.03}},
+    "sweeps": {
+        "size": {"nx": [6, 10], "alpha": [0.0], "beta": [0.0], "seeds": [1]},
+        "disorder": {"nx": [10], "alpha": [0.0, 0.5], "beta": [0.0], "seeds": [1]},
+        "removal": {"nx": [10], "alpha": [0.0], "beta": [0.0, 0.2], "seeds": [1]},
+        "notch": {"nx": [12], "alpha": [0.0], "beta": [0.0], "seeds": [1],
+                  "lattice": {"notch": [[0.0, 0.5, 0.3, 0.5]]}},
+    },
+}
+N_POINTS = 7
+
+
+@pytest.fixture(scope="module")
+def cluster(tmp_path_factory):
+    why = ensure_installed()
+    if why is not None:  # only where Debian packages cannot be installed
+        reason = f"SLURM test skipped: {why}"
+        print(reason)
+        pytest.skip(reason)
+    with OneNodeCluster(tmp_path_factory.mktemp("cluster")) as c:
+        yield c
+
+
+def run(workdir, cfg, *args, env=None):
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(workdir),
+           "--configfile", str(cfg), *args]
+    out = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=ROOT, timeout=1200)
+    assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
+    return out
+
+
+def test_sweep_on_slurm_equals_the_local_run(cluster, tmp_path):
+    cfg = tmp_path / "small.yaml"
+    cfg.write_text(yaml.safe_dump(CONFIG))
+    on_slurm, local = tmp_path / "slurm", tmp_path / "local"
+    # the README's cluster command, with this config
+    run(on_slurm, cfg, "--workflow-profile", "workflow/profiles/slurm", env=cluster.env)
+    run(local, cfg, "--cores", "2")
+    for name in CONFIG["sweeps"]:
+        a = xr.open_dataset(on_slurm / "results" / f"{name}.nc").drop_vars("wall_time")
+        b = xr.open_dataset(local / "results" / f"{name}.nc").drop_vars("wall_time")
+        xr.testing.assert_identical(a, b)
+    # the points really ran as SLURM jobs, grouped: fewer cluster jobs than points
+    log = (cluster.root / "log" / "slurmctld.log").read_text()
+    jobs = set(re.findall(r"Allocate JobId=(\d+)", log))
+    assert 1 <= len(jobs) < N_POINTS
+    assert all(cluster.pids.values())
+    print(f"SLURM: {N_POINTS} points ran as {len(jobs)} cluster job(s)")
