@@ -18,7 +18,7 @@ import numpy as np
 from .lattice import Lattice, build_lattice, row_and_column
 from .model import SpringModel
 from .scene import Scene
-from .solvers import Constraints, StiffnessCache, solve_cg, solve_linear
+from .solvers import Constraints, StiffnessCache, solve_cg, solve_dynamic, solve_linear
 
 
 @dataclass(frozen=True)
@@ -212,9 +212,18 @@ def simulate(scene: Scene, progress=None) -> Run:
     """Run the load path of a scene: strain steps, equilibria, failure rule (sec. 4.3)."""
     start = time.perf_counter()
     method, reason = choose_method(scene)
-    lattice, model = build_model(scene, linear=(method == "linear"))
+    lattice, model = build_model(scene, linear=(method in ("linear", "event")))
     grips = make_grips(lattice, scene.loading.axis, scene.loading.grips)
     constraints = stabilise(model, grips, np.zeros_like(lattice.positions), 0.0)
+    if method == "event":
+        from .events import run_events
+
+        hist = History()
+        broken_step = np.full(model.stiffness.shape, -1, dtype=np.int64)
+        u, u_elastic, status, nfact = run_events(scene, lattice, model, grips, constraints,
+                                                 hist, broken_step, progress)
+        return Run(scene, lattice, model, grips, hist, broken_step, u, u_elastic, method,
+                   reason, status, nfact, time.perf_counter() - start)
     cache = StiffnessCache(model, constraints)
     factorisations = 0
     precondition = method == "linear" or scene.solver.preconditioner == "stiffness"
@@ -243,6 +252,10 @@ def simulate(scene: Scene, progress=None) -> Run:
             if method == "linear":
                 eq = solve_linear(model, constraints, u, cache, scene.solver.tol, force_scale,
                                   scene.solver.max_iter)
+            elif method == "dynamic":
+                eq = solve_dynamic(model, constraints, u, cache, scene.solver.tol, force_scale,
+                                   scene.solver.max_iter, scene.solver.time_step,
+                                   scene.solver.damping, scene.lattice.spacing)
             else:
                 eq = solve_cg(model, constraints, u, cache if precondition else None,
                               scene.solver.tol, force_scale, scene.solver.max_iter)

@@ -78,8 +78,11 @@ SPEC: dict[str, dict[str, Key]] = {
     "solver": {
         "method": Key("choice", "auto", "cg: geometrically exact energy minimisation by "
                       "nonlinear conjugate gradient (sec. 4.1); linear: small-displacement sparse "
-                      "solve; auto: chosen for the scene, reason in the result",
-                      choices=("auto", "cg", "linear")),
+                      "solve; event: exact event-driven failure of linear springs (one break "
+                      "per event at its exact strain; loading.steps unused, failure.max_cycles "
+                      "caps the events); dynamic: damped explicit dynamics to rest (FIRE) on the "
+                      "exact energy; auto: chosen for the scene, reason in the result",
+                      choices=("auto", "cg", "linear", "event", "dynamic")),
         "tol": Key("float", 1.0e-8, "equilibrium tolerance: largest free-dof force over the "
                    "typical element force k a |strain|", low=0, high=1, low_open=True,
                    high_open=True),
@@ -87,6 +90,10 @@ SPEC: dict[str, dict[str, Key]] = {
         "preconditioner": Key("choice", "stiffness", "cg preconditioner: stiffness (factorised "
                               "small-displacement stiffness) or none (plain NCG)",
                               choices=("stiffness", "none")),
+        "time_step": Key("float", 0.5, "dynamic: initial time step in units of the critical "
+                         "step 2/omega_max (unit nodal masses)", low=0, low_open=True),
+        "damping": Key("float", 0.1, "dynamic: FIRE velocity mixing alpha_start", low=0,
+                       high=1, low_open=True, high_open=True),
     },
 }
 
@@ -131,6 +138,8 @@ class SolverScene:
     tol: float
     max_iter: int
     preconditioner: str
+    time_step: float
+    damping: float
 
 
 @dataclass(frozen=True)

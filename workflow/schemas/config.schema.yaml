@@ -156,9 +156,14 @@ properties:
             - auto
             - cg
             - linear
+            - event
+            - dynamic
             description: 'cg: geometrically exact energy minimisation by nonlinear
               conjugate gradient (sec. 4.1); linear: small-displacement sparse solve;
-              auto: chosen for the scene, reason in the result'
+              event: exact event-driven failure of linear springs (one break per event
+              at its exact strain; loading.steps unused, failure.max_cycles caps the
+              events); dynamic: damped explicit dynamics to rest (FIRE) on the exact
+              energy; auto: chosen for the scene, reason in the result'
             default: auto
           tol:
             type: number
@@ -180,6 +185,18 @@ properties:
             description: 'cg preconditioner: stiffness (factorised small-displacement
               stiffness) or none (plain NCG)'
             default: stiffness
+          time_step:
+            type: number
+            exclusiveMinimum: 0
+            description: 'dynamic: initial time step in units of the critical step
+              2/omega_max (unit nodal masses)'
+            default: 0.5
+          damping:
+            type: number
+            exclusiveMinimum: 0
+            exclusiveMaximum: 1
+            description: 'dynamic: FIRE velocity mixing alpha_start'
+            default: 0.1
         additionalProperties: false
         default: {}
     additionalProperties: false
@@ -386,9 +403,14 @@ properties:
               - auto
               - cg
               - linear
+              - event
+              - dynamic
               description: 'cg: geometrically exact energy minimisation by nonlinear
                 conjugate gradient (sec. 4.1); linear: small-displacement sparse solve;
-                auto: chosen for the scene, reason in the result'
+                event: exact event-driven failure of linear springs (one break per
+                event at its exact strain; loading.steps unused, failure.max_cycles
+                caps the events); dynamic: damped explicit dynamics to rest (FIRE)
+                on the exact energy; auto: chosen for the scene, reason in the result'
               default: auto
             tol:
               type: number
@@ -410,6 +432,18 @@ properties:
               description: 'cg preconditioner: stiffness (factorised small-displacement
                 stiffness) or none (plain NCG)'
               default: stiffness
+            time_step:
+              type: number
+              exclusiveMinimum: 0
+              description: 'dynamic: initial time step in units of the critical step
+                2/omega_max (unit nodal masses)'
+              default: 0.5
+            damping:
+              type: number
+              exclusiveMinimum: 0
+              exclusiveMaximum: 1
+              description: 'dynamic: FIRE velocity mixing alpha_start'
+              default: 0.1
           additionalProperties: false
           default: {}
           description: overrides of the scene's solver keys

@@ -1,0 +1,60 @@
+"""Event-driven exact failure (solver.method: event): no strain-step error.
+
+Checked on the hand case of test_failure.py (the exact critical strain and stress), and as the
+limit of strain stepping with the most-critical rule: the stepping error in sigma_Y falls as
+the step shrinks, towards the event value, and both break the same elements.
+"""
+
+import numpy as np
+import pytest
+
+from lem import run_scene, simulate
+from test_failure import FC, LY, NX, critical_displacement, hand_run
+
+SCENE = ["lattice.nx=30", "lattice.ny=30", "lattice.alpha=0.3", "lattice.seed=5",
+         "loading.max_strain=0.03"]
+
+
+def test_events_hit_the_hand_computed_critical_strain_exactly(scene):
+    run, _ = hand_run(scene, "most-critical", "event")
+    d_star = critical_displacement(linear=True)  # events use the linear springs
+    strain = np.array(run.history.strain)
+    stress = np.array(run.history.stress)
+    assert strain[1] == pytest.approx(d_star / LY, rel=1e-12)
+    f = FC  # the critical elements sit exactly at their threshold
+    sigma = 2 * (NX - 1) * f * np.sqrt(3) / 2 / NX
+    assert stress.max() == pytest.approx(sigma, rel=1e-10)
+    # one break at a time localises: one layer of inclined elements goes (the minimal cut),
+    # where all-above breaks both layers at once (test_failure.py)
+    assert run.history.n_broken[-1] == 2 * (NX - 1)
+    # every event is a single break, all at the critical strain (an avalanche)
+    assert np.all(np.diff(run.history.n_broken) <= 1)
+    breaks = np.flatnonzero(np.diff(run.history.n_broken) == 1) + 1
+    assert np.allclose(strain[breaks], d_star / LY, rtol=1e-12)
+    assert abs(stress[-1]) < 1e-9
+
+
+def test_strain_stepping_converges_to_the_event_solution(scene):
+    event = run_scene(scene(*SCENE, "solver.method=event"))
+    errors = []
+    for steps in (300, 3000):
+        stepped = run_scene(scene(*SCENE, "solver.method=linear", "failure.rule=most-critical",
+                                  f"loading.steps={steps}"))
+        errors.append(abs(float(stepped.failure_stress) / float(event.failure_stress) - 1))
+        same = (stepped.broken_step.values >= 0) == (event.broken_step.values >= 0)
+        assert same.mean() > 0.999
+    assert errors[1] < 1e-3
+    assert errors[0] / errors[1] > 5  # first order in the strain step
+    assert float(event.young_modulus) == pytest.approx(float(stepped.young_modulus), rel=1e-9)
+
+
+def test_event_stress_strain_is_an_admissible_sawtooth(scene):
+    run = simulate(scene(*SCENE, "solver.method=event"))
+    h = run.history
+    strain = np.abs(np.array(h.strain))
+    assert np.all(np.diff(strain) >= 0)  # strain control: the load never goes back
+    assert all(h.converged)
+    # at the end no intact element exceeds its threshold at the final strain
+    f = run.model.forces(run.u_final)
+    assert np.all(f[run.model.intact()] <= run.model.threshold[run.model.intact()] * (1 + 1e-9))
+    assert run.factorisations <= 3  # the stale factor keeps preconditioning across breaks
