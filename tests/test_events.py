@@ -57,4 +57,5 @@ def test_event_stress_strain_is_an_admissible_sawtooth(scene):
     # at the end no intact element exceeds its threshold at the final strain
     f = run.model.forces(run.u_final)
     assert np.all(f[run.model.intact()] <= run.model.threshold[run.model.intact()] * (1 + 1e-9))
-    assert run.factorisations <= 3  # the stale factor keeps preconditioning across breaks
+    # the stale factor keeps preconditioning across breaks: far fewer factorisations than events
+    assert run.factorisations <= int((run.broken_step >= 0).sum()) / 4

@@ -3,6 +3,12 @@ quasi-brittle materials on 2D lattices of 1D elements."""
 
 __version__ = "0.1.0"
 
+import os as _os
+
+# MKL's OpenMP threads spin for 200 ms after each call by default, stealing the cores from the
+# numpy and numba work between sparse solves; return them at once instead.
+_os.environ.setdefault("KMP_BLOCKTIME", "0")
+
 from .scene import Scene, SceneError, load_scene, scene_from_dict  # noqa: E402
 from .loading import simulate  # noqa: E402
 from .measure import measure  # noqa: E402

@@ -18,6 +18,7 @@ element force ``k a |strain|`` (set by the caller), so ``tol`` means the same at
 from __future__ import annotations
 
 import ctypes
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -111,7 +112,15 @@ class Factor:
             return self._lu.solve(b)
         b = np.ascontiguousarray(b, dtype=np.float64)
         x = np.empty_like(b)
-        self._call(33, b, x)
+        # The triangular solves are memory-bound and short: one thread is faster than two,
+        # whose OpenMP hand-off and spin-waiting also slow the numpy work between solves
+        # (measured: 2.4x on a 64x64 fracture run). Factorisation keeps every thread.
+        previous = _MKL_THREADS_LOCAL[0](1) if _MKL_THREADS_LOCAL else None
+        try:
+            self._call(33, b, x)
+        finally:
+            if previous is not None:
+                _MKL_THREADS_LOCAL[0](previous)
         return x
 
     def __del__(self):
@@ -128,8 +137,10 @@ class Factor:
 # shift 1e-10 stalls, 1e-3 converges (docs/solvers.md).
 SHIFT_LINEAR = 1e-10
 SHIFT_MAX = 1e-3
+STALE_BUDGET = 30  # CG iterations a stale factor may cost before it is refreshed
 
 _PARDISO = []
+_MKL_THREADS_LOCAL = []
 
 
 def _pardiso_library():
@@ -138,7 +149,9 @@ def _pardiso_library():
         try:
             import pypardiso
 
-            _PARDISO.append(pypardiso.PyPardisoSolver()._mkl_pardiso)
+            solver = pypardiso.PyPardisoSolver()
+            _PARDISO.append(solver._mkl_pardiso)
+            _MKL_THREADS_LOCAL.append(solver.libmkl.MKL_Set_Num_Threads_Local)
         except Exception:  # no MKL on this platform: SuperLU fallback
             _PARDISO.append(None)
     return _PARDISO[0]
@@ -168,6 +181,8 @@ class StiffnessCache:
         self.version = -1
         self.factor: Factor | None = None
         self.factorisations = 0
+        self.factor_time = 0.0
+        self.stale_cost = 0.0
         self.shift = SHIFT_LINEAR
 
     def current(self) -> sp.csr_matrix:
@@ -178,9 +193,22 @@ class StiffnessCache:
         return self.matrix
 
     def refresh(self) -> Factor:
+        t = time.perf_counter()
         self.factor = Factor(regularised(self.current(), self.shift), self.model.version)
+        self.factor_time = time.perf_counter() - t
+        self.stale_cost = 0
         self.factorisations += 1
         return self.factor
+
+    def charge_stale(self, iterations: int) -> None:
+        """Refactor policy ('ski rental'): once the CG iterations a stale factor has cost exceed
+        what a new factorisation costs, drop it for a fresh one. The price of a factorisation is
+        a fixed STALE_BUDGET iterations (measured ratio of factor to solve time on 64^2-128^2
+        lattices), not a clock reading: the same scene must give the same result, bit for bit."""
+        if self.factor is not None and self.factor.version != self.model.version:
+            self.stale_cost += iterations
+            if self.stale_cost > STALE_BUDGET:
+                self.factor = None
 
     def preconditioner(self) -> Factor:
         if self.factor is None:
@@ -204,6 +232,7 @@ def solve_linear(model, constraints: Constraints, u0: np.ndarray, cache: Stiffne
         x, its, ok = _pcg(matrix, rhs, u0.reshape(-1)[free], factor, tol * force_scale,
                           max_iter if attempt else min(max_iter, 50))
         iterations += its
+        cache.charge_stale(its)
         if ok or factor.version == model.version:
             break
         cache.refresh()  # stale factor no longer preconditions well enough
