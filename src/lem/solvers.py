@@ -18,7 +18,6 @@ element force ``k a |strain|`` (set by the caller), so ``tol`` means the same at
 from __future__ import annotations
 
 import ctypes
-import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -181,8 +180,7 @@ class StiffnessCache:
         self.version = -1
         self.factor: Factor | None = None
         self.factorisations = 0
-        self.factor_time = 0.0
-        self.stale_cost = 0.0
+        self.stale_cost = 0
         self.shift = SHIFT_LINEAR
 
     def current(self) -> sp.csr_matrix:
@@ -193,9 +191,7 @@ class StiffnessCache:
         return self.matrix
 
     def refresh(self) -> Factor:
-        t = time.perf_counter()
         self.factor = Factor(regularised(self.current(), self.shift), self.model.version)
-        self.factor_time = time.perf_counter() - t
         self.stale_cost = 0
         self.factorisations += 1
         return self.factor
