@@ -10,9 +10,9 @@ that becomes critical below the current strain (an avalanche) breaks at the curr
 One event = one linear solve of the unit-strain problem. The factorisation is reused across
 events: CG preconditioned with the factor of an earlier stiffness converges in a few iterations
 while few elements have broken since, and the factor is refreshed when it no longer does (the
-policy of ``solvers.solve_linear``). Each event is one row along ``step``: ``strain`` is the
-event strain, ``elastic_stress`` the stress just before its break (where peaks lie),
-``stress`` the stress just after it, at the same strain.
+policy of ``solvers.solve_linear``). Each event is two rows along ``step`` at its strain: the
+stress just before the break (the critical element exactly at its threshold, where peaks
+lie), then the stress just after it.
 """
 
 from __future__ import annotations
