@@ -68,8 +68,10 @@ def run_events(scene, lattice, model, grips, constraints, history, broken_step, 
         ratio[~model.intact()] = 0.0
         flat = ratio.reshape(-1)
         best = int(np.argmax(flat))
-        if flat[best] <= 0.0:
-            status = "no element is loaded towards its threshold: nothing left to break"
+        if flat[best] <= 0.0:  # nothing can break: the load goes elastically to max_strain
+            _row(history, sign * eps_max, sigma1 * eps_max, eq, t0)
+            eps = eps_max
+            status = f"no element is loaded towards its threshold after {events} events"
             break
         eps_event = max(eps, 1.0 / flat[best])
         if eps_event > eps_max:
