@@ -28,12 +28,11 @@ def run_events(scene, lattice, model, grips, constraints, history, broken_step, 
     """Fill ``history`` and ``broken_step`` event by event; returns (u, u_elastic, status,
     factorisations). Each event adds two rows at its strain: the stress just before the break
     (the critical element exactly at its threshold: an admissible state) and just after it."""
-    from .loading import reaction, stabilise
+    from .loading import load_sign, reaction, stabilise, unit_force_scale
 
-    sign = 1.0 if scene.loading.mode == "tension" else -1.0
+    sign = load_sign(scene)
     eps_max = scene.loading.max_strain
-    k_mean = float(model.stiffness[model.intact()].mean()) if model.intact().any() else 1.0
-    force_scale = k_mean * scene.lattice.spacing  # typical element force at unit strain
+    force_scale = unit_force_scale(scene, model)
     cache = StiffnessCache(model, constraints)
     factorisations = 0
     u1 = np.zeros_like(lattice.positions)  # solution at unit strain, warm start

@@ -113,6 +113,18 @@ def build_model(scene: Scene, linear: bool) -> tuple[Lattice, SpringModel]:
     return lattice, model
 
 
+def load_sign(scene: Scene) -> float:
+    """+1 in tension, -1 in compression: the sign of the imposed strain."""
+    return 1.0 if scene.loading.mode == "tension" else -1.0
+
+
+def unit_force_scale(scene: Scene, model: SpringModel) -> float:
+    """Typical element force at unit strain, ``k a``: the residual's yardstick (solvers.py)."""
+    intact = model.intact()
+    k_mean = float(model.stiffness[intact].mean()) if intact.any() else 1.0
+    return k_mean * scene.lattice.spacing
+
+
 def reaction(grad: np.ndarray, grips: Grips) -> float:
     """Force the loaded grip applies along the load: sum of the energy gradient on its nodes."""
     return float(grad[grips.loaded_grip, grips.load_axis].sum())
@@ -227,8 +239,8 @@ def simulate(scene: Scene, progress=None) -> Run:
     cache = StiffnessCache(model, constraints)
     factorisations = 0
     precondition = method == "linear" or scene.solver.preconditioner == "stiffness"
-    sign = 1.0 if scene.loading.mode == "tension" else -1.0
-    k_mean = float(model.stiffness[model.intact()].mean()) if model.intact().any() else 1.0
+    sign = load_sign(scene)
+    unit_scale = unit_force_scale(scene, model)
     hist = History()
     broken_step = np.full(model.stiffness.shape, -1, dtype=np.int64)
     u = np.zeros_like(lattice.positions)
@@ -243,7 +255,7 @@ def simulate(scene: Scene, progress=None) -> Run:
         if prev != 0.0:
             u = u * (strain / prev)  # the linear response to the same stiffness scales with load
         constraints = Constraints(constraints.fixed, constraints.template, strain)
-        force_scale = k_mean * scene.lattice.spacing * abs(strain)
+        force_scale = unit_scale * abs(strain)
         its = 0
         cycles = 0
         ok = True

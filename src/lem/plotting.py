@@ -80,7 +80,15 @@ def draw_lattice(ax, run, title):
     ax.set_title(title, fontsize=9)
 
 
-def plot_cracks(runs, labels, path_png, path_pdf, suptitle):
+def crack_label(run) -> str:
+    """Panel title of one run: its lattice parameters and how many elements broke."""
+    lat = json.loads(run.attrs["scene"])["lattice"]
+    return (f"alpha = {lat['alpha']:g}, beta = {lat['beta']:g}, N_x = {lat['nx']}, "
+            f"seed {lat['seed']}: {int((run.broken_step >= 0).sum())} broken")
+
+
+def plot_cracks(runs, path_png, path_pdf, suptitle):
+    labels = [crack_label(run) for run in runs]
     n = len(runs)
     fig, axes = plt.subplots(1, n, figsize=(5 * n, 5), constrained_layout=True, squeeze=False)
     for ax, run, label in zip(axes[0], runs, labels):

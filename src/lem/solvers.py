@@ -196,12 +196,17 @@ class StiffnessCache:
         self.factorisations += 1
         return self.factor
 
+    @property
+    def stale(self) -> bool:
+        """A factor exists but was made before the last change of the model."""
+        return self.factor is not None and self.factor.version != self.model.version
+
     def charge_stale(self, iterations: int) -> None:
         """Refactor policy ('ski rental'): once the CG iterations a stale factor has cost exceed
         what a new factorisation costs, drop it for a fresh one. The price of a factorisation is
         a fixed STALE_BUDGET iterations (measured ratio of factor to solve time on 64^2-128^2
         lattices), not a clock reading: the same scene must give the same result, bit for bit."""
-        if self.factor is not None and self.factor.version != self.model.version:
+        if self.stale:
             self.stale_cost += iterations
             if self.stale_cost > STALE_BUDGET:
                 self.factor = None
@@ -305,8 +310,7 @@ def solve_cg(model, constraints: Constraints, u0: np.ndarray, cache: StiffnessCa
         slope = float(np.vdot(g, d))
         t, ok_ls = _line_search(model, u, d, slope, step)
         if not ok_ls:
-            if cache is not None and cache.factor is not None and \
-                    cache.factor.version != model.version and stale_checks == 0:
+            if cache is not None and cache.stale and stale_checks == 0:
                 cache.refresh()
                 stale_checks += 1
                 z = precondition(g)
@@ -325,7 +329,7 @@ def solve_cg(model, constraints: Constraints, u0: np.ndarray, cache: StiffnessCa
         if not np.isfinite(res):
             return Equilibrium(u, grad, energy_new, it, res, False, "diverged (non-finite forces)")
         if cache is not None and it % 50 == 0:
-            if cache.factor.version != model.version:
+            if cache.stale:
                 cache.refresh()  # a stale preconditioner costs more than a new factor
             elif it % 100 == 0 and cache.shift < SHIFT_MAX:
                 cache.shift = min(SHIFT_MAX, cache.shift * 1e3)  # slow: mechanisms, see above

@@ -4,8 +4,6 @@ Inputs: ``dataset`` (results/{sweep}.nc), ``runs`` (the point files, for crack f
 Outputs: ``png``, ``pdf``. Params: ``figure``: curves (Figs. 3, 6, 7) or cracks (Fig. 5).
 """
 
-import json
-
 import xarray as xr
 
 from lem.plotting import plot_cracks, plot_curves
@@ -13,15 +11,8 @@ from lem.plotting import plot_cracks, plot_curves
 
 def main(smk):
     if smk.params.figure == "cracks":
-        runs, labels = [], []
-        for path in smk.input.runs:
-            ds = xr.open_dataset(path).load()
-            lat = json.loads(ds.attrs["scene"])["lattice"]
-            runs.append(ds)
-            labels.append(f"alpha = {lat['alpha']:g}, beta = {lat['beta']:g}, "
-                          f"N_x = {lat['nx']}, seed {lat['seed']}: "
-                          f"{int((ds.broken_step >= 0).sum())} broken")
-        plot_cracks(runs, labels, smk.output.png, smk.output.pdf,
+        runs = [xr.open_dataset(path).load() for path in smk.input.runs]
+        plot_cracks(runs, smk.output.png, smk.output.pdf,
                     f"sweep '{smk.wildcards.sweep}': broken elements in red")
     else:
         plot_curves(xr.open_dataset(smk.input.dataset), smk.output.png, smk.output.pdf)
