@@ -29,16 +29,24 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/run.smk"
 include: "workflow/rules/collect.smk"
 include: "workflow/rules/plot.smk"
+include: "workflow/rules/speed.smk"
+include: "workflow/rules/stability.smk"
 
 
 localrules:
     all,
     collect_sweep,
     plot_sweep,
+    collect_speed,
+    plot_speed,
+    stability_map,
 
 
 rule all:
     input:
         expand("results/{sweep}.nc", sweep=SWEEPS),
         expand("results/figures/{sweep}.{ext}", sweep=SWEEPS, ext=("png", "pdf")),
+        ["results/speed_accuracy.nc", "results/speed_accuracy.md",
+         "results/figures/speed_accuracy.png"] if SPEED else [],
+        "results/figures/stability_map.png" if config.get("stability_map", True) else [],
     default_target: True

@@ -33,3 +33,34 @@ sweeps:
     seeds: [1]
     figure: cracks
     lattice: {notch: [[0.0, 0.5, 0.2, 0.5], [0.8, 0.5, 1.0, 0.5]]}
+
+# Speed against accuracy (results/speed_accuracy.nc, figures/speed_accuracy.png): each case (a
+# method and its knobs) on each (nx, seed), timed (median of repeats after a warm-up, one job at
+# a time) and compared with the reference run of the same sample (lem.speed).
+speed_accuracy:
+  nx: [16, 32]
+  seeds: [1, 2]
+  scene:
+    lattice: {alpha: 0.3}
+    loading: {max_strain: 0.03}
+    failure: {rule: most-critical, max_cycles: 100000}
+    solver: {max_iter: 200000}
+  reference: {method: cg, steps: 6400, tol: 1.0e-10}   # geometrically exact, fine steps
+  cases:
+    - {method: event, tol: 1.0e-4}
+    - {method: event, tol: 1.0e-8}
+    - {method: linear, steps: 25}
+    - {method: linear, steps: 100}
+    - {method: linear, steps: 400}
+    - {method: linear, steps: 1600}
+    - {method: cg, steps: 100, tol: 1.0e-4}
+    - {method: cg, steps: 400, tol: 1.0e-4}
+    - {method: cg, steps: 1600, tol: 1.0e-6}
+    - {method: cg, steps: 400, tol: 1.0e-8}
+    - {method: dynamic, steps: 100, tol: 1.0e-3}
+    - {method: dynamic, steps: 400, tol: 1.0e-3}
+    - {method: dynamic, steps: 400, tol: 1.0e-5}
+
+# Stability map (figures/stability_map.png): each failure mode of lem.stability, method x
+# parameter -> right / noted / failed with status / wrong. false skips it.
+stability_map: true

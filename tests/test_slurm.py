@@ -23,6 +23,8 @@ CONFIG = {
         "notch": {"nx": [12], "alpha": [0.0], "beta": [0.0], "seeds": [1],
                   "lattice": {"notch": [[0.0, 0.5, 0.3, 0.5]]}},
     },
+    "speed_accuracy": None,  # timings belong to one machine, not a cluster
+    "stability_map": False,
 }
 N_POINTS = 7
 

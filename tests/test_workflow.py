@@ -26,7 +26,16 @@ TINY = {
         "notch": {"nx": [16], "alpha": [0.0, 0.3], "beta": [0.0], "seeds": [1],
                   "lattice": {"notch": [[0.0, 0.5, 0.3, 0.5]]}},
     },
+    "speed_accuracy": {
+        "nx": [8], "seeds": [1],
+        "reference": {"method": "cg", "steps": 400, "tol": 1e-10},
+        "cases": [{"method": "event", "tol": 1e-8}, {"method": "linear", "steps": 25},
+                  {"method": "cg", "steps": 100, "tol": 1e-4},
+                  {"method": "dynamic", "steps": 50, "tol": 1e-3}],
+    },
+    "stability_map": False,  # its modes are tested in test_stability
 }
+N_RUNS = 3 + 4 + 4 + 2 + 5  # sweep points, then the speed cases and their reference
 
 
 def snakemake(workdir, *args, check=True, **kw):
@@ -85,7 +94,24 @@ def test_datasets_have_the_contract_and_the_expected_trends(tiny_run):
         assert (run.broken_step >= 0).sum() > 0
 
 
+def test_speed_accuracy_chart(tiny_run):
+    """The chart's dataset: every case timed and compared with the reference; the exact
+    event-driven run breaks at the reference's strains up to the geometric nonlinearity, so
+    its sigma_Y is within 2 %; the front table names the cases it found."""
+    ds = xr.open_dataset(tiny_run / "results/speed_accuracy.nc")
+    assert ds.wall_time.dims == ("case", "nx", "seed")
+    assert list(ds.method.values) == ["event", "linear", "cg", "dynamic"]
+    for var in ("wall_time", "young_modulus_error", "failure_stress_error", "crack_overlap"):
+        assert ds[var].attrs["units"] and np.all(np.isfinite(ds[var].values))
+    assert np.all(ds.wall_time > 0) and np.all(ds.converged == 1)
+    assert np.all((ds.crack_overlap >= 0) & (ds.crack_overlap <= 1))
+    assert float(ds.failure_stress_error.sel(case="event-tol1e-08").max()) < 0.02
+    table = (tiny_run / "results/speed_accuracy.md").read_text()
+    assert "failure_stress_error" in table and "`" in table
+
+
 def test_figures_exist(tiny_run):
+    assert (tiny_run / "results/figures/speed_accuracy.png").stat().st_size > 5000
     for name in SWEEPS:
         for ext in ("png", "pdf"):
             f = tiny_run / "results" / "figures" / f"{name}.{ext}"
@@ -148,7 +174,7 @@ def _start_and_kill(tmp_path, cfg, sig, group):
     done = {p: p.stat().st_mtime_ns for p in runs.rglob("*.nc")}
     for path in done:  # every result file present is whole
         xr.open_dataset(path).close()
-    assert 0 < len(done) < 13
+    assert 0 < len(done) < N_RUNS
     return done
 
 

@@ -15,7 +15,8 @@ result (netCDF, written atomically; read with xarray.open_dataset):
   node      x, y (reference), ux, uy (last step)
   element   node_i, node_j, axis, broken_step (-1 if intact)
   attrs     scene (resolved, JSON), solver_method, solver_method_reason, status,
-            converged, factorisations, wall_time_s, L_x, L_y, n_nodes, n_elements
+            converged, factorisations, wall_time_s, L_x, L_y, n_nodes, n_elements,
+            notes (warnings: strain steps too large, buckling), strain_step_overshoot
   A run whose solver did not converge keeps converged = 0 on the failing step, NaN
   scalars and says why in 'status'; lem then exits with status 3.
 """
@@ -60,6 +61,8 @@ def main(argv=None) -> int:
     if not ds.attrs["converged"]:
         print(f"lem: warning: {ds.attrs['status']}", file=sys.stderr)
         return 3
+    for note in filter(None, ds.attrs["notes"].split(" | ")):
+        print(f"lem: note: {note}", file=sys.stderr)
     print(f"lem: {args.output}: E = {float(ds.young_modulus):.6g}, nu = "
           f"{float(ds.poisson_ratio):.4g}, sigma_Y = {float(ds.failure_stress):.6g} "
           f"({ds.attrs['status']}, {ds.attrs['wall_time_s']:.2f} s)")

@@ -18,7 +18,8 @@ import numpy as np
 from .lattice import Lattice, build_lattice, row_and_column
 from .model import SpringModel
 from .scene import Scene
-from .solvers import Constraints, StiffnessCache, solve_cg, solve_dynamic, solve_linear
+from .solvers import (Constraints, Equilibrium, StiffnessCache, lowest_mode, negative_curvature,
+                      solve_cg, solve_dynamic, solve_linear)
 
 
 @dataclass(frozen=True)
@@ -92,15 +93,46 @@ class Run:
     status: str
     factorisations: int
     wall_time: float
+    notes: list = field(default_factory=list)  # warnings a user must read (result attrs)
+    step_overshoot: float = 0.0  # largest f / f_c - 1 at a step's first failure check
+
+
+# The small-displacement model's error in sigma_Y grows with the strain at the peak, about
+# GEOMETRIC_ERROR * eps_peak, and the peak strain is about PEAK_STRAIN * f_c / (k a): both
+# measured by the speed_accuracy chart (event against the exact reference, N_x = 16 and 32,
+# alpha = 0.3; docs/solvers.md). A test re-measures them on a fresh sample.
+GEOMETRIC_ERROR = 0.8
+PEAK_STRAIN = 0.9
+
+
+def expected_linear_error(scene: Scene) -> float:
+    """Relative error in sigma_Y the small-displacement model is expected to make."""
+    peak = PEAK_STRAIN * scene.element.threshold / (scene.element.stiffness
+                                                    * scene.lattice.spacing)
+    return GEOMETRIC_ERROR * min(scene.loading.max_strain, peak)
 
 
 def choose_method(scene: Scene) -> tuple[str, str]:
-    """The solver for ``method: auto`` and why."""
+    """The solver for ``method: auto`` and why: the cheapest whose expected error is within
+    ``solver.accuracy`` (the speed_accuracy chart: the linear-model methods are one to two
+    orders faster than the exact ones, at the error of the small-displacement model)."""
     if scene.solver.method != "auto":
         return scene.solver.method, "requested in the scene"
-    return "linear", ("auto: small-displacement solve; at the strains of brittle failure "
-                      "(|strain| <= 0.5) it is the robust and fast choice; ask for 'cg' for the "
-                      "geometrically exact energy of eq. 15 (see docs/solvers.md)")
+    if scene.loading.mode == "compression":
+        return "cg", ("auto: compression; only the geometrically exact model (eq. 15) can "
+                      "buckle, so cg")
+    err = expected_linear_error(scene)
+    if err > scene.solver.accuracy:
+        return "cg", (f"auto: the small-displacement model's expected sigma_Y error "
+                      f"{err:.2g} (peak strain of f_c / (k a)) exceeds solver.accuracy "
+                      f"{scene.solver.accuracy:g}: geometrically exact cg")
+    within = (f"the small-displacement model's expected sigma_Y error {err:.2g} is within "
+              f"solver.accuracy {scene.solver.accuracy:g}")
+    if scene.failure.rule == "most-critical":
+        return "event", (f"auto: {within}; most-critical rule with linear springs: "
+                         "event-driven, exact break strains and no strain-step error")
+    return "linear", (f"auto: {within}; all-above rule: small-displacement solve at each "
+                      "strain step")
 
 
 def build_model(scene: Scene, linear: bool) -> tuple[Lattice, SpringModel]:
@@ -220,6 +252,49 @@ def _rigid_rows(members, fixed_nodes, pos):
     return np.vstack([rx, ry])
 
 
+# Under strain stepping an element is found past its threshold, by f / f_c - 1 <= the step's
+# strain increment over the break strain (linear springs); above 1 % it is a note on the run.
+OVERSHOOT_NOTE = 0.01
+ROUNDOFF_FLOOR = 64 * np.finfo(float).eps
+INSTABILITY_TOL = 1e-9  # eigenvalues below -1e-9 mean(diag) count as negative curvature
+ESCAPES = 4  # perturb-and-reminimise attempts before an unstable equilibrium is reported
+
+
+def escape_instability(model, constraints, eq, cache, force_scale, equilibrium, spacing):
+    """Leave an unstable equilibrium (a saddle of eq. 15: the symmetric state of a column past
+    its buckling load, which a minimiser started on the symmetry never leaves).
+
+    The tangent stiffness's inertia tells whether ``eq`` is a minimum. If not, the state moves
+    along the lowest mode, by up to a/10 per node, in the direction of lower energy, and is
+    re-minimised; repeated up to ESCAPES times. Returns (equilibrium, escapes); an equilibrium
+    still unstable comes back unconverged with the reason."""
+    free = ~constraints.fixed
+    free_index = constraints.free_index
+    for escapes in range(ESCAPES + 1):
+        tangent = model.tangent_matrix(eq.u, free_index)
+        negative = negative_curvature(tangent, INSTABILITY_TOL)
+        if negative == 0:
+            return eq, escapes
+        if escapes == ESCAPES:
+            break
+        mode = np.zeros(model.n_dofs)
+        mode[free] = lowest_mode(tangent, cache.preconditioner())
+        mode = mode.reshape(-1, 2) * (0.1 * spacing / np.abs(mode).max())
+        grad = np.empty_like(eq.u)
+        trials = [eq.u + sign * mode for sign in (1.0, -1.0)]
+        energies = [model.energy_gradient(t, grad) for t in trials]
+        start = trials[int(np.argmin(energies))]
+        its = eq.iterations
+        eq = equilibrium(constraints, start, cache, force_scale)
+        eq = Equilibrium(eq.u, eq.grad, eq.energy, its + eq.iterations, eq.residual,
+                         eq.converged, eq.message)
+        if not eq.converged:
+            return eq, escapes + 1
+    return Equilibrium(eq.u, eq.grad, eq.energy, eq.iterations, eq.residual, False,
+                       f"unstable equilibrium: the tangent stiffness has {negative} negative "
+                       f"eigenvalue(s) after {ESCAPES} escapes along the lowest mode"), ESCAPES
+
+
 def simulate(scene: Scene, progress=None) -> Run:
     """Run the load path of a scene: strain steps, equilibria, failure rule (sec. 4.3)."""
     start = time.perf_counter()
@@ -227,6 +302,11 @@ def simulate(scene: Scene, progress=None) -> Run:
     lattice, model = build_model(scene, linear=(method in ("linear", "event")))
     grips = make_grips(lattice, scene.loading.axis, scene.loading.grips)
     constraints = stabilise(model, grips, np.zeros_like(lattice.positions), 0.0)
+    notes = []
+    if model.linear and scene.loading.mode == "compression":
+        notes.append("the small-displacement model cannot buckle: under compression its "
+                     "stresses hold only below the buckling strain of the sample; "
+                     "solver.method: cg follows the buckled branch (docs/solvers.md)")
     if method == "event":
         from .events import run_events
 
@@ -235,7 +315,7 @@ def simulate(scene: Scene, progress=None) -> Run:
         u, u_elastic, status, nfact = run_events(scene, lattice, model, grips, constraints,
                                                  hist, broken_step, progress)
         return Run(scene, lattice, model, grips, hist, broken_step, u, u_elastic, method,
-                   reason, status, nfact, time.perf_counter() - start)
+                   reason, status, nfact, time.perf_counter() - start, notes)
     cache = StiffnessCache(model, constraints)
     factorisations = 0
     precondition = method == "linear" or scene.solver.preconditioner == "stiffness"
@@ -248,6 +328,36 @@ def simulate(scene: Scene, progress=None) -> Run:
     status = "completed"
     peak = 0.0
     steps = scene.loading.steps
+    buckled = False
+    overshoot = 0.0
+    floor_noted = []
+    # buckling exists only in the exact model, and under compression (docs/solvers.md)
+    check_stability = not model.linear and scene.loading.mode == "compression"
+
+    def equilibrium(constraints, u, cache, force_scale):
+        # the exact energy's forces carry a round-off of ~eps k a per element, a residual
+        # floor of ~ROUNDOFF_FLOOR / |strain| that no iteration goes below (derivations.md)
+        tol = scene.solver.tol
+        if not model.linear:
+            floor = ROUNDOFF_FLOOR * unit_scale / force_scale
+            if floor > tol:
+                tol = floor
+                if not floor_noted:
+                    floor_noted.append(True)
+                    notes.append(f"solver.tol {scene.solver.tol:g} is below the round-off "
+                                 f"floor of the exact energy at strain {constraints.scale:.3g} "
+                                 f"({floor:.2g} = 64 eps / |strain|): such equilibria "
+                                 "converged to the floor")
+        if method == "linear":
+            return solve_linear(model, constraints, u, cache, tol, force_scale,
+                                scene.solver.max_iter)
+        if method == "dynamic":
+            return solve_dynamic(model, constraints, u, cache, tol, force_scale,
+                                 scene.solver.max_iter, scene.solver.time_step,
+                                 scene.solver.damping, scene.lattice.spacing)
+        return solve_cg(model, constraints, u, cache if precondition else None, tol,
+                        force_scale, scene.solver.max_iter)
+
     for step in range(1, steps + 1):
         t_step = time.perf_counter()
         strain = sign * scene.loading.max_strain * step / steps
@@ -261,18 +371,17 @@ def simulate(scene: Scene, progress=None) -> Run:
         ok = True
         elastic = None
         while True:
-            if method == "linear":
-                eq = solve_linear(model, constraints, u, cache, scene.solver.tol, force_scale,
-                                  scene.solver.max_iter)
-            elif method == "dynamic":
-                eq = solve_dynamic(model, constraints, u, cache, scene.solver.tol, force_scale,
-                                   scene.solver.max_iter, scene.solver.time_step,
-                                   scene.solver.damping, scene.lattice.spacing)
-            else:
-                eq = solve_cg(model, constraints, u, cache if precondition else None,
-                              scene.solver.tol, force_scale, scene.solver.max_iter)
-            u = eq.u
+            eq = equilibrium(constraints, u, cache, force_scale)
+            if eq.converged and check_stability:
+                eq, escapes = escape_instability(model, constraints, eq, cache, force_scale,
+                                                 equilibrium, scene.lattice.spacing)
+                if escapes and not buckled:
+                    buckled = True
+                    notes.append(f"buckling: the equilibrium at strain {strain:.6g} (step "
+                                 f"{step}) was unstable (negative tangent stiffness); it left "
+                                 "along its lowest mode to the buckled branch")
             its += eq.iterations
+            u = eq.u
             if not eq.converged:
                 ok = False
                 status = f"not converged at step {step}, cycle {cycles}: {eq.message}"
@@ -284,6 +393,10 @@ def simulate(scene: Scene, progress=None) -> Run:
             slots = critical_slots(model, u, scene.failure.rule)
             if slots.size == 0:
                 break
+            if cycles == 0:  # how far past the threshold the step went before it looked
+                over = float(np.max(model.forces(u)[model.intact()]
+                                    / model.threshold[model.intact()])) - 1.0
+                overshoot = max(overshoot, over)
             if cycles >= scene.failure.max_cycles:
                 ok = False
                 status = (f"step {step}: still elements over threshold after "
@@ -318,5 +431,22 @@ def simulate(scene: Scene, progress=None) -> Run:
             break
     if u_elastic is None:
         u_elastic = np.full_like(u, np.nan)
+    secant = hist.elastic_stress[1:3]
+    if not model.linear and len(secant) == 2 and hist.n_broken[1] == 0 and secant[0]:
+        # E is the secant at the first step; the second step's secant shows how far the
+        # exact model has already curved away from the initial slope (measure.py)
+        s1, s2 = secant[0] / hist.strain[1], secant[1] / hist.strain[2]
+        if abs(s2 / s1 - 1) > OVERSHOOT_NOTE:
+            notes.append(f"E is the secant at strain {hist.strain[1]:.3g}, where the exact model "
+                         f"is already nonlinear: the next step's secant differs by "
+                         f"{s2 / s1 - 1:+.2%}; a smaller first step (more loading.steps) "
+                         "brings E closer to the initial slope")
+    if overshoot > OVERSHOOT_NOTE:
+        notes.append(
+            f"strain steps too large: elements were found at up to {1 + overshoot:.4g} times "
+            f"their threshold, so failure strains and sigma_Y carry errors up to about "
+            f"{overshoot:.2%}; use loading.steps >= {int(np.ceil(steps * overshoot / OVERSHOOT_NOTE))}"
+            " or solver.method: event (exact, most-critical rule)")
     return Run(scene, lattice, model, grips, hist, broken_step, u, u_elastic, method, reason,
-               status, factorisations + cache.factorisations, time.perf_counter() - start)
+               status, factorisations + cache.factorisations, time.perf_counter() - start,
+               notes, overshoot)

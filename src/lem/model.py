@@ -63,6 +63,35 @@ class SpringModel:
         n = rhs.size
         return sp.csr_matrix((data, indices, indptr), shape=(n, n)), rhs
 
+    def tangent_matrix(self, u: np.ndarray, free_index: np.ndarray) -> sp.csr_matrix:
+        """Hessian of the exact energy (eq. 15) at ``u`` on the free dofs: per element
+        ``k n n^T + k (l - l0) / l (I - n n^T)`` (derivations.md). The second term, negative
+        in compression, is what lets a column buckle; the linear model has only the first."""
+        slots = np.flatnonzero(self.active.reshape(-1) > 0)
+        i, j = self.lattice.element_nodes(slots)
+        k = self.active.reshape(-1)[slots]
+        x0 = self.positions[j] - self.positions[i]
+        d = x0 + (u[j] - u[i] if not self.linear else 0.0)
+        length = np.hypot(d[:, 0], d[:, 1])
+        n = d / length[:, None]
+        nn = n[:, :, None] * n[:, None, :]
+        geo = (0.0 if self.linear else (1.0 - np.hypot(x0[:, 0], x0[:, 1]) / length))
+        block = k[:, None, None] * (nn + np.asarray(geo)[..., None, None]
+                                    * (np.eye(2) - nn))
+        dof_i = 2 * i[:, None] + np.arange(2)
+        dof_j = 2 * j[:, None] + np.arange(2)
+        rows, cols, vals = [], [], []
+        for a, b, sign in ((dof_i, dof_i, 1), (dof_j, dof_j, 1), (dof_i, dof_j, -1),
+                           (dof_j, dof_i, -1)):
+            rows.append(np.repeat(a, 2, axis=1).reshape(-1))
+            cols.append(np.tile(b, (1, 2)).reshape(-1))
+            vals.append(sign * block.reshape(-1))
+        rows, cols, vals = map(np.concatenate, (rows, cols, vals))
+        fr, fc = free_index[rows], free_index[cols]
+        keep = (fr >= 0) & (fc >= 0)
+        n_free = int(free_index.max()) + 1
+        return sp.csr_matrix((vals[keep], (fr[keep], fc[keep])), shape=(n_free, n_free))
+
     def break_slots(self, slots: np.ndarray) -> None:
         """Rupture (sec. 4.3): the stiffness of the element becomes zero."""
         self.stiffness.reshape(-1)[slots] = 0.0

@@ -97,3 +97,98 @@ def plot_cracks(runs, path_png, path_pdf, suptitle):
     fig.savefig(path_png, dpi=150)
     fig.savefig(path_pdf)
     plt.close(fig)
+
+
+METHOD_COLORS = {"event": "tab:green", "linear": "tab:blue", "cg": "tab:orange",
+                 "dynamic": "tab:red"}
+ERROR_FLOOR = 1e-7  # an exact match (error 0) is drawn here on the log axis
+
+
+def plot_speed_accuracy(ds, path_png, path_pdf):
+    """Wall time against error, log-log: one curve per method and size (points ordered by
+    time), unconverged cases as crosses at the top, the Pareto front at the largest size as a
+    black step line. Three panels: E, sigma_Y, crack (1 - Jaccard overlap)."""
+    from .speed import ERRORS, pareto_front, summary
+
+    titles = {"young_modulus_error": r"(a) Young modulus: $|E/E_{ref}-1|$",
+              "failure_stress_error": r"(b) failure stress: $|\sigma_Y/\sigma_{Y,ref}-1|$",
+              "crack_mismatch": "(c) crack: 1 - overlap with the reference"}
+    sizes = [int(n) for n in ds.nx.values]
+    markers = dict(zip(sizes, "os^Dv<>"))
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6), constrained_layout=True)
+    for ax, err in zip(axes, ERRORS):
+        top = ERROR_FLOOR
+        for nx in sizes:
+            s = summary(ds, nx)
+            for method, color in METHOD_COLORS.items():
+                sel = s.where(s.method == method, drop=True)
+                if sel.sizes["case"] == 0:
+                    continue
+                order = np.argsort(sel.wall_time.values)
+                t = sel.wall_time.values[order]
+                e = np.maximum(sel[err].values[order], ERROR_FLOOR)
+                ok = np.isfinite(e)
+                top = max(top, e[ok].max(initial=ERROR_FLOOR))
+                ax.plot(t[ok], e[ok], marker=markers[nx], color=color, lw=1,
+                        label=f"{method}, $N_x$ = {nx}")
+        for nx in sizes:
+            s = summary(ds, nx)
+            bad = ~np.isfinite(s[err].values)
+            if bad.any():
+                ax.plot(s.wall_time.values[bad], np.full(bad.sum(), 2 * top), "x", color="k",
+                        ms=8, label=f"not converged, $N_x$ = {nx}" if err == ERRORS[0] else None)
+        nx = max(sizes)
+        s = summary(ds, nx)
+        front = pareto_front(ds, nx, err)
+        ft = [float(s.wall_time.sel(case=c)) for c in front]
+        fe = [max(float(s[err].sel(case=c)), ERROR_FLOOR) for c in front]
+        ax.step(ft, fe, where="post", color="k", lw=2, alpha=0.5,
+                label=f"Pareto front, $N_x$ = {nx}")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("wall time [s]")
+        ax.set_ylabel("relative error [1]" if err != "crack_mismatch" else "mismatch [1]")
+        ax.set_title(titles[err], fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(fontsize=7, ncol=2)
+    fig.suptitle(f"speed against accuracy (median over {ds.sizes['seed']} seeds; errors "
+                 f"< {ERROR_FLOOR:g} drawn at {ERROR_FLOOR:g}); reference: "
+                 f"{ds.attrs['reference']}", fontsize=10)
+    fig.savefig(path_png, dpi=150)
+    fig.savefig(path_pdf)
+    plt.close(fig)
+
+
+OUTCOME_COLORS = {"right": "#4daf4a", "noted": "#ffbf00", "failed": "#377eb8",
+                  "unchecked": "#bbbbbb", "wrong": "#e41a1c"}
+
+
+def plot_stability_map(modes, path_png, path_pdf):
+    """One panel per failure mode: methods x parameter values, each cell coloured by its
+    outcome (lem.stability: right / noted / failed with status / wrong)."""
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+
+    from .stability import OUTCOMES
+
+    cmap = ListedColormap([OUTCOME_COLORS[o] for o in OUTCOMES])
+    fig, axes = plt.subplots(1, len(modes), figsize=(3.4 * len(modes), 3.6),
+                             constrained_layout=True, squeeze=False)
+    for ax, ds in zip(axes[0], modes):
+        code = np.vectorize(OUTCOMES.index)(ds.outcome.values)
+        ax.imshow(code, cmap=cmap, vmin=-0.5, vmax=len(OUTCOMES) - 0.5, aspect="auto")
+        for (a, b), o in np.ndenumerate(ds.outcome.values):
+            ax.text(b, a, o, ha="center", va="center", fontsize=7)
+        ax.set_xticks(range(ds.sizes["value"]), [f"{v:g}" for v in ds.value.values])
+        ax.set_yticks(range(ds.sizes["solver"]), list(ds.solver.values))
+        ax.set_xlabel(ds.attrs["parameter"])
+        ref = ds.attrs["reference"].replace("solver.method=", "")
+        if ds.attrs["exact_reference"] != ds.attrs["reference"]:
+            ref += " / " + ds.attrs["exact_reference"].split()[0].replace("solver.method=", "")
+        ax.set_title(f"{ds.attrs['mode']}: {ds.attrs['quantity']}\nvs {ref}, "
+                     f"rtol {ds.attrs['tolerance']:g}", fontsize=9)
+    fig.legend(handles=[Patch(color=OUTCOME_COLORS[o], label=o) for o in OUTCOMES],
+               loc="outside lower center", ncol=len(OUTCOMES), fontsize=8)
+    fig.savefig(path_png, dpi=150)
+    fig.savefig(path_pdf)
+    plt.close(fig)

@@ -87,6 +87,8 @@ def to_dataset(run: Run) -> xr.Dataset:
         "converged": int(all(h.converged)),
         "factorisations": run.factorisations,
         "wall_time_s": run.wall_time,
+        "notes": " | ".join(run.notes),
+        "strain_step_overshoot": run.step_overshoot,
         "L_x": lx,
         "L_y": ly,
         "n_nodes": lat.n_nodes,

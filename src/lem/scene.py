@@ -86,6 +86,10 @@ SPEC: dict[str, dict[str, Key]] = {
         "tol": Key("float", 1.0e-8, "equilibrium tolerance: largest free-dof force over the "
                    "typical element force k a |strain|", low=0, high=1, low_open=True,
                    high_open=True),
+        "accuracy": Key("float", 0.01, "auto: relative error in E and sigma_Y the method may "
+                        "add (model and solver error); auto picks the cheapest method expected "
+                        "within it (docs/solvers.md). tol is the equilibrium residual",
+                        low=0, high=1, low_open=True, high_open=True),
         "max_iter": Key("int", 20000, "iterations allowed to one equilibrium", low=1),
         "preconditioner": Key("choice", "stiffness", "cg preconditioner: stiffness (factorised "
                               "small-displacement stiffness) or none (plain NCG)",
@@ -136,6 +140,7 @@ class FailureScene:
 class SolverScene:
     method: str
     tol: float
+    accuracy: float
     max_iter: int
     preconditioner: str
     time_step: float

@@ -65,9 +65,10 @@ class Factor:
     Keeps only the factor; ``version`` records which model state it was made from.
     """
 
-    def __init__(self, matrix: sp.csr_matrix, version: int):
+    def __init__(self, matrix: sp.csr_matrix, version: int, indefinite: bool = False):
         self.version = version
         self.n = matrix.shape[0]
+        self._mtype = -2 if indefinite else 2  # PARDISO: real symmetric indefinite / SPD
         self._pardiso = _pardiso_library()
         if self._pardiso is not None and self.n > 0:
             self._init_pardiso(sp.triu(matrix, format="csr"))
@@ -95,7 +96,7 @@ class Factor:
         one = ctypes.c_int32(1)
         self._pardiso(
             self._pt.ctypes.data_as(P(ctypes.c_int64)), ctypes.byref(one), ctypes.byref(one),
-            ctypes.byref(ctypes.c_int32(2)), ctypes.byref(ctypes.c_int32(phase)),
+            ctypes.byref(ctypes.c_int32(self._mtype)), ctypes.byref(ctypes.c_int32(phase)),
             ctypes.byref(ctypes.c_int32(self.n)), self._data.ctypes.data_as(P(ctypes.c_double)),
             self._ia.ctypes.data_as(P(ctypes.c_int32)), self._ja.ctypes.data_as(P(ctypes.c_int32)),
             None, ctypes.byref(one), self._iparm.ctypes.data_as(P(ctypes.c_int32)),
@@ -103,6 +104,14 @@ class Factor:
             x.ctypes.data_as(P(ctypes.c_double)), ctypes.byref(err))
         if err.value != 0:
             raise np.linalg.LinAlgError(f"PARDISO phase {phase} failed with error {err.value}")
+
+    @property
+    def negative_eigenvalues(self) -> int:
+        """Negative eigenvalues of the matrix (Sylvester's inertia of the LDL^T factor; only
+        for ``indefinite=True`` with PARDISO)."""
+        if self._mtype != -2 or self._pardiso is None:
+            raise ValueError("inertia needs Factor(..., indefinite=True) with PARDISO")
+        return int(self._iparm[22])
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         if self.n == 0:
@@ -375,6 +384,29 @@ def _line_search(model, u, d, slope0: float, t_guess):
         else:
             t = newton if newton > t else 2.0 * t
     return t, lo > 0.0
+
+
+def negative_curvature(matrix: sp.csr_matrix, tol: float) -> int:
+    """Number of eigenvalues of a symmetric matrix below ``-tol * mean(diag)`` (PARDISO's LDL^T
+    inertia, shifted; without MKL, 0 or 1 from the smallest eigenvalue by Lanczos)."""
+    if matrix.shape[0] == 0:
+        return 0
+    diag = matrix.diagonal()
+    shift = tol * float(np.abs(diag).mean())
+    shifted = (matrix + sp.identity(matrix.shape[0], format="csr") * shift).tocsr()
+    if _pardiso_library() is not None:
+        return Factor(shifted, -1, indefinite=True).negative_eigenvalues
+    low = spla.eigsh(shifted, k=1, which="SA", return_eigenvectors=False)[0]
+    return int(low < 0)
+
+
+def lowest_mode(matrix: sp.csr_matrix, preconditioner: Factor, seed: int = 0) -> np.ndarray:
+    """Eigenvector of the smallest eigenvalue (LOBPCG, preconditioned by the factor of the
+    small-displacement stiffness; the start vector from a seeded generator)."""
+    start = np.random.default_rng(seed).standard_normal((matrix.shape[0], 1))
+    op = spla.LinearOperator(matrix.shape, matvec=preconditioner.solve, dtype=float)
+    _, vec = spla.lobpcg(matrix, start, M=op, largest=False, tol=1e-6, maxiter=500)
+    return vec[:, 0]
 
 
 def critical_time_step(matrix: sp.csr_matrix) -> float:

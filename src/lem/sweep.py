@@ -58,10 +58,47 @@ def config_schema() -> dict:
                            "type": "object", "properties": sweep_props,
                            "required": ["nx", "alpha", "beta", "seeds"],
                            "additionalProperties": False},
-                       "propertyNames": {"pattern": "^[A-Za-z0-9_-]+$"}},
+                       "propertyNames": {"pattern": "^[A-Za-z0-9_-]+$",
+                                         "not": {"const": "speed_accuracy"}}},
+            "speed_accuracy": speed_schema(scene),
+            "stability_map": {"type": "boolean", "default": True,
+                              "description": "run the stability map (lem.stability): each "
+                                             "failure mode, method x parameter -> outcome"},
         },
         "required": ["sweeps"],
         "additionalProperties": False,
+    }
+
+
+def speed_schema(scene: dict) -> dict:
+    """Schema of the ``speed_accuracy`` section (lem.speed): sizes, seeds, a base scene,
+    the reference and the cases, each a method with its knobs."""
+    solver = scene["properties"]["solver"]["properties"]
+    loading = scene["properties"]["loading"]["properties"]
+    case = {"type": "object", "required": ["method"], "additionalProperties": False,
+            "properties": {"method": {**solver["method"],
+                                      "enum": [m for m in solver["method"]["enum"]
+                                               if m != "auto"]},
+                           "steps": loading["steps"], "tol": solver["tol"],
+                           "time_step": solver["time_step"], "damping": solver["damping"]}}
+    for p in case["properties"].values():
+        p.pop("default", None)
+    return {
+        "type": ["object", "null"], "additionalProperties": False,
+        "description": "null: no chart; else the speed against accuracy chart: each case on each (nx, seed), timed "
+                       "and compared with the reference run (lem.speed)",
+        "required": ["nx", "seeds", "reference", "cases"],
+        "properties": {
+            "nx": {"type": "array", "items": {"type": "integer", "minimum": 4}, "minItems": 1,
+                   "uniqueItems": True, "description": "sample sizes N_x (= N_y)"},
+            "seeds": {"type": "array", "items": {"type": "integer", "minimum": 0},
+                      "minItems": 1, "uniqueItems": True, "description": "lattice seeds"},
+            "scene": {**{k: v for k, v in copy.deepcopy(scene).items() if k != "$schema"},
+                      "description": "overrides of the defaults"},
+            "reference": {**case, "description": "the converged reference run"},
+            "cases": {"type": "array", "items": case, "minItems": 1,
+                      "description": "method and knobs of each case"},
+        },
     }
 
 

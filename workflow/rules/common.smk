@@ -6,7 +6,7 @@ SWEEPS = list(config["sweeps"])
 
 
 wildcard_constraints:
-    sweep="[A-Za-z0-9_-]+",
+    sweep="|".join(SWEEPS),
     nx=r"\d+",
     alpha=r"[0-9.e+-]+",
     beta=r"[0-9.e+-]+",

@@ -114,11 +114,10 @@ properties:
             maximum: 0.5
             description: imposed strain at the last step
             default: 0.02
-          steps:
+          steps: &id004
             type: integer
             minimum: 1
             description: number of equal strain steps
-            default: 100
         additionalProperties: false
         default: {}
       failure:
@@ -165,13 +164,20 @@ properties:
               events); dynamic: damped explicit dynamics to rest (FIRE) on the exact
               energy; auto: chosen for the scene, reason in the result'
             default: auto
-          tol:
+          tol: &id005
             type: number
             exclusiveMinimum: 0
             exclusiveMaximum: 1
             description: 'equilibrium tolerance: largest free-dof force over the typical
               element force k a |strain|'
-            default: 1.0e-08
+          accuracy:
+            type: number
+            exclusiveMinimum: 0
+            exclusiveMaximum: 1
+            description: 'auto: relative error in E and sigma_Y the method may add
+              (model and solver error); auto picks the cheapest method expected within
+              it (docs/solvers.md). tol is the equilibrium residual'
+            default: 0.01
           max_iter:
             type: integer
             minimum: 1
@@ -185,18 +191,16 @@ properties:
             description: 'cg preconditioner: stiffness (factorised small-displacement
               stiffness) or none (plain NCG)'
             default: stiffness
-          time_step:
+          time_step: &id006
             type: number
             exclusiveMinimum: 0
             description: 'dynamic: initial time step in units of the critical step
               2/omega_max (unit nodal masses)'
-            default: 0.5
-          damping:
+          damping: &id007
             type: number
             exclusiveMinimum: 0
             exclusiveMaximum: 1
             description: 'dynamic: FIRE velocity mixing alpha_start'
-            default: 0.1
         additionalProperties: false
         default: {}
     additionalProperties: false
@@ -419,6 +423,14 @@ properties:
               description: 'equilibrium tolerance: largest free-dof force over the
                 typical element force k a |strain|'
               default: 1.0e-08
+            accuracy:
+              type: number
+              exclusiveMinimum: 0
+              exclusiveMaximum: 1
+              description: 'auto: relative error in E and sigma_Y the method may add
+                (model and solver error); auto picks the cheapest method expected
+                within it (docs/solvers.md). tol is the equilibrium residual'
+              default: 0.01
             max_iter:
               type: integer
               minimum: 1
@@ -455,6 +467,276 @@ properties:
       additionalProperties: false
     propertyNames:
       pattern: ^[A-Za-z0-9_-]+$
+      not:
+        const: speed_accuracy
+  speed_accuracy:
+    type:
+    - object
+    - 'null'
+    additionalProperties: false
+    description: 'null: no chart; else the speed against accuracy chart: each case
+      on each (nx, seed), timed and compared with the reference run (lem.speed)'
+    required:
+    - nx
+    - seeds
+    - reference
+    - cases
+    properties:
+      nx:
+        type: array
+        items:
+          type: integer
+          minimum: 4
+        minItems: 1
+        uniqueItems: true
+        description: sample sizes N_x (= N_y)
+      seeds:
+        type: array
+        items:
+          type: integer
+          minimum: 0
+        minItems: 1
+        uniqueItems: true
+        description: lattice seeds
+      scene:
+        type: object
+        properties:
+          lattice:
+            type: object
+            properties:
+              nx:
+                type: integer
+                minimum: 2
+                description: nodes in even rows (odd rows hold nx-1), sec. 2
+                default: 50
+              ny:
+                type: integer
+                minimum: 2
+                description: number of rows, sec. 2
+                default: 50
+              spacing:
+                type: number
+                exclusiveMinimum: 0
+                description: element rest length a of the regular lattice
+                default: 1.0
+              alpha:
+                type: number
+                minimum: 0
+                maximum: 0.5
+                description: 'geometric disorder: node moved uniformly in a square
+                  of side 2 alpha a, sec. 5.2'
+                default: 0.0
+              beta:
+                type: number
+                minimum: 0
+                exclusiveMaximum: 1
+                description: fraction of elements removed at random, sec. 5.2
+                default: 0.0
+              seed:
+                type: integer
+                minimum: 0
+                description: integer seed of every random draw of the sample
+                default: 1
+              notch:
+                anyOf:
+                - type: 'null'
+                - &id003
+                  type: array
+                  items:
+                    type: number
+                    minimum: 0
+                    maximum: 1
+                  minItems: 4
+                  maxItems: 4
+                - type: array
+                  items: *id003
+                  minItems: 1
+                description: null, one segment [x0, y0, x1, y1] or a list of them,
+                  in fractions of the node span; elements crossing a segment are removed
+                default: null
+            additionalProperties: false
+            default: {}
+          element:
+            type: object
+            properties:
+              type:
+                type: string
+                enum:
+                - spring
+                description: element model (sec. 3.1)
+                default: spring
+              stiffness:
+                type: number
+                exclusiveMinimum: 0
+                description: spring stiffness k (force/length), eq. 4
+                default: 1.0
+              threshold:
+                type: number
+                exclusiveMinimum: 0
+                description: rupture force f_c (tension), eq. 4; .inf = unbreakable
+                default: 0.01
+            additionalProperties: false
+            default: {}
+          loading:
+            type: object
+            properties:
+              mode:
+                type: string
+                enum:
+                - tension
+                - compression
+                description: uniaxial tension or compression, sec. 4.3
+                default: tension
+              axis:
+                type: string
+                enum:
+                - x
+                - y
+                description: loading direction
+                default: y
+              grips:
+                type: string
+                enum:
+                - frictionless
+                - clamped
+                description: 'frictionless: grip nodes slide freely across the load,
+                  one node pinned; clamped: grip nodes fixed across the load'
+                default: frictionless
+              max_strain:
+                type: number
+                exclusiveMinimum: 0
+                maximum: 0.5
+                description: imposed strain at the last step
+                default: 0.02
+              steps:
+                type: integer
+                minimum: 1
+                description: number of equal strain steps
+            additionalProperties: false
+            default: {}
+          failure:
+            type: object
+            properties:
+              rule:
+                type: string
+                enum:
+                - all-above
+                - most-critical
+                description: 'all-above: break every element over its threshold; most-critical:
+                  break only the one with the largest f/f_c; either way with relaxation
+                  cycles until none exceeds it, sec. 4.3'
+                default: all-above
+              max_cycles:
+                type: integer
+                minimum: 1
+                description: relaxation cycles allowed in one strain step
+                default: 100000
+              stop_stress_ratio:
+                type: number
+                minimum: 0
+                exclusiveMaximum: 1
+                description: 'stop once elements broke and the stress fell below this
+                  fraction of its peak (0: run every step)'
+                default: 0.01
+            additionalProperties: false
+            default: {}
+          solver:
+            type: object
+            properties:
+              method:
+                type: string
+                enum:
+                - auto
+                - cg
+                - linear
+                - event
+                - dynamic
+                description: 'cg: geometrically exact energy minimisation by nonlinear
+                  conjugate gradient (sec. 4.1); linear: small-displacement sparse
+                  solve; event: exact event-driven failure of linear springs (one
+                  break per event at its exact strain; loading.steps unused, failure.max_cycles
+                  caps the events); dynamic: damped explicit dynamics to rest (FIRE)
+                  on the exact energy; auto: chosen for the scene, reason in the result'
+                default: auto
+              tol:
+                type: number
+                exclusiveMinimum: 0
+                exclusiveMaximum: 1
+                description: 'equilibrium tolerance: largest free-dof force over the
+                  typical element force k a |strain|'
+              accuracy:
+                type: number
+                exclusiveMinimum: 0
+                exclusiveMaximum: 1
+                description: 'auto: relative error in E and sigma_Y the method may
+                  add (model and solver error); auto picks the cheapest method expected
+                  within it (docs/solvers.md). tol is the equilibrium residual'
+                default: 0.01
+              max_iter:
+                type: integer
+                minimum: 1
+                description: iterations allowed to one equilibrium
+                default: 20000
+              preconditioner:
+                type: string
+                enum:
+                - stiffness
+                - none
+                description: 'cg preconditioner: stiffness (factorised small-displacement
+                  stiffness) or none (plain NCG)'
+                default: stiffness
+              time_step:
+                type: number
+                exclusiveMinimum: 0
+                description: 'dynamic: initial time step in units of the critical
+                  step 2/omega_max (unit nodal masses)'
+              damping:
+                type: number
+                exclusiveMinimum: 0
+                exclusiveMaximum: 1
+                description: 'dynamic: FIRE velocity mixing alpha_start'
+            additionalProperties: false
+            default: {}
+        additionalProperties: false
+        description: overrides of the defaults
+      reference:
+        type: object
+        required: &id008
+        - method
+        additionalProperties: false
+        properties: &id009
+          method:
+            type: string
+            enum:
+            - cg
+            - linear
+            - event
+            - dynamic
+            description: 'cg: geometrically exact energy minimisation by nonlinear
+              conjugate gradient (sec. 4.1); linear: small-displacement sparse solve;
+              event: exact event-driven failure of linear springs (one break per event
+              at its exact strain; loading.steps unused, failure.max_cycles caps the
+              events); dynamic: damped explicit dynamics to rest (FIRE) on the exact
+              energy; auto: chosen for the scene, reason in the result'
+          steps: *id004
+          tol: *id005
+          time_step: *id006
+          damping: *id007
+        description: the converged reference run
+      cases:
+        type: array
+        items:
+          type: object
+          required: *id008
+          additionalProperties: false
+          properties: *id009
+        minItems: 1
+        description: method and knobs of each case
+  stability_map:
+    type: boolean
+    default: true
+    description: 'run the stability map (lem.stability): each failure mode, method
+      x parameter -> outcome'
 required:
 - sweeps
 additionalProperties: false

@@ -1,0 +1,195 @@
+"""Speed against accuracy: every method on one chart (issue 4).
+
+The workflow's ``speed_accuracy`` section names sizes, seeds, a base scene, a reference and a
+list of cases (a method and its knobs: ``steps``, ``tol``, ``time_step``, ``damping``). Each case
+runs on each (nx, seed) with its wall time measured; each is compared with the reference run of
+the same sample: relative error in E and sigma_Y, and the crack overlap (Jaccard index of the
+broken sets, |A & B| / |A | B|: 1 = same crack). The reference is the most complete model the
+code has, the geometrically exact energy (eq. 15) at a tight tolerance and a fine strain step,
+so a linear method's error includes the model error of the small-displacement assumption:
+the chart shows what a user gets, not what a method converges to.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import statistics
+import time
+
+import numpy as np
+import xarray as xr
+
+from .scene import scene_from_dict
+from .sweep import _merge
+
+KNOBS = ("steps", "tol", "time_step", "damping")  # case key -> scene section below
+_SECTION = {"steps": "loading", "tol": "solver", "time_step": "solver", "damping": "solver"}
+REFERENCE = "reference"
+
+
+def case_label(case: dict) -> str:
+    """File-name-safe name of a case: the method, then its knobs in KNOBS order."""
+    parts = [case["method"]] + [f"{k}{case[k]:g}" for k in KNOBS if k in case]
+    return "-".join(parts).replace("+", "")
+
+
+def cases(section: dict) -> dict:
+    """label -> case, the reference included (label ``reference``)."""
+    out = {case_label(c): dict(c) for c in section["cases"]}
+    if len(out) != len(section["cases"]):
+        raise ValueError("speed_accuracy.cases: two cases have the same method and knobs")
+    out[REFERENCE] = dict(section["reference"])
+    return out
+
+
+def case_scene(defaults: dict, section: dict, case: dict, nx: int, seed: int):
+    data = _merge(defaults or {}, section.get("scene") or {})
+    data.setdefault("lattice", {}).update(nx=int(nx), ny=int(nx), seed=int(seed))
+    data.setdefault("solver", {})["method"] = case["method"]
+    for key in KNOBS:
+        if key in case:
+            data.setdefault(_SECTION[key], {})[key] = case[key]
+    return scene_from_dict(data)
+
+
+def timed_run(scene, budget_s: float = 3.0, repeats: int = 3):
+    """Run ``scene`` after a warm-up (numba cache load, MKL init, on a 6x6 sample with the same
+    method) and return (dataset, median wall time, all wall times). Short runs are repeated up
+    to ``repeats`` times while the total stays under ``budget_s``: the median resists a noisy,
+    shared machine."""
+    from . import run_scene
+
+    warm = copy.deepcopy(scene.to_dict())
+    warm["lattice"].update(nx=6, ny=6, notch=None)
+    warm["loading"]["steps"] = min(warm["loading"]["steps"], 10)
+    run_scene(scene_from_dict(warm))
+    times = []
+    ds = None
+    start = time.perf_counter()
+    while len(times) < repeats and (not times or time.perf_counter() - start < budget_s):
+        ds = run_scene(scene)
+        times.append(float(ds.attrs["wall_time_s"]))
+    return ds, statistics.median(times), times
+
+
+def crack_overlap(broken_a: np.ndarray, broken_b: np.ndarray) -> float:
+    """Jaccard index of two broken sets (bool per element); 1 when both are empty."""
+    union = np.count_nonzero(broken_a | broken_b)
+    return 1.0 if union == 0 else np.count_nonzero(broken_a & broken_b) / union
+
+
+def collect_speed(section: dict, runs: dict) -> xr.Dataset:
+    """Dataset with dims (case, nx, seed). ``runs`` maps (label, nx, seed) -> run Dataset (the
+    lem.result contract, with ``wall_time_median_s`` in its attrs); the reference's label is
+    ``reference``."""
+    table = cases(section)
+    labels = [k for k in table if k != REFERENCE]
+    nxs, seeds = list(section["nx"]), list(section["seeds"])
+    shape = (len(labels), len(nxs), len(seeds))
+    names = ("wall_time", "young_modulus_error", "failure_stress_error", "crack_overlap",
+             "converged", "iterations", "young_modulus", "failure_stress")
+    arr = {n: np.full(shape, np.nan) for n in names}
+    ref_e = np.full(shape[1:], np.nan)
+    ref_s = np.full(shape[1:], np.nan)
+    ref_t = np.full(shape[1:], np.nan)
+    status = np.empty(shape, dtype=object)
+    for (b, nx), (c, seed) in ((x, y) for x in enumerate(nxs) for y in enumerate(seeds)):
+        ref = runs[(REFERENCE, nx, seed)]
+        ref_e[b, c] = float(ref.young_modulus)
+        ref_s[b, c] = float(ref.failure_stress)
+        ref_t[b, c] = float(ref.attrs["wall_time_median_s"])
+        ref_broken = ref.broken_step.values >= 0
+        for a, label in enumerate(labels):
+            ds = runs[(label, nx, seed)]
+            i = (a, b, c)
+            arr["wall_time"][i] = float(ds.attrs["wall_time_median_s"])
+            arr["converged"][i] = float(ds.attrs["converged"])
+            arr["iterations"][i] = float(ds.iterations.sum())
+            arr["young_modulus"][i] = float(ds.young_modulus)
+            arr["failure_stress"][i] = float(ds.failure_stress)
+            arr["young_modulus_error"][i] = abs(float(ds.young_modulus) / ref_e[b, c] - 1)
+            arr["failure_stress_error"][i] = abs(float(ds.failure_stress) / ref_s[b, c] - 1)
+            arr["crack_overlap"][i] = crack_overlap(ds.broken_step.values >= 0, ref_broken)
+            status[i] = ds.attrs["status"]
+    dims = ("case", "nx", "seed")
+    attrs = {
+        "wall_time": ("s", "wall time of the run (median of repeats, after a warm-up)"),
+        "young_modulus_error": ("1", "|E / E_reference - 1|"),
+        "failure_stress_error": ("1", "|sigma_Y / sigma_Y,reference - 1|"),
+        "crack_overlap": ("1", "Jaccard index of the broken sets, case vs reference"),
+        "converged": ("1", "1 if every equilibrium of the run converged"),
+        "iterations": ("1", "solver iterations, whole run"),
+        "young_modulus": ("force / length (2D stress, unit thickness)", "Young modulus"),
+        "failure_stress": ("force / length (2D stress, unit thickness)",
+                           "failure stress sigma_Y"),
+    }
+    out = xr.Dataset(coords={"case": labels, "nx": np.asarray(nxs, dtype=np.int64),
+                             "seed": np.asarray(seeds, dtype=np.int64)})
+    for n in names:
+        units, long = attrs[n]
+        data = arr[n].astype(np.int64) if n in ("converged", "iterations") else arr[n]
+        out[n] = (dims, data, {"units": units, "long_name": long})
+    out["status"] = (dims, status.astype(str), {"units": "1", "long_name": "run status"})
+    out["method"] = ("case", [table[k]["method"] for k in labels],
+                     {"units": "1", "long_name": "solver.method"})
+    for key in KNOBS:
+        out[key] = ("case", [float(table[k].get(key, np.nan)) for k in labels],
+                    {"units": "1", "long_name": f"knob {key} (NaN: the scene's value)"})
+    unit = "force / length (2D stress, unit thickness)"
+    out["reference_young_modulus"] = (("nx", "seed"), ref_e,
+                                      {"units": unit, "long_name": "reference E"})
+    out["reference_failure_stress"] = (("nx", "seed"), ref_s,
+                                       {"units": unit, "long_name": "reference sigma_Y"})
+    out["reference_wall_time"] = (("nx", "seed"), ref_t,
+                                  {"units": "s", "long_name": "wall time of the reference"})
+    out["nx"].attrs = {"units": "1", "long_name": "nodes per row N_x (= N_y)"}
+    out["seed"].attrs = {"units": "1", "long_name": "random seed of the sample"}
+    out.attrs = {"title": "lem speed against accuracy (issue 4)",
+                 "speed_accuracy_config": json.dumps(section),
+                 "reference": json.dumps(section["reference"])}
+    return out
+
+
+ERRORS = ("young_modulus_error", "failure_stress_error", "crack_mismatch")
+
+
+def summary(ds: xr.Dataset, nx: int) -> xr.Dataset:
+    """Median over seeds at one size: wall time and the three errors (crack as 1 - overlap).
+    A case with an unconverged seed gets an infinite error: it did not deliver."""
+    sub = ds.sel(nx=nx)
+    bad = (sub.converged == 0).any("seed")
+    out = xr.Dataset({
+        "wall_time": sub.wall_time.median("seed"),
+        "young_modulus_error": sub.young_modulus_error.median("seed"),
+        "failure_stress_error": sub.failure_stress_error.median("seed"),
+        "crack_mismatch": (1 - sub.crack_overlap).median("seed"),
+    })
+    for n in ERRORS:
+        out[n] = out[n].where(~bad, np.inf)
+    out["method"] = sub.method
+    return out
+
+
+def pareto_front(ds: xr.Dataset, nx: int, error: str) -> list[str]:
+    """Cases no other case beats in both wall time and ``error`` (at size nx), fastest first."""
+    s = summary(ds, nx)
+    t, e = s.wall_time.values, s[error].values
+    front = [i for i in range(t.size) if np.isfinite(e[i]) and not any(
+        (t[j] <= t[i] and e[j] <= e[i]) and (t[j] < t[i] or e[j] < e[i]) for j in range(t.size))]
+    return [str(s.case.values[i]) for i in sorted(front, key=lambda i: t[i])]
+
+
+def front_table(ds: xr.Dataset) -> str:
+    """Markdown: the Pareto front of each error at the largest size, with its numbers."""
+    nx = int(ds.nx.max())
+    s = summary(ds, nx)
+    lines = [f"Pareto front at N_x = {nx} (median over {ds.sizes['seed']} seeds; reference "
+             f"{ds.attrs['reference']}, median {float(ds.reference_wall_time.sel(nx=nx).median()):.3g} s)",
+             "", "| error | front (fastest first): case, wall time, error |", "|---|---|"]
+    for err in ERRORS:
+        front = pareto_front(ds, nx, err)
+        cells = ", ".join(f"`{c}` {float(s.wall_time.sel(case=c)):.3g} s "
+                          f"{float(s[err].sel(case=c)):.2g}" for c in front)
+        lines.append(f"| {err} | {cells} |")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,133 @@
+"""Stability map: where each method fails, and how (issue 4).
+
+Each failure mode is a small scene family with one parameter pushed towards where methods
+break; each (mode, value, method) cell runs and is classified against the right answer of that
+cell (a reference run with the method that is exact there):
+
+* ``right``: converged, within the mode's tolerance of the reference;
+* ``noted``: converged but off the reference, with a note in the result saying why;
+* ``failed``: stopped with converged = 0 and a status message (NaN scalars);
+* ``unchecked``: converged where no reference could (the exact model at the percolation
+  threshold);
+* ``wrong``: converged, off the reference and silent: the outcome that must not exist.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from .scene import load_scene
+
+OUTCOMES = ("right", "noted", "failed", "unchecked", "wrong")
+METHODS = ("linear", "event", "cg", "dynamic")
+
+_ELASTIC = ["element.threshold=.inf", "loading.steps=2", "loading.max_strain=0.002",
+            "solver.max_iter=20000"]
+_FRACTURE = ["lattice.nx=16", "lattice.ny=16", "lattice.alpha=0.3", "loading.max_strain=0.03",
+             "failure.rule=most-critical", "solver.max_iter=200000"]
+_COLUMN = ["lattice.nx=6", "lattice.ny=60", "loading.mode=compression", "loading.grips=clamped",
+           "element.threshold=.inf", "solver.max_iter=20000"]
+
+# mode -> parameter, values, scene overrides for a value, measured quantity, relative
+# tolerance, methods, and the reference: a method exact for the cell's question, per model
+# (linear-model methods against ``reference``, exact-model ones against ``exact_reference``
+# when given: near rigidity percolation the two models differ by more than any tolerance,
+# docs/solvers.md).
+MODES = {
+    "percolation": dict(
+        parameter="lattice.beta", values=(0.2, 0.3, 0.34, 0.4),
+        base=lambda v: ["lattice.nx=30", "lattice.ny=30", *_ELASTIC],
+        quantity="young_modulus", tol=1e-2, methods=METHODS,
+        reference=["solver.method=linear"],
+        exact_reference=["solver.method=cg", "solver.tol=1e-10", "solver.max_iter=50000"]),
+    "strain_step": dict(
+        parameter="loading.steps", values=(2, 5, 20, 100, 1000), base=lambda v: list(_FRACTURE),
+        quantity="failure_stress", tol=5e-2, methods=METHODS,
+        reference=["solver.method=event"]),
+    "time_step": dict(
+        parameter="solver.time_step", values=(0.5, 1.0, 2.0, 5.0, 20.0),
+        base=lambda v: ["lattice.nx=16", "lattice.ny=16", "lattice.alpha=0.3", *_ELASTIC],
+        quantity="young_modulus", tol=1e-2, methods=("dynamic",),
+        reference=["solver.method=linear"]),
+    "disorder": dict(
+        parameter="lattice.alpha", values=(0.3, 0.45, 0.5),
+        base=lambda v: ["lattice.nx=16", "lattice.ny=16", "lattice.seed=2",
+                        "element.threshold=.inf", "loading.steps=2", "loading.max_strain=1e-4",
+                        "solver.max_iter=200000"],
+        quantity="young_modulus", tol=1e-3, methods=METHODS,
+        reference=["solver.method=linear"]),
+    "compression": dict(
+        parameter="loading.max_strain", values=(0.01, 0.03, 0.045),
+        base=lambda v: [*_COLUMN, f"loading.steps={int(round(v * 1000))}"],
+        quantity="final_stress", tol=5e-2, methods=METHODS,
+        reference=["solver.method=cg"]),
+}
+EXACT = ("cg", "dynamic")  # methods on the geometrically exact energy (eq. 15)
+
+
+def _value(ds: xr.Dataset, quantity: str) -> float:
+    if quantity == "final_stress":
+        return float(ds.stress[-1]) if ds.attrs["converged"] else np.nan
+    return float(ds[quantity])
+
+
+def classify(ds: xr.Dataset, reference: float, quantity: str, tol: float) -> str:
+    if not ds.attrs["converged"]:
+        return "failed" if ds.attrs["status"] else "wrong"
+    if not np.isfinite(reference):
+        return "unchecked"
+    value = _value(ds, quantity)
+    close = np.isclose(value, reference, rtol=tol, atol=1e-9 * max(1.0, abs(reference)))
+    if close:
+        return "right"
+    return "noted" if ds.attrs.get("notes") else "wrong"
+
+
+def run_mode(mode: str) -> xr.Dataset:
+    """Every cell of one mode: outcome, value, reference, status and notes."""
+    from . import run_scene
+
+    m = MODES[mode]
+    methods, values, quantity = m["methods"], m["values"], m["quantity"]
+    shape = (len(methods), len(values))
+    outcome = np.empty(shape, dtype=object)
+    status = np.empty(shape, dtype=object)
+    notes = np.empty(shape, dtype=object)
+    value = np.full(shape, np.nan)
+    reference = np.full(shape, np.nan)
+    wall = np.full(shape, np.nan)
+    for b, v in enumerate(values):
+        over = [*m["base"](v), f"{m['parameter']}={v}"]
+        refs = {}
+        for kind in ("reference", "exact_reference"):
+            if kind in m:
+                ref = run_scene(load_scene(None, [*over, *m[kind]]))
+                # a reference that cannot converge leaves its cells unchecked, never guessed
+                refs[kind] = _value(ref, quantity) if ref.attrs["converged"] else np.nan
+        for a, method in enumerate(methods):
+            ds = run_scene(load_scene(None, [*over, f"solver.method={method}"]))
+            kind = "exact_reference" if method in EXACT and "exact_reference" in m \
+                else "reference"
+            reference[a, b] = refs[kind]
+            outcome[a, b] = classify(ds, reference[a, b], quantity, m["tol"])
+            value[a, b] = _value(ds, quantity)
+            status[a, b] = ds.attrs["status"]
+            notes[a, b] = ds.attrs["notes"]
+            wall[a, b] = ds.attrs["wall_time_s"]
+    dims = ("solver", "value")
+    out = xr.Dataset(coords={"solver": list(methods), "value": np.asarray(values, float)})
+    out["outcome"] = (dims, outcome.astype(str), {
+        "units": "1", "long_name": "right | noted | failed | wrong (lem.stability)"})
+    out["measured"] = (dims, value, {"units": "as the quantity", "long_name": quantity})
+    out["reference"] = (dims, reference, {"units": "as the quantity",
+                                          "long_name": f"{quantity} of the cell's reference"})
+    out["status"] = (dims, status.astype(str), {"units": "1", "long_name": "run status"})
+    out["notes"] = (dims, notes.astype(str), {"units": "1", "long_name": "run notes"})
+    out["wall_time"] = (dims, wall, {"units": "s", "long_name": "wall time of the run"})
+    out["value"].attrs = {"units": "1", "long_name": m["parameter"]}
+    out.attrs = {"mode": mode, "parameter": m["parameter"], "quantity": quantity,
+                 "reference": " ".join(m["reference"]),
+                 "exact_reference": " ".join(m.get("exact_reference", m["reference"])),
+                 "tolerance": m["tol"]}
+    return out

@@ -1,0 +1,84 @@
+# Speed against accuracy (issue 4): every case of config["speed_accuracy"] on every (nx, seed),
+# timed, then compared with the reference run of the same sample.
+
+import lem.speed
+
+SPEED = config.get("speed_accuracy")
+SPEED_CASES = lem.speed.cases(SPEED) if SPEED else {}
+
+
+wildcard_constraints:
+    case="[A-Za-z0-9_.-]+",
+
+
+def speed_path(case, nx, seed):
+    return f"results/runs/speed_accuracy/{case}/nx~{nx}/seed~{seed}.nc"
+
+
+def speed_runs(wildcards):
+    return [speed_path(c, nx, s) for c in SPEED_CASES for nx in SPEED["nx"]
+            for s in SPEED["seeds"]]
+
+
+def speed_scene(wildcards):
+    case = SPEED_CASES[wildcards.case]
+    return lem.speed.case_scene(config.get("defaults") or {}, SPEED, case, int(wildcards.nx),
+                                int(wildcards.seed)).to_dict()
+
+
+rule speed_point:
+    """One case on one sample, timed. threads: 2 keeps any other job off the machine while it
+    runs, so that the wall times are not a neighbour's."""
+    output:
+        "results/runs/speed_accuracy/{case}/nx~{nx}/seed~{seed}.nc",
+    log:
+        "logs/speed_point/{case}/nx~{nx}/seed~{seed}.log",
+    params:
+        scene=speed_scene,
+        repeats=lambda w: 1 if w.case == lem.speed.REFERENCE else 3,
+    threads: workflow.cores
+    resources:
+        mem_mb=point_mem_mb,
+        runtime=lambda w: 10 + int(2e-5 * speed_scene(w)["loading"]["steps"] * int(w.nx) ** 2),
+    conda:
+        "../envs/lem.yaml"
+    script:
+        "../scripts/speed_point.py"
+
+
+rule collect_speed:
+    """Every case and the reference -> results/speed_accuracy.nc, and the Pareto fronts."""
+    input:
+        speed_runs,
+    output:
+        dataset="results/speed_accuracy.nc",
+        table="results/speed_accuracy.md",
+    log:
+        "logs/collect_speed.log",
+    params:
+        section=SPEED,
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    conda:
+        "../envs/lem.yaml"
+    script:
+        "../scripts/collect_speed.py"
+
+
+rule plot_speed:
+    """Log-log wall time against error, one curve per method and size."""
+    input:
+        "results/speed_accuracy.nc",
+    output:
+        png="results/figures/speed_accuracy.png",
+        pdf="results/figures/speed_accuracy.pdf",
+    log:
+        "logs/plot_speed.log",
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    conda:
+        "../envs/lem.yaml"
+    script:
+        "../scripts/plot_speed.py"

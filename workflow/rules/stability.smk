@@ -1,0 +1,43 @@
+# Stability map (issue 4): every failure mode of lem.stability, one job each, then the map.
+
+import lem.stability
+
+STABILITY_MODES = list(lem.stability.MODES)
+
+
+wildcard_constraints:
+    mode="|".join(STABILITY_MODES),
+
+
+rule stability_mode:
+    """All cells (method x parameter value) of one failure mode, classified."""
+    output:
+        "results/runs/stability/{mode}.nc",
+    log:
+        "logs/stability_mode/{mode}.log",
+    threads: 1
+    resources:
+        mem_mb=600,
+        runtime=30,
+    conda:
+        "../envs/lem.yaml"
+    script:
+        "../scripts/stability_mode.py"
+
+
+rule stability_map:
+    """The map: one panel per mode, methods x values coloured by outcome."""
+    input:
+        expand("results/runs/stability/{mode}.nc", mode=STABILITY_MODES),
+    output:
+        png="results/figures/stability_map.png",
+        pdf="results/figures/stability_map.pdf",
+    log:
+        "logs/stability_map.log",
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    conda:
+        "../envs/lem.yaml"
+    script:
+        "../scripts/plot_stability.py"

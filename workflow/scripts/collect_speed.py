@@ -1,0 +1,30 @@
+"""Collect the speed_accuracy runs.
+
+Inputs: every case's run and the reference's, in lem.speed order (speed.smk). Outputs:
+``dataset`` (results/speed_accuracy.nc), ``table`` (the Pareto fronts, markdown).
+Params: ``section`` (config["speed_accuracy"]).
+"""
+
+import xarray as xr
+
+from lem.result import write_atomic
+from lem.speed import cases, collect_speed, front_table
+
+
+def main(smk):
+    section = dict(smk.params.section)
+    keys = [(c, nx, s) for c in cases(section) for nx in section["nx"] for s in section["seeds"]]
+    runs = {}
+    for key, path in zip(keys, smk.input):
+        with xr.open_dataset(path) as ds:
+            runs[key] = ds.load()
+    out = collect_speed(section, runs)
+    write_atomic(out, smk.output.dataset)
+    table = front_table(out)
+    with open(smk.output.table, "w") as f:
+        f.write(table)
+    with open(smk.log[0], "w") as log:
+        log.write(table)
+
+
+main(snakemake)  # noqa: F821

@@ -1,0 +1,15 @@
+"""Plot the stability map from the per-mode datasets (lem.plotting.plot_stability_map)."""
+
+import xarray as xr
+
+from lem.plotting import plot_stability_map
+
+
+def main(smk):
+    modes = [xr.open_dataset(p).load() for p in smk.input]
+    plot_stability_map(modes, smk.output.png, smk.output.pdf)
+    wrong = sum(int((m.outcome == "wrong").sum()) for m in modes)
+    open(smk.log[0], "w").write(f"{wrong} wrong cells\n")
+
+
+main(snakemake)  # noqa: F821
