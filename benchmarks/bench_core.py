@@ -1,5 +1,6 @@
-"""Core benchmarks (issue 2): kernel throughput against memory bandwidth, the linear path on a
-~1M-element lattice, NCG against LAMMPS ``minimize cg``, first-call compile time.
+"""Core benchmarks (issues 2, 4): kernel throughput against memory bandwidth, the linear path on
+a ~1M-element lattice, NCG against LAMMPS ``minimize cg``, first-call compile time, and the cost
+of one equilibrium against N for every method with its fitted scaling exponent.
 
     python benchmarks/bench_core.py [--quick] [--out docs/benchmarks.md]
 
@@ -27,7 +28,7 @@ from lem import load_scene, simulate
 from lem.lattice import build_lattice
 from lem.loading import make_grips
 from lem.model import SpringModel
-from lem.solvers import Constraints, StiffnessCache, solve_cg
+from lem.solvers import Constraints, StiffnessCache, solve_cg, solve_dynamic, solve_linear
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -188,6 +189,57 @@ def lammps_cg(n, strain, ftol):
     return float(wall), int(float(steps)), float(fnorm)
 
 
+def one_equilibrium(method, n, strain, tol, repeats):
+    """Wall time (median) of one equilibrium from rest at ``strain``, everything included
+    (matrix assembly and factorisation where the method uses them); returns (t, iterations)."""
+    model, constraints, u0 = cg_state(n, strain)
+    if method == "linear":
+        model = spring_model(n, linear=True)
+    force_scale = strain
+    times, eq = [], None
+    for _ in range(repeats):
+        t = time.perf_counter()
+        cache = StiffnessCache(model, constraints)
+        if method == "linear":
+            eq = solve_linear(model, constraints, u0, cache, tol, force_scale, 10000)
+        elif method == "cg":
+            eq = solve_cg(model, constraints, u0, cache, tol, force_scale, 200000)
+        elif method == "cg, plain":
+            eq = solve_cg(model, constraints, u0, None, tol, force_scale, 200000)
+        else:
+            eq = solve_dynamic(model, constraints, u0, cache, tol, force_scale, 2000000, 0.5,
+                               0.1, 1.0)
+        times.append(time.perf_counter() - t)
+    assert eq.converged, eq.message
+    return statistics.median(times), eq.iterations
+
+
+SCALING = {"linear": (32, 64, 128, 256, 512), "cg": (32, 64, 128, 256, 512),
+           "cg, plain": (32, 64, 128, 256), "dynamic": (32, 64, 128)}
+
+
+def scaling_table(quick, repeats):
+    """One equilibrium (regular lattice, strain 1e-3, tol 1e-6) against the number of free
+    dofs, each method side by side; exponent p of t ~ n_dofs^p fitted by least squares."""
+    rows = ["| method | " + " | ".join(f"{n}x{n}" for n in SCALING["linear"]) +
+            " | fitted exponent p (t ~ n^p) |", "|---" * (len(SCALING["linear"]) + 2) + "|"]
+    for method, sizes in SCALING.items():
+        sizes = [n for n in sizes if not quick or n <= 64]
+        cells, dofs, times = [], [], []
+        for n in SCALING["linear"]:
+            if n not in sizes:
+                cells.append("")
+                continue
+            t, its = one_equilibrium(method, n, 1e-3, 1e-6, repeats if n <= 64 else 1)
+            cells.append(f"{t:.3g} s ({its} it)")
+            dofs.append(2 * n * n)
+            times.append(t)
+            print(method, n, cells[-1], flush=True)
+        p = np.polyfit(np.log(dofs), np.log(times), 1)[0] if len(dofs) > 1 else float("nan")
+        rows.append(f"| {method} | " + " | ".join(cells) + f" | {p:.2f} |")
+    return rows
+
+
 def compile_time():
     """First call of the kernels in a fresh process with an empty numba cache, then cached."""
     code = textwrap.dedent("""
@@ -253,7 +305,11 @@ def main():
     head = (f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python "
             f"{platform.python_version()}; medians of {reps} runs; "
             f"`python benchmarks/bench_core.py{' --quick' if args.quick else ''}`.")
-    text = head + "\n\n" + "\n".join(table) + "\n"
+    scaling = scaling_table(args.quick, reps)
+    text = (head + "\n\n" + "\n".join(table) + "\n\nOne equilibrium from rest (regular "
+            "lattice, frictionless grips, strain 1e-3, residual tol 1e-6), everything included "
+            "(assembly, factorisation); medians of " + str(reps) + " runs up to 64x64, one "
+            "run above:\n\n" + "\n".join(scaling) + "\n")
     print(text)
     if args.out:
         Path(args.out).write_text(text)

@@ -1,5 +1,6 @@
 # Helpers shared by the rules: sweep names, point paths, resolved scenes.
 
+import lem.speed
 import lem.sweep
 
 SWEEPS = list(config["sweeps"])
@@ -51,3 +52,28 @@ def point_runtime(wildcards):
     nx = int(wildcards.nx)
     steps = point_scene(wildcards)["loading"]["steps"]
     return 5 + int(1e-7 * steps * nx * nx)
+
+
+# The speed_accuracy chart (speed.smk): cases, their run files and resolved scenes.
+
+SPEED = config.get("speed_accuracy")
+SPEED_CASES = lem.speed.cases(SPEED) if SPEED else {}
+
+
+wildcard_constraints:
+    case="[A-Za-z0-9_.-]+",
+
+
+def speed_path(case, nx, seed):
+    return f"results/runs/speed_accuracy/{case}/nx~{nx}/seed~{seed}.nc"
+
+
+def speed_runs(wildcards):
+    return [speed_path(c, nx, s) for c in SPEED_CASES for nx in SPEED["nx"]
+            for s in SPEED["seeds"]]
+
+
+def speed_scene(wildcards):
+    case = SPEED_CASES[wildcards.case]
+    return lem.speed.case_scene(config.get("defaults") or {}, SPEED, case, int(wildcards.nx),
+                                int(wildcards.seed)).to_dict()

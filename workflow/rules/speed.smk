@@ -1,31 +1,6 @@
 # Speed against accuracy (issue 4): every case of config["speed_accuracy"] on every (nx, seed),
 # timed, then compared with the reference run of the same sample.
 
-import lem.speed
-
-SPEED = config.get("speed_accuracy")
-SPEED_CASES = lem.speed.cases(SPEED) if SPEED else {}
-
-
-wildcard_constraints:
-    case="[A-Za-z0-9_.-]+",
-
-
-def speed_path(case, nx, seed):
-    return f"results/runs/speed_accuracy/{case}/nx~{nx}/seed~{seed}.nc"
-
-
-def speed_runs(wildcards):
-    return [speed_path(c, nx, s) for c in SPEED_CASES for nx in SPEED["nx"]
-            for s in SPEED["seeds"]]
-
-
-def speed_scene(wildcards):
-    case = SPEED_CASES[wildcards.case]
-    return lem.speed.case_scene(config.get("defaults") or {}, SPEED, case, int(wildcards.nx),
-                                int(wildcards.seed)).to_dict()
-
-
 rule speed_point:
     """One case on one sample, timed. threads: 2 keeps any other job off the machine while it
     runs, so that the wall times are not a neighbour's."""
@@ -36,7 +11,7 @@ rule speed_point:
     params:
         scene=speed_scene,
         repeats=lambda w: 1 if w.case == lem.speed.REFERENCE else 3,
-    threads: workflow.cores
+    threads: 2
     resources:
         mem_mb=point_mem_mb,
         runtime=lambda w: 10 + int(2e-5 * speed_scene(w)["loading"]["steps"] * int(w.nx) ** 2),
