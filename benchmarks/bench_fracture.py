@@ -15,19 +15,25 @@ from lem.measure import measure
 
 METHODS = {
     "linear, 200 strain steps, all-above": ["solver.method=linear", "loading.steps=200"],
-    "event-driven (exact)": ["solver.method=event"],
+    "event": ["solver.method=event"],
 }
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[256, 512])
+    ap.add_argument("--methods", nargs="+", default=list(METHODS), choices=list(METHODS),
+                    help="which methods (default: all)")
+    ap.add_argument("--event-max", type=int, default=256,
+                    help="largest size the event method runs at (its cost grows fastest)")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
     rows = ["| lattice | elements | method | wall time | sigma_Y | failure strain | broken | "
             "solver iterations | factorisations | status |", "|---|---|---|---|---|---|---|---|---|---|"]
     for n in args.sizes:
         for label, extra in METHODS.items():
+            if label not in args.methods or (label.startswith("event") and n > args.event_max):
+                continue
             scene = load_scene(None, [f"lattice.nx={n}", f"lattice.ny={n}", "lattice.alpha=0.3",
                                       "loading.max_strain=0.02", *extra])
             t = time.perf_counter()
