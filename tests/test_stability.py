@@ -89,6 +89,10 @@ def test_tangent_matrix_is_the_hessian_of_the_exact_energy():
         model.energy_gradient(u - e.reshape(-1, 2), g2)
         fd[:, dof] = (g1 - g2).reshape(-1) / (2 * h)
     assert np.max(np.abs(H - fd)) < 1e-6 * np.abs(H).max()
+    # the linear model's tangent is its small-displacement stiffness, whatever u
+    lin = SpringModel(lat, model.stiffness, model.threshold, linear=True)
+    K, _ = lin.stiffness_matrix(free_index, np.zeros(model.n_dofs))
+    assert np.allclose(lin.tangent_matrix(u, free_index).toarray(), K.toarray())
 
 
 COLUMN = ["lattice.nx=6", "lattice.ny=60", "loading.mode=compression", "loading.grips=clamped",

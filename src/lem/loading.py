@@ -162,15 +162,18 @@ def reaction(grad: np.ndarray, grips: Grips) -> float:
     return float(grad[grips.loaded_grip, grips.load_axis].sum())
 
 
-def critical_slots(model: SpringModel, u: np.ndarray, rule: str) -> np.ndarray:
-    """Slots to break now: all with ``f > f_c`` or only the one with the largest ``f / f_c``."""
+def critical_slots(model: SpringModel, u: np.ndarray, rule: str) -> tuple[np.ndarray, float]:
+    """Slots to break now (all with ``f > f_c``, or only the one with the largest ``f / f_c``)
+    and that largest ``f / f_c`` over the intact elements."""
     ratio = model.forces(u) / model.threshold
     ratio[~model.intact()] = -np.inf
     flat = ratio.reshape(-1)
+    best = int(np.argmax(flat))
     if rule == "most-critical":
-        best = int(np.argmax(flat))
-        return np.array([best]) if flat[best] > 1.0 else np.empty(0, dtype=np.int64)
-    return np.flatnonzero(flat > 1.0)
+        slots = np.array([best]) if flat[best] > 1.0 else np.empty(0, dtype=np.int64)
+    else:
+        slots = np.flatnonzero(flat > 1.0)
+    return slots, float(flat[best])
 
 
 def stabilise(model: SpringModel, grips: Grips, u: np.ndarray, scale: float) -> Constraints:
@@ -252,9 +255,10 @@ def _rigid_rows(members, fixed_nodes, pos):
     return np.vstack([rx, ry])
 
 
-# Under strain stepping an element is found past its threshold, by f / f_c - 1 <= the step's
-# strain increment over the break strain (linear springs); above 1 % it is a note on the run.
-OVERSHOOT_NOTE = 0.01
+# Relative errors above 1 % that a run can measure on itself become notes: the strain-step
+# overshoot (f / f_c - 1 <= the step's strain increment over the break strain, linear springs)
+# and the curvature of the exact model's stress-strain line at the first step.
+NOTE_THRESHOLD = 0.01
 ROUNDOFF_FLOOR = 64 * np.finfo(float).eps
 INSTABILITY_TOL = 1e-9  # eigenvalues below -1e-9 mean(diag) count as negative curvature
 ESCAPES = 4  # perturb-and-reminimise attempts before an unstable equilibrium is reported
@@ -330,20 +334,21 @@ def simulate(scene: Scene, progress=None) -> Run:
     steps = scene.loading.steps
     buckled = False
     overshoot = 0.0
-    floor_noted = []
+    floor_noted = False
     # buckling exists only in the exact model, and under compression (docs/solvers.md)
     check_stability = not model.linear and scene.loading.mode == "compression"
 
     def equilibrium(constraints, u, cache, force_scale):
         # the exact energy's forces carry a round-off of ~eps k a per element, a residual
         # floor of ~ROUNDOFF_FLOOR / |strain| that no iteration goes below (derivations.md)
+        nonlocal floor_noted
         tol = scene.solver.tol
         if not model.linear:
             floor = ROUNDOFF_FLOOR * unit_scale / force_scale
             if floor > tol:
                 tol = floor
                 if not floor_noted:
-                    floor_noted.append(True)
+                    floor_noted = True
                     notes.append(f"solver.tol {scene.solver.tol:g} is below the round-off "
                                  f"floor of the exact energy at strain {constraints.scale:.3g} "
                                  f"({floor:.2g} = 64 eps / |strain|): such equilibria "
@@ -390,13 +395,11 @@ def simulate(scene: Scene, progress=None) -> Run:
                 elastic = reaction(eq.grad, grips) / grips.width
                 if u_elastic is None:
                     u_elastic = u.copy()
-            slots = critical_slots(model, u, scene.failure.rule)
+            slots, largest = critical_slots(model, u, scene.failure.rule)
             if slots.size == 0:
                 break
             if cycles == 0:  # how far past the threshold the step went before it looked
-                over = float(np.max(model.forces(u)[model.intact()]
-                                    / model.threshold[model.intact()])) - 1.0
-                overshoot = max(overshoot, over)
+                overshoot = max(overshoot, largest - 1.0)
             if cycles >= scene.failure.max_cycles:
                 ok = False
                 status = (f"step {step}: still elements over threshold after "
@@ -436,17 +439,18 @@ def simulate(scene: Scene, progress=None) -> Run:
         # E is the secant at the first step; the second step's secant shows how far the
         # exact model has already curved away from the initial slope (measure.py)
         s1, s2 = secant[0] / hist.strain[1], secant[1] / hist.strain[2]
-        if abs(s2 / s1 - 1) > OVERSHOOT_NOTE:
+        if abs(s2 / s1 - 1) > NOTE_THRESHOLD:
             notes.append(f"E is the secant at strain {hist.strain[1]:.3g}, where the exact model "
                          f"is already nonlinear: the next step's secant differs by "
                          f"{s2 / s1 - 1:+.2%}; a smaller first step (more loading.steps) "
                          "brings E closer to the initial slope")
-    if overshoot > OVERSHOOT_NOTE:
+    if overshoot > NOTE_THRESHOLD:
+        enough = int(np.ceil(steps * overshoot / NOTE_THRESHOLD))
         notes.append(
             f"strain steps too large: elements were found at up to {1 + overshoot:.4g} times "
             f"their threshold, so failure strains and sigma_Y carry errors up to about "
-            f"{overshoot:.2%}; use loading.steps >= {int(np.ceil(steps * overshoot / OVERSHOOT_NOTE))}"
-            " or solver.method: event (exact, most-critical rule)")
+            f"{overshoot:.2%}; use loading.steps >= {enough} or solver.method: event (exact, "
+            "most-critical rule)")
     return Run(scene, lattice, model, grips, hist, broken_step, u, u_elastic, method, reason,
                status, factorisations + cache.factorisations, time.perf_counter() - start,
                notes, overshoot)

@@ -184,8 +184,9 @@ def front_table(ds: xr.Dataset) -> str:
     """Markdown: the Pareto front of each error at the largest size, with its numbers."""
     nx = int(ds.nx.max())
     s = summary(ds, nx)
+    t_ref = float(ds.reference_wall_time.sel(nx=nx).median())
     lines = [f"Pareto front at N_x = {nx} (median over {ds.sizes['seed']} seeds; reference "
-             f"{ds.attrs['reference']}, median {float(ds.reference_wall_time.sel(nx=nx).median()):.3g} s)",
+             f"{ds.attrs['reference']}, median {t_ref:.3g} s)",
              "", "| error | front (fastest first): case, wall time, error |", "|---|---|"]
     for err in ERRORS:
         front = pareto_front(ds, nx, err)

@@ -85,8 +85,8 @@ def speed_schema(scene: dict) -> dict:
         p.pop("default", None)
     return {
         "type": ["object", "null"], "additionalProperties": False,
-        "description": "null: no chart; else the speed against accuracy chart: each case on each (nx, seed), timed "
-                       "and compared with the reference run (lem.speed)",
+        "description": "null: no chart; else the speed against accuracy chart: each case on "
+                       "each (nx, seed), timed and compared with the reference run (lem.speed)",
         "required": ["nx", "seeds", "reference", "cases"],
         "properties": {
             "nx": {"type": "array", "items": {"type": "integer", "minimum": 4}, "minItems": 1,
