@@ -99,14 +99,16 @@ def run_mode(mode: str) -> xr.Dataset:
     wall = np.full(shape, np.nan)
     for b, v in enumerate(values):
         over = [*m["base"](v), f"{m['parameter']}={v}"]
-        refs = {}
+        refs, runs = {}, {}
         for kind in ("reference", "exact_reference"):
             if kind in m:
                 ref = run_scene(load_scene(None, [*over, *m[kind]]))
+                runs[tuple(m[kind])] = ref
                 # a reference that cannot converge leaves its cells unchecked, never guessed
                 refs[kind] = _value(ref, quantity) if ref.attrs["converged"] else np.nan
         for a, method in enumerate(methods):
-            ds = run_scene(load_scene(None, [*over, f"solver.method={method}"]))
+            cell = (f"solver.method={method}",)
+            ds = runs.get(cell) or run_scene(load_scene(None, [*over, *cell]))
             kind = "exact_reference" if method in EXACT and "exact_reference" in m \
                 else "reference"
             reference[a, b] = refs[kind]
