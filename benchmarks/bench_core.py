@@ -85,9 +85,9 @@ def linear_path(n, repeats):
     return int(run.lattice.present.sum()), wall, run.history.residual[-1]
 
 
-def cg_state(n, strain):
+def cg_state(n, strain, linear=False):
     """Regular lattice, frictionless grips, top row displaced: the LAMMPS comparison scene."""
-    model = spring_model(n)
+    model = spring_model(n, linear=linear)
     grips = make_grips(model.lattice, "y", "frictionless")
     c = grips.constraints
     constraints = Constraints(c.fixed, c.template, strain)
@@ -192,9 +192,7 @@ def lammps_cg(n, strain, ftol):
 def one_equilibrium(method, n, strain, tol, repeats):
     """Wall time (median) of one equilibrium from rest at ``strain``, everything included
     (matrix assembly and factorisation where the method uses them); returns (t, iterations)."""
-    model, constraints, u0 = cg_state(n, strain)
-    if method == "linear":
-        model = spring_model(n, linear=True)
+    model, constraints, u0 = cg_state(n, strain, linear=(method == "linear"))
     force_scale = strain
     times, eq = [], None
     for _ in range(repeats):

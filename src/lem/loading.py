@@ -11,15 +11,15 @@ imposed strain until no intact element exceeds its threshold.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from .lattice import Lattice, build_lattice, row_and_column
 from .model import SpringModel
 from .scene import Scene
-from .solvers import (Constraints, Equilibrium, StiffnessCache, lowest_mode, negative_curvature,
-                      solve_cg, solve_dynamic, solve_linear)
+from .solvers import (Constraints, StiffnessCache, lowest_mode, negative_curvature, solve_cg,
+                      solve_dynamic, solve_linear)
 
 
 @dataclass(frozen=True)
@@ -290,13 +290,12 @@ def escape_instability(model, constraints, eq, cache, force_scale, equilibrium, 
         start = trials[int(np.argmin(energies))]
         its = eq.iterations
         eq = equilibrium(constraints, start, cache, force_scale)
-        eq = Equilibrium(eq.u, eq.grad, eq.energy, its + eq.iterations, eq.residual,
-                         eq.converged, eq.message)
+        eq = replace(eq, iterations=its + eq.iterations)
         if not eq.converged:
             return eq, escapes + 1
-    return Equilibrium(eq.u, eq.grad, eq.energy, eq.iterations, eq.residual, False,
-                       f"unstable equilibrium: the tangent stiffness has {negative} negative "
-                       f"eigenvalue(s) after {ESCAPES} escapes along the lowest mode"), ESCAPES
+    return replace(eq, converged=False,
+                   message=f"unstable equilibrium: the tangent stiffness has {negative} negative "
+                           f"eigenvalue(s) after {ESCAPES} escapes along the lowest mode"), ESCAPES
 
 
 def simulate(scene: Scene, progress=None) -> Run:

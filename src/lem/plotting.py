@@ -115,11 +115,11 @@ def plot_speed_accuracy(ds, path_png, path_pdf):
               "crack_mismatch": "(c) crack: 1 - overlap with the reference"}
     sizes = [int(n) for n in ds.nx.values]
     markers = dict(zip(sizes, "os^Dv<>"))
+    summaries = {nx: summary(ds, nx) for nx in sizes}
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.6), constrained_layout=True)
     for ax, err in zip(axes, ERRORS):
         top = ERROR_FLOOR
-        for nx in sizes:
-            s = summary(ds, nx)
+        for nx, s in summaries.items():
             for method, color in METHOD_COLORS.items():
                 sel = s.where(s.method == method, drop=True)
                 if sel.sizes["case"] == 0:
@@ -131,14 +131,13 @@ def plot_speed_accuracy(ds, path_png, path_pdf):
                 top = max(top, e[ok].max(initial=ERROR_FLOOR))
                 ax.plot(t[ok], e[ok], marker=markers[nx], color=color, lw=1,
                         label=f"{method}, $N_x$ = {nx}")
-        for nx in sizes:
-            s = summary(ds, nx)
+        for nx, s in summaries.items():
             bad = ~np.isfinite(s[err].values)
             if bad.any():
                 ax.plot(s.wall_time.values[bad], np.full(bad.sum(), 2 * top), "x", color="k",
                         ms=8, label=f"not converged, $N_x$ = {nx}" if err == ERRORS[0] else None)
         nx = max(sizes)
-        s = summary(ds, nx)
+        s = summaries[nx]
         front = pareto_front(ds, nx, err)
         ft = [float(s.wall_time.sel(case=c)) for c in front]
         fe = [max(float(s[err].sel(case=c)), ERROR_FLOOR) for c in front]

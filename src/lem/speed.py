@@ -13,6 +13,7 @@ the chart shows what a user gets, not what a method converges to.
 from __future__ import annotations
 
 import copy
+import itertools
 import json
 import statistics
 import time
@@ -41,6 +42,11 @@ def cases(section: dict) -> dict:
         raise ValueError("speed_accuracy.cases: two cases have the same method and knobs")
     out[REFERENCE] = dict(section["reference"])
     return out
+
+
+def run_keys(section: dict) -> list[tuple[str, int, int]]:
+    """Every (case label, nx, seed) of the chart, reference included, in one fixed order."""
+    return list(itertools.product(cases(section), section["nx"], section["seeds"]))
 
 
 def case_scene(defaults: dict, section: dict, case: dict, nx: int, seed: int):
@@ -94,7 +100,7 @@ def collect_speed(section: dict, runs: dict) -> xr.Dataset:
     ref_s = np.full(shape[1:], np.nan)
     ref_t = np.full(shape[1:], np.nan)
     status = np.empty(shape, dtype=object)
-    for (b, nx), (c, seed) in ((x, y) for x in enumerate(nxs) for y in enumerate(seeds)):
+    for (b, nx), (c, seed) in itertools.product(enumerate(nxs), enumerate(seeds)):
         ref = runs[(REFERENCE, nx, seed)]
         ref_e[b, c] = float(ref.young_modulus)
         ref_s[b, c] = float(ref.failure_stress)

@@ -120,7 +120,7 @@ def run_mode(mode: str) -> xr.Dataset:
     dims = ("solver", "value")
     out = xr.Dataset(coords={"solver": list(methods), "value": np.asarray(values, float)})
     out["outcome"] = (dims, outcome.astype(str), {
-        "units": "1", "long_name": "right | noted | failed | wrong (lem.stability)"})
+        "units": "1", "long_name": " | ".join(OUTCOMES) + " (lem.stability)"})
     out["measured"] = (dims, value, {"units": "as the quantity", "long_name": quantity})
     out["reference"] = (dims, reference, {"units": "as the quantity",
                                           "long_name": f"{quantity} of the cell's reference"})

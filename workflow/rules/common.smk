@@ -69,8 +69,7 @@ def speed_path(case, nx, seed):
 
 
 def speed_runs(wildcards):
-    return [speed_path(c, nx, s) for c in SPEED_CASES for nx in SPEED["nx"]
-            for s in SPEED["seeds"]]
+    return [speed_path(*key) for key in lem.speed.run_keys(SPEED)]
 
 
 def speed_scene(wildcards):

@@ -8,14 +8,13 @@ Params: ``section`` (config["speed_accuracy"]).
 import xarray as xr
 
 from lem.result import write_atomic
-from lem.speed import cases, collect_speed, front_table
+from lem.speed import collect_speed, front_table, run_keys
 
 
 def main(smk):
     section = dict(smk.params.section)
-    keys = [(c, nx, s) for c in cases(section) for nx in section["nx"] for s in section["seeds"]]
     runs = {}
-    for key, path in zip(keys, smk.input):
+    for key, path in zip(run_keys(section), smk.input):
         with xr.open_dataset(path) as ds:
             runs[key] = ds.load()
     out = collect_speed(section, runs)
