@@ -97,6 +97,15 @@ def to_dataset(run: Run) -> xr.Dataset:
     return ds
 
 
+def load_runs(keys, paths) -> dict:
+    """``key -> Dataset`` of run files, read whole and closed (the collect steps)."""
+    runs = {}
+    for key, path in zip(keys, paths):
+        with xr.open_dataset(path) as ds:
+            runs[key] = ds.load()
+    return runs
+
+
 def write_atomic(ds: xr.Dataset, path: str | Path) -> None:
     """Write to a temporary file beside ``path`` and rename: a killed run leaves no partial file."""
     path = Path(path)

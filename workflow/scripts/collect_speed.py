@@ -5,18 +5,13 @@ Inputs: every case's run and the reference's, in lem.speed order (speed.smk). Ou
 Params: ``section`` (config["speed_accuracy"]).
 """
 
-import xarray as xr
-
-from lem.result import write_atomic
+from lem.result import load_runs, write_atomic
 from lem.speed import collect_speed, front_table, run_keys
 
 
 def main(smk):
     section = dict(smk.params.section)
-    runs = {}
-    for key, path in zip(run_keys(section), smk.input):
-        with xr.open_dataset(path) as ds:
-            runs[key] = ds.load()
+    runs = load_runs(run_keys(section), smk.input)
     out = collect_speed(section, runs)
     write_atomic(out, smk.output.dataset)
     table = front_table(out)

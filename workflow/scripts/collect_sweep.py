@@ -4,18 +4,13 @@ Inputs: the run files of every point, in ``lem.sweep.points`` order. Output:
 ``results/{sweep}.nc``. Params: ``sweep`` (that sweep's config), ``defaults`` (the scene).
 """
 
-import xarray as xr
-
-from lem.result import write_atomic
+from lem.result import load_runs, write_atomic
 from lem.sweep import collect, points
 
 
 def main(smk):
     sweep = dict(smk.params.sweep)
-    runs = {}
-    for point, path in zip(points(sweep), smk.input):
-        with xr.open_dataset(path) as ds:
-            runs[point] = ds.load()
+    runs = load_runs(points(sweep), smk.input)
     name = smk.wildcards.sweep
     out = collect(name, sweep, dict(smk.params.defaults), runs)
     write_atomic(out, smk.output[0])
