@@ -107,7 +107,8 @@ def ours_cg(n, strain, tol, precondition, repeats):
         times.append(time.perf_counter() - t)
     assert eq.converged, eq.message
     gfree = eq.grad.reshape(-1)[~constraints.fixed]
-    return statistics.median(times), eq.iterations, float(np.linalg.norm(gfree)), eq
+    return (statistics.median(times), eq.iterations, float(np.abs(gfree).max()),
+            float(np.linalg.norm(gfree)))
 
 
 LAMMPS_SCRIPT = """
@@ -136,7 +137,7 @@ fix t top setforce NULL 0.0 0.0
 fix p pin setforce 0.0 0.0 0.0
 fix e all enforce2d
 min_style cg
-min_modify line quadratic
+min_modify line quadratic norm inf
 thermo_modify norm no
 '''.format(data=data)
 lmp.commands_string(cmds)
@@ -145,7 +146,7 @@ lmp.command(f"minimize 0.0 {ftol} 10000000 100000000")
 wall = time.perf_counter() - t
 its = lmp.extract_global("niter") if hasattr(lmp, "extract_global") else -1
 f = np.array(lmp.numpy.extract_atom("f"))[:, :2]
-print(wall, lmp.get_thermo("step"), float(np.linalg.norm(f)))
+print(wall, lmp.get_thermo("step"), float(np.abs(f).max()), float(np.linalg.norm(f)))
 """
 
 
@@ -185,8 +186,8 @@ def lammps_cg(n, strain, ftol):
         script.write_text(LAMMPS_SCRIPT)
         out = subprocess.run([sys.executable, str(script), str(data), repr(ftol), str(n),
                               str(n)], capture_output=True, text=True, env=env, check=True)
-    wall, steps, fnorm = out.stdout.split()
-    return float(wall), int(float(steps)), float(fnorm)
+    wall, steps, fmax, fnorm = out.stdout.split()
+    return float(wall), int(float(steps)), float(fmax), float(fnorm)
 
 
 def one_equilibrium(method, n, strain, tol, repeats):
@@ -283,18 +284,21 @@ def main():
     n_el, wall, res = linear_path(big, max(2, reps // 2))
     rows.append((f"linear path, {big}x{big} ({n_el:,} elements): build + assemble + factor + "
                  "solve one step", f"{wall:.2f} s (residual {res:.1e})"))
+    # One stopping criterion for both codes: the largest force component on a free dof,
+    # max |f| <= ftol = tol k a strain (lem's residual; LAMMPS: min_modify norm inf)
     strain, tol = 1e-3, 1e-6
-    t_pre, it_pre, fn_pre, _ = ours_cg(cg_n, strain, tol, True, reps)
-    t_plain, it_plain, fn_plain, _ = ours_cg(cg_n, strain, tol, False, max(1, reps // 2))
-    ftol = max(fn_pre, fn_plain)  # LAMMPS must reach what both of ours reached (or tighter)
-    rows.append((f"lem NCG, stiffness-preconditioned, {cg_n}x{cg_n}, ||f||_2 = {fn_pre:.2e}",
+    ftol = tol * 1.0 * 1.0 * strain
+    t_pre, it_pre, fm_pre, fn_pre = ours_cg(cg_n, strain, tol, True, reps)
+    t_plain, it_plain, fm_plain, fn_plain = ours_cg(cg_n, strain, tol, False, max(1, reps // 2))
+    rows.append((f"lem NCG, stiffness-preconditioned, {cg_n}x{cg_n}, stop at max abs(f) <= "
+                 f"{ftol:.0e}: reached {fm_pre:.2e} (2-norm {fn_pre:.2e})",
                  f"{t_pre:.3f} s, {it_pre} iterations"))
-    rows.append((f"lem NCG, plain (as LAMMPS), ||f||_2 = {fn_plain:.2e}",
-                 f"{t_plain:.2f} s, {it_plain} iterations"))
+    rows.append((f"lem NCG, plain (as LAMMPS), same stop: reached {fm_plain:.2e} (2-norm "
+                 f"{fn_plain:.2e})", f"{t_plain:.2f} s, {it_plain} iterations"))
     try:
-        lt, lsteps, lfn = lammps_cg(cg_n, strain, ftol)
-        rows.append((f"LAMMPS minimize cg, same lattice, ftol = {ftol:.2e} (reached "
-                     f"{lfn:.2e})", f"{lt:.2f} s, {lsteps} iterations"))
+        lt, lsteps, lfm, lfn = lammps_cg(cg_n, strain, ftol)
+        rows.append((f"LAMMPS minimize cg (`min_modify norm inf`), same lattice, same stop: "
+                     f"reached {lfm:.2e} (2-norm {lfn:.2e})", f"{lt:.2f} s, {lsteps} iterations"))
         rows.append(("speed-up of lem NCG (preconditioned / plain) over LAMMPS",
                      f"{lt / t_pre:.0f}x / {lt / t_plain:.1f}x"))
     except Exception as exc:  # LAMMPS not installed: say so in the table

@@ -3,6 +3,7 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -149,3 +150,15 @@ def test_json_schema_mirrors_the_scene_table():
     alpha = schema["properties"]["lattice"]["properties"]["alpha"]
     assert alpha["minimum"] == 0 and alpha["maximum"] == 0.5
     assert schema["properties"]["lattice"]["properties"]["beta"]["exclusiveMaximum"] == 1
+
+
+@pytest.mark.parametrize("path", sorted((Path(__file__).parents[1] / "scenes").glob("*.yaml")),
+                         ids=lambda p: p.name)
+def test_shipped_scenes_run_clean(path, tmp_path):
+    """A newcomer's first runs: every shipped scene runs to its end without a warning or a
+    note (a note means the scene asks for less accuracy than its own run says it needs)."""
+    out = subprocess.run([sys.executable, "-m", "lem.cli", "run", str(path), "-o",
+                          str(tmp_path / "r.nc")], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert "note:" not in out.stderr and "warning" not in out.stderr, out.stderr
+    assert xr.open_dataset(tmp_path / "r.nc").attrs["notes"] == ""

@@ -70,3 +70,37 @@ def test_compression_gives_the_same_small_strain_modulus(scene):
     c = elastic(scene, 30, "cg", "loading.mode=compression")
     assert float(c.young_modulus) == pytest.approx(float(t.young_modulus), rel=1e-5)
     assert float(c.failure_stress) < 0 < float(t.failure_stress)
+
+
+def test_poisson_fit_uses_only_nodes_that_carry_load(scene):
+    """Near rigidity percolation many nodes carry nothing: dangling ones are held where they
+    are (u = 0) and floppy pieces sit anywhere. ν is the homogeneous strain fitted over the
+    nodes that carry load (an element with |f| > 1e-6 max |f|, found here from the forces by
+    hand); fitted over every node it is biased towards the pinned zeros (by 3 % at beta = 0.3).
+    With nothing removed every node carries load and the two fits are one."""
+    from lem import simulate
+    from lem.measure import fitted_strain
+
+    def nus(beta):
+        run = simulate(scene("lattice.nx=30", "lattice.ny=30", f"lattice.beta={beta}",
+                             "element.threshold=.inf", "loading.steps=2",
+                             "loading.max_strain=0.002", "solver.method=linear"))
+        f = np.abs(run.model.forces(run.u_elastic)).reshape(-1)
+        i, j = run.lattice.element_nodes(np.flatnonzero(f > 1e-6 * f.max()))
+        carry = np.zeros(run.lattice.n_nodes, dtype=bool)
+        carry[i] = carry[j] = True
+        pos, u = run.lattice.positions, run.u_elastic
+
+        def nu(mask):
+            e = fitted_strain(pos[mask], u[mask])
+            return -e[0, 0] / e[1, 1]
+
+        measured = float(run_scene(run.scene).poisson_ratio)
+        return measured, nu(carry), nu(np.ones_like(carry)), int((~carry).sum())
+
+    measured, carrying, every, idle = nus(0.3)
+    assert idle > 0.1 * 30 * 30 - 30  # about a fifth of the nodes carry nothing
+    assert measured == pytest.approx(carrying, rel=1e-12)
+    assert abs(every / carrying - 1) > 0.02
+    measured, carrying, every, idle = nus(0.0)
+    assert idle == 0 and measured == pytest.approx(every, rel=1e-12)

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from lem import run_scene, simulate
+from lem.measure import crack_overlap
 from test_failure import FC, LY, NX, critical_displacement, hand_run
 
 SCENE = ["lattice.nx=30", "lattice.ny=30", "lattice.alpha=0.3", "lattice.seed=5",
@@ -41,8 +42,8 @@ def test_strain_stepping_converges_to_the_event_solution(scene):
         stepped = run_scene(scene(*SCENE, "solver.method=linear", "failure.rule=most-critical",
                                   f"loading.steps={steps}"))
         errors.append(abs(float(stepped.failure_stress) / float(event.failure_stress) - 1))
-        same = (stepped.broken_step.values >= 0) == (event.broken_step.values >= 0)
-        assert same.mean() > 0.999
+        assert crack_overlap(stepped.broken_step.values >= 0,
+                             event.broken_step.values >= 0) == 1.0
     assert errors[1] < 1e-3
     assert errors[0] / errors[1] > 5  # first order in the strain step
     assert float(event.young_modulus) == pytest.approx(float(stepped.young_modulus), rel=1e-9)
@@ -59,3 +60,32 @@ def test_event_stress_strain_is_an_admissible_sawtooth(scene):
     assert np.all(f[run.model.intact()] <= run.model.threshold[run.model.intact()] * (1 + 1e-9))
     # the stale factor keeps preconditioning across breaks: far fewer factorisations than events
     assert run.factorisations <= int((run.broken_step >= 0).sum()) / 4
+
+
+@pytest.mark.parametrize("mode", ["tension", "compression"])
+@pytest.mark.parametrize("axis", ["x", "y"])
+def test_event_is_the_limit_of_fine_steps_in_both_directions_and_axes(scene, mode, axis):
+    """The event method solves the same small-displacement model as linear stepping, so with
+    fine steps (2000 to strain 0.04: 2e-5 each, 0.13 % of the peak strain) the two must agree
+    on sigma_Y and eps_Y to about one step, and break the same elements. In compression the
+    elements that break are the ones in *tension* (Poisson expansion across the load)."""
+    args = ["lattice.nx=12", "lattice.ny=12", "lattice.alpha=0.3", "lattice.seed=1",
+            f"loading.mode={mode}", f"loading.axis={axis}", "loading.max_strain=0.04",
+            "failure.rule=most-critical", "element.threshold=0.01"]
+    event = simulate(scene(*args, "solver.method=event"))
+    stepped = run_scene(scene(*args, "solver.method=linear", "loading.steps=2000"))
+    ev = run_scene(event.scene)
+    step = 0.04 / 2000
+    sign = 1.0 if mode == "tension" else -1.0
+    assert np.sign(float(ev.failure_stress)) == sign == np.sign(float(ev.failure_strain))
+    assert float(stepped.failure_strain) == pytest.approx(float(ev.failure_strain), abs=step)
+    eps = abs(float(ev.failure_strain))
+    assert float(stepped.failure_stress) == pytest.approx(float(ev.failure_stress),
+                                                          rel=step / eps)
+    broken_ev, broken_st = ev.broken_step.values >= 0, stepped.broken_step.values >= 0
+    assert broken_ev.sum() > 0 and crack_overlap(broken_ev, broken_st) == 1.0
+    # the loaded grip moved along the load, and the final states are the same
+    assert np.sign(float(ev.uy.values[event.grips.loaded_grip].mean() if axis == "y" else
+                         ev.ux.values[event.grips.loaded_grip].mean())) == sign
+    assert np.allclose(ev.ux, stepped.ux, atol=1e-6) and np.allclose(ev.uy, stepped.uy,
+                                                                      atol=1e-6)

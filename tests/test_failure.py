@@ -44,8 +44,9 @@ def test_all_above_breaks_every_inclined_element_at_the_predicted_step(scene, me
     assert run.history.cycles[step] == 1  # one relaxation cycle: all broke at once
     # horizontal elements never break: they carry no force
     assert np.all(run.broken_step[0][run.lattice.present[0]] == -1)
-    # the peak is the step before; its stress by hand
-    d = strain[step - 1] * LY
+    # sigma_Y is the stress carried just before the breaks: the elastic state of the break
+    # step (every inclined element at f = k e(d) > f_c); its stress by hand
+    d = strain[step] * LY
     if method == "linear":
         f = K * np.sqrt(3) / 4 * d
         fy = f * np.sqrt(3) / 2
@@ -56,7 +57,7 @@ def test_all_above_breaks_every_inclined_element_at_the_predicted_step(scene, me
     sigma = 2 * (NX - 1) * fy / (NX * A)
     ds = run_scene(run.scene)
     assert float(ds.failure_stress) == pytest.approx(sigma, rel=1e-9)
-    assert float(ds.failure_strain) == pytest.approx(strain[step - 1])
+    assert float(ds.failure_strain) == pytest.approx(strain[step])
     assert abs(run.history.stress[step]) < 1e-9  # nothing left to carry load
 
 
@@ -89,12 +90,25 @@ def test_unbreakable_elements_never_break(scene):
 
 
 def test_regular_lattice_fails_in_tension_and_records_the_crack(scene):
-    ds = run_scene(scene("lattice.nx=20", "lattice.ny=20", "loading.steps=60",
-                         "loading.max_strain=0.03"))
-    broken = ds.broken_step.values
-    assert (broken >= 0).sum() > 0
+    """Bounds reasoned by hand for a regular N x N lattice (k = a = 1, f_c = 0.01, frictionless
+    grips). E <= 2k/sqrt(3): the affine field (eps_xx = -eps/3) meets the grip conditions, so by
+    minimum potential energy the true energy, E eps^2 / 2 per area, is at most its. sigma_Y <=
+    sqrt(3) f_c (N - 1) / (N a) (1 + step / eps_Y): a cut between two rows crosses 2(N - 1)
+    inclined elements, each carrying sqrt(3)/2 f along y, so sigma W <= sqrt(3)(N - 1) max f,
+    and max f <= f_c up to the step before the first break. Below the first break the linear
+    model is linear: sigma_Y = E eps_Y. At the end the crack has cut every load path: the stress
+    is gone (a floppy chain of intact elements may still join the grips, carrying nothing)."""
+    n, steps, max_strain = 20, 60, 0.03
+    run = simulate(scene(f"lattice.nx={n}", f"lattice.ny={n}", f"loading.steps={steps}",
+                         f"loading.max_strain={max_strain}"))
+    ds = run_scene(run.scene)
+    E, sigma_y, eps_y = (float(ds[v]) for v in ("young_modulus", "failure_stress",
+                                                "failure_strain"))
+    assert 0.98 * 2 / np.sqrt(3) < E <= 2 / np.sqrt(3)
+    assert sigma_y <= np.sqrt(3) * FC * (n - 1) / n * (1 + max_strain / steps / eps_y)
+    assert sigma_y == pytest.approx(E * eps_y, rel=1e-9)
+    first = int(np.argmax(ds.n_broken.values > 0))
+    assert eps_y == pytest.approx(float(ds.strain[first]))  # the peak is the first break
     assert ds.attrs["status"].startswith("sample failed")
-    peak = int(np.argmax(ds.stress.values))
-    assert ds.n_broken.values[peak] == ds.n_broken.values[0] == 0 or peak > 0
-    assert float(ds.failure_stress) == pytest.approx(ds.stress.values.max())
-    assert np.all(ds.n_broken.diff("step") >= 0)
+    assert abs(float(ds.stress[-1])) < 0.01 * sigma_y
+    assert np.all(ds.n_broken.diff("step") >= 0) and int(ds.n_broken[-1]) >= n - 1

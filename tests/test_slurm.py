@@ -1,7 +1,11 @@
 """The cluster path on a real SLURM: a one-node cluster (Debian's slurm-wlm and munge, started
 here and stopped by pid) runs a small sweep through the repository's SLURM profile, and the
-datasets must equal those of a local `--cores 2` run of the same config."""
+datasets must equal those of a local `--cores 2` run of the same config.
 
+It installs system packages as root and writes /etc/slurm, so it runs only where asked: in CI
+(CI=true, set by the CI runner) or with LEM_TEST_SLURM=1; elsewhere it skips and says how."""
+
+import os
 import re
 import subprocess
 import sys
@@ -29,8 +33,17 @@ CONFIG = {
 N_POINTS = 7
 
 
+def opted_in() -> bool:
+    return os.environ.get("CI") == "true" or os.environ.get("LEM_TEST_SLURM") == "1"
+
+
 @pytest.fixture(scope="module")
 def cluster(tmp_path_factory):
+    if not opted_in():
+        reason = ("SLURM test skipped: it installs slurm-wlm and munge with apt-get as root and "
+                  "writes /etc/slurm; run it with LEM_TEST_SLURM=1 (CI sets CI=true)")
+        print(reason)
+        pytest.skip(reason)
     why = ensure_installed()
     if why is not None:  # only where Debian packages cannot be installed
         reason = f"SLURM test skipped: {why}"

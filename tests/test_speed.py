@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from lem.speed import case_label, case_scene, cases, crack_overlap, pareto_front
+from lem.measure import crack_overlap
+from lem.speed import case_label, case_scene, cases, pareto_front
 
 SECTION = {"nx": [8], "seeds": [1], "scene": {"lattice": {"alpha": 0.3}},
            "reference": {"method": "cg", "steps": 800, "tol": 1e-10},

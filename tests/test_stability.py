@@ -1,37 +1,96 @@
-"""Where methods fail: each case either converges to the right answer or stops with a clear
-status, never a silent wrong number (issue 4; more cases to come)."""
+"""Where methods fail: every cell of the stability map has the outcome expected of it, and a
+wrong answer, the outcome that must not exist, would show as a wrong cell (issue 4, 9)."""
+
+import functools
 
 import numpy as np
 import pytest
+import xarray as xr
 
 from lem import load_scene, run_scene
+from lem.stability import classify, run_mode
 
-BASE = ["lattice.nx=30", "lattice.ny=30", "loading.steps=2", "loading.max_strain=0.002",
-        "element.threshold=.inf", "solver.max_iter=3000"]
+# Expected outcome of every cell, per mode (values: the mode's, or the subset tested here to keep
+# the suite short; the map in the workflow runs them all). docs/solvers.md explains each.
+R, N, F = "right", "noted", "failed"
+EXPECTED = {
+    "percolation": ((0.2, 0.3, 0.34, 0.4), {
+        "linear": (R, R, R, R), "event": (R, R, R, R),
+        "cg": (R, R, F, R),  # no exact method converges at the threshold (and says so)
+        "dynamic": (F, F, F, F)}),
+    "strain_step": ((5, 100), {
+        "linear": (N, R), "event": (R, R), "cg": (N, R), "dynamic": (N, R)}),
+    "time_step": ((0.5, 1.0, 2.0, 5.0, 20.0), {"dynamic": (R, R, R, R, F)}),
+    "disorder": ((0.3, 0.45, 0.5), {m: (R, R, R) for m in ("linear", "event", "cg", "dynamic")}),
+    "compression": ((0.01, 0.025, 0.03, 0.045), {
+        "linear": (R, R, N, N), "event": (R, R, N, N),  # cannot buckle, past buckling
+        "cg": (R, R, R, R), "dynamic": (R, R, F, F)}),  # FIRE stalls at the bifurcation
+}
 
 
-def test_rigidity_percolation_linear_is_robust_and_cg_never_silently_wrong(scene):
-    """Removing beta of the elements of the central-force triangular lattice destroys its
-    rigidity near beta = 1/3 (effective medium; ~0.34 numerically): E -> 0 and floppy modes
-    everywhere. The linear solve converges through it; NCG, slow on floppy modes, either agrees
-    with the exact model's tight reference or says it did not converge."""
-    E = {}
-    for beta in (0.3, 0.34, 0.4):
-        lin = run_scene(scene(*BASE, f"lattice.beta={beta}", "solver.method=linear"))
-        assert lin.attrs["converged"] == 1
-        E[beta] = float(lin.young_modulus)
-        cg = run_scene(scene(*BASE, f"lattice.beta={beta}", "solver.method=cg"))
-        if cg.attrs["converged"]:
-            tight = run_scene(scene(*BASE, f"lattice.beta={beta}", "solver.method=cg",
-                                    "solver.tol=1e-10", "solver.max_iter=20000"))
-            assert tight.attrs["converged"] == 1
-            assert float(cg.young_modulus) == pytest.approx(float(tight.young_modulus),
-                                                            rel=1e-3, abs=1e-6)
-        else:
-            assert "not converged" in cg.attrs["status"]
-            assert np.isnan(float(cg.young_modulus))
-    assert E[0.3] > 10 * E[0.34] > 0
-    assert abs(E[0.4]) < 1e-8  # no rigid path from grip to grip
+@functools.lru_cache(maxsize=None)
+def mode_map(mode):
+    return run_mode(mode, EXPECTED[mode][0])
+
+
+@pytest.mark.parametrize("mode", list(EXPECTED))
+def test_every_cell_has_its_expected_outcome(mode):
+    ds = mode_map(mode)
+    _, expected = EXPECTED[mode]
+    for method, outcomes in expected.items():
+        got = tuple(ds.outcome.sel(solver=method).values)
+        assert got == outcomes, (mode, method, got)
+    failed = ds.outcome.values == F
+    assert all(str(s).startswith("not converged") for s in ds.status.values[failed])
+    assert np.all(np.isnan(ds.measured.values[failed]))
+
+
+def test_percolation_cells_are_the_physics():
+    """Removing beta of the central-force triangular lattice destroys its rigidity near
+    beta = 1/3 (effective medium; ~0.34 numerically): E -> 0, and no rigid path at 0.4."""
+    E = mode_map("percolation").measured.sel(solver="linear")
+    assert float(E.sel(value=0.3)) > 10 * float(E.sel(value=0.34)) > 0
+    assert abs(float(E.sel(value=0.4))) < 1e-8
+
+
+def test_event_that_broke_compressed_elements_is_a_wrong_cell(monkeypatch):
+    """The class of error of issue 9 (the event method ranked elements by their compressive
+    force): emulated by flipping the sign of the small-displacement model's element forces, the
+    map's compression mode must show it as wrong, not noted, at strain 0.025 (below buckling,
+    where 'cannot buckle' explains nothing)."""
+    from lem.model import SpringModel
+
+    forces = SpringModel.forces
+    monkeypatch.setattr(SpringModel, "forces",
+                        lambda self, u: -forces(self, u) if self.linear else forces(self, u))
+    ds = run_mode("compression", (0.025,))
+    assert ds.outcome.sel(solver="event", value=0.025) == "wrong"
+    assert ds.outcome.sel(solver="cg", value=0.025) == "right"
+
+
+def test_classification_of_every_outcome():
+    def run(value, converged=1, status="completed", notes=""):
+        return xr.Dataset({"young_modulus": value},
+                          attrs={"converged": converged, "status": status, "notes": notes})
+
+    steps = {"strain steps too large": None}
+    buckle = {"cannot buckle": "buckling"}
+    assert classify(run(1.0 + 1e-3), 1.0, "young_modulus", 1e-2, steps) == "right"
+    assert classify(run(2.0), 1.0, "young_modulus", 1e-2, steps) == "wrong"
+    assert classify(run(2.0, notes="strain steps too large: ..."), 1.0, "young_modulus", 1e-2,
+                    steps) == "noted"
+    # a note that does not name the cause of this mode's gap explains nothing
+    assert classify(run(2.0, notes="folded mesh: ..."), 1.0, "young_modulus", 1e-2,
+                    steps) == "wrong"
+    # 'cannot buckle' explains a gap only where the reference did buckle
+    noted = run(2.0, notes="the small-displacement model cannot buckle: ...")
+    assert classify(noted, 1.0, "young_modulus", 1e-2, buckle, "buckling: ...") == "noted"
+    assert classify(noted, 1.0, "young_modulus", 1e-2, buckle, "") == "wrong"
+    # unconverged: failed only when the status says so
+    assert classify(run(np.nan, 0, "not converged at step 3: ..."), 1.0, "young_modulus",
+                    1e-2, steps) == "failed"
+    assert classify(run(np.nan, 0, "completed"), 1.0, "young_modulus", 1e-2, steps) == "wrong"
+    assert classify(run(1.0), np.nan, "young_modulus", 1e-2, steps) == "unchecked"
 
 
 def test_floppy_mechanisms_buckle_at_any_tensile_strain():
@@ -55,6 +114,10 @@ def test_floppy_mechanisms_buckle_at_any_tensile_strain():
                           2e-5, 1000)
         counts[beta] = negative_curvature(exact.tangent_matrix(eq.u, c.free_index), 1e-12)
     assert counts[0.0] == 0 and counts[0.3] >= 1
+
+
+BASE = ["lattice.nx=30", "lattice.ny=30", "loading.steps=2", "loading.max_strain=0.002",
+        "element.threshold=.inf", "solver.max_iter=3000"]
 
 
 def test_unbreakable_event_run_is_the_elastic_answer(scene):
@@ -125,25 +188,26 @@ def test_compression_buckling_is_found_by_the_exact_model(scene):
     assert "cannot buckle" in lin.attrs["notes"]
 
 
-def test_extreme_disorder_with_very_short_elements(scene):
-    """alpha = 0.5 (the largest allowed) leaves elements far shorter than a; every method
-    either agrees with the exact linear solve or says it did not converge."""
-    from lem.lattice import build_lattice
+def test_extreme_disorder_folds_the_mesh_and_says_so(scene):
+    """alpha = 0.5 (the largest allowed) inverts triangles (a node crosses the opposite edge)
+    and leaves elements far shorter than a; the result counts both and a note says so, while
+    alpha = 0.3 cannot fold (a node moves at most 0.3 a per axis, a triangle's height is
+    0.87 a) and carries no such note."""
+    from lem.lattice import build_lattice, mesh_quality
 
-    lat = build_lattice(16, 16, 1.0, 0.5, 0.0, (), 2)
-    i, j = lat.element_nodes()
-    assert np.hypot(*(lat.positions[j] - lat.positions[i]).T).min() < 0.1
-    args = ["lattice.nx=16", "lattice.ny=16", "lattice.alpha=0.5", "lattice.seed=2",
-            "loading.steps=2", "loading.max_strain=1e-4", "element.threshold=.inf"]
-    ref = run_scene(scene(*args, "solver.method=linear"))
-    assert ref.attrs["converged"] == 1
-    for method in ("event", "cg", "dynamic"):
-        ds = run_scene(scene(*args, f"solver.method={method}", "solver.max_iter=200000"))
-        if ds.attrs["converged"]:
-            assert float(ds.young_modulus) == pytest.approx(float(ref.young_modulus),
-                                                            rel=1e-3), method
-        else:
-            assert "not converged" in ds.attrs["status"] and np.isnan(float(ds.young_modulus))
+    folded = mesh_quality(build_lattice(50, 50, 1.0, 0.5, 0.0, (), 1))
+    assert folded.triangles == 49 * (2 * 50 - 3)
+    assert folded.inverted > 0.01 * folded.triangles and folded.shortest < 0.05
+    args = ["lattice.nx=16", "lattice.ny=16", "lattice.seed=2", "loading.steps=2",
+            "loading.max_strain=1e-4", "element.threshold=.inf"]
+    ds = run_scene(scene(*args, "lattice.alpha=0.5"))
+    q = mesh_quality(build_lattice(16, 16, 1.0, 0.5, 0.0, (), 2))
+    assert ds.attrs["inverted_triangles"] == q.inverted > 0
+    assert ds.attrs["short_elements"] == q.short and ds.attrs["shortest_element"] < 0.1
+    assert "folded mesh" in ds.attrs["notes"]
+    calm = run_scene(scene(*args, "lattice.alpha=0.3"))
+    assert calm.attrs["inverted_triangles"] == calm.attrs["short_elements"] == 0
+    assert calm.attrs["notes"] == ""
 
 
 def test_strain_steps_too_large_are_reported_with_the_exact_overshoot(scene):
@@ -162,26 +226,3 @@ def test_strain_steps_too_large_are_reported_with_the_exact_overshoot(scene):
     fine = run_scene(scene(*args, "solver.method=linear", "loading.steps=3000"))
     assert fine.attrs["strain_step_overshoot"] < 0.01 and fine.attrs["notes"] == ""
     assert float(fine.failure_stress) == pytest.approx(float(event.failure_stress), rel=2e-3)
-
-
-def test_stability_map_mode_classifies_every_cell():
-    """One mode of the map, run for real: the dynamic time step beyond the stability limit.
-    Below it the answer is right; beyond it the run stops with a status; never wrong."""
-    from lem.stability import classify, run_mode
-
-    ds = run_mode("time_step")
-    outcome = dict(zip(ds.value.values, ds.outcome.values[0]))
-    assert outcome[0.5] == "right" and outcome[20.0] == "failed"
-    assert "wrong" not in ds.outcome.values
-    assert "diverged" in str(ds.status.sel(solver="dynamic", value=20.0).values)
-    # the classification itself: off the reference and silent is 'wrong'
-    fake = ds.isel(solver=0, value=0)
-    import xarray as xr
-
-    run = xr.Dataset({"young_modulus": 2.0}, attrs={"converged": 1, "status": "completed",
-                                                   "notes": ""})
-    assert classify(run, 1.0, "young_modulus", 1e-2) == "wrong"
-    run.attrs["notes"] = "strain steps too large"
-    assert classify(run, 1.0, "young_modulus", 1e-2) == "noted"
-    assert classify(run, 2.0 * (1 + 1e-3), "young_modulus", 1e-2) == "right"
-    assert fake.outcome == "right"

@@ -84,9 +84,9 @@ def test_datasets_have_the_contract_and_the_expected_trends(tiny_run):
     assert np.all(np.diff(E) > 0) and E[-1] < 2 / np.sqrt(3)  # rises towards 2k/sqrt(3)
     dis = xr.open_dataset(tiny_run / "results/disorder.nc").mean("seed").squeeze()
     assert dis.failure_stress.sel(alpha=0.5) < 0.75 * dis.failure_stress.sel(alpha=0.0)
+    # a trend only at this size (the claim E/E0 = 1 - 3 beta is test_disorder's, at N = 30)
     rem = xr.open_dataset(tiny_run / "results/removal.nc").mean("seed").squeeze()
-    assert float(rem.young_modulus.sel(beta=0.2) / rem.young_modulus.sel(beta=0.0)) == \
-        pytest.approx(1 - 3 * 0.2, abs=0.12)
+    assert float(rem.young_modulus.sel(beta=0.2) / rem.young_modulus.sel(beta=0.0)) < 0.8
     # the notch sweep keeps its crack: broken elements in every run
     for alpha in (0.0, 0.3):
         run = xr.open_dataset(tiny_run / f"results/runs/notch/nx~16/alpha~{alpha!r}/beta~0.0/"
@@ -118,6 +118,56 @@ def test_figures_exist(tiny_run):
             assert f.stat().st_size > 5000
 
 
+def test_a_code_change_reruns_what_the_code_produced(tiny_run, tmp_path):
+    """The package's source hash is a parameter of every rule that runs lem: the same config
+    with an edited package (a copy on PYTHONPATH, one comment added) reruns every point."""
+    import shutil
+
+    import lem
+
+    pkg = tmp_path / "pkg"
+    shutil.copytree(Path(lem.__file__).parent, pkg / "lem",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    with open(pkg / "lem" / "kernels.py", "a") as f:
+        f.write("# an edit\n")
+    env = dict(os.environ, PYTHONPATH=str(pkg))
+    out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(tiny_run / "tiny.yaml"),
+                    env=env)
+    text = out.stdout + out.stderr
+    assert int(re.search(r"run_point\s+(\d+)", text).group(1)) == 3 + 4 + 4 + 2
+    assert int(re.search(r"speed_point\s+(\d+)", text).group(1)) == 5
+
+
+def test_a_failed_job_logs_its_traceback(tmp_path):
+    from lem.joblog import job_log
+
+    log = tmp_path / "job.log"
+    with pytest.raises(ZeroDivisionError):
+        with job_log(str(log)):
+            print("started")
+            print("to stderr", file=sys.stderr)
+            1 / 0
+    text = log.read_text()
+    assert "started" in text and "to stderr" in text
+    assert "Traceback" in text and "ZeroDivisionError" in text
+
+
+def test_config_strings_become_numbers_only_where_the_schema_wants_numbers():
+    from lem.sweep import coerce_numbers
+
+    cfg = {"defaults": {"element": {"threshold": "0.02"}, "solver": {"method": "1"},
+                        "lattice": {"nx": "20", "notch": [["0", "0.5", "0.2", "0.5"]]}},
+           "sweeps": {"a": {"nx": ["10"], "alpha": ["0.1"], "beta": ["0"], "seeds": ["1"],
+                            "figure": "2"}}}
+    out = coerce_numbers(cfg)
+    assert out["defaults"]["element"]["threshold"] == 0.02
+    assert out["defaults"]["lattice"]["nx"] == 20
+    assert out["defaults"]["lattice"]["notch"] == [[0.0, 0.5, 0.2, 0.5]]
+    assert out["sweeps"]["a"]["nx"] == [10] and out["sweeps"]["a"]["alpha"] == [0.1]
+    assert out["defaults"]["solver"]["method"] == "1"  # a string key stays a string
+    assert out["sweeps"]["a"]["figure"] == "2"
+
+
 def test_nothing_left_to_do_after_a_complete_run(tiny_run):
     cfg = tiny_run / "tiny.yaml"
     out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(cfg))
@@ -146,6 +196,11 @@ def test_config_override_adds_only_the_new_points(tiny_run):
     ({"sweeps": {"size": {"nx": [1]}}}, "nx"),
     ({"defaults": {"element": {"stifness": 1.0}}}, "stifness"),
     ({"defaults": {"loading": {"mode": "shear"}}}, "shear"),
+    # a sweep named like another output would overwrite it (results/figures/stability_map.png)
+    ({"sweeps": {"stability_map": {"nx": [6], "alpha": [0.0], "beta": [0.0], "seeds": [1]}}},
+     "stability_map"),
+    ({"sweeps": {"speed_accuracy": {"nx": [6], "alpha": [0.0], "beta": [0.0], "seeds": [1]}}},
+     "speed_accuracy"),
 ])
 def test_schema_rejects_before_any_job(tmp_path, edit, key):
     cfg = write_config(tmp_path, edit, "bad.yaml")
@@ -223,3 +278,7 @@ def test_notebook_executes_on_the_datasets(tiny_run):
         del os.environ["LEM_RESULTS"]
     outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])]
     assert not any(o.get("output_type") == "error" for o in outputs)
+    # the figures show when the notebook is opened: each plotting cell rendered an image
+    images = [c for c in nb.cells if c.cell_type == "code" and "plt.subplots" in c.source
+              and any("image/png" in o.get("data", {}) for o in c.get("outputs", []))]
+    assert len(images) == 2

@@ -25,8 +25,8 @@ from .solvers import Constraints, StiffnessCache, solve_linear
 
 
 def run_events(scene, lattice, model, grips, constraints, history, broken_step, progress):
-    """Fill ``history`` and ``broken_step`` event by event; returns (u, u_elastic, status,
-    factorisations). Each event adds two rows at its strain: the stress just before the break
+    """Fill ``history`` and ``broken_step`` event by event; returns (u, u_elastic,
+    elastic_carrying, status, factorisations). Each event adds two rows at its strain: the stress just before the break
     (the critical element exactly at its threshold: an admissible state) and just after it."""
     from .loading import load_sign, reaction, stabilise, unit_force_scale
 
@@ -54,6 +54,7 @@ def run_events(scene, lattice, model, grips, constraints, history, broken_step, 
         sigma1 = reaction(eq.grad, grips) / grips.width  # stress at unit strain (signed)
         if u_elastic is None:
             u_elastic = u1.copy()
+            carrying = model.carrying_nodes(u1)
         if events:  # complete the row after the last break
             history.stress[-1] = history.elastic_stress[-1] = sigma1 * eps
             history.iterations[-1] = eq.iterations
@@ -63,7 +64,9 @@ def run_events(scene, lattice, model, grips, constraints, history, broken_step, 
             if stop > 0 and abs(sigma1 * eps) <= stop * peak:
                 status = f"sample failed: stress fell below {stop:g} of its peak at event {events}"
                 break
-        ratio = sign * model.forces(u1) / model.threshold  # f_e at unit strain over f_c
+        # u1 is the state at unit strain *in the loading direction* (scale = sign), so its
+        # forces are those per unit |strain|: tension positive in compression too
+        ratio = model.forces(u1) / model.threshold
         ratio[~model.intact()] = 0.0
         flat = ratio.reshape(-1)
         best = int(np.argmax(flat))
@@ -90,17 +93,18 @@ def run_events(scene, lattice, model, grips, constraints, history, broken_step, 
         _row(history, sign * eps, np.nan, eq, t0)  # just after: stress filled next solve
         history.n_broken[-1] += 1
         history.cycles[-1] = 1
-        new = stabilise(model, grips, u1, 1.0)
+        new = stabilise(model, grips, u1, sign)  # pinned nodes keep u1 at scale sign
         if not np.array_equal(new.fixed, constraints.fixed):
             factorisations += cache.factorisations
             cache = StiffnessCache(model, new)
         constraints = new
         if progress is not None:
             progress(events, scene.failure.max_cycles)
-    u_final = u1 * (sign * eps)
+    u_final = u1 * eps  # u1 already points along the load
     if u_elastic is None:
         u_elastic = np.full_like(u1, np.nan)
-    return u_final, u_elastic, status, factorisations + cache.factorisations
+        carrying = np.zeros(lattice.n_nodes, dtype=bool)
+    return u_final, u_elastic, carrying, status, factorisations + cache.factorisations
 
 
 def _row(history, strain, stress, eq, t0):

@@ -118,6 +118,46 @@ def all_slot_nodes(nx: int, ny: int) -> tuple[np.ndarray, np.ndarray, np.ndarray
     return slots, i, i + axis_offsets(nx)[d]
 
 
+@dataclass(frozen=True)
+class MeshQuality:
+    """How far geometric disorder folded the mesh (alpha near 0.5)."""
+
+    triangles: int  # triangles of the full lattice
+    inverted: int  # of them, with a non-positive signed area (folded over)
+    shortest: float  # shortest present element over the spacing a
+    short: int  # present elements shorter than SHORT_ELEMENT a
+
+
+SHORT_ELEMENT = 0.1  # elements below a/10: the stability map's 'extreme alpha' (docs/solvers.md)
+
+
+def triangles(nx: int, ny: int) -> np.ndarray:
+    """``(T, 3)`` node triples of every triangle, counter-clockwise in the regular lattice, by
+    index arithmetic: the up triangle ``(i, i+1, i+nx)`` on each horizontal element and the down
+    triangle ``(j, j+nx, j+nx-1)`` under each one (offsets of sec. 2)."""
+    exists = slot_exists(nx, ny)
+    n = exists.shape[1]
+    i = np.arange(n - 1)
+    up = i[exists[0, :-1] & exists[1, :-1] & exists[2, 1:]]
+    j = np.arange(n - nx)
+    down = j[exists[2, :n - nx] & exists[1, :n - nx] & exists[0, nx - 1:n - 1]]
+    return np.concatenate([np.column_stack([up, up + 1, up + nx]),
+                           np.column_stack([down, down + nx, down + nx - 1])])
+
+
+def mesh_quality(lattice: "Lattice") -> MeshQuality:
+    """Count inverted triangles and short elements of a (perturbed) lattice."""
+    tri = triangles(lattice.nx, lattice.ny)
+    p = lattice.positions
+    a, b, c = p[tri[:, 0]], p[tri[:, 1]], p[tri[:, 2]]
+    area2 = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+    i, j = lattice.element_nodes()
+    length = np.hypot(*(p[j] - p[i]).T) / lattice.spacing
+    return MeshQuality(int(tri.shape[0]), int((area2 <= 0).sum()),
+                       float(length.min()) if length.size else np.nan,
+                       int((length < SHORT_ELEMENT).sum()))
+
+
 def perturb_positions(positions: np.ndarray, alpha: float, spacing: float,
                       rng: np.random.Generator) -> np.ndarray:
     """Geometric disorder (sec. 5.2): each node uniform in a square of side ``2 alpha a``."""

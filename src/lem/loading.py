@@ -15,7 +15,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .lattice import Lattice, build_lattice, row_and_column
+from .lattice import SHORT_ELEMENT, Lattice, MeshQuality, build_lattice, mesh_quality, row_and_column
 from .model import SpringModel
 from .scene import Scene
 from .solvers import (Constraints, StiffnessCache, lowest_mode, negative_curvature, solve_cg,
@@ -88,6 +88,8 @@ class Run:
     broken_step: np.ndarray  # (3, N) int, -1 where intact
     u_final: np.ndarray
     u_elastic: np.ndarray  # equilibrium of the first step, before any break there
+    elastic_carrying: np.ndarray  # (N,) bool: nodes carrying load in u_elastic (measure.py)
+    mesh: MeshQuality
     method: str
     method_reason: str
     status: str
@@ -140,8 +142,14 @@ def build_model(scene: Scene, linear: bool) -> tuple[Lattice, SpringModel]:
     lattice = build_lattice(lat_s.nx, lat_s.ny, lat_s.spacing, lat_s.alpha, lat_s.beta,
                             lat_s.notch, lat_s.seed)
     shape = lattice.present.shape
-    model = SpringModel(lattice, np.full(shape, scene.element.stiffness),
-                        np.full(shape, scene.element.threshold), linear=linear)
+    stiffness = np.full(shape, scene.element.stiffness)
+    if scene.element.stiffness_scaling == "inverse_length":
+        slots = np.flatnonzero(lattice.present.reshape(-1))
+        i, j = lattice.element_nodes(slots)
+        length = np.hypot(*(lattice.positions[j] - lattice.positions[i]).T)
+        stiffness.reshape(-1)[slots] *= lat_s.spacing / length
+    model = SpringModel(lattice, stiffness, np.full(shape, scene.element.threshold),
+                        linear=linear)
     return lattice, model
 
 
@@ -298,6 +306,17 @@ def escape_instability(model, constraints, eq, cache, force_scale, equilibrium, 
                            f"eigenvalue(s) after {ESCAPES} escapes along the lowest mode"), ESCAPES
 
 
+def mesh_notes(mesh: MeshQuality, alpha: float) -> list[str]:
+    """A folded mesh is the user's choice of alpha, but never a silent one."""
+    if not mesh.inverted and not mesh.short:
+        return []
+    return [f"folded mesh: alpha = {alpha:g} inverted {mesh.inverted} of {mesh.triangles} "
+            f"triangles ({mesh.inverted / mesh.triangles:.2%}) and left {mesh.short} elements "
+            f"shorter than {SHORT_ELEMENT:g} a (shortest {mesh.shortest:.3g} a); elements then "
+            "of an inverted triangle cross one another (the mesh overlaps itself); lower alpha "
+            "unless this is the material meant"]
+
+
 def simulate(scene: Scene, progress=None) -> Run:
     """Run the load path of a scene: strain steps, equilibria, failure rule (sec. 4.3)."""
     start = time.perf_counter()
@@ -305,7 +324,8 @@ def simulate(scene: Scene, progress=None) -> Run:
     lattice, model = build_model(scene, linear=(method in ("linear", "event")))
     grips = make_grips(lattice, scene.loading.axis, scene.loading.grips)
     constraints = stabilise(model, grips, np.zeros_like(lattice.positions), 0.0)
-    notes = []
+    mesh = mesh_quality(lattice)
+    notes = mesh_notes(mesh, scene.lattice.alpha)
     if model.linear and scene.loading.mode == "compression":
         notes.append("the small-displacement model cannot buckle: under compression its "
                      "stresses hold only below the buckling strain of the sample; "
@@ -315,10 +335,10 @@ def simulate(scene: Scene, progress=None) -> Run:
 
         hist = History()
         broken_step = np.full(model.stiffness.shape, -1, dtype=np.int64)
-        u, u_elastic, status, nfact = run_events(scene, lattice, model, grips, constraints,
-                                                 hist, broken_step, progress)
-        return Run(scene, lattice, model, grips, hist, broken_step, u, u_elastic, method,
-                   reason, status, nfact, time.perf_counter() - start, notes)
+        u, u_elastic, carrying, status, nfact = run_events(
+            scene, lattice, model, grips, constraints, hist, broken_step, progress)
+        return Run(scene, lattice, model, grips, hist, broken_step, u, u_elastic, carrying,
+                   mesh, method, reason, status, nfact, time.perf_counter() - start, notes)
     cache = StiffnessCache(model, constraints)
     factorisations = 0
     precondition = method == "linear" or scene.solver.preconditioner == "stiffness"
@@ -394,6 +414,7 @@ def simulate(scene: Scene, progress=None) -> Run:
                 elastic = reaction(eq.grad, grips) / grips.width
                 if u_elastic is None:
                     u_elastic = u.copy()
+                    carrying = model.carrying_nodes(u)
             slots, largest = critical_slots(model, u, scene.failure.rule)
             if slots.size == 0:
                 break
@@ -401,8 +422,8 @@ def simulate(scene: Scene, progress=None) -> Run:
                 overshoot = max(overshoot, largest - 1.0)
             if cycles >= scene.failure.max_cycles:
                 ok = False
-                status = (f"step {step}: still elements over threshold after "
-                          f"{cycles} relaxation cycles (failure.max_cycles)")
+                status = (f"not converged at step {step}: still elements over threshold "
+                          f"after {cycles} relaxation cycles (failure.max_cycles)")
                 break
             broken_step.reshape(-1)[slots] = step
             model.break_slots(slots)
@@ -433,6 +454,7 @@ def simulate(scene: Scene, progress=None) -> Run:
             break
     if u_elastic is None:
         u_elastic = np.full_like(u, np.nan)
+        carrying = np.zeros(lattice.n_nodes, dtype=bool)
     secant = hist.elastic_stress[1:3]
     if not model.linear and len(secant) == 2 and hist.n_broken[1] == 0 and secant[0]:
         # E is the secant at the first step; the second step's secant shows how far the
@@ -450,6 +472,6 @@ def simulate(scene: Scene, progress=None) -> Run:
             f"their threshold, so failure strains and sigma_Y carry errors up to about "
             f"{overshoot:.2%}; use loading.steps >= {enough} or solver.method: event (exact, "
             "most-critical rule)")
-    return Run(scene, lattice, model, grips, hist, broken_step, u, u_elastic, method, reason,
-               status, factorisations + cache.factorisations, time.perf_counter() - start,
+    return Run(scene, lattice, model, grips, hist, broken_step, u, u_elastic, carrying, mesh,
+               method, reason, status, factorisations + cache.factorisations, time.perf_counter() - start,
                notes, overshoot)

@@ -4,7 +4,11 @@ Stress is the grip reaction over the width, strain the grip displacement over th
 from eq. 2 (see loading.py). The Young modulus is the initial slope, taken as the secant of the
 first step's elastic equilibrium (before any break in that step): its geometric nonlinearity is
 of the order of that strain. The Poisson ratio comes from the homogeneous strain fitted by least
-squares to the same displacement field.
+squares to the same displacement field, over the nodes that carry load (a dangling node or a
+loose fragment is held where it is and would bias the fit). The failure stress sigma_Y is one
+thing for every method: the peak of the stress the sample carried, i.e. of the elastic stress
+just before a break (``History.elastic_stress``: a step's first equilibrium, or an event's
+pre-break state).
 """
 
 from __future__ import annotations
@@ -33,17 +37,26 @@ def fitted_strain(positions: np.ndarray, u: np.ndarray) -> np.ndarray:
     return 0.5 * (grad + grad.T)
 
 
+def crack_overlap(broken_a: np.ndarray, broken_b: np.ndarray) -> float:
+    """Jaccard index of two broken sets (bool per element), |A & B| / |A | B|: the crack
+    agreement of two runs of one sample; 1 when both are empty."""
+    union = np.count_nonzero(broken_a | broken_b)
+    return 1.0 if union == 0 else np.count_nonzero(broken_a & broken_b) / union
+
+
 def measure(run: Run) -> Measures:
     hist = run.history
     strain = np.asarray(hist.strain)
-    stress = np.asarray(hist.stress)
     ok = np.asarray(hist.converged)
     nan = math.nan
     if not ok.all() or len(strain) < 2:
         return Measures(nan, nan, nan, nan)
-    young = hist.elastic_stress[1] / strain[1]
-    eps = fitted_strain(run.lattice.positions, run.u_elastic)
+    elastic = np.asarray(hist.elastic_stress)
+    young = elastic[1] / strain[1]
+    carrying = run.elastic_carrying
+    eps = (fitted_strain(run.lattice.positions[carrying], run.u_elastic[carrying])
+           if carrying.sum() >= 3 else np.zeros((2, 2)))
     a = run.grips.load_axis
     poisson = -eps[1 - a, 1 - a] / eps[a, a] if eps[a, a] != 0 else nan
-    peak = int(np.argmax(np.abs(stress)))
-    return Measures(float(young), float(poisson), float(stress[peak]), float(strain[peak]))
+    peak = int(np.nanargmax(np.abs(elastic)))
+    return Measures(float(young), float(poisson), float(elastic[peak]), float(strain[peak]))

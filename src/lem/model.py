@@ -92,6 +92,16 @@ class SpringModel:
         n_free = int(free_index.max()) + 1
         return sp.csr_matrix((vals[keep], (fr[keep], fc[keep])), shape=(n_free, n_free))
 
+    def carrying_nodes(self, u: np.ndarray, rel: float = 1e-6) -> np.ndarray:
+        """Nodes with at least one element whose |force| exceeds ``rel`` times the largest:
+        the load-bearing part of the sample (dormant, loose and unloaded parts carry none)."""
+        f = np.abs(self.forces(u)).reshape(-1)
+        carry = np.flatnonzero(f > rel * f.max()) if f.max() > 0 else np.empty(0, np.int64)
+        i, j = self.lattice.element_nodes(carry)
+        out = np.zeros(self.positions.shape[0], dtype=bool)
+        out[i] = out[j] = True
+        return out
+
     def break_slots(self, slots: np.ndarray) -> None:
         """Rupture (sec. 4.3): the stiffness of the element becomes zero."""
         self.stiffness.reshape(-1)[slots] = 0.0

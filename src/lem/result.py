@@ -9,6 +9,8 @@ those of stiffness x length; 2D stresses are forces per unit length (unit thickn
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import json
 import os
 import tempfile
@@ -22,6 +24,18 @@ from .loading import Run
 from .measure import measure
 
 FORCE_PER_LENGTH = "force / length (2D stress, unit thickness)"
+
+
+@functools.lru_cache(maxsize=None)
+def source_hash(root: str | None = None) -> str:
+    """SHA-256 (first 16 hex digits) of the package's Python sources: the workflow passes it as
+    a rule parameter, so editing the code reruns what the code produces."""
+    root = Path(root) if root else Path(__file__).parent
+    digest = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        digest.update(path.relative_to(root).as_posix().encode() + b"\0")
+        digest.update(path.read_bytes() + b"\0")
+    return digest.hexdigest()[:16]
 
 
 def _var(dims, data, units, long_name, **extra):
@@ -80,6 +94,7 @@ def to_dataset(run: Run) -> xr.Dataset:
     ds.attrs = {
         "title": "lem: lattice element method run",
         "lem_version": __version__,
+        "lem_source_hash": source_hash(),
         "scene": json.dumps(run.scene.to_dict()),
         "solver_method": run.method,
         "solver_method_reason": run.method_reason,
@@ -93,6 +108,10 @@ def to_dataset(run: Run) -> xr.Dataset:
         "L_y": ly,
         "n_nodes": lat.n_nodes,
         "n_elements": int(slots.size),
+        "triangles": run.mesh.triangles,
+        "inverted_triangles": run.mesh.inverted,
+        "shortest_element": run.mesh.shortest,
+        "short_elements": run.mesh.short,
     }
     return ds
 

@@ -53,6 +53,10 @@ SPEC: dict[str, dict[str, Key]] = {
                          low_open=True),
         "threshold": Key("float", 0.01, "rupture force f_c (tension), eq. 4; .inf = unbreakable",
                          low=0, low_open=True, allow_inf=True),
+        "stiffness_scaling": Key("choice", "uniform", "uniform: every element has stiffness k; "
+                                 "inverse_length: k a / l0, an element of fixed section and "
+                                 "modulus (k = EA/l) on a disordered mesh",
+                                 choices=("uniform", "inverse_length")),
     },
     "loading": {
         "mode": Key("choice", "tension", "uniaxial tension or compression, sec. 4.3",
@@ -118,6 +122,7 @@ class ElementScene:
     type: str
     stiffness: float
     threshold: float
+    stiffness_scaling: str
 
 
 @dataclass(frozen=True)

@@ -21,6 +21,7 @@ import time
 import numpy as np
 import xarray as xr
 
+from .measure import crack_overlap
 from .scene import scene_from_dict
 from .sweep import _merge
 
@@ -77,12 +78,6 @@ def timed_run(scene, budget_s: float = 3.0, repeats: int = 3):
         ds = run_scene(scene)
         times.append(float(ds.attrs["wall_time_s"]))
     return ds, statistics.median(times), times
-
-
-def crack_overlap(broken_a: np.ndarray, broken_b: np.ndarray) -> float:
-    """Jaccard index of two broken sets (bool per element); 1 when both are empty."""
-    union = np.count_nonzero(broken_a | broken_b)
-    return 1.0 if union == 0 else np.count_nonzero(broken_a & broken_b) / union
 
 
 def collect_speed(section: dict, runs: dict) -> xr.Dataset:

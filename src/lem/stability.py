@@ -5,11 +5,14 @@ break; each (mode, value, method) cell runs and is classified against the right 
 cell (a reference run with the method that is exact there):
 
 * ``right``: converged, within the mode's tolerance of the reference;
-* ``noted``: converged but off the reference, with a note in the result saying why;
-* ``failed``: stopped with converged = 0 and a status message (NaN scalars);
+* ``noted``: converged but off the reference, with a note in the result that names the cause of
+  the gap: one of the mode's ``explains`` phrases, whose cause is present (e.g. "cannot buckle"
+  explains a gap only where the reference did buckle);
+* ``failed``: stopped with converged = 0 and a status that says so ("not converged ...");
 * ``unchecked``: converged where no reference could (the exact model at the percolation
   threshold);
-* ``wrong``: converged, off the reference and silent: the outcome that must not exist.
+* ``wrong``: anything else: off the reference and silent (or with notes that do not explain
+  the gap), or unconverged without saying so. The outcome that must not exist.
 """
 
 from __future__ import annotations
@@ -26,8 +29,12 @@ _ELASTIC = ["element.threshold=.inf", "loading.steps=2", "loading.max_strain=0.0
             "solver.max_iter=20000"]
 _FRACTURE = ["lattice.nx=16", "lattice.ny=16", "lattice.alpha=0.3", "loading.max_strain=0.03",
              "failure.rule=most-critical", "solver.max_iter=200000"]
+# Finite thresholds in compression: the column's largest tensile force per unit strain is
+# 0.51 k a (near the clamps), its largest compressive one 0.90 k a; with f_c = 0.02 k a the
+# right answer breaks nothing below strain 0.039, while a method that broke *compressed*
+# elements would do so from 0.022 on, below buckling (0.0286): the 0.025 cell catches it.
 _COLUMN = ["lattice.nx=6", "lattice.ny=60", "loading.mode=compression", "loading.grips=clamped",
-           "element.threshold=.inf", "solver.max_iter=20000"]
+           "element.threshold=0.02", "failure.rule=most-critical", "solver.max_iter=20000"]
 
 # mode -> parameter, values, scene overrides for a value, measured quantity, relative
 # tolerance, methods, and the reference: a method exact for the cell's question, per model
@@ -38,58 +45,67 @@ MODES = {
     "percolation": dict(
         parameter="lattice.beta", values=(0.2, 0.3, 0.34, 0.4),
         base=lambda v: ["lattice.nx=30", "lattice.ny=30", *_ELASTIC],
-        quantity="young_modulus", tol=1e-2, methods=METHODS,
+        quantity="young_modulus", tol=1e-2, methods=METHODS, explains={},
         reference=["solver.method=linear"],
         exact_reference=["solver.method=cg", "solver.tol=1e-10", "solver.max_iter=50000"]),
     "strain_step": dict(
         parameter="loading.steps", values=(2, 5, 20, 100, 1000), base=lambda v: list(_FRACTURE),
         quantity="failure_stress", tol=5e-2, methods=METHODS,
-        reference=["solver.method=event"]),
+        explains={"strain steps too large": None}, reference=["solver.method=event"]),
     "time_step": dict(
         parameter="solver.time_step", values=(0.5, 1.0, 2.0, 5.0, 20.0),
         base=lambda v: ["lattice.nx=16", "lattice.ny=16", "lattice.alpha=0.3", *_ELASTIC],
-        quantity="young_modulus", tol=1e-2, methods=("dynamic",),
+        quantity="young_modulus", tol=1e-2, methods=("dynamic",), explains={},
         reference=["solver.method=linear"]),
     "disorder": dict(
         parameter="lattice.alpha", values=(0.3, 0.45, 0.5),
         base=lambda v: ["lattice.nx=16", "lattice.ny=16", "lattice.seed=2",
                         "element.threshold=.inf", "loading.steps=2", "loading.max_strain=1e-4",
                         "solver.max_iter=200000"],
-        quantity="young_modulus", tol=1e-3, methods=METHODS,
+        quantity="young_modulus", tol=1e-3, methods=METHODS, explains={},
         reference=["solver.method=linear"]),
     "compression": dict(
-        parameter="loading.max_strain", values=(0.01, 0.03, 0.045),
+        parameter="loading.max_strain", values=(0.01, 0.025, 0.03, 0.045),
         base=lambda v: [*_COLUMN, f"loading.steps={int(round(v * 1000))}"],
-        quantity="final_stress", tol=5e-2, methods=METHODS,
-        reference=["solver.method=cg"]),
+        quantity="failure_stress", tol=5e-2, methods=METHODS,
+        explains={"cannot buckle": "buckling"}, reference=["solver.method=cg"]),
 }
 EXACT = ("cg", "dynamic")  # methods on the geometrically exact energy (eq. 15)
 
 
 def _value(ds: xr.Dataset, quantity: str) -> float:
-    if quantity == "final_stress":
-        return float(ds.stress[-1]) if ds.attrs["converged"] else np.nan
     return float(ds[quantity])
 
 
-def classify(ds: xr.Dataset, reference: float, quantity: str, tol: float) -> str:
+def explained(notes: str, reference_notes: str, explains: dict) -> bool:
+    """Does a note name the cause of a gap? ``explains`` maps a note phrase to a phrase the
+    reference's notes must hold for that cause to be present (None: always present)."""
+    return any(phrase in notes and (cause is None or cause in reference_notes)
+               for phrase, cause in explains.items())
+
+
+def classify(ds: xr.Dataset, reference: float, quantity: str, tol: float,
+             explains: dict, reference_notes: str = "") -> str:
     if not ds.attrs["converged"]:
-        return "failed" if ds.attrs["status"] else "wrong"
+        return "failed" if ds.attrs["status"].startswith("not converged") else "wrong"
     if not np.isfinite(reference):
         return "unchecked"
     value = _value(ds, quantity)
     close = np.isclose(value, reference, rtol=tol, atol=1e-9 * max(1.0, abs(reference)))
     if close:
         return "right"
-    return "noted" if ds.attrs.get("notes") else "wrong"
+    return "noted" if explained(ds.attrs.get("notes", ""), reference_notes, explains) \
+        else "wrong"
 
 
-def run_mode(mode: str) -> xr.Dataset:
-    """Every cell of one mode: outcome, value, reference, status and notes."""
+def run_mode(mode: str, values=None) -> xr.Dataset:
+    """Every cell of one mode (or of the given subset of its values): outcome, value,
+    reference, status and notes."""
     from . import run_scene
 
     m = MODES[mode]
-    methods, values, quantity = m["methods"], m["values"], m["quantity"]
+    methods, quantity = m["methods"], m["quantity"]
+    values = m["values"] if values is None else tuple(values)
     shape = (len(methods), len(values))
     outcome = np.empty(shape, dtype=object)
     status = np.empty(shape, dtype=object)
@@ -99,20 +115,22 @@ def run_mode(mode: str) -> xr.Dataset:
     wall = np.full(shape, np.nan)
     for b, v in enumerate(values):
         over = [*m["base"](v), f"{m['parameter']}={v}"]
-        refs, runs = {}, {}
+        refs, ref_notes, runs = {}, {}, {}
         for kind in ("reference", "exact_reference"):
             if kind in m:
                 ref = run_scene(load_scene(None, [*over, *m[kind]]))
                 runs[tuple(m[kind])] = ref
                 # a reference that cannot converge leaves its cells unchecked, never guessed
                 refs[kind] = _value(ref, quantity) if ref.attrs["converged"] else np.nan
+                ref_notes[kind] = ref.attrs["notes"]
         for a, method in enumerate(methods):
             cell = (f"solver.method={method}",)
             ds = runs.get(cell) or run_scene(load_scene(None, [*over, *cell]))
             kind = "exact_reference" if method in EXACT and "exact_reference" in m \
                 else "reference"
             reference[a, b] = refs[kind]
-            outcome[a, b] = classify(ds, reference[a, b], quantity, m["tol"])
+            outcome[a, b] = classify(ds, reference[a, b], quantity, m["tol"], m["explains"],
+                                     ref_notes[kind])
             value[a, b] = _value(ds, quantity)
             status[a, b] = ds.attrs["status"]
             notes[a, b] = ds.attrs["notes"]

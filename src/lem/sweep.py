@@ -21,6 +21,9 @@ import xarray as xr
 from .scene import SPEC, Scene, json_schema, scene_from_dict
 
 POINT_DIMS = ("nx", "alpha", "beta", "seed")
+# Sweep names whose files would collide with other outputs: results/runs/speed_accuracy/...,
+# results/figures/stability_map.png, results/runs/stability/{mode}.nc
+RESERVED_NAMES = ("speed_accuracy", "stability_map", "stability")
 FIGURES = ("curves", "cracks")
 
 SCALARS = ("young_modulus", "failure_stress", "poisson_ratio", "failure_strain")
@@ -59,7 +62,7 @@ def config_schema() -> dict:
                            "required": ["nx", "alpha", "beta", "seeds"],
                            "additionalProperties": False},
                        "propertyNames": {"pattern": "^[A-Za-z0-9_-]+$",
-                                         "not": {"const": "speed_accuracy"}}},
+                                         "not": {"enum": list(RESERVED_NAMES)}}},
             "speed_accuracy": speed_schema(scene),
             "stability_map": {"type": "boolean", "default": True,
                               "description": "run the stability map (lem.stability): each "
@@ -102,19 +105,37 @@ def speed_schema(scene: dict) -> dict:
     }
 
 
-def coerce_numbers(obj):
-    """Strings that are plainly numbers become numbers, recursively. Snakemake's ``--config``
-    hands nested values over as strings (``defaults={'element': {'threshold': 0.02}}``)."""
+def coerce_numbers(obj, schema: dict | None = None):
+    """Strings become numbers where, and only where, the config schema wants a number.
+    Snakemake's ``--config`` hands nested values over as strings
+    (``defaults={'element': {'threshold': 0.02}}``); a string key stays a string, so a wrong
+    value still meets the schema's error naming the key."""
+    return _coerce(obj, config_schema() if schema is None else schema)
+
+
+def _coerce(obj, schema: dict):
+    if "anyOf" in schema:  # the first alternative the coerced value satisfies (notch)
+        import jsonschema
+
+        tries = [_coerce(obj, alt) for alt in schema["anyOf"]]
+        return next((t for t, alt in zip(tries, schema["anyOf"])
+                     if jsonschema.Draft202012Validator(alt).is_valid(t)), obj)
     if isinstance(obj, dict):
-        return {k: coerce_numbers(v) for k, v in obj.items()}
+        props = schema.get("properties", {})
+        extra = schema.get("additionalProperties")
+        extra = extra if isinstance(extra, dict) else {}
+        return {k: _coerce(v, props.get(k, extra)) for k, v in obj.items()}
     if isinstance(obj, list):
-        return [coerce_numbers(v) for v in obj]
+        return [_coerce(v, schema.get("items", {})) for v in obj]
     if isinstance(obj, str):
-        for kind in (int, float):
-            try:
-                return kind(obj)
-            except ValueError:
-                pass
+        types = schema.get("type", ())
+        types = (types,) if isinstance(types, str) else types
+        for name, kind in (("integer", int), ("number", float)):
+            if name in types:
+                try:
+                    return kind(obj)
+                except ValueError:
+                    pass
     return obj
 
 

@@ -1,9 +1,13 @@
 # Helpers shared by the rules: sweep names, point paths, resolved scenes.
 
+import lem.result
 import lem.speed
 import lem.sweep
 
 SWEEPS = list(config["sweeps"])
+# The hash of the package's sources is a parameter of each job that runs lem, so editing the
+# package reruns what it produced; `--forcerun RULE` forces a rerun without an edit.
+SOURCE_HASH = lem.result.source_hash()
 
 
 wildcard_constraints:

@@ -8,6 +8,7 @@ rule run_point:
         "results/benchmarks/run_point/{sweep}/nx~{nx}/alpha~{alpha}/beta~{beta}/seed~{seed}.tsv"
     params:
         scene=point_scene,
+        code=SOURCE_HASH,
     threads: 1
     resources:
         mem_mb=point_mem_mb,

@@ -8,8 +8,11 @@ rule speed_point:
         "results/runs/speed_accuracy/{case}/nx~{nx}/seed~{seed}.nc",
     log:
         "logs/speed_point/{case}/nx~{nx}/seed~{seed}.log",
+    benchmark:
+        "results/benchmarks/speed_point/{case}/nx~{nx}/seed~{seed}.tsv"
     params:
         scene=speed_scene,
+        code=SOURCE_HASH,
         repeats=lambda w: 1 if w.case == lem.speed.REFERENCE else 3,
     threads: 2
     resources:
@@ -30,6 +33,8 @@ rule collect_speed:
         table="results/speed_accuracy.md",
     log:
         "logs/collect_speed.log",
+    benchmark:
+        "results/benchmarks/collect_speed.tsv"
     params:
         section=SPEED,
     resources:
@@ -50,6 +55,8 @@ rule plot_speed:
         pdf="results/figures/speed_accuracy.pdf",
     log:
         "logs/plot_speed.log",
+    benchmark:
+        "results/benchmarks/plot_speed.tsv"
     resources:
         mem_mb=1000,
         runtime=10,

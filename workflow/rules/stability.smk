@@ -15,6 +15,10 @@ rule stability_mode:
         "results/runs/stability/{mode}.nc",
     log:
         "logs/stability_mode/{mode}.log",
+    benchmark:
+        "results/benchmarks/stability_mode/{mode}.tsv"
+    params:
+        code=SOURCE_HASH,
     threads: 1
     resources:
         mem_mb=600,
@@ -34,6 +38,8 @@ rule stability_map:
         pdf="results/figures/stability_map.pdf",
     log:
         "logs/stability_map.log",
+    benchmark:
+        "results/benchmarks/stability_map.tsv"
     resources:
         mem_mb=1000,
         runtime=10,

@@ -81,6 +81,15 @@ properties:
             exclusiveMinimum: 0
             description: rupture force f_c (tension), eq. 4; .inf = unbreakable
             default: 0.01
+          stiffness_scaling:
+            type: string
+            enum:
+            - uniform
+            - inverse_length
+            description: 'uniform: every element has stiffness k; inverse_length:
+              k a / l0, an element of fixed section and modulus (k = EA/l) on a disordered
+              mesh'
+            default: uniform
         additionalProperties: false
         default: {}
       loading:
@@ -329,6 +338,15 @@ properties:
               exclusiveMinimum: 0
               description: rupture force f_c (tension), eq. 4; .inf = unbreakable
               default: 0.01
+            stiffness_scaling:
+              type: string
+              enum:
+              - uniform
+              - inverse_length
+              description: 'uniform: every element has stiffness k; inverse_length:
+                k a / l0, an element of fixed section and modulus (k = EA/l) on a
+                disordered mesh'
+              default: uniform
           additionalProperties: false
           default: {}
           description: overrides of the scene's element keys
@@ -468,7 +486,10 @@ properties:
     propertyNames:
       pattern: ^[A-Za-z0-9_-]+$
       not:
-        const: speed_accuracy
+        enum:
+        - speed_accuracy
+        - stability_map
+        - stability
   speed_accuracy:
     type:
     - object
@@ -575,6 +596,15 @@ properties:
                 exclusiveMinimum: 0
                 description: rupture force f_c (tension), eq. 4; .inf = unbreakable
                 default: 0.01
+              stiffness_scaling:
+                type: string
+                enum:
+                - uniform
+                - inverse_length
+                description: 'uniform: every element has stiffness k; inverse_length:
+                  k a / l0, an element of fixed section and modulus (k = EA/l) on
+                  a disordered mesh'
+                default: uniform
             additionalProperties: false
             default: {}
           loading:

@@ -5,6 +5,7 @@ Inputs: every case's run and the reference's, in lem.speed order (speed.smk). Ou
 Params: ``section`` (config["speed_accuracy"]).
 """
 
+from lem.joblog import job_log
 from lem.result import load_runs, write_atomic
 from lem.speed import collect_speed, front_table, run_keys
 
@@ -17,8 +18,8 @@ def main(smk):
     table = front_table(out)
     with open(smk.output.table, "w") as f:
         f.write(table)
-    with open(smk.log[0], "w") as log:
-        log.write(table)
+    print(table)
 
 
-main(snakemake)  # noqa: F821
+with job_log(snakemake.log[0]):  # noqa: F821
+    main(snakemake)  # noqa: F821

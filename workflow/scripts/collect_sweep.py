@@ -4,6 +4,7 @@ Inputs: the run files of every point, in ``lem.sweep.points`` order. Output:
 ``results/{sweep}.nc``. Params: ``sweep`` (that sweep's config), ``defaults`` (the scene).
 """
 
+from lem.joblog import job_log
 from lem.result import load_runs, write_atomic
 from lem.sweep import collect, points
 
@@ -14,8 +15,8 @@ def main(smk):
     name = smk.wildcards.sweep
     out = collect(name, sweep, dict(smk.params.defaults), runs)
     write_atomic(out, smk.output[0])
-    with open(smk.log[0], "w") as log:
-        log.write(f"{name}: {len(runs)} points, {int((out.converged == 0).sum())} unconverged\n")
+    print(f"{name}: {len(runs)} points, {int((out.converged == 0).sum())} unconverged")
 
 
-main(snakemake)  # noqa: F821
+with job_log(snakemake.log[0]):  # noqa: F821
+    main(snakemake)  # noqa: F821

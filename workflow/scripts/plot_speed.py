@@ -2,12 +2,14 @@
 
 import xarray as xr
 
+from lem.joblog import job_log
 from lem.plotting import plot_speed_accuracy
 
 
 def main(smk):
     plot_speed_accuracy(xr.open_dataset(smk.input[0]), smk.output.png, smk.output.pdf)
-    open(smk.log[0], "w").write("ok\n")
+    print("ok")
 
 
-main(snakemake)  # noqa: F821
+with job_log(snakemake.log[0]):  # noqa: F821
+    main(snakemake)  # noqa: F821

@@ -2,6 +2,7 @@
 
 import xarray as xr
 
+from lem.joblog import job_log
 from lem.plotting import plot_stability_map
 
 
@@ -9,7 +10,8 @@ def main(smk):
     modes = [xr.open_dataset(p).load() for p in smk.input]
     plot_stability_map(modes, smk.output.png, smk.output.pdf)
     wrong = sum(int((m.outcome == "wrong").sum()) for m in modes)
-    open(smk.log[0], "w").write(f"{wrong} wrong cells\n")
+    print(f"{wrong} wrong cells")
 
 
-main(snakemake)  # noqa: F821
+with job_log(snakemake.log[0]):  # noqa: F821
+    main(snakemake)  # noqa: F821

@@ -6,6 +6,7 @@ Outputs: ``png``, ``pdf``. Params: ``figure``: curves (Figs. 3, 6, 7) or cracks 
 
 import xarray as xr
 
+from lem.joblog import job_log
 from lem.plotting import plot_cracks, plot_curves
 
 
@@ -16,7 +17,8 @@ def main(smk):
                     f"sweep '{smk.wildcards.sweep}': broken elements in red")
     else:
         plot_curves(xr.open_dataset(smk.input.dataset), smk.output.png, smk.output.pdf)
-    open(smk.log[0], "w").write("ok\n")
+    print("ok")
 
 
-main(snakemake)  # noqa: F821
+with job_log(snakemake.log[0]):  # noqa: F821
+    main(snakemake)  # noqa: F821

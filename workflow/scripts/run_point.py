@@ -6,15 +6,16 @@ the sweep's overrides and the point's nx, alpha, beta, seed). Log: status of the
 """
 
 from lem import run_scene, scene_from_dict, write_atomic
+from lem.joblog import job_log
 
 
 def main(smk):
     scene = scene_from_dict(smk.params.scene)
     ds = run_scene(scene)
     write_atomic(ds, smk.output[0])
-    with open(smk.log[0], "w") as log:
-        log.write(f"{ds.attrs['status']}; converged={ds.attrs['converged']}; "
-                  f"wall_time={ds.attrs['wall_time_s']:.3f} s\n")
+    print(f"{ds.attrs['status']}; converged={ds.attrs['converged']}; "
+          f"wall_time={ds.attrs['wall_time_s']:.3f} s; notes: {ds.attrs['notes'] or 'none'}")
 
 
-main(snakemake)  # noqa: F821
+with job_log(snakemake.log[0]):  # noqa: F821
+    main(snakemake)  # noqa: F821

@@ -5,6 +5,7 @@ Params: ``scene`` (resolved), ``repeats``. Log: status and wall times.
 """
 
 from lem import scene_from_dict, write_atomic
+from lem.joblog import job_log
 from lem.speed import timed_run
 
 
@@ -13,8 +14,8 @@ def main(smk):
     ds.attrs["wall_time_median_s"] = median
     ds.attrs["wall_time_repeats_s"] = times
     write_atomic(ds, smk.output[0])
-    with open(smk.log[0], "w") as log:
-        log.write(f"{ds.attrs['status']}; median {median:.4g} s of {times}\n")
+    print(f"{ds.attrs['status']}; median {median:.4g} s of {times}")
 
 
-main(snakemake)  # noqa: F821
+with job_log(snakemake.log[0]):  # noqa: F821
+    main(snakemake)  # noqa: F821
