@@ -1,10 +1,12 @@
 """solver.method: auto picks the cheapest method expected within solver.accuracy, says why,
-and its error model (the speed_accuracy chart's measurement) holds on a fresh sample."""
+and its error model (GEOMETRIC_ERROR, PEAK_STRAIN in lem.loading) is re-measured here: the test
+fails when the code's measured values move away from the constants."""
 
+import numpy as np
 import pytest
 
 from lem import run_scene
-from lem.loading import choose_method, expected_linear_error
+from lem.loading import GEOMETRIC_ERROR, PEAK_STRAIN, choose_method
 
 
 @pytest.mark.parametrize("overrides, method, words", [
@@ -27,15 +29,34 @@ def test_the_choice_and_reason_are_in_the_result(scene):
     assert "most-critical" in ds.attrs["solver_method_reason"]
 
 
-def test_expected_linear_error_matches_a_fresh_measurement(scene):
-    """The model error of the small-displacement methods in sigma_Y, predicted from the scene,
-    against the measured gap between the exact event-driven run and the geometrically exact
-    reference (fine steps) on a sample and seed the chart did not use."""
-    args = ["lattice.nx=20", "lattice.ny=20", "lattice.alpha=0.3", "lattice.seed=11",
-            "loading.max_strain=0.03", "failure.rule=most-critical"]
-    event = run_scene(scene(*args, "solver.method=event"))
-    exact = run_scene(scene(*args, "solver.method=cg", "loading.steps=3000",
-                            "solver.max_iter=200000"))
-    measured = abs(float(event.failure_stress) / float(exact.failure_stress) - 1)
-    predicted = expected_linear_error(scene(*args))
-    assert predicted / 2 < measured < 2 * predicted
+SEEDS = range(11, 17)
+
+
+@pytest.mark.slow
+def test_error_model_constants_are_what_the_code_measures(scene):
+    """The model error of the small-displacement methods in sigma_Y, per unit peak strain, and
+    the peak strain over f_c / (k a): event (the linear model, exact break strains) against the
+    geometrically exact model (cg, strain steps of 1e-5: its sigma_Y carries at most one step
+    of overshoot, about 0.1 %) on 6 samples 16 x 16, alpha = 0.3. The constants must lie within
+    two standard errors of the means (docs/solvers.md quotes these numbers)."""
+    ratios, peaks = [], []
+    for seed in SEEDS:
+        args = ["lattice.nx=16", "lattice.ny=16", "lattice.alpha=0.3", f"lattice.seed={seed}",
+                "loading.max_strain=0.012", "failure.rule=most-critical"]
+        event = run_scene(scene(*args, "solver.method=event"))
+        exact = run_scene(scene(*args, "solver.method=cg", "loading.steps=1200",
+                                "solver.tol=1e-8", "solver.max_iter=200000"))
+        assert exact.attrs["converged"] == 1
+        eps = float(exact.failure_strain)
+        assert eps < 0.011  # the peak lies well inside the capped load path
+        gap = float(event.failure_stress) / float(exact.failure_stress) - 1
+        assert gap < 0  # the small-displacement model always fails early here
+        ratios.append(-gap / eps)
+        peaks.append(eps / 0.01)
+    ratios, peaks = np.array(ratios), np.array(peaks)
+    se_r = ratios.std(ddof=1) / np.sqrt(ratios.size)
+    se_p = peaks.std(ddof=1) / np.sqrt(peaks.size)
+    print(f"model error per unit peak strain {ratios.mean():.3f} +- {se_r:.3f} (SE), "
+          f"peak strain over f_c/(k a) {peaks.mean():.3f} +- {se_p:.3f}")
+    assert GEOMETRIC_ERROR == pytest.approx(ratios.mean(), abs=2 * se_r)
+    assert PEAK_STRAIN == pytest.approx(peaks.mean(), abs=max(2 * se_p, 0.01))

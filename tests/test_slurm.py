@@ -78,3 +78,16 @@ def test_sweep_on_slurm_equals_the_local_run(cluster, tmp_path):
     assert 1 <= len(jobs) < N_POINTS
     assert all(cluster.pids.values())
     print(f"SLURM: {N_POINTS} points ran as {len(jobs)} cluster job(s)")
+
+
+def test_the_cluster_test_runs_only_where_asked(monkeypatch):
+    """A researcher's `pytest` must not apt-get packages or rewrite /etc: only CI (CI=true) or
+    an explicit LEM_TEST_SLURM=1 opts in."""
+    for ci, opt, want in (("true", None, True), (None, "1", True), (None, None, False),
+                          ("1", None, False), (None, "0", False)):
+        for name, value in (("CI", ci), ("LEM_TEST_SLURM", opt)):
+            if value is None:
+                monkeypatch.delenv(name, raising=False)
+            else:
+                monkeypatch.setenv(name, value)
+        assert opted_in() is want

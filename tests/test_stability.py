@@ -191,8 +191,8 @@ def test_compression_buckling_is_found_by_the_exact_model(scene):
 def test_extreme_disorder_folds_the_mesh_and_says_so(scene):
     """alpha = 0.5 (the largest allowed) inverts triangles (a node crosses the opposite edge)
     and leaves elements far shorter than a; the result counts both and a note says so, while
-    alpha = 0.3 cannot fold (a node moves at most 0.3 a per axis, a triangle's height is
-    0.87 a) and carries no such note."""
+    alpha = 0.3 cannot fold (below (3 - sqrt 3)/4 = 0.317 no corner of the box of node shifts
+    makes a signed area vanish, docs/paper-notes.md) and carries no such note."""
     from lem.lattice import build_lattice, mesh_quality
 
     folded = mesh_quality(build_lattice(50, 50, 1.0, 0.5, 0.0, (), 1))

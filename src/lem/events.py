@@ -26,8 +26,9 @@ from .solvers import Constraints, StiffnessCache, solve_linear
 
 def run_events(scene, lattice, model, grips, constraints, history, broken_step, progress):
     """Fill ``history`` and ``broken_step`` event by event; returns (u, u_elastic,
-    elastic_carrying, status, factorisations). Each event adds two rows at its strain: the stress just before the break
-    (the critical element exactly at its threshold: an admissible state) and just after it."""
+    elastic_carrying, status, factorisations). Each event adds two rows at its strain: the
+    stress just before the break (the critical element exactly at its threshold: an admissible
+    state) and just after it."""
     from .loading import load_sign, reaction, stabilise, unit_force_scale
 
     sign = load_sign(scene)

@@ -15,7 +15,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .lattice import SHORT_ELEMENT, Lattice, MeshQuality, build_lattice, mesh_quality, row_and_column
+from .lattice import (SHORT_ELEMENT, Lattice, MeshQuality, build_lattice, mesh_quality,
+                      row_and_column)
 from .model import SpringModel
 from .scene import Scene
 from .solvers import (Constraints, StiffnessCache, lowest_mode, negative_curvature, solve_cg,
@@ -99,12 +100,14 @@ class Run:
     step_overshoot: float = 0.0  # largest f / f_c - 1 at a step's first failure check
 
 
-# The small-displacement model's error in sigma_Y grows with the strain at the peak, about
-# GEOMETRIC_ERROR * eps_peak, and the peak strain is about PEAK_STRAIN * f_c / (k a): both
-# measured by the speed_accuracy chart (event against the exact reference, N_x = 16 and 32,
-# alpha = 0.3; docs/solvers.md). A test re-measures them on a fresh sample.
-GEOMETRIC_ERROR = 0.8
-PEAK_STRAIN = 0.9
+# The small-displacement model's error in sigma_Y grows with the strain at the peak, on average
+# GEOMETRIC_ERROR * eps_peak (always an underestimate), and the peak strain is on average
+# PEAK_STRAIN * f_c / (k a): the means over 8 samples (16^2, alpha = 0.3, seeds 11-18; event
+# against the exact model at strain steps of 1e-5), 1.10 +- 0.10 and 0.88 +- 0.004 (SE). Single
+# samples scatter (0.83 to 1.74 there). tests/test_auto.py re-measures both and fails when they
+# move (docs/solvers.md).
+GEOMETRIC_ERROR = 1.1
+PEAK_STRAIN = 0.88
 
 
 def expected_linear_error(scene: Scene) -> float:
@@ -312,7 +315,7 @@ def mesh_notes(mesh: MeshQuality, alpha: float) -> list[str]:
         return []
     return [f"folded mesh: alpha = {alpha:g} inverted {mesh.inverted} of {mesh.triangles} "
             f"triangles ({mesh.inverted / mesh.triangles:.2%}) and left {mesh.short} elements "
-            f"shorter than {SHORT_ELEMENT:g} a (shortest {mesh.shortest:.3g} a); elements then "
+            f"shorter than {SHORT_ELEMENT:g} a (shortest {mesh.shortest:.3g} a): the elements "
             "of an inverted triangle cross one another (the mesh overlaps itself); lower alpha "
             "unless this is the material meant"]
 
@@ -473,5 +476,5 @@ def simulate(scene: Scene, progress=None) -> Run:
             f"{overshoot:.2%}; use loading.steps >= {enough} or solver.method: event (exact, "
             "most-critical rule)")
     return Run(scene, lattice, model, grips, hist, broken_step, u, u_elastic, carrying, mesh,
-               method, reason, status, factorisations + cache.factorisations, time.perf_counter() - start,
-               notes, overshoot)
+               method, reason, status, factorisations + cache.factorisations,
+               time.perf_counter() - start, notes, overshoot)
