@@ -16,7 +16,11 @@ result (netCDF, written atomically; read with xarray.open_dataset):
   element   node_i, node_j, axis, broken_step (-1 if intact)
   attrs     scene (resolved, JSON), solver_method, solver_method_reason, status,
             converged, factorisations, wall_time_s, L_x, L_y, n_nodes, n_elements,
-            notes (warnings: strain steps too large, buckling), strain_step_overshoot
+            notes (warnings: strain steps too large, buckling, folded mesh, ...),
+            strain_step_overshoot, triangles, inverted_triangles, shortest_element,
+            short_elements, lem_version, lem_source_hash
+  failure_stress is the peak of the stress carried just before a break (every method);
+  poisson_ratio is fitted over the nodes that carry load.
   A run whose solver did not converge keeps converged = 0 on the failing step, NaN
   scalars and says why in 'status'; lem then exits with status 3.
 """

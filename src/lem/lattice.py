@@ -131,29 +131,28 @@ class MeshQuality:
 SHORT_ELEMENT = 0.1  # elements below a/10: the stability map's 'extreme alpha' (docs/solvers.md)
 
 
-def triangles(nx: int, ny: int) -> np.ndarray:
-    """``(T, 3)`` node triples of every triangle, counter-clockwise in the regular lattice, by
-    index arithmetic: the up triangle ``(i, i+1, i+nx)`` on each horizontal element and the down
-    triangle ``(j, j+nx, j+nx-1)`` under each one (offsets of sec. 2)."""
-    exists = slot_exists(nx, ny)
-    n = exists.shape[1]
-    i = np.arange(n - 1)
-    up = i[exists[0, :-1] & exists[1, :-1] & exists[2, 1:]]
-    j = np.arange(n - nx)
-    down = j[exists[2, :n - nx] & exists[1, :n - nx] & exists[0, nx - 1:n - 1]]
-    return np.concatenate([np.column_stack([up, up + 1, up + nx]),
-                           np.column_stack([down, down + nx, down + nx - 1])])
-
-
 def mesh_quality(lattice: "Lattice") -> MeshQuality:
-    """Count inverted triangles and short elements of a (perturbed) lattice."""
-    tri = triangles(lattice.nx, lattice.ny)
-    p = lattice.positions
-    a, b, c = p[tri[:, 0]], p[tri[:, 1]], p[tri[:, 2]]
-    area2 = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
-    i, j = lattice.element_nodes()
-    length = np.hypot(*(p[j] - p[i]).T) / lattice.spacing
-    return MeshQuality(int(tri.shape[0]), int((area2 <= 0).sum()),
+    """Count inverted triangles and short elements of a (perturbed) lattice, by index
+    arithmetic on contiguous slices (sec. 2): the up triangle ``(i, i+1, i+nx)`` over each
+    horizontal element, the down triangle ``(j, j+nx, j+nx-1)`` under each one; both are
+    counter-clockwise in the regular lattice, so a non-positive signed area is a fold."""
+    p, nx, n = lattice.positions, lattice.nx, lattice.n_nodes
+    exists = slot_exists(nx, lattice.ny)
+    m = n - nx  # exists[1, i] (up-right) implies i < n - nx
+
+    def cross(u, v):
+        return u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
+
+    base = p[:m]
+    up = exists[0, :m] & exists[1, :m] & exists[2, 1:m + 1]
+    down = exists[2, :m] & exists[1, :m] & exists[0, nx - 1:n - 1]
+    area_up = cross(p[1:m + 1] - base, p[nx:n] - base)
+    area_down = cross(p[nx:n] - base, p[nx - 1:n - 1] - base)
+    inverted = int((area_up[up] <= 0).sum() + (area_down[down] <= 0).sum())
+    lengths = [np.hypot(*(p[o:] - p[:n - o]).T)[lattice.present[d, :n - o]]
+               for d, o in enumerate(lattice.offsets)]
+    length = np.concatenate(lengths) / lattice.spacing
+    return MeshQuality(int(up.sum() + down.sum()), inverted,
                        float(length.min()) if length.size else np.nan,
                        int((length < SHORT_ELEMENT).sum()))
 

@@ -3,7 +3,7 @@
 Scalars ``young_modulus``, ``poisson_ratio``, ``failure_stress``, ``failure_strain``; along
 ``step``: ``strain``, ``stress``, ``n_broken``, ``iterations``, ``residual``, ``converged``; along
 ``node``: ``x``, ``y``, ``ux``, ``uy``; along ``element``: ``node_i``, ``node_j``,
-``broken_step``. Units are those of the scene: lengths in units of the spacing's unit, forces in
+``broken_step``; attributes with the scene, the method, the status, notes and the mesh counts. Units are those of the scene: lengths in units of the spacing's unit, forces in
 those of stiffness x length; 2D stresses are forces per unit length (unit thickness).
 """
 
