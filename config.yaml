@@ -1,8 +1,10 @@
 # lem workflow config: `snakemake --cores 2` runs every sweep below.
 # defaults: the scene every sweep starts from (keys and allowed values: `lem --help`).
-# sweeps: name -> lists nx (= ny), alpha, beta, seeds; figure: curves | cracks; and any scene
-# keys to override for that sweep, in the scene's nested form. A point's lattice.seed is its
-# seed value. Validated against workflow/schemas/config.schema.yaml before any job runs.
+# sweeps: name -> lists nx (= ny), alpha, beta, seeds; vary: {section.key: [values]} for any
+# other scene key (each a dim of the dataset, e.g. vary: {element.threshold_spread: [0, 0.3]});
+# figure: curves | cracks; and any scene keys to override for that sweep, in the scene's nested
+# form. A point's lattice.seed is its seed value. Validated against
+# workflow/schemas/config.schema.yaml before any job runs.
 defaults:
   lattice: {spacing: 1.0}
   element: {type: spring, stiffness: 1.0, threshold: 0.01}

@@ -64,6 +64,14 @@ def test_lint_is_clean():
     assert out.returncode == 0, out.stdout + out.stderr
 
 
+def test_scene_key_names_are_unique_across_sections():
+    """A varied key's dim is its name without the section: names must not repeat."""
+    from lem.scene import SPEC
+
+    names = [name for keys in SPEC.values() for name in keys]
+    assert len(names) == len(set(names))
+
+
 def test_committed_schema_is_generated_from_the_scene_table():
     assert (ROOT / "workflow/schemas/config.schema.yaml").read_text() == schema_yaml()
 
@@ -282,3 +290,62 @@ def test_notebook_executes_on_the_datasets(tiny_run):
     images = [c for c in nb.cells if c.cell_type == "code" and "plt.subplots" in c.source
               and any("image/png" in o.get("data", {}) for o in c.get("outputs", []))]
     assert len(images) == 2
+
+
+VARY = {
+    "defaults": {"loading": {"steps": 40, "max_strain": 0.03}},
+    "sweeps": {"spread": {"nx": [8], "alpha": [0.0], "beta": [0.0], "seeds": [1, 2],
+                          "vary": {"element.threshold_spread": [0.0, 0.4],
+                                   "failure.rule": ["all-above", "most-critical"]}}},
+    "speed_accuracy": None,
+    "stability_map": False,
+}
+
+
+def test_a_sweep_varies_any_scene_key(tmp_path):
+    """`vary` makes any scene key a dim of the dataset, named like the key; each point's run is
+    the scene its path names, and the dataset holds that run's numbers."""
+    import json
+
+    cfg = write_config(tmp_path, VARY)
+    snakemake(tmp_path, "--cores", "2", "--configfile", str(cfg))
+    ds = xr.open_dataset(tmp_path / "results/spread.nc")
+    assert ds.young_modulus.dims == ("nx", "alpha", "beta", "threshold_spread", "rule", "seed")
+    assert list(ds.threshold_spread.values) == [0.0, 0.4]
+    assert list(ds.rule.values) == ["all-above", "most-critical"]
+    assert ds.threshold_spread.attrs["units"] == "1" and ds.rule.attrs["long_name"]
+    run = xr.open_dataset(tmp_path / "results/runs/spread/nx~8/alpha~0.0/beta~0.0/"
+                          "element.threshold_spread~0.4/failure.rule~most-critical/seed~2.nc")
+    scene = json.loads(run.attrs["scene"])
+    assert scene["element"]["threshold_spread"] == 0.4
+    assert scene["failure"]["rule"] == "most-critical" and scene["lattice"]["seed"] == 2
+    point = ds.sel(threshold_spread=0.4, rule="most-critical", seed=2).squeeze()
+    assert float(point.failure_stress) == float(run.failure_stress)
+    assert run.threshold.values.std() > 0  # the spread is real
+    flat = ds.sel(threshold_spread=0.0).squeeze()
+    assert np.all(flat.failure_stress != point.failure_stress)
+    assert (tmp_path / "results/figures/spread.png").stat().st_size > 5000
+
+
+@pytest.mark.parametrize("vary, key", [
+    ({"element.stifness": [1.0]}, "element.stifness"),
+    ({"lattice.nx": [10]}, "lattice.nx"),  # a sweep's own list, not a varied key
+    ({"element.threshold_spread": [1.5]}, "1.5"),
+])
+def test_schema_rejects_a_bad_varied_key(tmp_path, vary, key):
+    bad = {"sweeps": {"s": {"nx": [6], "alpha": [0.0], "beta": [0.0], "seeds": [1],
+                            "vary": vary}}}
+    cfg = write_config(tmp_path, bad, "bad.yaml")
+    out = snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(cfg), check=False)
+    assert out.returncode != 0 and key in out.stdout + out.stderr
+    assert not (tmp_path / "results").exists()
+
+
+def test_a_key_both_varied_and_fixed_is_refused(tmp_path):
+    bad = {"sweeps": {"s": {"nx": [6], "alpha": [0.0], "beta": [0.0], "seeds": [1],
+                            "vary": {"element.threshold": [0.01, 0.02]},
+                            "element": {"threshold": 0.03}}}}
+    cfg = write_config(tmp_path, bad, "bad.yaml")
+    out = snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(cfg), check=False)
+    assert out.returncode != 0
+    assert "'element.threshold' is both varied" in out.stdout + out.stderr

@@ -13,7 +13,7 @@ result (netCDF, written atomically; read with xarray.open_dataset):
   step      strain, stress, elastic_stress, n_broken, iterations, cycles, residual,
             converged, step_wall_time   (step 0 = unloaded state)
   node      x, y (reference), ux, uy (last step)
-  element   node_i, node_j, axis, broken_step (-1 if intact)
+  element   node_i, node_j, axis, broken_step (-1 if intact), threshold (drawn f_c)
   attrs     scene (resolved, JSON), solver_method, solver_method_reason, status,
             converged, factorisations, wall_time_s, L_x, L_y, n_nodes, n_elements,
             notes (warnings: strain steps too large, buckling, folded mesh, ...),

@@ -192,17 +192,27 @@ def segments_cross(p: np.ndarray, q: np.ndarray, a: np.ndarray, b: np.ndarray) -
     return (o1 * o2 < 0) & (o3 * o4 < 0)
 
 
+# The independent random streams of a sample, by index of SeedSequence(seed).spawn: geometric
+# disorder, removal, element thresholds. Adding a stream never changes the earlier ones.
+STREAMS = ("disorder", "removal", "threshold")
+
+
+def stream(seed: int, name: str) -> np.random.Generator:
+    """The generator of one named stream of a sample's seed."""
+    index = STREAMS.index(name)
+    return np.random.default_rng(np.random.SeedSequence(seed).spawn(index + 1)[index])
+
+
 def build_lattice(nx: int, ny: int, spacing: float, alpha: float, beta: float,
                   notches: tuple[tuple[float, float, float, float], ...],
                   seed: int) -> Lattice:
-    """Build a sample. All randomness comes from ``seed`` through two independent streams
+    """Build a sample. All randomness comes from ``seed`` through independent streams
     (disorder, removal), so changing alpha does not change which elements beta removes.
     """
-    disorder_seq, removal_seq = np.random.SeedSequence(seed).spawn(2)
     positions = regular_positions(nx, ny, spacing)
-    positions = perturb_positions(positions, alpha, spacing, np.random.default_rng(disorder_seq))
+    positions = perturb_positions(positions, alpha, spacing, stream(seed, "disorder"))
     slots, node_i, node_j = all_slot_nodes(nx, ny)
-    keep = ~removal_mask(slots.size, beta, np.random.default_rng(removal_seq))
+    keep = ~removal_mask(slots.size, beta, stream(seed, "removal"))
     span = np.array([(nx - 1) * spacing, (ny - 1) * SQRT3_2 * spacing])
     for x0, y0, x1, y1 in notches:
         a = np.array([x0, y0]) * span

@@ -16,8 +16,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .lattice import (SHORT_ELEMENT, Lattice, MeshQuality, build_lattice, mesh_quality,
-                      row_and_column)
-from .model import SpringModel
+                      row_and_column, stream)
+from .model import SpringModel, draw_thresholds
 from .scene import Scene
 from .solvers import (Constraints, StiffnessCache, lowest_mode, negative_curvature, solve_cg,
                       solve_dynamic, solve_linear)
@@ -151,8 +151,10 @@ def build_model(scene: Scene, linear: bool) -> tuple[Lattice, SpringModel]:
         i, j = lattice.element_nodes(slots)
         length = np.hypot(*(lattice.positions[j] - lattice.positions[i]).T)
         stiffness.reshape(-1)[slots] *= lat_s.spacing / length
-    model = SpringModel(lattice, stiffness, np.full(shape, scene.element.threshold),
-                        linear=linear)
+    el = scene.element
+    threshold = draw_thresholds(shape, el.threshold, el.threshold_spread, el.weibull_modulus,
+                                stream(lat_s.seed, "threshold"))
+    model = SpringModel(lattice, stiffness, threshold, linear=linear)
     return lattice, model
 
 

@@ -17,6 +17,19 @@ from . import kernels
 from .lattice import Lattice
 
 
+def draw_thresholds(shape: tuple, threshold: float, spread: float, weibull_modulus: float,
+                    rng: np.random.Generator) -> np.ndarray:
+    """Rupture forces per slot: ``threshold`` everywhere, or uniform in
+    ``[f_c (1 - w), f_c (1 + w)]``, or Weibull of shape ``m`` and scale ``f_c``. One draw per
+    slot of the full lattice, absent or not, so that alpha, beta and notches never change which
+    threshold an element gets."""
+    if spread > 0:
+        return threshold * (1.0 + spread * rng.uniform(-1.0, 1.0, size=shape))
+    if np.isfinite(weibull_modulus):
+        return threshold * rng.weibull(weibull_modulus, size=shape)
+    return np.full(shape, threshold)
+
+
 class SpringModel:
     """Elastic-brittle springs on a lattice; ``linear`` selects the small-displacement energy."""
 

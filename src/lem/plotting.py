@@ -18,8 +18,9 @@ LABELS = {"nx": "sample size $N_x$ (= $N_y$)", "alpha": r"disorder $\alpha$",
 
 
 def varied_dim(ds) -> str:
-    for d in ("nx", "alpha", "beta"):
-        if ds.sizes[d] > 1:
+    """The first dim (seed aside) with more than one value: the figure's x axis."""
+    for d in ds.young_modulus.dims:
+        if d != "seed" and ds.sizes[d] > 1:
             return d
     return "nx"
 
@@ -28,7 +29,7 @@ def plot_curves(ds, path_png, path_pdf):
     """E and sigma_Y against the varied parameter: mean and spread (min-max and +-1 std)
     over seeds, with the theory lines that exist."""
     dim = varied_dim(ds)
-    other = [d for d in ("nx", "alpha", "beta") if d != dim]
+    other = [d for d in ds.young_modulus.dims if d not in (dim, "seed")]
     sub = ds.isel({d: 0 for d in other})
     k = json.loads(ds.attrs["scene_example"])["element"]["stiffness"]
     x = sub[dim].values
@@ -40,7 +41,7 @@ def plot_curves(ds, path_png, path_pdf):
         ax.fill_between(x, v.min("seed").values, v.max("seed").values, alpha=0.2,
                         label=f"min-max over {ds.sizes['seed']} seed(s)")
         ax.errorbar(x, mean, yerr=std, marker="o", capsize=3, label="mean $\\pm$ 1 std")
-        ax.set_xlabel(LABELS[dim])
+        ax.set_xlabel(LABELS.get(dim, ds[dim].attrs.get("long_name", dim).split(":")[0]))
         ax.set_ylabel(f"{v.attrs.get('long_name', name).split(' (')[0]} "
                       f"[{v.attrs.get('units', '').split(' (')[0]}]")
         ax.set_title(title)
@@ -58,7 +59,8 @@ def plot_curves(ds, path_png, path_pdf):
                 label=r"effective medium $E_0(1-3\beta)$")
     for a in axes:
         a.legend(fontsize=8)
-    fixed = ", ".join(f"{d} = {sub[d].item():g}" for d in other)
+    fixed = ", ".join(f"{d} = {sub[d].item():g}" if sub[d].dtype.kind in "iuf"
+                      else f"{d} = {sub[d].item()}" for d in other)
     fig.suptitle(f"sweep '{ds.attrs['sweep']}' ({fixed})")
     fig.savefig(path_png, dpi=150)
     fig.savefig(path_pdf)

@@ -88,6 +88,8 @@ def to_dataset(run: Run) -> xr.Dataset:
                      "lattice axis: 0, 1, 2 for 0, 60, 120 degrees"),
         "broken_step": _var(("element",), run.broken_step.reshape(-1)[slots], "1",
                             "step at which the element broke, -1 if intact"),
+        "threshold": _var(("element",), run.model.threshold.reshape(-1)[slots], "force",
+                          "rupture force f_c of the element (eq. 4; drawn where disordered)"),
     }
     ds = xr.Dataset(data, coords={"step": np.arange(nsteps)})
     ds["step"].attrs = {"units": "1", "long_name": "load step (0 = unloaded)"}

@@ -31,6 +31,7 @@ class Key:
     high_open: bool = False  # upper bound excluded
     choices: tuple[str, ...] = ()
     allow_inf: bool = False
+    unit: str = "1"  # netCDF units of the key's value (a sweep dim); "1": a number or a name
 
 
 SPEC: dict[str, dict[str, Key]] = {
@@ -38,7 +39,7 @@ SPEC: dict[str, dict[str, Key]] = {
         "nx": Key("int", 50, "nodes in even rows (odd rows hold nx-1), sec. 2", low=2),
         "ny": Key("int", 50, "number of rows, sec. 2", low=2),
         "spacing": Key("float", 1.0, "element rest length a of the regular lattice", low=0,
-                       low_open=True),
+                       low_open=True, unit="length"),
         "alpha": Key("float", 0.0, "geometric disorder: node moved uniformly in a square of side "
                      "2 alpha a, sec. 5.2", low=0, high=0.5),
         "beta": Key("float", 0.0, "fraction of elements removed at random, sec. 5.2", low=0,
@@ -50,9 +51,15 @@ SPEC: dict[str, dict[str, Key]] = {
     "element": {
         "type": Key("choice", "spring", "element model (sec. 3.1)", choices=("spring",)),
         "stiffness": Key("float", 1.0, "spring stiffness k (force/length), eq. 4", low=0,
-                         low_open=True),
+                         low_open=True, unit="force / length"),
         "threshold": Key("float", 0.01, "rupture force f_c (tension), eq. 4; .inf = unbreakable",
-                         low=0, low_open=True, allow_inf=True),
+                         low=0, low_open=True, allow_inf=True, unit="force"),
+        "threshold_spread": Key("float", 0.0, "threshold disorder: each f_c uniform in "
+                                "[f_c (1 - w), f_c (1 + w)], w this value (0: none)", low=0,
+                                high=1, high_open=True),
+        "weibull_modulus": Key("float", float("inf"), "threshold disorder: each f_c Weibull of "
+                               "shape m = this value and scale f_c (.inf: none); not with "
+                               "threshold_spread", low=0, low_open=True, allow_inf=True),
         "stiffness_scaling": Key("choice", "uniform", "uniform: every element has stiffness k; "
                                  "inverse_length: k a / l0, an element of fixed section and "
                                  "modulus (k = EA/l) on a disordered mesh",
@@ -122,6 +129,8 @@ class ElementScene:
     type: str
     stiffness: float
     threshold: float
+    threshold_spread: float
+    weibull_modulus: float
     stiffness_scaling: str
 
 
@@ -257,6 +266,11 @@ def scene_from_dict(data: dict | None) -> Scene:
         values = {name: _check(f"{section}.{name}", key, given.get(name, key.default))
                   for name, key in keys.items()}
         sections[section] = _SECTIONS[section](**values)
+    element = sections["element"]
+    if element.threshold_spread > 0 and math.isfinite(element.weibull_modulus):
+        raise SceneError("scene keys 'element.threshold_spread' and 'element.weibull_modulus' "
+                         "are two threshold laws: set one (uniform spread > 0, or a finite "
+                         "Weibull modulus), not both")
     return Scene(**sections)
 
 

@@ -1,12 +1,14 @@
 """Parameter sweeps (the workflow's logic, usable without Snakemake).
 
 A workflow config has ``defaults`` (a scene) and ``sweeps``: name -> lists ``nx``, ``alpha``,
-``beta``, ``seeds``, a ``figure`` kind, and any scene keys to override for that sweep in the
-scene's nested form. A point is one (nx, alpha, beta, seed); its scene is the defaults, updated
-by the sweep's overrides, then ``lattice.nx = lattice.ny = nx`` (square samples, as in the
-paper), ``alpha``, ``beta`` and ``lattice.seed = seed``. The seed of a point is its own seed
-value: it depends on nothing else (not job order, not ``--cores``), and one seed gives common
-random numbers across nx, alpha and beta.
+``beta``, ``seeds``, optionally ``vary`` (any other scene key, dotted, -> its list of values), a
+``figure`` kind, and any scene keys to override for that sweep in the scene's nested form. A
+point is one (nx, alpha, beta, varied values..., seed); its scene is the defaults, updated by
+the sweep's overrides, then ``lattice.nx = lattice.ny = nx`` (square samples, as in the
+paper), ``alpha``, ``beta``, the varied keys and ``lattice.seed = seed``. Each varied key is a
+dim of the sweep's dataset, named like the key (``element.threshold_spread`` ->
+``threshold_spread``). The seed of a point is its own seed value: it depends on nothing else
+(not job order, not ``--cores``), and one seed gives common random numbers across the dims.
 """
 
 from __future__ import annotations
@@ -20,7 +22,10 @@ import xarray as xr
 
 from .scene import SPEC, Scene, json_schema, scene_from_dict
 
-POINT_DIMS = ("nx", "alpha", "beta", "seed")
+POINT_DIMS = ("nx", "alpha", "beta", "seed")  # every sweep's dims; varied keys go before seed
+# scene keys a sweep sets through its own lists (or cannot vary: a notch is not a scalar)
+NOT_VARIED = ("lattice.nx", "lattice.ny", "lattice.alpha", "lattice.beta", "lattice.seed",
+              "lattice.notch")
 # Sweep names whose files would collide with other outputs: results/runs/speed_accuracy/...,
 # results/figures/stability_map.png, results/runs/stability/{mode}.nc
 RESERVED_NAMES = ("speed_accuracy", "stability_map", "stability")
@@ -46,6 +51,7 @@ def config_schema() -> dict:
                    "description": "curves: E and sigma_Y with spread over seeds; cracks: the "
                                   "lattice with its broken elements, one panel per point"},
     }
+    sweep_props["vary"] = vary_schema(scene)
     sweep_props.update(copy.deepcopy(scene["properties"]))
     for section in SPEC:
         sweep_props[section]["description"] = f"overrides of the scene's {section} keys"
@@ -71,6 +77,24 @@ def config_schema() -> dict:
         "required": ["sweeps"],
         "additionalProperties": False,
     }
+
+
+def vary_schema(scene: dict) -> dict:
+    """Schema of a sweep's ``vary``: every scene key but NOT_VARIED, each a list of values of
+    that key's own type and range."""
+    props = {}
+    for section, keys in SPEC.items():
+        for name in keys:
+            dotted = f"{section}.{name}"
+            if dotted in NOT_VARIED:
+                continue
+            item = copy.deepcopy(scene["properties"][section]["properties"][name])
+            item.pop("default", None)
+            props[dotted] = {"type": "array", "items": item, "minItems": 1, "uniqueItems": True,
+                             "description": f"values of {dotted}: the dataset's dim '{name}'"}
+    return {"type": "object", "properties": props, "additionalProperties": False,
+            "default": {}, "description": "other scene keys to sweep (dotted) -> values; each "
+                                          "becomes a dim of the dataset, named like the key"}
 
 
 def speed_schema(scene: dict) -> dict:
@@ -154,17 +178,53 @@ def sweep_overrides(sweep: dict) -> dict:
     return {k: v for k, v in sweep.items() if k in SPEC}
 
 
-def point_scene(defaults: dict, sweep: dict, nx: int, alpha: float, beta: float,
-                seed: int) -> Scene:
+def dims(sweep: dict) -> tuple[str, ...]:
+    """The dims of a sweep's dataset: nx, alpha, beta, one per varied key, seed."""
+    return (*POINT_DIMS[:3], *(key.partition(".")[2] for key in sweep.get("vary") or {}), "seed")
+
+
+def check_sweep(name: str, sweep: dict) -> None:
+    """What the schema cannot say: a varied key that the sweep also fixes is ambiguous."""
+    for key in sweep.get("vary") or {}:
+        section, _, field = key.partition(".")
+        if field in (sweep.get(section) or {}):
+            raise ValueError(f"sweep '{name}': '{key}' is both varied (vary) and fixed "
+                             f"({section}: {{{field}: ...}}); keep one")
+
+
+def point_scene(defaults: dict, sweep: dict, point: tuple) -> Scene:
+    """The scene of one point (a tuple in ``dims(sweep)`` order, as ``points`` gives)."""
     data = _merge(defaults or {}, sweep_overrides(sweep))
+    nx, alpha, beta, *varied, seed = point
     lattice = data.setdefault("lattice", {})
     lattice.update(nx=int(nx), ny=int(nx), alpha=float(alpha), beta=float(beta), seed=int(seed))
+    for key, value in zip(sweep.get("vary") or {}, varied):
+        section, _, field = key.partition(".")
+        data.setdefault(section, {})[field] = value
     return scene_from_dict(data)
 
 
 def points(sweep: dict):
-    """Every (nx, alpha, beta, seed) of a sweep, in a fixed order."""
-    return list(itertools.product(sweep["nx"], sweep["alpha"], sweep["beta"], sweep["seeds"]))
+    """Every point (nx, alpha, beta, varied values..., seed) of a sweep, in a fixed order."""
+    varied = list((sweep.get("vary") or {}).values())
+    return list(itertools.product(sweep["nx"], sweep["alpha"], sweep["beta"], *varied,
+                                  sweep["seeds"]))
+
+
+def _text(value) -> str:
+    """Path text of a value: floats by repr (it round-trips), the rest as they are."""
+    return repr(float(value)) if isinstance(value, float) else str(value)
+
+
+def point_path(name: str, sweep: dict, point: tuple) -> str:
+    """``results/runs/<sweep>/nx~../alpha~../beta~../[key~../]seed~...nc``."""
+    nx, alpha, beta, *varied, seed = point
+    parts = [f"nx~{nx}", f"alpha~{_text(float(alpha))}", f"beta~{_text(float(beta))}"]
+    for key, value in zip(sweep.get("vary") or {}, varied):
+        section, _, field = key.partition(".")
+        kind = SPEC[section][field].kind
+        parts.append(f"{key}~{_text(float(value)) if kind == 'float' else _text(value)}")
+    return "/".join(["results", "runs", name, *parts, f"seed~{seed}.nc"])
 
 
 def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
@@ -172,14 +232,25 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
     Dataset of its run (the netCDF contract of lem.result)."""
     coords = {"nx": np.asarray(sweep["nx"], dtype=np.int64),
               "alpha": np.asarray(sweep["alpha"], dtype=float),
-              "beta": np.asarray(sweep["beta"], dtype=float),
-              "seed": np.asarray(sweep["seeds"], dtype=np.int64)}
+              "beta": np.asarray(sweep["beta"], dtype=float)}
+    coord_attrs = {"nx": ("1", "nodes per row N_x (= N_y)"),
+                   "alpha": ("1", "geometric disorder alpha"),
+                   "beta": ("1", "fraction of elements removed beta")}
+    for key, values in (sweep.get("vary") or {}).items():
+        section, _, field = key.partition(".")
+        spec = SPEC[section][field]
+        kind = {"int": np.int64, "float": float}.get(spec.kind, str)
+        coords[field] = np.asarray(values, dtype=kind)
+        coord_attrs[field] = (spec.unit, f"{key}: {spec.help}")
+    coords["seed"] = np.asarray(sweep["seeds"], dtype=np.int64)
+    coord_attrs["seed"] = ("1", "random seed of the sample")
     shape = tuple(len(v) for v in coords.values())
     names = list(SCALARS) + ["wall_time", "iterations", "converged", "n_broken"]
     arrays = {n: np.full(shape, np.nan) for n in names}
     attrs = {}
+    names = tuple(coords)
     for index in np.ndindex(shape):
-        point = tuple(coords[d][i].item() for d, i in zip(POINT_DIMS, index))
+        point = tuple(coords[d][i].item() for d, i in zip(names, index))
         ds = runs[point]
         for n in SCALARS:
             arrays[n][index] = float(ds[n])
@@ -188,7 +259,7 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
         arrays["iterations"][index] = float(ds["iterations"].sum())
         arrays["converged"][index] = float(ds.attrs["converged"])
         arrays["n_broken"][index] = float(ds["n_broken"][-1])
-    dims = POINT_DIMS
+    dims = names
     out = xr.Dataset(coords=coords)
     for n in SCALARS:
         out[n] = (dims, arrays[n], attrs[n])
@@ -200,16 +271,13 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
                         {"units": "1", "long_name": "1 if every equilibrium converged"})
     out["n_broken"] = (dims, arrays["n_broken"].astype(np.int64),
                        {"units": "1", "long_name": "elements broken at the end of the run"})
-    for d, (units, long) in {"nx": ("1", "nodes per row N_x (= N_y)"),
-                             "alpha": ("1", "geometric disorder alpha"),
-                             "beta": ("1", "fraction of elements removed beta"),
-                             "seed": ("1", "random seed of the sample")}.items():
+    for d, (units, long) in coord_attrs.items():
         out[d].attrs = {"units": units, "long_name": long}
     out.attrs = {"title": f"lem sweep '{name}'",
                  "sweep": name,
                  "sweep_config": json.dumps(sweep),
                  "defaults": json.dumps(defaults),
-                 "scene_example": json.dumps(point_scene(defaults, sweep, *points(sweep)[0])
+                 "scene_example": json.dumps(point_scene(defaults, sweep, points(sweep)[0])
                                              .to_dict())}
     return out
 

@@ -1,5 +1,5 @@
 rule collect_sweep:
-    """All points of a sweep -> one xarray Dataset with dims nx, alpha, beta, seed."""
+    """All points of a sweep -> one xarray Dataset (dims nx, alpha, beta, varied keys, seed)."""
     input:
         sweep_runs,
     output:

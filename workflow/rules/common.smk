@@ -10,50 +10,49 @@ SWEEPS = list(config["sweeps"])
 SOURCE_HASH = lem.result.source_hash()
 
 
+for _name, _sweep in config["sweeps"].items():
+    lem.sweep.check_sweep(_name, _sweep)
+
+# path of each point of each sweep -> the point (lem.sweep.points order)
+POINTS = {name: {lem.sweep.point_path(name, sweep, p): p for p in lem.sweep.points(sweep)}
+          for name, sweep in config["sweeps"].items()}
+
+
 wildcard_constraints:
     sweep="|".join(SWEEPS),
+    point=r"nx~\d+/alpha~[^/]+/beta~[^/]+/([a-z]+\.[a-z_]+~[^/]+/)*seed~\d+",
     nx=r"\d+",
-    alpha=r"[0-9.e+-]+",
-    beta=r"[0-9.e+-]+",
     seed=r"\d+",
-
-
-def fmt(value):
-    """Wildcard text of a float: repr round-trips exactly to the config's value."""
-    return repr(float(value))
-
-
-def point_path(sweep, nx, alpha, beta, seed):
-    parts = ("results", "runs", sweep, f"nx~{nx}", f"alpha~{fmt(alpha)}", f"beta~{fmt(beta)}",
-             f"seed~{seed}.nc")
-    return "/".join(parts)
 
 
 def sweep_runs(wildcards):
     """Run files of every point of a sweep, in lem.sweep.points order."""
-    sweep = config["sweeps"][wildcards.sweep]
-    return [point_path(wildcards.sweep, *p) for p in lem.sweep.points(sweep)]
+    return list(POINTS[wildcards.sweep])
+
+
+def point_of(wildcards):
+    path = f"results/runs/{wildcards.sweep}/{wildcards.point}.nc"
+    return POINTS[wildcards.sweep][path]
 
 
 def point_scene(wildcards):
     """Resolved scene of one point (a plain dict): a change in it reruns the point."""
     scene = lem.sweep.point_scene(config.get("defaults") or {}, config["sweeps"][wildcards.sweep],
-                                  int(wildcards.nx), float(wildcards.alpha),
-                                  float(wildcards.beta), int(wildcards.seed))
+                                  point_of(wildcards))
     return scene.to_dict()
 
 
 def point_mem_mb(wildcards):
     """Measured peak RSS: ~210 MB for Python + numba + MKL, then 3-6 kB per node (1.30 GB at
     N_x = 580, 0.57 GB at 250, 0.37 GB at 160); 8 kB per node leaves a margin."""
-    nx = int(wildcards.nx)
+    nx = int(wildcards.nx) if hasattr(wildcards, "nx") else point_of(wildcards)[0]
     return 300 + int(8e-3 * nx * nx)
 
 
 def point_runtime(wildcards):
     """Minutes. Measured: 18.8 s for N_x = 250 with 1000 steps to failure, 5.3 s for 160 with
     200: ~3e-7 s per step and node; 5 min plus 20 times that."""
-    nx = int(wildcards.nx)
+    nx = point_of(wildcards)[0]
     steps = point_scene(wildcards)["loading"]["steps"]
     return 5 + int(1e-7 * steps * nx * nx)
 

@@ -1,11 +1,11 @@
 rule run_point:
-    """One sweep point (sweep, nx, alpha, beta, seed): its lem run, written atomically."""
+    """One sweep point (nx, alpha, beta, varied keys, seed): its lem run, written atomically."""
     output:
-        "results/runs/{sweep}/nx~{nx}/alpha~{alpha}/beta~{beta}/seed~{seed}.nc",
+        "results/runs/{sweep}/{point}.nc",
     log:
-        "logs/run_point/{sweep}/nx~{nx}/alpha~{alpha}/beta~{beta}/seed~{seed}.log",
+        "logs/run_point/{sweep}/{point}.log",
     benchmark:
-        "results/benchmarks/run_point/{sweep}/nx~{nx}/alpha~{alpha}/beta~{beta}/seed~{seed}.tsv"
+        "results/benchmarks/run_point/{sweep}/{point}.tsv"
     params:
         scene=point_scene,
         code=SOURCE_HASH,

@@ -81,6 +81,19 @@ properties:
             exclusiveMinimum: 0
             description: rupture force f_c (tension), eq. 4; .inf = unbreakable
             default: 0.01
+          threshold_spread:
+            type: number
+            minimum: 0
+            exclusiveMaximum: 1
+            description: 'threshold disorder: each f_c uniform in [f_c (1 - w), f_c
+              (1 + w)], w this value (0: none)'
+            default: 0.0
+          weibull_modulus:
+            type: number
+            exclusiveMinimum: 0
+            description: 'threshold disorder: each f_c Weibull of shape m = this value
+              and scale f_c (.inf: none); not with threshold_spread'
+            default: .inf
           stiffness_scaling:
             type: string
             enum:
@@ -263,6 +276,257 @@ properties:
           default: curves
           description: 'curves: E and sigma_Y with spread over seeds; cracks: the
             lattice with its broken elements, one panel per point'
+        vary:
+          type: object
+          properties:
+            lattice.spacing:
+              type: array
+              items:
+                type: number
+                exclusiveMinimum: 0
+                description: element rest length a of the regular lattice
+              minItems: 1
+              uniqueItems: true
+              description: 'values of lattice.spacing: the dataset''s dim ''spacing'''
+            element.type:
+              type: array
+              items:
+                type: string
+                enum:
+                - spring
+                description: element model (sec. 3.1)
+              minItems: 1
+              uniqueItems: true
+              description: 'values of element.type: the dataset''s dim ''type'''
+            element.stiffness:
+              type: array
+              items:
+                type: number
+                exclusiveMinimum: 0
+                description: spring stiffness k (force/length), eq. 4
+              minItems: 1
+              uniqueItems: true
+              description: 'values of element.stiffness: the dataset''s dim ''stiffness'''
+            element.threshold:
+              type: array
+              items:
+                type: number
+                exclusiveMinimum: 0
+                description: rupture force f_c (tension), eq. 4; .inf = unbreakable
+              minItems: 1
+              uniqueItems: true
+              description: 'values of element.threshold: the dataset''s dim ''threshold'''
+            element.threshold_spread:
+              type: array
+              items:
+                type: number
+                minimum: 0
+                exclusiveMaximum: 1
+                description: 'threshold disorder: each f_c uniform in [f_c (1 - w),
+                  f_c (1 + w)], w this value (0: none)'
+              minItems: 1
+              uniqueItems: true
+              description: 'values of element.threshold_spread: the dataset''s dim
+                ''threshold_spread'''
+            element.weibull_modulus:
+              type: array
+              items:
+                type: number
+                exclusiveMinimum: 0
+                description: 'threshold disorder: each f_c Weibull of shape m = this
+                  value and scale f_c (.inf: none); not with threshold_spread'
+              minItems: 1
+              uniqueItems: true
+              description: 'values of element.weibull_modulus: the dataset''s dim
+                ''weibull_modulus'''
+            element.stiffness_scaling:
+              type: array
+              items:
+                type: string
+                enum:
+                - uniform
+                - inverse_length
+                description: 'uniform: every element has stiffness k; inverse_length:
+                  k a / l0, an element of fixed section and modulus (k = EA/l) on
+                  a disordered mesh'
+              minItems: 1
+              uniqueItems: true
+              description: 'values of element.stiffness_scaling: the dataset''s dim
+                ''stiffness_scaling'''
+            loading.mode:
+              type: array
+              items:
+                type: string
+                enum:
+                - tension
+                - compression
+                description: uniaxial tension or compression, sec. 4.3
+              minItems: 1
+              uniqueItems: true
+              description: 'values of loading.mode: the dataset''s dim ''mode'''
+            loading.axis:
+              type: array
+              items:
+                type: string
+                enum:
+                - x
+                - y
+                description: loading direction
+              minItems: 1
+              uniqueItems: true
+              description: 'values of loading.axis: the dataset''s dim ''axis'''
+            loading.grips:
+              type: array
+              items:
+                type: string
+                enum:
+                - frictionless
+                - clamped
+                description: 'frictionless: grip nodes slide freely across the load,
+                  one node pinned; clamped: grip nodes fixed across the load'
+              minItems: 1
+              uniqueItems: true
+              description: 'values of loading.grips: the dataset''s dim ''grips'''
+            loading.max_strain:
+              type: array
+              items:
+                type: number
+                exclusiveMinimum: 0
+                maximum: 0.5
+                description: imposed strain at the last step
+              minItems: 1
+              uniqueItems: true
+              description: 'values of loading.max_strain: the dataset''s dim ''max_strain'''
+            loading.steps:
+              type: array
+              items:
+                type: integer
+                minimum: 1
+                description: number of equal strain steps
+              minItems: 1
+              uniqueItems: true
+              description: 'values of loading.steps: the dataset''s dim ''steps'''
+            failure.rule:
+              type: array
+              items:
+                type: string
+                enum:
+                - all-above
+                - most-critical
+                description: 'all-above: break every element over its threshold; most-critical:
+                  break only the one with the largest f/f_c; either way with relaxation
+                  cycles until none exceeds it, sec. 4.3'
+              minItems: 1
+              uniqueItems: true
+              description: 'values of failure.rule: the dataset''s dim ''rule'''
+            failure.max_cycles:
+              type: array
+              items:
+                type: integer
+                minimum: 1
+                description: relaxation cycles allowed in one strain step
+              minItems: 1
+              uniqueItems: true
+              description: 'values of failure.max_cycles: the dataset''s dim ''max_cycles'''
+            failure.stop_stress_ratio:
+              type: array
+              items:
+                type: number
+                minimum: 0
+                exclusiveMaximum: 1
+                description: 'stop once elements broke and the stress fell below this
+                  fraction of its peak (0: run every step)'
+              minItems: 1
+              uniqueItems: true
+              description: 'values of failure.stop_stress_ratio: the dataset''s dim
+                ''stop_stress_ratio'''
+            solver.method:
+              type: array
+              items:
+                type: string
+                enum:
+                - auto
+                - cg
+                - linear
+                - event
+                - dynamic
+                description: 'cg: geometrically exact energy minimisation by nonlinear
+                  conjugate gradient (sec. 4.1); linear: small-displacement sparse
+                  solve; event: exact event-driven failure of linear springs (one
+                  break per event at its exact strain; loading.steps unused, failure.max_cycles
+                  caps the events); dynamic: damped explicit dynamics to rest (FIRE)
+                  on the exact energy; auto: chosen for the scene, reason in the result'
+              minItems: 1
+              uniqueItems: true
+              description: 'values of solver.method: the dataset''s dim ''method'''
+            solver.tol:
+              type: array
+              items:
+                type: number
+                exclusiveMinimum: 0
+                exclusiveMaximum: 1
+                description: 'equilibrium tolerance: largest free-dof force over the
+                  typical element force k a |strain|'
+              minItems: 1
+              uniqueItems: true
+              description: 'values of solver.tol: the dataset''s dim ''tol'''
+            solver.accuracy:
+              type: array
+              items:
+                type: number
+                exclusiveMinimum: 0
+                exclusiveMaximum: 1
+                description: 'auto: relative error in E and sigma_Y the method may
+                  add (model and solver error); auto picks the cheapest method expected
+                  within it (docs/solvers.md). tol is the equilibrium residual'
+              minItems: 1
+              uniqueItems: true
+              description: 'values of solver.accuracy: the dataset''s dim ''accuracy'''
+            solver.max_iter:
+              type: array
+              items:
+                type: integer
+                minimum: 1
+                description: iterations allowed to one equilibrium
+              minItems: 1
+              uniqueItems: true
+              description: 'values of solver.max_iter: the dataset''s dim ''max_iter'''
+            solver.preconditioner:
+              type: array
+              items:
+                type: string
+                enum:
+                - stiffness
+                - none
+                description: 'cg preconditioner: stiffness (factorised small-displacement
+                  stiffness) or none (plain NCG)'
+              minItems: 1
+              uniqueItems: true
+              description: 'values of solver.preconditioner: the dataset''s dim ''preconditioner'''
+            solver.time_step:
+              type: array
+              items:
+                type: number
+                exclusiveMinimum: 0
+                description: 'dynamic: initial time step in units of the critical
+                  step 2/omega_max (unit nodal masses)'
+              minItems: 1
+              uniqueItems: true
+              description: 'values of solver.time_step: the dataset''s dim ''time_step'''
+            solver.damping:
+              type: array
+              items:
+                type: number
+                exclusiveMinimum: 0
+                exclusiveMaximum: 1
+                description: 'dynamic: FIRE velocity mixing alpha_start'
+              minItems: 1
+              uniqueItems: true
+              description: 'values of solver.damping: the dataset''s dim ''damping'''
+          additionalProperties: false
+          default: {}
+          description: other scene keys to sweep (dotted) -> values; each becomes
+            a dim of the dataset, named like the key
         lattice:
           type: object
           properties:
@@ -338,6 +602,19 @@ properties:
               exclusiveMinimum: 0
               description: rupture force f_c (tension), eq. 4; .inf = unbreakable
               default: 0.01
+            threshold_spread:
+              type: number
+              minimum: 0
+              exclusiveMaximum: 1
+              description: 'threshold disorder: each f_c uniform in [f_c (1 - w),
+                f_c (1 + w)], w this value (0: none)'
+              default: 0.0
+            weibull_modulus:
+              type: number
+              exclusiveMinimum: 0
+              description: 'threshold disorder: each f_c Weibull of shape m = this
+                value and scale f_c (.inf: none); not with threshold_spread'
+              default: .inf
             stiffness_scaling:
               type: string
               enum:
@@ -596,6 +873,19 @@ properties:
                 exclusiveMinimum: 0
                 description: rupture force f_c (tension), eq. 4; .inf = unbreakable
                 default: 0.01
+              threshold_spread:
+                type: number
+                minimum: 0
+                exclusiveMaximum: 1
+                description: 'threshold disorder: each f_c uniform in [f_c (1 - w),
+                  f_c (1 + w)], w this value (0: none)'
+                default: 0.0
+              weibull_modulus:
+                type: number
+                exclusiveMinimum: 0
+                description: 'threshold disorder: each f_c Weibull of shape m = this
+                  value and scale f_c (.inf: none); not with threshold_spread'
+                default: .inf
               stiffness_scaling:
                 type: string
                 enum:
