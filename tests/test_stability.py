@@ -195,9 +195,11 @@ def test_extreme_disorder_folds_the_mesh_and_says_so(scene):
     makes a signed area vanish, docs/paper-notes.md) and carries no such note."""
     from lem.lattice import build_lattice, mesh_quality
 
-    folded = mesh_quality(build_lattice(50, 50, 1.0, 0.5, 0.0, (), 1))
-    assert folded.triangles == 49 * (2 * 50 - 3)
-    assert folded.inverted > 0.01 * folded.triangles and folded.shortest < 0.05
+    for seed in range(1, 6):  # README and paper-notes: 1-2 % inverted, shortest 0.014-0.033 a
+        folded = mesh_quality(build_lattice(50, 50, 1.0, 0.5, 0.0, (), seed))
+        assert folded.triangles == 49 * (2 * 50 - 3)
+        assert 0.01 < folded.inverted / folded.triangles < 0.02
+        assert 0.014 <= round(folded.shortest, 3) <= 0.033
     args = ["lattice.nx=16", "lattice.ny=16", "lattice.seed=2", "loading.steps=2",
             "loading.max_strain=1e-4", "element.threshold=.inf"]
     ds = run_scene(scene(*args, "lattice.alpha=0.5"))

@@ -25,6 +25,10 @@ TINY = {
         "removal": {"nx": [14], "alpha": [0.0], "beta": [0.0, 0.2], "seeds": [1, 2]},
         "notch": {"nx": [16], "alpha": [0.0, 0.3], "beta": [0.0], "seeds": [1],
                   "lattice": {"notch": [[0.0, 0.5, 0.3, 0.5]]}},
+        # any scene key as a dim (`vary`): 2 x 2 values x 2 seeds
+        "spread": {"nx": [8], "alpha": [0.0], "beta": [0.0], "seeds": [1, 2],
+                   "vary": {"element.threshold_spread": [0.0, 0.4],
+                            "failure.rule": ["all-above", "most-critical"]}},
     },
     "speed_accuracy": {
         "nx": [8], "seeds": [1],
@@ -35,7 +39,8 @@ TINY = {
     },
     "stability_map": False,  # its modes are tested in test_stability
 }
-N_RUNS = 3 + 4 + 4 + 2 + 5  # sweep points, then the speed cases and their reference
+N_POINTS = 3 + 4 + 4 + 2 + 8  # sweep points
+N_RUNS = N_POINTS + 5  # then the speed cases and their reference
 
 
 def snakemake(workdir, *args, check=True, **kw):
@@ -142,7 +147,7 @@ def test_a_code_change_reruns_what_the_code_produced(tiny_run, tmp_path):
     out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(tiny_run / "tiny.yaml"),
                     env=env)
     text = out.stdout + out.stderr
-    assert int(re.search(r"run_point\s+(\d+)", text).group(1)) == 3 + 4 + 4 + 2
+    assert int(re.search(r"run_point\s+(\d+)", text).group(1)) == N_POINTS
     assert int(re.search(r"speed_point\s+(\d+)", text).group(1)) == 5
 
 
@@ -195,7 +200,7 @@ def test_config_override_adds_only_the_new_points(tiny_run):
     out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(tiny_run / "tiny.yaml"),
                     "--config", "defaults={'element': {'threshold': 0.02}}")
     n = int(re.search(r"run_point\s+(\d+)", out.stdout + out.stderr).group(1))
-    assert n == 3 + 4 + 4 + 2
+    assert n == N_POINTS
 
 
 @pytest.mark.parametrize("edit, key", [
@@ -231,7 +236,7 @@ def _start_and_kill(tmp_path, cfg, sig, group):
         os.killpg(proc.pid, sig)
     else:
         proc.send_signal(sig)
-    proc.wait(timeout=60)
+    proc.wait(timeout=180)  # exits in ~1.4 s; once, under load, it took over 60 s
     if not group:
         os.killpg(proc.pid, signal.SIGKILL) if _alive(proc.pid) else None
     done = {p: p.stat().st_mtime_ns for p in runs.rglob("*.nc")}
@@ -292,29 +297,18 @@ def test_notebook_executes_on_the_datasets(tiny_run):
     assert len(images) == 2
 
 
-VARY = {
-    "defaults": {"loading": {"steps": 40, "max_strain": 0.03}},
-    "sweeps": {"spread": {"nx": [8], "alpha": [0.0], "beta": [0.0], "seeds": [1, 2],
-                          "vary": {"element.threshold_spread": [0.0, 0.4],
-                                   "failure.rule": ["all-above", "most-critical"]}}},
-    "speed_accuracy": None,
-    "stability_map": False,
-}
 
-
-def test_a_sweep_varies_any_scene_key(tmp_path):
+def test_a_sweep_varies_any_scene_key(tiny_run):
     """`vary` makes any scene key a dim of the dataset, named like the key; each point's run is
     the scene its path names, and the dataset holds that run's numbers."""
     import json
 
-    cfg = write_config(tmp_path, VARY)
-    snakemake(tmp_path, "--cores", "2", "--configfile", str(cfg))
-    ds = xr.open_dataset(tmp_path / "results/spread.nc")
+    ds = xr.open_dataset(tiny_run / "results/spread.nc")
     assert ds.young_modulus.dims == ("nx", "alpha", "beta", "threshold_spread", "rule", "seed")
     assert list(ds.threshold_spread.values) == [0.0, 0.4]
     assert list(ds.rule.values) == ["all-above", "most-critical"]
     assert ds.threshold_spread.attrs["units"] == "1" and ds.rule.attrs["long_name"]
-    run = xr.open_dataset(tmp_path / "results/runs/spread/nx~8/alpha~0.0/beta~0.0/"
+    run = xr.open_dataset(tiny_run / "results/runs/spread/nx~8/alpha~0.0/beta~0.0/"
                           "element.threshold_spread~0.4/failure.rule~most-critical/seed~2.nc")
     scene = json.loads(run.attrs["scene"])
     assert scene["element"]["threshold_spread"] == 0.4
@@ -323,8 +317,8 @@ def test_a_sweep_varies_any_scene_key(tmp_path):
     assert float(point.failure_stress) == float(run.failure_stress)
     assert run.threshold.values.std() > 0  # the spread is real
     flat = ds.sel(threshold_spread=0.0).squeeze()
-    assert np.all(flat.failure_stress != point.failure_stress)
-    assert (tmp_path / "results/figures/spread.png").stat().st_size > 5000
+    assert np.all(flat.failure_stress != ds.sel(threshold_spread=0.4).squeeze().failure_stress)
+    assert (tiny_run / "results/figures/spread.png").stat().st_size > 5000
 
 
 @pytest.mark.parametrize("vary, key", [

@@ -178,11 +178,6 @@ def sweep_overrides(sweep: dict) -> dict:
     return {k: v for k, v in sweep.items() if k in SPEC}
 
 
-def dims(sweep: dict) -> tuple[str, ...]:
-    """The dims of a sweep's dataset: nx, alpha, beta, one per varied key, seed."""
-    return (*POINT_DIMS[:3], *(key.partition(".")[2] for key in sweep.get("vary") or {}), "seed")
-
-
 def check_sweep(name: str, sweep: dict) -> None:
     """What the schema cannot say: a varied key that the sweep also fixes is ambiguous."""
     for key in sweep.get("vary") or {}:
@@ -193,7 +188,8 @@ def check_sweep(name: str, sweep: dict) -> None:
 
 
 def point_scene(defaults: dict, sweep: dict, point: tuple) -> Scene:
-    """The scene of one point (a tuple in ``dims(sweep)`` order, as ``points`` gives)."""
+    """The scene of one point: a tuple (nx, alpha, beta, varied values..., seed), as
+    ``points`` gives it."""
     data = _merge(defaults or {}, sweep_overrides(sweep))
     nx, alpha, beta, *varied, seed = point
     lattice = data.setdefault("lattice", {})
@@ -211,25 +207,24 @@ def points(sweep: dict):
                                   sweep["seeds"]))
 
 
-def _text(value) -> str:
-    """Path text of a value: floats by repr (it round-trips), the rest as they are."""
-    return repr(float(value)) if isinstance(value, float) else str(value)
+def _text(value, kind: str) -> str:
+    """Path text of a value: a float key's value by repr (it round-trips), others as they are."""
+    return repr(float(value)) if kind == "float" else str(value)
 
 
 def point_path(name: str, sweep: dict, point: tuple) -> str:
     """``results/runs/<sweep>/nx~../alpha~../beta~../[key~../]seed~...nc``."""
     nx, alpha, beta, *varied, seed = point
-    parts = [f"nx~{nx}", f"alpha~{_text(float(alpha))}", f"beta~{_text(float(beta))}"]
+    parts = [f"nx~{nx}", f"alpha~{_text(alpha, 'float')}", f"beta~{_text(beta, 'float')}"]
     for key, value in zip(sweep.get("vary") or {}, varied):
         section, _, field = key.partition(".")
-        kind = SPEC[section][field].kind
-        parts.append(f"{key}~{_text(float(value)) if kind == 'float' else _text(value)}")
+        parts.append(f"{key}~{_text(value, SPEC[section][field].kind)}")
     return "/".join(["results", "runs", name, *parts, f"seed~{seed}.nc"])
 
 
 def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
-    """One Dataset of the sweep: dims nx, alpha, beta, seed. ``runs`` maps each point to the
-    Dataset of its run (the netCDF contract of lem.result)."""
+    """One Dataset of the sweep: dims nx, alpha, beta, the varied keys, seed. ``runs`` maps
+    each point to the Dataset of its run (the netCDF contract of lem.result)."""
     coords = {"nx": np.asarray(sweep["nx"], dtype=np.int64),
               "alpha": np.asarray(sweep["alpha"], dtype=float),
               "beta": np.asarray(sweep["beta"], dtype=float)}
@@ -248,9 +243,9 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
     names = list(SCALARS) + ["wall_time", "iterations", "converged", "n_broken"]
     arrays = {n: np.full(shape, np.nan) for n in names}
     attrs = {}
-    names = tuple(coords)
+    dim_names = tuple(coords)
     for index in np.ndindex(shape):
-        point = tuple(coords[d][i].item() for d, i in zip(names, index))
+        point = tuple(coords[d][i].item() for d, i in zip(dim_names, index))
         ds = runs[point]
         for n in SCALARS:
             arrays[n][index] = float(ds[n])
@@ -259,17 +254,16 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
         arrays["iterations"][index] = float(ds["iterations"].sum())
         arrays["converged"][index] = float(ds.attrs["converged"])
         arrays["n_broken"][index] = float(ds["n_broken"][-1])
-    dims = names
     out = xr.Dataset(coords=coords)
     for n in SCALARS:
-        out[n] = (dims, arrays[n], attrs[n])
-    out["wall_time"] = (dims, arrays["wall_time"], {"units": "s",
-                                                    "long_name": "wall time of the run"})
-    out["iterations"] = (dims, arrays["iterations"].astype(np.int64),
+        out[n] = (dim_names, arrays[n], attrs[n])
+    out["wall_time"] = (dim_names, arrays["wall_time"],
+                        {"units": "s", "long_name": "wall time of the run"})
+    out["iterations"] = (dim_names, arrays["iterations"].astype(np.int64),
                          {"units": "1", "long_name": "solver iterations, all steps"})
-    out["converged"] = (dims, arrays["converged"].astype(np.int8),
+    out["converged"] = (dim_names, arrays["converged"].astype(np.int8),
                         {"units": "1", "long_name": "1 if every equilibrium converged"})
-    out["n_broken"] = (dims, arrays["n_broken"].astype(np.int64),
+    out["n_broken"] = (dim_names, arrays["n_broken"].astype(np.int64),
                        {"units": "1", "long_name": "elements broken at the end of the run"})
     for d, (units, long) in coord_attrs.items():
         out[d].attrs = {"units": units, "long_name": long}
