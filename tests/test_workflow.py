@@ -63,6 +63,22 @@ def tiny_run(tmp_path_factory):
     return work
 
 
+def test_every_rule_has_a_log_and_a_benchmark():
+    """A failed job's log must say why, and every job's time and memory are recorded."""
+    rules = {}
+    for path in sorted((ROOT / "workflow" / "rules").glob("*.smk")):
+        for block in re.split(r"^rule ", path.read_text(), flags=re.M)[1:]:
+            name = block.split(":", 1)[0].strip()
+            rules[name] = block
+    assert len(rules) == 8
+    for name, block in rules.items():
+        assert re.search(r"^\s+log:", block, re.M), name
+        assert re.search(r"^\s+benchmark:", block, re.M), name
+        if re.search(r"^\s+script:", block, re.M):
+            script = re.search(r'"\.\./scripts/(\w+\.py)"', block).group(1)
+            assert "job_log(snakemake.log[0])" in (ROOT / "workflow/scripts" / script).read_text()
+
+
 def test_lint_is_clean():
     out = subprocess.run([sys.executable, "-m", "snakemake", "--lint"], cwd=ROOT,
                          capture_output=True, text=True)
