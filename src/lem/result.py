@@ -3,8 +3,9 @@
 Scalars ``young_modulus``, ``poisson_ratio``, ``failure_stress``, ``failure_strain``; along
 ``step``: ``strain``, ``stress``, ``n_broken``, ``iterations``, ``residual``, ``converged``; along
 ``node``: ``x``, ``y``, ``ux``, ``uy``; along ``element``: ``node_i``, ``node_j``,
-``broken_step``; attributes with the scene, the method, the status, notes and the mesh counts. Units are those of the scene: lengths in units of the spacing's unit, forces in
-those of stiffness x length; 2D stresses are forces per unit length (unit thickness).
+``broken_step``, ``threshold``; attributes with the scene, the method, the status, notes and
+the mesh counts. Units are those of the scene: lengths in units of the spacing's unit, forces
+in those of stiffness x length; 2D stresses are forces per unit length (unit thickness).
 """
 
 from __future__ import annotations
@@ -27,10 +28,10 @@ FORCE_PER_LENGTH = "force / length (2D stress, unit thickness)"
 
 
 @functools.lru_cache(maxsize=None)
-def source_hash(root: str | None = None) -> str:
+def source_hash() -> str:
     """SHA-256 (first 16 hex digits) of the package's Python sources: the workflow passes it as
     a rule parameter, so editing the code reruns what the code produces."""
-    root = Path(root) if root else Path(__file__).parent
+    root = Path(__file__).parent
     digest = hashlib.sha256()
     for path in sorted(root.rglob("*.py")):
         digest.update(path.relative_to(root).as_posix().encode() + b"\0")
