@@ -29,7 +29,7 @@ def test_the_choice_and_reason_are_in_the_result(scene):
     assert "most-critical" in ds.attrs["solver_method_reason"]
 
 
-SEEDS = range(11, 17)
+SEEDS = range(11, 19)  # the 8 samples of lem.loading's comment and docs/solvers.md
 
 
 @pytest.mark.slow
@@ -37,7 +37,7 @@ def test_error_model_constants_are_what_the_code_measures(scene):
     """The model error of the small-displacement methods in sigma_Y, per unit peak strain, and
     the peak strain over f_c / (k a): event (the linear model, exact break strains) against the
     geometrically exact model (cg, strain steps of 1e-5: its sigma_Y carries at most one step
-    of overshoot, about 0.1 %) on 6 samples 16 x 16, alpha = 0.3. The constants must lie within
+    of overshoot, about 0.1 %) on 8 samples 16 x 16, alpha = 0.3. The constants must lie within
     two standard errors of the means (docs/solvers.md quotes these numbers)."""
     ratios, peaks = [], []
     for seed in SEEDS:

@@ -107,6 +107,7 @@ def test_regular_lattice_fails_in_tension_and_records_the_crack(scene):
     assert 0.98 * 2 / np.sqrt(3) < E <= 2 / np.sqrt(3)
     assert sigma_y <= np.sqrt(3) * FC * (n - 1) / n * (1 + max_strain / steps / eps_y)
     assert sigma_y == pytest.approx(E * eps_y, rel=1e-9)
+    assert sigma_y == pytest.approx(0.01323, rel=1e-3)  # docs/derivations.md quotes it
     first = int(np.argmax(ds.n_broken.values > 0))
     assert eps_y == pytest.approx(float(ds.strain[first]))  # the peak is the first break
     assert ds.attrs["status"].startswith("sample failed")

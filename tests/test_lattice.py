@@ -99,3 +99,24 @@ def test_notch_removes_exactly_the_crossing_elements():
     present = lat.present.ravel()[all_slot_nodes(nx, ny)[0]]
     assert np.array_equal(~present, crossing)
     assert crossing.sum() > 0
+
+
+def test_no_triangle_can_fold_below_the_derived_alpha():
+    """docs/paper-notes.md: the signed area of a lattice triangle is bilinear in its six node
+    shifts, so over the box |shift| <= alpha a its minimum is at a corner; it vanishes at
+    alpha = (3 - sqrt 3)/4. Below, every corner keeps a positive area; above, one folds."""
+    import itertools
+
+    tri = np.array([[0.0, 0.0], [1.0, 0.0], [0.5, np.sqrt(3) / 2]])
+
+    def smallest_area(alpha):
+        areas = []
+        for shift in itertools.product((-alpha, alpha), repeat=6):
+            p = tri + np.reshape(shift, (3, 2))
+            u, v = p[1] - p[0], p[2] - p[0]
+            areas.append(u[0] * v[1] - u[1] * v[0])
+        return min(areas)
+
+    bound = (3 - np.sqrt(3)) / 4
+    assert smallest_area(bound * (1 - 1e-6)) > 0 > smallest_area(bound * (1 + 1e-6))
+    assert abs(smallest_area(bound)) < 1e-12

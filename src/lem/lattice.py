@@ -102,6 +102,15 @@ class Lattice:
         """Flat slot ids ``d * N + i`` of the present elements, axis-major (the sweep order)."""
         return np.flatnonzero(self.present.ravel())
 
+    def slot_lengths(self) -> np.ndarray:
+        """Reference length of every slot ``(3, N)``, by contiguous slices along each axis
+        (0 where the slot runs off the node numbering)."""
+        p, n = self.positions, self.n_nodes
+        out = np.zeros(self.present.shape)
+        for d, o in enumerate(self.offsets):
+            out[d, :n - o] = np.hypot(*(p[o:] - p[:n - o]).T)
+        return out
+
     def element_nodes(self, slots: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """End nodes ``(node_i, node_j)`` of the given (default: present) slots."""
         if slots is None:
@@ -149,9 +158,7 @@ def mesh_quality(lattice: "Lattice") -> MeshQuality:
     area_up = cross(p[1:m + 1] - base, p[nx:n] - base)
     area_down = cross(p[nx:n] - base, p[nx - 1:n - 1] - base)
     inverted = int((area_up[up] <= 0).sum() + (area_down[down] <= 0).sum())
-    lengths = [np.hypot(*(p[o:] - p[:n - o]).T)[lattice.present[d, :n - o]]
-               for d, o in enumerate(lattice.offsets)]
-    length = np.concatenate(lengths) / lattice.spacing
+    length = lattice.slot_lengths()[lattice.present] / lattice.spacing
     return MeshQuality(int(up.sum() + down.sum()), inverted,
                        float(length.min()) if length.size else np.nan,
                        int((length < SHORT_ELEMENT).sum()))

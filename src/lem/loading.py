@@ -103,7 +103,7 @@ class Run:
 # The small-displacement model's error in sigma_Y grows with the strain at the peak, on average
 # GEOMETRIC_ERROR * eps_peak (always an underestimate), and the peak strain is on average
 # PEAK_STRAIN * f_c / (k a): the means over 8 samples (16^2, alpha = 0.3, seeds 11-18; event
-# against the exact model at strain steps of 1e-5), 1.10 +- 0.10 and 0.88 +- 0.004 (SE). Single
+# against the exact model at strain steps of 1e-5), 1.10 +- 0.10 and 0.879 +- 0.005 (SE). Single
 # samples scatter (0.83 to 1.74 there). tests/test_auto.py re-measures both and fails when they
 # move (docs/solvers.md).
 GEOMETRIC_ERROR = 1.1
@@ -147,10 +147,8 @@ def build_model(scene: Scene, linear: bool) -> tuple[Lattice, SpringModel]:
     shape = lattice.present.shape
     stiffness = np.full(shape, scene.element.stiffness)
     if scene.element.stiffness_scaling == "inverse_length":
-        slots = np.flatnonzero(lattice.present.reshape(-1))
-        i, j = lattice.element_nodes(slots)
-        length = np.hypot(*(lattice.positions[j] - lattice.positions[i]).T)
-        stiffness.reshape(-1)[slots] *= lat_s.spacing / length
+        present = lattice.present
+        stiffness[present] *= lat_s.spacing / lattice.slot_lengths()[present]
     el = scene.element
     threshold = draw_thresholds(shape, el.threshold, el.threshold_spread, el.weibull_modulus,
                                 stream(lat_s.seed, "threshold"))

@@ -22,7 +22,6 @@ import xarray as xr
 
 from .scene import SPEC, Scene, json_schema, scene_from_dict
 
-POINT_DIMS = ("nx", "alpha", "beta", "seed")  # every sweep's dims; varied keys go before seed
 # scene keys a sweep sets through its own lists (or cannot vary: a notch is not a scalar)
 NOT_VARIED = ("lattice.nx", "lattice.ny", "lattice.alpha", "lattice.beta", "lattice.seed",
               "lattice.notch")
