@@ -15,13 +15,13 @@ min_version("8.0")
 configfile: os.path.join(workflow.basedir, "config.yaml")
 
 
-import lem.sweep
+import lem.studies.sweep
 
 # One numba cache for every job, local or on a cluster (the repository is on a shared
 # filesystem there): the kernels compile once, not once per job (README: Run on a cluster).
 os.environ.setdefault("NUMBA_CACHE_DIR", os.path.join(workflow.basedir, ".numba_cache"))
 
-config.update(lem.sweep.coerce_numbers(dict(config)))
+config.update(lem.studies.sweep.coerce_numbers(dict(config)))
 validate(config, "workflow/schemas/config.schema.yaml", set_default=False)
 
 

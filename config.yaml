@@ -2,12 +2,13 @@
 # defaults: the scene every sweep starts from (keys and allowed values: `lem --help`).
 # sweeps: name -> lists nx (= ny), alpha, beta, seeds; vary: {section.key: [values]} for any
 # other scene key (each a dim of the dataset, e.g. vary: {element.threshold_spread: [0, 0.3]});
-# figure: curves | cracks; and any scene keys to override for that sweep, in the scene's nested
-# form. A point's lattice.seed is its seed value. Validated against
+# figure: curves | cracks | beam | fuse | bursts | spring_vs_beam; and any scene keys to override
+# for that sweep, in the scene's nested form (a sweep varying element.type gives each family
+# its own element keys). A point's lattice.seed is its seed value. Validated against
 # workflow/schemas/config.schema.yaml before any job runs.
 defaults:
   lattice: {spacing: 1.0}
-  element: {type: spring, stiffness: 1.0, threshold: 0.01}
+  element: {type: spring, threshold: 0.01}
   loading: {mode: tension, axis: y, grips: frictionless, max_strain: 0.02, steps: 200}
   failure: {rule: all-above}
   solver: {method: auto, tol: 1.0e-8}
@@ -35,6 +36,47 @@ sweeps:
     seeds: [1]
     figure: cracks
     lattice: {notch: [[0.0, 0.5, 0.2, 0.5], [0.8, 0.5, 1.0, 0.5]]}
+  beam:        # sec. 3.2: beam lattice E and nu against C_r, eq. 10 and the corrected eq. 11
+    nx: [30]
+    alpha: [0.0]
+    beta: [0.0]
+    seeds: [1]
+    vary: {element.theory: [euler-bernoulli, timoshenko], element.ratio: [0.1, 0.2, 0.3, 0.4, 0.5]}
+    figure: beam
+    element: {type: beam, threshold: .inf}
+    loading: {steps: 2, max_strain: 1.0e-4}
+    solver: {method: linear}
+  fuse:        # sec. 3: fuse network conductivity against beta, EMT, percolation threshold
+    nx: [30]
+    alpha: [0.0]
+    beta: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]
+    seeds: [1, 2, 3]
+    figure: fuse
+    element: {type: fuse, threshold: 0.01, threshold_spread: 0.5}
+    loading: {max_strain: 0.1}
+    failure: {rule: most-critical}
+  bursts:      # fracture statistics: burst sizes of the random fuse network (Herrmann & Roux)
+    nx: [40]
+    alpha: [0.0]
+    beta: [0.0]
+    seeds: [1, 2, 3, 4, 5, 6, 7, 8]
+    figure: bursts
+    element: {type: fuse, threshold: 0.01, threshold_spread: 0.9}
+    loading: {max_strain: 0.2}
+    failure: {rule: most-critical}
+  spring_vs_beam:   # sec. 3.2 (Topin 2008): do springs and beams converge with threshold disorder?
+    nx: [30]
+    alpha: [0.0]
+    beta: [0.0]
+    seeds: [1, 2, 3]
+    vary: {element.type: [spring, beam], element.threshold_spread: [0.0, 0.25, 0.5, 0.75, 0.9]}
+    figure: spring_vs_beam
+    # the same axial stiffness k = E_b C_r^2 a and rupture force for both families
+    # (event: the small-displacement model, whose sigma_Y error here is ~1 %, docs/solvers.md)
+    element: {stiffness: 0.09, ratio: 0.3, threshold: 0.001}
+    loading: {max_strain: 0.1}
+    failure: {rule: most-critical}
+    solver: {method: event}
 
 # Speed against accuracy (results/speed_accuracy.nc, figures/speed_accuracy.png): each case (a
 # method and its knobs) on each (nx, seed), timed (median of repeats after a warm-up, one job at
@@ -44,6 +86,9 @@ speed_accuracy:
   seeds: [1, 2]
   scene:
     lattice: {alpha: 0.3}
+    # beams (cases with type: beam, workflow/presets/beam_speed.yaml): E_b C_r^2 = k = 1, so
+    # they break at the springs' strains; springs take no beam keys (lem.studies.sweep)
+    element: {modulus: 11.111111111111111, ratio: 0.3}
     loading: {max_strain: 0.03}
     failure: {rule: most-critical, max_cycles: 100000}
     solver: {max_iter: 200000}

@@ -25,10 +25,13 @@ from pathlib import Path
 import numpy as np
 
 from lem import load_scene, simulate
-from lem.lattice import build_lattice
-from lem.loading import make_grips
-from lem.model import SpringModel
-from lem.solvers import Constraints, StiffnessCache, solve_cg, solve_dynamic, solve_linear
+from lem.drive.grips import make_grips
+from lem.elements import SpringModel
+from lem.geometry.lattice import build_lattice
+from lem.solve.constraints import Constraints
+from lem.solve.dynamic import solve_dynamic
+from lem.solve.equilibrium import solve_cg, solve_linear
+from lem.solve.factor import StiffnessCache
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -51,9 +54,9 @@ def bandwidth(repeats):
 
 
 def spring_model(n, alpha=0.0, linear=False):
-    lat = build_lattice(n, n, 1.0, alpha, 0.0, (), 1)
-    shape = lat.present.shape
-    return SpringModel(lat, np.ones(shape), np.full(shape, np.inf), linear=linear)
+    net = build_lattice(n, n, 1.0, alpha, 0.0, (), 1)
+    m = net.n_elements
+    return SpringModel(net, np.ones(m), np.full(m, np.inf), linear=linear)
 
 
 def kernel_throughput(n, repeats):
@@ -61,12 +64,12 @@ def kernel_throughput(n, repeats):
     u = 1e-3 * np.random.default_rng(0).standard_normal(model.positions.shape)
     g = np.empty_like(u)
     model.energy_gradient(u, g)
-    n_el = int(model.lattice.present.sum())
+    n_el = model.network.n_elements
     t = median_time(lambda: model.energy_gradient(u, g), repeats)
     n_nodes = model.positions.shape[0]
-    # bytes that must cross memory once per call: stiffness (8 B/slot, 3 slots per node),
+    # bytes that must cross memory once per call: stiffness and two end nodes (24 B/element),
     # positions and u read (32 B/node), gradient zeroed and accumulated (2 x 16 B/node)
-    bytes_moved = 3 * 8 * n_nodes + 32 * n_nodes + 32 * n_nodes
+    bytes_moved = 24 * n_el + 32 * n_nodes + 32 * n_nodes
     return n_el, t, bytes_moved
 
 
@@ -82,13 +85,13 @@ def linear_path(n, repeats):
     wall = statistics.median(r[0] for r in runs)
     run = runs[0][1]
     assert all(run.history.converged)
-    return int(run.lattice.present.sum()), wall, run.history.residual[-1]
+    return run.network.n_elements, wall, run.history.residual[-1]
 
 
 def cg_state(n, strain, linear=False):
     """Regular lattice, frictionless grips, top row displaced: the LAMMPS comparison scene."""
     model = spring_model(n, linear=linear)
-    grips = make_grips(model.lattice, "y", "frictionless")
+    grips = make_grips(model, "y", "frictionless")
     c = grips.constraints
     constraints = Constraints(c.fixed, c.template, strain)
     u0 = np.zeros_like(model.positions)
@@ -152,7 +155,7 @@ print(wall, lmp.get_thermo("step"), float(np.abs(f).max()), float(np.linalg.norm
 
 def write_lammps_data(path, model, constraints):
     """Atoms typed 1 free, 2 bottom grip, 3 top grip, 4 pinned bottom node; bonds = elements."""
-    lat = model.lattice
+    lat = model.network
     fixed = constraints.fixed.reshape(-1, 2)
     u = constraints.values.reshape(-1, 2)
     typ = np.ones(lat.n_nodes, dtype=int)
@@ -161,7 +164,7 @@ def write_lammps_data(path, model, constraints):
     typ[fixed[:, 1] & (y > y.mean())] = 3
     typ[fixed[:, 0] & fixed[:, 1] & (y < y.mean())] = 4
     pos = lat.positions + np.where(fixed, u, 0.0)
-    i, j = lat.element_nodes()
+    i, j = lat.node_i, lat.node_j
     lo, hi = pos.min(axis=0) - 5.0, pos.max(axis=0) + 5.0
     with open(path, "w") as fh:
         fh.write(f"lem lattice\n\n{lat.n_nodes} atoms\n{i.size} bonds\n4 atom types\n"

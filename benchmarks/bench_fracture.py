@@ -11,7 +11,7 @@ import time
 from pathlib import Path
 
 from lem import load_scene, simulate
-from lem.measure import measure
+from lem.post.measure import measure
 
 METHODS = {
     "linear, 200 strain steps, all-above": ["solver.method=linear", "loading.steps=200"],
@@ -40,7 +40,7 @@ def main():
             run = simulate(scene)
             wall = time.perf_counter() - t
             m = measure(run)
-            rows.append(f"| {n}x{n} | {int(run.lattice.present.sum()):,} | {label} | "
+            rows.append(f"| {n}x{n} | {run.network.n_elements:,} | {label} | "
                         f"{wall:.1f} s | {m.failure_stress:.5f} | {m.failure_strain:.5f} | "
                         f"{int((run.broken_step >= 0).sum())} | {sum(run.history.iterations)} | "
                         f"{run.factorisations} | {run.status} |")

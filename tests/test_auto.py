@@ -1,12 +1,12 @@
 """solver.method: auto picks the cheapest method expected within solver.accuracy, says why,
-and its error model (GEOMETRIC_ERROR, PEAK_STRAIN in lem.loading) is re-measured here: the test
+and its error model (GEOMETRIC_ERROR, PEAK_STRAIN in lem.drive.auto) is re-measured here: the test
 fails when the code's measured values move away from the constants."""
 
 import numpy as np
 import pytest
 
 from lem import run_scene
-from lem.loading import GEOMETRIC_ERROR, PEAK_STRAIN, choose_method
+from lem.drive.auto import GEOMETRIC_ERROR, PEAK_STRAIN, choose_method
 
 
 @pytest.mark.parametrize("overrides, method, words", [
@@ -29,7 +29,7 @@ def test_the_choice_and_reason_are_in_the_result(scene):
     assert "most-critical" in ds.attrs["solver_method_reason"]
 
 
-SEEDS = range(11, 19)  # the 8 samples of lem.loading's comment and docs/solvers.md
+SEEDS = range(11, 19)  # the 8 samples of lem.drive.auto's comment and docs/solvers.md
 
 
 @pytest.mark.slow

@@ -5,8 +5,8 @@ import pytest
 import scipy.sparse.linalg as spla
 
 from lem import run_scene, simulate
-from lem.loading import build_model, make_grips
-from lem.solvers import critical_time_step
+from lem.drive.run import build_sample
+from lem.solve.dynamic import critical_time_step
 
 BASE = ["lattice.nx=24", "lattice.ny=20", "lattice.alpha=0.3", "element.threshold=.inf",
         "loading.steps=2", "loading.max_strain=0.002", "solver.tol=1.0e-7"]
@@ -22,8 +22,7 @@ def test_dynamics_comes_to_rest_at_the_cg_minimum(scene):
 
 
 def test_critical_step_bound_is_safe_and_not_far_off(scene):
-    lattice, model = build_model(scene(*BASE), linear=True)
-    grips = make_grips(lattice, "y", "frictionless")
+    model, grips = build_sample(scene(*BASE), linear=True)
     free_index = grips.constraints.free_index
     K, _ = model.stiffness_matrix(free_index, grips.constraints.template)
     lam_max = spla.eigsh(K, k=1, which="LA", return_eigenvectors=False)[0]

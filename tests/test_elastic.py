@@ -43,18 +43,19 @@ def test_bulk_and_shear_moduli_from_homogeneous_strains():
     """K = sqrt(3)/2 k and mu = sqrt(3)/4 k (eq. 5): energy density of affine strains (exact
     equilibria of the regular lattice), from the element forces the code computes: one bond per
     axis and node, one node per cell of area sqrt(3)/2 a^2."""
-    from lem.lattice import build_lattice
-    from lem.model import SpringModel
+    from lem.geometry.lattice import build_lattice
+    from lem.elements import SpringModel
 
     lat = build_lattice(12, 12, 1.0, 0.0, 0.0, (), 1)
-    model = SpringModel(lat, np.ones(lat.present.shape), np.full(lat.present.shape, np.inf),
+    model = SpringModel(lat, np.ones(lat.n_elements), np.full(lat.n_elements, np.inf),
                         linear=True)
     eps = 1e-3
     cell = np.sqrt(3) / 2
     for strain, expected in ((np.diag([eps, eps]), np.sqrt(3) / 2),
                              (np.array([[0, eps], [eps, 0]]), np.sqrt(3) / 4)):
         f = model.forces(lat.positions @ strain.T)
-        W = sum(np.mean(f[d][lat.present[d]] ** 2 / 2) for d in range(3)) / cell
+        axis = lat.labels["axis"]
+        W = sum(np.mean(f[axis == d, 0] ** 2 / 2) for d in range(3)) / cell
         # W = K/2 (tr e)^2 = 2 K eps^2 for e = eps I; W = mu e:e = 2 mu eps^2 for pure shear
         assert W / (2 * eps**2) == pytest.approx(expected, rel=1e-12)
 
@@ -79,17 +80,18 @@ def test_poisson_fit_uses_only_nodes_that_carry_load(scene):
     hand); fitted over every node it is biased towards the pinned zeros (by 3 % at beta = 0.3).
     With nothing removed every node carries load and the two fits are one."""
     from lem import simulate
-    from lem.measure import fitted_strain
+    from lem.post.measure import fitted_strain
 
     def nus(beta):
         run = simulate(scene("lattice.nx=30", "lattice.ny=30", f"lattice.beta={beta}",
                              "element.threshold=.inf", "loading.steps=2",
                              "loading.max_strain=0.002", "solver.method=linear"))
-        f = np.abs(run.model.forces(run.u_elastic)).reshape(-1)
-        i, j = run.lattice.element_nodes(np.flatnonzero(f > 1e-6 * f.max()))
-        carry = np.zeros(run.lattice.n_nodes, dtype=bool)
+        f = np.abs(run.model.forces(run.u_elastic)[:, 0])
+        loaded = np.flatnonzero(f > 1e-6 * f.max())
+        i, j = run.network.node_i[loaded], run.network.node_j[loaded]
+        carry = np.zeros(run.network.n_nodes, dtype=bool)
         carry[i] = carry[j] = True
-        pos, u = run.lattice.positions, run.u_elastic
+        pos, u = run.network.positions, run.u_elastic
 
         def nu(mask):
             e = fitted_strain(pos[mask], u[mask])

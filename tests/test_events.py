@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from lem import run_scene, simulate
-from lem.measure import crack_overlap
+from lem.post.measure import crack_overlap
 from test_failure import FC, LY, NX, critical_displacement, hand_run
 
 SCENE = ["lattice.nx=30", "lattice.ny=30", "lattice.alpha=0.3", "lattice.seed=5",
@@ -56,8 +56,9 @@ def test_event_stress_strain_is_an_admissible_sawtooth(scene):
     assert np.all(np.diff(strain) >= 0)  # strain control: the load never goes back
     assert all(h.converged)
     # at the end no intact element exceeds its threshold at the final strain
-    f = run.model.forces(run.u_final)
-    assert np.all(f[run.model.intact()] <= run.model.threshold[run.model.intact()] * (1 + 1e-9))
+    f = run.model.forces(run.u_final)[:, 0]
+    intact = run.model.intact
+    assert np.all(f[intact] <= run.model.threshold[intact] * (1 + 1e-9))
     # the stale factor keeps preconditioning across breaks: far fewer factorisations than events
     assert run.factorisations <= int((run.broken_step >= 0).sum()) / 4
 

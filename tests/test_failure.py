@@ -43,7 +43,7 @@ def test_all_above_breaks_every_inclined_element_at_the_predicted_step(scene, me
     assert broken.size == n_inclined and np.all(broken == step)
     assert run.history.cycles[step] == 1  # one relaxation cycle: all broke at once
     # horizontal elements never break: they carry no force
-    assert np.all(run.broken_step[0][run.lattice.present[0]] == -1)
+    assert np.all(run.broken_step[run.network.labels["axis"] == 0] == -1)
     # sigma_Y is the stress carried just before the breaks: the elastic state of the break
     # step (every inclined element at f = k e(d) > f_c); its stress by hand
     d = strain[step] * LY
@@ -70,8 +70,8 @@ def test_most_critical_breaks_one_element_per_cycle(scene):
     assert run.history.n_broken[step - 1] == 0
     assert np.all(run.broken_step[run.broken_step >= 0] >= step)
     # no intact element is left above its threshold at the end of any step
-    f = run.model.forces(run.u_final)
-    assert np.all(f[run.model.intact()] <= FC * (1 + 1e-12))
+    f = run.model.forces(run.u_final)[:, 0]
+    assert np.all(f[run.model.intact] <= FC * (1 + 1e-12))
 
 
 def test_rules_agree_on_the_peak_and_differ_in_order(scene):

@@ -4,15 +4,15 @@ and the invariants a central-force energy must keep."""
 import numpy as np
 import pytest
 
-from lem.lattice import build_lattice
-from lem.model import SpringModel
+from lem.geometry.lattice import build_lattice
+from lem.elements import SpringModel
 
 
 def make_model(linear, alpha=0.3, beta=0.1, seed=2):
     lat = build_lattice(7, 6, 1.0, alpha, beta, (), seed)
     rng = np.random.default_rng(seed)
-    k = rng.uniform(0.5, 2.0, lat.present.shape)
-    return SpringModel(lat, k, np.full(lat.present.shape, np.inf), linear=linear)
+    k = rng.uniform(0.5, 2.0, lat.n_elements)
+    return SpringModel(lat, k, np.full(lat.n_elements, np.inf), linear=linear)
 
 
 @pytest.mark.parametrize("linear", [False, True])
@@ -104,10 +104,9 @@ def test_rigid_motion_costs_nothing_and_forces_balance(rng):
 def test_element_forces_are_eq4(rng):
     model = make_model(False, beta=0.0)
     u = 0.02 * rng.standard_normal(model.positions.shape)
-    f = model.forces(u)
-    slots = model.lattice.element_slots()
-    i, j = model.lattice.element_nodes(slots)
+    f = model.forces(u)[:, 0]
+    i, j = model.node_i, model.node_j
     X = model.positions
     l0 = np.linalg.norm(X[j] - X[i], axis=1)
     length = np.linalg.norm(X[j] + u[j] - X[i] - u[i], axis=1)
-    assert np.allclose(f.ravel()[slots], model.stiffness.ravel()[slots] * (length - l0))
+    assert np.allclose(f, model.stiffness * (length - l0))

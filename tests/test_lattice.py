@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from lem.lattice import (all_slot_nodes, build_lattice, dimensions, node_count, node_index,
+from lem.geometry.lattice import (all_slot_nodes, build_lattice, dimensions, node_count, node_index,
                          regular_positions, row_and_column)
 
 SIZES = [(2, 2), (2, 3), (3, 2), (5, 4), (6, 7), (13, 9)]
@@ -47,6 +47,13 @@ def test_index_neighbours_match_geometric_search(nx, ny):
     assert np.allclose(angle, np.array([0.0, 60.0, 120.0])[d])
 
 
+
+def present(net):
+    """Which lattice slots (flat ids d N + i) hold an element of the generated network."""
+    out = np.zeros(net.n_keys, dtype=bool)
+    out[net.key] = True
+    return out
+
 def test_dimensions_eq2_tile_the_sample():
     """One cell of area sqrt(3)/2 a^2 per node: L_x L_y -> N sqrt(3)/2 a^2."""
     for nx, ny in [(10, 10), (40, 40), (41, 40)]:
@@ -64,7 +71,7 @@ def test_disorder_bounds_connectivity_and_seed():
     assert np.abs(shift).max() > 0.9 * alpha * a  # fills the square
     assert np.isclose(shift.std(), alpha * a / np.sqrt(3), rtol=0.05)  # uniform on [-aa, aa]
     base = build_lattice(20, 15, a, 0.0, 0.0, (), seed=3)
-    assert np.array_equal(lat.present, base.present)
+    assert np.array_equal(present(lat), present(base))
     again = build_lattice(20, 15, a, alpha, 0.0, (), seed=3)
     assert np.array_equal(lat.positions, again.positions)
     other = build_lattice(20, 15, a, alpha, 0.0, (), seed=4)
@@ -76,12 +83,12 @@ def test_removal_fraction_nested_and_independent_of_alpha():
     prev = None
     for beta in (0.0, 0.1, 0.25, 0.5):
         lat = build_lattice(30, 30, 1.0, 0.3, beta, (), seed=9)
-        assert lat.present.sum() == n_all - round(beta * n_all)
+        assert present(lat).sum() == n_all - round(beta * n_all)
         if prev is not None:
-            assert np.all(lat.present <= prev)  # removed sets nested
-        prev = lat.present
-    a = build_lattice(30, 30, 1.0, 0.0, 0.2, (), seed=9).present
-    b = build_lattice(30, 30, 1.0, 0.5, 0.2, (), seed=9).present
+            assert np.all(present(lat) <= prev)  # removed sets nested
+        prev = present(lat)
+    a = present(build_lattice(30, 30, 1.0, 0.0, 0.2, (), seed=9))
+    b = present(build_lattice(30, 30, 1.0, 0.5, 0.2, (), seed=9))
     assert np.array_equal(a, b)
 
 
@@ -96,8 +103,8 @@ def test_notch_removes_exactly_the_crossing_elements():
     xend = 0.5 * (nx - 1)
     xm = 0.5 * (pos[i, 0] + pos[j, 0])
     crossing = ((pos[i, 1] - ymid) * (pos[j, 1] - ymid) < 0) & (xm < xend)
-    present = lat.present.ravel()[all_slot_nodes(nx, ny)[0]]
-    assert np.array_equal(~present, crossing)
+    kept = present(lat)[all_slot_nodes(nx, ny)[0]]
+    assert np.array_equal(~kept, crossing)
     assert crossing.sum() > 0
 
 

@@ -1,11 +1,11 @@
-"""lem.speed: case scenes, the crack overlap, the Pareto front (the chart's own logic)."""
+"""lem.studies.speed: case scenes, the crack overlap, the Pareto front (the chart's own logic)."""
 
 import numpy as np
 import pytest
 import xarray as xr
 
-from lem.measure import crack_overlap
-from lem.speed import case_label, case_scene, cases, pareto_front
+from lem.post.measure import crack_overlap
+from lem.studies.speed import case_label, case_scene, cases, pareto_front
 
 SECTION = {"nx": [8], "seeds": [1], "scene": {"lattice": {"alpha": 0.3}},
            "reference": {"method": "cg", "steps": 800, "tol": 1e-10},

@@ -8,7 +8,7 @@ import pytest
 import xarray as xr
 
 from lem import load_scene, run_scene
-from lem.stability import classify, run_mode
+from lem.studies.stability import classify, run_mode
 
 # Expected outcome of every cell, per mode (values: the mode's, or the subset tested here to keep
 # the suite short; the map in the workflow runs them all). docs/solvers.md explains each.
@@ -22,6 +22,9 @@ EXPECTED = {
         "linear": (N, R), "event": (R, R), "cg": (N, R), "dynamic": (N, R)}),
     "time_step": ((0.5, 1.0, 2.0, 5.0, 20.0), {"dynamic": (R, R, R, R, F)}),
     "disorder": ((0.3, 0.45, 0.5), {m: (R, R, R) for m in ("linear", "event", "cg", "dynamic")}),
+    "slender_beams": ((0.01, 0.03, 0.1, 0.3), {
+        "linear": (R, R, R, R), "event": (R, R, R, R), "cg": (R, R, R, R),
+        "dynamic": (F, R, R, R)}),  # C_r = 0.01: FIRE out of iterations (rotations ~ C_r^4)
     "compression": ((0.01, 0.025, 0.03, 0.045), {
         "linear": (R, R, N, N), "event": (R, R, N, N),  # cannot buckle, past buckling
         "cg": (R, R, R, R), "dynamic": (R, R, F, F)}),  # FIRE stalls at the bifurcation
@@ -58,7 +61,7 @@ def test_event_that_broke_compressed_elements_is_a_wrong_cell(monkeypatch):
     force): emulated by flipping the sign of the small-displacement model's element forces, the
     map's compression mode must show it as wrong, not noted, at strain 0.025 (below buckling,
     where 'cannot buckle' explains nothing)."""
-    from lem.model import SpringModel
+    from lem.elements import SpringModel
 
     forces = SpringModel.forces
     monkeypatch.setattr(SpringModel, "forces",
@@ -98,20 +101,22 @@ def test_floppy_mechanisms_buckle_at_any_tensile_strain():
     beta = 0.3, even as the strain -> 0): a mechanism of the linear model joined to elements
     the Poisson contraction compresses has exact tangent stiffness ~ -|f|/l along it, negative
     at any strain. The intact lattice has none."""
-    from lem.loading import build_model, make_grips, stabilise
-    from lem.solvers import Constraints, StiffnessCache, negative_curvature, solve_linear
+    from lem.drive.grips import stabilise
+    from lem.drive.run import build_sample
+    from lem.solve.constraints import Constraints
+    from lem.solve.curvature import negative_curvature
+    from lem.solve.equilibrium import solve_linear
+    from lem.solve.factor import StiffnessCache
 
     counts = {}
     for beta in (0.0, 0.3):
         s = load_scene(None, ["lattice.nx=30", "lattice.ny=30", f"lattice.beta={beta}"])
-        lat, lin = build_model(s, True)
-        _, exact = build_model(s, False)
-        grips = make_grips(lat, "y", "frictionless")
-        c = stabilise(lin, grips, np.zeros_like(lat.positions), 0.0)
-        exact.set_dormant(lin.active == 0)
+        lin, grips = build_sample(s, True)
+        exact, _ = build_sample(s, False)
+        c = stabilise(lin, grips, lin.zeros(), 0.0)
+        exact.set_dormant(lin.dormant)
         c = Constraints(c.fixed, c.template, 2e-5)
-        eq = solve_linear(lin, c, np.zeros_like(lat.positions), StiffnessCache(lin, c), 1e-10,
-                          2e-5, 1000)
+        eq = solve_linear(lin, c, lin.zeros(), StiffnessCache(lin, c), 1e-10, 2e-5, 1000)
         counts[beta] = negative_curvature(exact.tangent_matrix(eq.u, c.free_index), 1e-12)
     assert counts[0.0] == 0 and counts[0.3] >= 1
 
@@ -131,11 +136,11 @@ def test_unbreakable_event_run_is_the_elastic_answer(scene):
 def test_tangent_matrix_is_the_hessian_of_the_exact_energy():
     """Central differences of the gradient (eq. 16) against the tangent stiffness, in a
     strained, disordered state where the geometric term k (l - l0)/l matters."""
-    from lem.lattice import build_lattice
-    from lem.model import SpringModel
+    from lem.geometry.lattice import build_lattice
+    from lem.elements import SpringModel
 
     lat = build_lattice(5, 5, 1.0, 0.3, 0.0, (), 3)
-    model = SpringModel(lat, np.full(lat.present.shape, 1.3), np.full(lat.present.shape, 1.0),
+    model = SpringModel(lat, np.full(lat.n_elements, 1.3), np.full(lat.n_elements, 1.0),
                         linear=False)
     rng = np.random.default_rng(0)
     u = 0.1 * rng.standard_normal(lat.positions.shape)
@@ -193,19 +198,20 @@ def test_extreme_disorder_folds_the_mesh_and_says_so(scene):
     and leaves elements far shorter than a; the result counts both and a note says so, while
     alpha = 0.3 cannot fold (below (3 - sqrt 3)/4 = 0.317 no corner of the box of node shifts
     makes a signed area vanish, docs/paper-notes.md) and carries no such note."""
-    from lem.lattice import build_lattice, mesh_quality
+    from lem.geometry.lattice import build_lattice
 
     for seed in range(1, 6):  # README and paper-notes: 1-2 % inverted, shortest 0.014-0.033 a
-        folded = mesh_quality(build_lattice(50, 50, 1.0, 0.5, 0.0, (), seed))
-        assert folded.triangles == 49 * (2 * 50 - 3)
-        assert 0.01 < folded.inverted / folded.triangles < 0.02
-        assert 0.014 <= round(folded.shortest, 3) <= 0.033
+        folded = build_lattice(50, 50, 1.0, 0.5, 0.0, (), seed).attrs
+        assert folded["triangles"] == 49 * (2 * 50 - 3)
+        assert 0.01 < folded["inverted_triangles"] / folded["triangles"] < 0.02
+        assert 0.014 <= round(folded["shortest_element"], 3) <= 0.033
     args = ["lattice.nx=16", "lattice.ny=16", "lattice.seed=2", "loading.steps=2",
             "loading.max_strain=1e-4", "element.threshold=.inf"]
     ds = run_scene(scene(*args, "lattice.alpha=0.5"))
-    q = mesh_quality(build_lattice(16, 16, 1.0, 0.5, 0.0, (), 2))
-    assert ds.attrs["inverted_triangles"] == q.inverted > 0
-    assert ds.attrs["short_elements"] == q.short and ds.attrs["shortest_element"] < 0.1
+    q = build_lattice(16, 16, 1.0, 0.5, 0.0, (), 2).attrs
+    assert ds.attrs["inverted_triangles"] == q["inverted_triangles"] > 0
+    assert ds.attrs["short_elements"] == q["short_elements"]
+    assert ds.attrs["shortest_element"] < 0.1
     assert "folded mesh" in ds.attrs["notes"]
     calm = run_scene(scene(*args, "lattice.alpha=0.3"))
     assert calm.attrs["inverted_triangles"] == calm.attrs["short_elements"] == 0

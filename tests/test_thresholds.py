@@ -57,14 +57,12 @@ def test_first_break_is_the_weakest_equally_loaded_element(scene):
                "failure.rule=most-critical", "solver.method=event", "solver.tol=1e-10",
                "failure.stop_stress_ratio=0")
     run = simulate(sc)
-    inclined = run.lattice.present.copy()
-    inclined[0] = False  # axis 0 is horizontal
+    inclined = run.network.labels["axis"] != 0  # axis 0 is horizontal
     f_c = run.model.threshold
-    weakest = np.flatnonzero((np.where(inclined, f_c, np.inf)).reshape(-1) ==
-                             f_c[inclined].min())
+    weakest = np.flatnonzero(np.where(inclined, f_c, np.inf) == f_c[inclined].min())
     assert run.history.strain[1] * LY == pytest.approx(4 * f_c[inclined].min() / (np.sqrt(3) * K),
                                                        rel=1e-10)
-    first = np.flatnonzero(run.broken_step.reshape(-1) == 1)
+    first = np.flatnonzero(run.broken_step == 1)
     assert np.array_equal(first, weakest)
 
 

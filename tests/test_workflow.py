@@ -13,7 +13,7 @@ import pytest
 import xarray as xr
 import yaml
 
-from lem.sweep import schema_yaml
+from lem.studies.sweep import schema_yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 SWEEPS = ("size", "disorder", "removal", "notch")
@@ -29,18 +29,28 @@ TINY = {
         "spread": {"nx": [8], "alpha": [0.0], "beta": [0.0], "seeds": [1, 2],
                    "vary": {"element.threshold_spread": [0.0, 0.4],
                             "failure.rule": ["all-above", "most-critical"]}},
+        # the element families' sweeps of config.yaml, each at a tiny size
+        "beam": {"nx": [10], "seeds": [1], "vary": {"element.theory": ["euler-bernoulli",
+                                                                      "timoshenko"],
+                                                    "element.ratio": [0.1, 0.5]}},
+        "fuse": {"nx": [8], "beta": [0.0, 0.3], "seeds": [1]},
+        "bursts": {"nx": [10], "seeds": [1, 2]},
+        "spring_vs_beam": {"nx": [8], "seeds": [1],
+                           "vary": {"element.type": ["spring", "beam"],
+                                    "element.threshold_spread": [0.0, 0.5]}},
     },
     "speed_accuracy": {
         "nx": [8], "seeds": [1],
         "reference": {"method": "cg", "steps": 400, "tol": 1e-10},
         "cases": [{"method": "event", "tol": 1e-8}, {"method": "linear", "steps": 25},
                   {"method": "cg", "steps": 100, "tol": 1e-4},
-                  {"method": "dynamic", "steps": 50, "tol": 1e-3}],
+                  {"method": "dynamic", "steps": 50, "tol": 1e-3},
+                  {"method": "event", "tol": 1e-8, "type": "beam"}],
     },
     "stability_map": False,  # its modes are tested in test_stability
 }
-N_POINTS = 3 + 4 + 4 + 2 + 8  # sweep points
-N_RUNS = N_POINTS + 5  # then the speed cases and their reference
+N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4  # sweep points
+N_RUNS = N_POINTS + 7  # then the speed cases and the two references (spring, beam)
 
 
 def snakemake(workdir, *args, check=True, **kw):
@@ -129,7 +139,8 @@ def test_speed_accuracy_chart(tiny_run):
     its sigma_Y is within 2 %; the front table names the cases it found."""
     ds = xr.open_dataset(tiny_run / "results/speed_accuracy.nc")
     assert ds.wall_time.dims == ("case", "nx", "seed")
-    assert list(ds.method.values) == ["event", "linear", "cg", "dynamic"]
+    assert list(ds.method.values) == ["event", "linear", "cg", "dynamic", "event"]
+    assert list(ds.family.values) == ["spring"] * 4 + ["beam"]
     for var in ("wall_time", "young_modulus_error", "failure_stress_error", "crack_overlap"):
         assert ds[var].attrs["units"] and np.all(np.isfinite(ds[var].values))
     assert np.all(ds.wall_time > 0) and np.all(ds.converged == 1)
@@ -137,6 +148,30 @@ def test_speed_accuracy_chart(tiny_run):
     assert float(ds.failure_stress_error.sel(case="event-tol1e-08").max()) < 0.02
     table = (tiny_run / "results/speed_accuracy.md").read_text()
     assert "failure_stress_error" in table and "`" in table
+
+
+def test_element_family_sweeps(tiny_run):
+    """The beam, fuse, bursts and spring_vs_beam sweeps: their dims, their physics in the
+    large (eq. 10-11 within the edge effect of N = 10, EMT's trend), their figures."""
+    from lem.post.theory import beam_lattice_moduli
+
+    beam = xr.open_dataset(tiny_run / "results/beam.nc").squeeze()
+    assert set(beam.young_modulus.dims) == {"theory", "ratio"}
+    for theory in ("euler-bernoulli", "timoshenko"):
+        E, nu = beam_lattice_moduli(beam.ratio.values, 1.0, 0.2, theory)
+        assert np.allclose(beam.young_modulus.sel(theory=theory), E, rtol=0.01)
+        assert np.allclose(beam.poisson_ratio.sel(theory=theory), nu, atol=0.03)
+    fuse = xr.open_dataset(tiny_run / "results/fuse.nc").squeeze()
+    assert float(fuse.conductivity.sel(beta=0.0)) == pytest.approx(np.sqrt(3), rel=1e-9)
+    assert float(fuse.conductivity.sel(beta=0.3)) < 0.7 * np.sqrt(3)
+    assert "failure_current" in fuse and "young_modulus" not in fuse
+    bursts = xr.open_dataset(tiny_run / "results/bursts.nc")
+    assert int((bursts.burst_count * bursts.burst_size).sum()) == int(bursts.n_broken.sum())
+    svb = xr.open_dataset(tiny_run / "results/spring_vs_beam.nc").squeeze()
+    assert set(svb.young_modulus.dims) == {"type", "threshold_spread"}
+    assert np.all(svb.young_modulus.sel(type="beam") > svb.young_modulus.sel(type="spring"))
+    for name in ("beam", "fuse", "bursts", "spring_vs_beam"):
+        assert (tiny_run / "results" / "figures" / f"{name}.png").stat().st_size > 5000
 
 
 def test_figures_exist(tiny_run):
@@ -157,14 +192,14 @@ def test_a_code_change_reruns_what_the_code_produced(tiny_run, tmp_path):
     pkg = tmp_path / "pkg"
     shutil.copytree(Path(lem.__file__).parent, pkg / "lem",
                     ignore=shutil.ignore_patterns("__pycache__"))
-    with open(pkg / "lem" / "kernels.py", "a") as f:
+    with open(pkg / "lem" / "elements" / "spring.py", "a") as f:
         f.write("# an edit\n")
     env = dict(os.environ, PYTHONPATH=str(pkg))
     out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(tiny_run / "tiny.yaml"),
                     env=env)
     text = out.stdout + out.stderr
     assert int(re.search(r"run_point\s+(\d+)", text).group(1)) == N_POINTS
-    assert int(re.search(r"speed_point\s+(\d+)", text).group(1)) == 5
+    assert int(re.search(r"speed_point\s+(\d+)", text).group(1)) == 7
 
 
 def test_a_failed_job_logs_its_traceback(tmp_path):
@@ -182,7 +217,7 @@ def test_a_failed_job_logs_its_traceback(tmp_path):
 
 
 def test_config_strings_become_numbers_only_where_the_schema_wants_numbers():
-    from lem.sweep import coerce_numbers
+    from lem.studies.sweep import coerce_numbers
 
     cfg = {"defaults": {"element": {"threshold": "0.02"}, "solver": {"method": "1"},
                         "lattice": {"nx": "20", "notch": [["0", "0.5", "0.2", "0.5"]]}},
@@ -212,11 +247,12 @@ def test_config_override_adds_only_the_new_points(tiny_run):
     text = out.stdout + out.stderr
     assert int(re.search(r"run_point\s+(\d+)", text).group(1)) == 1
     assert int(re.search(r"collect_sweep\s+(\d+)", text).group(1)) == 1
-    # --config overrides a scalar as Snakemake users expect: every point of every sweep reruns
+    # --config overrides a scalar as Snakemake users expect: every point that takes the
+    # defaults' threshold reruns (the family sweeps set their own thresholds)
     out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(tiny_run / "tiny.yaml"),
                     "--config", "defaults={'element': {'threshold': 0.02}}")
     n = int(re.search(r"run_point\s+(\d+)", out.stdout + out.stderr).group(1))
-    assert n == N_POINTS
+    assert n == N_POINTS - (4 + 2 + 2 + 4)
 
 
 @pytest.mark.parametrize("edit, key", [

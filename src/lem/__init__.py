@@ -1,7 +1,7 @@
 """lem: the lattice element method (Topin, Delenne & Radjai) for fracture of heterogeneous
 quasi-brittle materials on 2D lattices of 1D elements."""
 
-__version__ = "0.1.0"
+from ._version import __version__  # noqa: F401 (the package version)
 
 import os as _os
 
@@ -10,8 +10,8 @@ import os as _os
 _os.environ.setdefault("KMP_BLOCKTIME", "0")
 
 from .scene import Scene, SceneError, load_scene, scene_from_dict  # noqa: E402
-from .loading import simulate  # noqa: E402
-from .measure import measure  # noqa: E402
+from .drive.run import simulate  # noqa: E402
+from .post.measure import measure  # noqa: E402
 from .result import to_dataset, write_atomic  # noqa: E402
 
 

@@ -1,10 +1,14 @@
 """The netCDF result of one run: the contract notebooks and the workflow rely on.
 
-Scalars ``young_modulus``, ``poisson_ratio``, ``failure_stress``, ``failure_strain``; along
-``step``: ``strain``, ``stress``, ``n_broken``, ``iterations``, ``residual``, ``converged``; along
-``node``: ``x``, ``y``, ``ux``, ``uy``; along ``element``: ``node_i``, ``node_j``,
-``broken_step``, ``threshold``; attributes with the scene, the method, the status, notes and
-the mesh counts. Units are those of the scene: lengths in units of the spacing's unit, forces
+Scalars ``young_modulus``, ``poisson_ratio``, ``failure_stress``, ``failure_strain`` (fuses:
+``conductivity``, ``failure_current``, ``failure_field``); along ``step``: ``strain``,
+``stress`` (fuses: ``field``, ``current``), ``energy``, ``n_broken``, ``iterations``,
+``residual``, ``converged``; along ``node``: ``x``, ``y``, the family's dofs (``ux``, ``uy``,
+beams ``rotation``, fuses ``potential``), ``damage``; along ``element``: ``node_i``,
+``node_j``, ``broken_step``, ``threshold``, the family's forces (springs ``force``; beams
+``axial_force``, ``shear_force``, ``moment_i``, ``moment_j``; fuses ``element_current``); along
+``break`` and ``burst``: the fracture statistics (post/bursts.py); attributes with the scene,
+the method, the status, notes and the generator's facts (mesh counts). Units are those of the scene: lengths in units of the spacing's unit, forces
 in those of stiffness x length; 2D stresses are forces per unit length (unit thickness).
 """
 
@@ -20,9 +24,10 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from . import __version__
-from .loading import Run
-from .measure import measure
+from ._version import __version__
+from .drive.driver import Run
+from .post.bursts import burst_sizes
+from .post.measure import measure
 
 FORCE_PER_LENGTH = "force / length (2D stress, unit thickness)"
 
@@ -45,60 +50,126 @@ def _var(dims, data, units, long_name, **extra):
     return (dims, data, attrs)
 
 
+# The macroscopic quantities by role, named per family: the same row layout serves springs and
+# beams (mechanical) and fuses (electrical; sec. 3, Herrmann & Roux).
+QUANTITIES = {
+    "mechanical": {
+        "modulus": ("young_modulus", FORCE_PER_LENGTH,
+                    "Young modulus (initial slope of stress vs strain)"),
+        "strength": ("failure_stress", FORCE_PER_LENGTH,
+                     "failure stress sigma_Y (peak stress; negative in compression)"),
+        "peak_load": ("failure_strain", "1", "strain at the peak stress"),
+        "load": ("strain", "1", "imposed strain (grip displacement / L, eq. 2)"),
+        "response": ("stress", FORCE_PER_LENGTH,
+                     "stress (grip reaction / width, eq. 2) after the row's failures"),
+        "elastic": ("elastic_stress", FORCE_PER_LENGTH,
+                    "stress at the row's first equilibrium, before its failures"),
+    },
+    "electrical": {
+        "modulus": ("conductivity", "current / potential",
+                    "conductivity (current density over field, initial slope)"),
+        "strength": ("failure_current", "current / length",
+                     "failure current (peak current per unit width)"),
+        "peak_load": ("failure_field", "potential / length", "field at the peak current"),
+        "load": ("field", "potential / length", "imposed field (potential drop / L, eq. 2)"),
+        "response": ("current", "current / length",
+                     "current per unit width through the grips after the row's failures"),
+        "elastic": ("elastic_current", "current / length",
+                    "current per unit width at the row's first equilibrium, before failures"),
+    },
+}
+
+
+def quantities(family: str) -> dict:
+    return QUANTITIES["electrical" if family == "fuse" else "mechanical"]
+
+
 def to_dataset(run: Run) -> xr.Dataset:
     m = measure(run)
     h = run.history
-    lat = run.lattice
-    slots = lat.element_slots()
-    node_i, node_j = lat.element_nodes(slots)
-    d_axis = slots // lat.n_nodes
+    net = run.network
+    model = run.model
+    q = quantities(model.family)
     nsteps = len(h.strain)
-    lx, ly = lat.size
-    data = {
-        "young_modulus": _var((), m.young_modulus, FORCE_PER_LENGTH,
-                              "Young modulus (initial slope of stress vs strain)"),
-        "poisson_ratio": _var((), m.poisson_ratio, "1",
-                              "Poisson ratio (homogeneous strain fitted to the displacements)"),
-        "failure_stress": _var((), m.failure_stress, FORCE_PER_LENGTH,
-                               "failure stress sigma_Y (peak stress; negative in compression)"),
-        "failure_strain": _var((), m.failure_strain, "1", "strain at the peak stress"),
-        "strain": _var(("step",), np.asarray(h.strain), "1",
-                       "imposed strain (grip displacement / L, eq. 2)"),
-        "stress": _var(("step",), np.asarray(h.stress), FORCE_PER_LENGTH,
-                       "stress (grip reaction / width, eq. 2) after the step's failures"),
-        "elastic_stress": _var(("step",), np.asarray(h.elastic_stress), FORCE_PER_LENGTH,
-                               "stress at the step's first equilibrium, before its failures"),
+    lx, ly = net.size
+
+    def named(role, dims, data):
+        name, units, long_name = q[role]
+        return name, _var(dims, data, units, long_name)
+
+    data = dict([
+        named("modulus", (), m.young_modulus),
+        named("strength", (), m.failure_stress),
+        named("peak_load", (), m.failure_strain),
+        named("load", ("step",), np.asarray(h.strain)),
+        named("response", ("step",), np.asarray(h.stress)),
+        named("elastic", ("step",), np.asarray(h.elastic_stress)),
+    ])
+    if model.length_columns:
+        data["poisson_ratio"] = _var((), m.poisson_ratio, "1", "Poisson ratio (homogeneous "
+                                     "strain fitted to the load-carrying nodes' displacements)")
+    data.update({
+        "energy": _var(("step",), np.asarray(h.energy), "force length" if model.length_columns
+                       else "power", "elastic energy stored after the row (eq. 17)"),
         "n_broken": _var(("step",), np.asarray(h.n_broken, dtype=np.int64), "1",
                          "elements broken so far"),
         "iterations": _var(("step",), np.asarray(h.iterations, dtype=np.int64), "1",
-                           "solver iterations in the step (all relaxation cycles)"),
+                           "solver iterations in the row (all relaxation cycles)"),
         "cycles": _var(("step",), np.asarray(h.cycles, dtype=np.int64), "1",
-                       "relaxation cycles (break, re-equilibrate) in the step"),
+                       "relaxation cycles (break, re-equilibrate) in the row"),
         "residual": _var(("step",), np.asarray(h.residual), "1",
                          "final residual: max free-dof force / (k a |strain|)"),
         "converged": _var(("step",), np.asarray(h.converged, dtype=np.int8), "1",
-                          "1 if every equilibrium of the step met the tolerance"),
-        "step_wall_time": _var(("step",), np.asarray(h.wall_time), "s", "wall time of the step"),
-        "x": _var(("node",), lat.positions[:, 0], "length", "reference x position"),
-        "y": _var(("node",), lat.positions[:, 1], "length", "reference y position"),
-        "ux": _var(("node",), run.u_final[:, 0], "length", "x displacement at the last step"),
-        "uy": _var(("node",), run.u_final[:, 1], "length", "y displacement at the last step"),
-        "node_i": _var(("element",), node_i, "1", "first node of the element"),
-        "node_j": _var(("element",), node_j, "1", "second node (node_i + offset of its axis)"),
-        "axis": _var(("element",), d_axis.astype(np.int8), "1",
-                     "lattice axis: 0, 1, 2 for 0, 60, 120 degrees"),
-        "broken_step": _var(("element",), run.broken_step.reshape(-1)[slots], "1",
-                            "step at which the element broke, -1 if intact"),
-        "threshold": _var(("element",), run.model.threshold.reshape(-1)[slots], "force",
-                          "rupture force f_c of the element (eq. 4; drawn where disordered)"),
-    }
+                          "1 if every equilibrium of the row met the tolerance"),
+        "step_wall_time": _var(("step",), np.asarray(h.wall_time), "s", "wall time of the row"),
+        "x": _var(("node",), net.positions[:, 0], "length", "reference x position"),
+        "y": _var(("node",), net.positions[:, 1], "length", "reference y position"),
+    })
+    for c, (name, units, long_name) in enumerate(model.node_variables):
+        data[name] = _var(("node",), run.u_final[:, c], units, long_name)
+    broken = run.broken_step >= 0
+    degree = np.bincount(net.node_i, minlength=net.n_nodes) + np.bincount(
+        net.node_j, minlength=net.n_nodes)
+    lost = np.bincount(net.node_i[broken], minlength=net.n_nodes) + np.bincount(
+        net.node_j[broken], minlength=net.n_nodes)
+    data["damage"] = _var(("node",), np.divide(lost, degree, out=np.zeros(net.n_nodes),
+                                               where=degree > 0), "1",
+                          "damage map: fraction of the node's elements broken")
+    data.update({
+        "node_i": _var(("element",), net.node_i, "1", "first node of the element"),
+        "node_j": _var(("element",), net.node_j, "1", "second node of the element"),
+        "broken_step": _var(("element",), run.broken_step, "1",
+                            "step (event) at which the element broke, -1 if intact"),
+        "threshold": _var(("element",), model.threshold, q_threshold(model.family),
+                          "rupture threshold of the element (drawn where disordered)"),
+    })
+    if "axis" in net.labels:
+        data["axis"] = _var(("element",), net.labels["axis"].astype(np.int8), "1",
+                            "lattice axis: 0, 1, 2 for 0, 60, 120 degrees")
+    forces = model.forces(run.u_final)
+    for c, (name, units, long_name) in enumerate(model.force_variables):
+        data[name] = _var(("element",), forces[:, c], units, long_name)
+    b = run.breaks
+    data.update({
+        "break_element": _var(("break",), np.asarray(b.element, dtype=np.int64), "1",
+                              "element broken, in order of breaking"),
+        "break_" + q["response"][0]: _var(("break",), np.asarray(b.stress, dtype=float),
+                                          q["response"][1], "macroscopic "
+                                          f"{q['response'][0]} of the state it broke from"),
+        "break_energy_released": _var(("break",), np.asarray(b.energy_released, dtype=float),
+                                      data["energy"][2]["units"], "elastic energy released "
+                                      "at fixed grips by the break (shared within a cycle)"),
+        "burst_size": _var(("burst",), burst_sizes(np.asarray(b.stress, dtype=float)), "1",
+                           "elements broken in each burst at one imposed load (post/bursts.py)"),
+    })
     ds = xr.Dataset(data, coords={"step": np.arange(nsteps)})
-    ds["step"].attrs = {"units": "1", "long_name": "load step (0 = unloaded)"}
+    ds["step"].attrs = {"units": "1", "long_name": "load row (0 = unloaded)"}
     ds.attrs = {
         "title": "lem: lattice element method run",
         "lem_version": __version__,
         "lem_source_hash": source_hash(),
         "scene": json.dumps(run.scene.to_dict()),
+        "element_family": model.family,
         "solver_method": run.method,
         "solver_method_reason": run.method_reason,
         "status": run.status,
@@ -109,14 +180,16 @@ def to_dataset(run: Run) -> xr.Dataset:
         "strain_step_overshoot": run.step_overshoot,
         "L_x": lx,
         "L_y": ly,
-        "n_nodes": lat.n_nodes,
-        "n_elements": int(slots.size),
-        "triangles": run.mesh.triangles,
-        "inverted_triangles": run.mesh.inverted,
-        "shortest_element": run.mesh.shortest,
-        "short_elements": run.mesh.short,
+        "n_nodes": net.n_nodes,
+        "n_elements": int(net.n_elements),
+        "dofs_per_node": model.dofs,
     }
+    ds.attrs.update(net.attrs)
     return ds
+
+
+def q_threshold(family: str) -> str:
+    return "current" if family == "fuse" else "force"
 
 
 def load_runs(keys, paths) -> dict:

@@ -32,6 +32,7 @@ class Key:
     choices: tuple[str, ...] = ()
     allow_inf: bool = False
     unit: str = "1"  # netCDF units of the key's value (a sweep dim); "1": a number or a name
+    families: tuple[str, ...] = ()  # element types the key belongs to (empty: all)
 
 
 SPEC: dict[str, dict[str, Key]] = {
@@ -49,21 +50,46 @@ SPEC: dict[str, dict[str, Key]] = {
                      "fractions of the node span; elements crossing a segment are removed"),
     },
     "element": {
-        "type": Key("choice", "spring", "element model (sec. 3.1)", choices=("spring",)),
+        "type": Key("choice", "spring", "element family: spring (sec. 3.1, 2 dofs per node), "
+                    "beam (sec. 3.2, 3 dofs: u_x, u_y, rotation) or fuse (sec. 3, 1 dof: the "
+                    "potential)", choices=("spring", "beam", "fuse")),
         "stiffness": Key("float", 1.0, "spring stiffness k (force/length), eq. 4", low=0,
-                         low_open=True, unit="force / length"),
-        "threshold": Key("float", 0.01, "rupture force f_c (tension), eq. 4; .inf = unbreakable",
-                         low=0, low_open=True, allow_inf=True, unit="force"),
-        "threshold_spread": Key("float", 0.0, "threshold disorder: each f_c uniform in "
-                                "[f_c (1 - w), f_c (1 + w)], w this value (0: none)", low=0,
-                                high=1, high_open=True),
-        "weibull_modulus": Key("float", float("inf"), "threshold disorder: each f_c Weibull of "
-                               "shape m = this value and scale f_c (.inf: none); not with "
-                               "threshold_spread", low=0, low_open=True, allow_inf=True),
+                         low_open=True, unit="force / length", families=("spring",)),
         "stiffness_scaling": Key("choice", "uniform", "uniform: every element has stiffness k; "
                                  "inverse_length: k a / l0, an element of fixed section and "
                                  "modulus (k = EA/l) on a disordered mesh",
-                                 choices=("uniform", "inverse_length")),
+                                 choices=("uniform", "inverse_length"), families=("spring",)),
+        "modulus": Key("float", 1.0, "beam Young modulus E_b (force/length^2), eq. 7-9", low=0,
+                       low_open=True, unit="force / length^2", families=("beam",)),
+        "ratio": Key("float", 0.3, "beam section ratio C_r = b / l (square section b = C_r l, "
+                     "A = b^2, I = b^4 / 12), eq. 20", low=0, high=1, low_open=True,
+                     families=("beam",)),
+        "theory": Key("choice", "timoshenko", "beam theory: euler-bernoulli, or timoshenko "
+                      "(shear deformation, Cowper's k_c = (10 + 10 nu) / (12 + 11 nu)), eq. 18",
+                      choices=("euler-bernoulli", "timoshenko"), families=("beam",)),
+        "poisson": Key("float", 0.2, "beam material Poisson ratio nu_b (G = E_b / (2 (1 + "
+                       "nu_b)), Timoshenko only)", low=0, high=0.5, families=("beam",)),
+        "criterion": Key("choice", "axial", "beam failure: axial (N > F_c, as springs) or "
+                         "combined (N / A + alpha_b max(|M_i|, |M_j|) / W > F_c / A, the tensile "
+                         "stress at the beam's end; Schlangen & Garboczi 1997)",
+                         choices=("axial", "combined"), families=("beam",)),
+        "bending_factor": Key("float", 1.0, "alpha_b of the combined beam criterion (1: the "
+                              "outer-fibre stress of a beam in bending)", low=0,
+                              families=("beam",)),
+        "conductance": Key("float", 1.0, "fuse conductance g (current / potential)", low=0,
+                           low_open=True, unit="current / potential", families=("fuse",)),
+        "threshold": Key("float", 0.01, "rupture threshold: force f_c (spring, eq. 4), axial "
+                         "force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable",
+                         low=0, low_open=True, allow_inf=True, unit="force"),
+        "threshold_spread": Key("float", 0.0, "threshold disorder: each threshold uniform in "
+                                "[f_c (1 - w), f_c (1 + w)], w this value (0: none)", low=0,
+                                high=1, high_open=True),
+        "weibull_modulus": Key("float", float("inf"), "threshold disorder: each threshold "
+                               "Weibull of shape m = this value and scale f_c (.inf: none); not "
+                               "with threshold_spread", low=0, low_open=True, allow_inf=True),
+        "stiffness_spread": Key("float", 0.0, "stiffness disorder: each element's k, E_b or g "
+                                "times a factor uniform in [1 - w, 1 + w] (0: none)", low=0,
+                                high=1, high_open=True),
     },
     "loading": {
         "mode": Key("choice", "tension", "uniaxial tension or compression, sec. 4.3",
@@ -128,10 +154,18 @@ class LatticeScene:
 class ElementScene:
     type: str
     stiffness: float
+    stiffness_scaling: str
+    modulus: float
+    ratio: float
+    theory: str
+    poisson: float
+    criterion: str
+    bending_factor: float
+    conductance: float
     threshold: float
     threshold_spread: float
     weibull_modulus: float
-    stiffness_scaling: str
+    stiffness_spread: float
 
 
 @dataclass(frozen=True)
@@ -170,10 +204,13 @@ class Scene:
     solver: SolverScene
 
     def to_dict(self) -> dict:
-        """Plain nested dict (lists, not tuples) that ``scene_from_dict`` reads back."""
+        """Plain nested dict (lists, not tuples) that ``scene_from_dict`` reads back; the
+        element section holds the keys of its own family only."""
         d = asdict(self)
         notch = d["lattice"]["notch"]
         d["lattice"]["notch"] = [list(s) for s in notch] if notch else None
+        keep = set(element_keys(self.element.type)) | {"type"}
+        d["element"] = {k: v for k, v in d["element"].items() if k in keep}
         return d
 
 
@@ -267,11 +304,24 @@ def scene_from_dict(data: dict | None) -> Scene:
                   for name, key in keys.items()}
         sections[section] = _SECTIONS[section](**values)
     element = sections["element"]
+    given = data.get("element") or {}
+    for name in sorted(given):
+        fam = SPEC["element"][name].families
+        if fam and element.type not in fam:
+            raise SceneError(f"scene key 'element.{name}' belongs to element.type "
+                             f"{' or '.join(fam)}, not {element.type!r}; the keys of "
+                             f"{element.type!r}: {', '.join(element_keys(element.type))}")
     if element.threshold_spread > 0 and math.isfinite(element.weibull_modulus):
         raise SceneError("scene keys 'element.threshold_spread' and 'element.weibull_modulus' "
                          "are two threshold laws: set one (uniform spread > 0, or a finite "
                          "Weibull modulus), not both")
     return Scene(**sections)
+
+
+def element_keys(family: str) -> list[str]:
+    """The element keys that apply to one family."""
+    return [n for n, k in SPEC["element"].items() if n != "type" and
+            (not k.families or family in k.families)]
 
 
 def apply_overrides(data: dict, overrides: list[str]) -> dict:

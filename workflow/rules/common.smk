@@ -1,8 +1,8 @@
 # Helpers shared by the rules: sweep names, point paths, resolved scenes.
 
 import lem.result
-import lem.speed
-import lem.sweep
+import lem.studies.speed
+import lem.studies.sweep
 
 SWEEPS = list(config["sweeps"])
 # The hash of the package's sources is a parameter of each job that runs lem, so editing the
@@ -11,10 +11,10 @@ SOURCE_HASH = lem.result.source_hash()
 
 
 for _name, _sweep in config["sweeps"].items():
-    lem.sweep.check_sweep(_name, _sweep)
+    lem.studies.sweep.check_sweep(_name, _sweep)
 
-# path of each point of each sweep -> the point (lem.sweep.points order)
-POINTS = {name: {lem.sweep.point_path(name, sweep, p): p for p in lem.sweep.points(sweep)}
+# path of each point of each sweep -> the point (lem.studies.sweep.points order)
+POINTS = {name: {lem.studies.sweep.point_path(name, sweep, p): p for p in lem.studies.sweep.points(sweep)}
           for name, sweep in config["sweeps"].items()}
 
 
@@ -26,7 +26,7 @@ wildcard_constraints:
 
 
 def sweep_runs(wildcards):
-    """Run files of every point of a sweep, in lem.sweep.points order."""
+    """Run files of every point of a sweep, in lem.studies.sweep.points order."""
     return list(POINTS[wildcards.sweep])
 
 
@@ -37,7 +37,7 @@ def point_of(wildcards):
 
 def point_scene(wildcards):
     """Resolved scene of one point (a plain dict): a change in it reruns the point."""
-    scene = lem.sweep.point_scene(config.get("defaults") or {}, config["sweeps"][wildcards.sweep],
+    scene = lem.studies.sweep.point_scene(config.get("defaults") or {}, config["sweeps"][wildcards.sweep],
                                   point_of(wildcards))
     return scene.to_dict()
 
@@ -60,7 +60,7 @@ def point_runtime(wildcards):
 # The speed_accuracy chart (speed.smk): cases, their run files and resolved scenes.
 
 SPEED = config.get("speed_accuracy")
-SPEED_CASES = lem.speed.cases(SPEED) if SPEED else {}
+SPEED_CASES = lem.studies.speed.cases(SPEED) if SPEED else {}
 
 
 wildcard_constraints:
@@ -72,10 +72,10 @@ def speed_path(case, nx, seed):
 
 
 def speed_runs(wildcards):
-    return [speed_path(*key) for key in lem.speed.run_keys(SPEED)]
+    return [speed_path(*key) for key in lem.studies.speed.run_keys(SPEED)]
 
 
 def speed_scene(wildcards):
     case = SPEED_CASES[wildcards.case]
-    return lem.speed.case_scene(config.get("defaults") or {}, SPEED, case, int(wildcards.nx),
+    return lem.studies.speed.case_scene(config.get("defaults") or {}, SPEED, case, int(wildcards.nx),
                                 int(wildcards.seed)).to_dict()

@@ -13,7 +13,7 @@ rule speed_point:
     params:
         scene=speed_scene,
         code=SOURCE_HASH,
-        repeats=lambda w: 1 if w.case == lem.speed.REFERENCE else 3,
+        repeats=lambda w: 1 if lem.studies.speed.is_reference(w.case) else 3,
     threads: 2
     resources:
         mem_mb=point_mem_mb,

@@ -1,8 +1,8 @@
-# Stability map (issue 4): every failure mode of lem.stability, one job each, then the map.
+# Stability map (issue 4): every failure mode of lem.studies.stability, one job each, then the map.
 
-import lem.stability
+import lem.studies.stability
 
-STABILITY_MODES = list(lem.stability.MODES)
+STABILITY_MODES = list(lem.studies.stability.MODES)
 
 
 wildcard_constraints:

@@ -1,13 +1,13 @@
 """Collect the speed_accuracy runs.
 
-Inputs: every case's run and the reference's, in lem.speed order (speed.smk). Outputs:
+Inputs: every case's run and the reference's, in lem.studies.speed order (speed.smk). Outputs:
 ``dataset`` (results/speed_accuracy.nc), ``table`` (the Pareto fronts, markdown).
 Params: ``section`` (config["speed_accuracy"]).
 """
 
 from lem.joblog import job_log
 from lem.result import load_runs, write_atomic
-from lem.speed import collect_speed, front_table, run_keys
+from lem.studies.speed import collect_speed, front_table, run_keys
 
 
 def main(smk):

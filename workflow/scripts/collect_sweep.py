@@ -1,12 +1,12 @@
 """Collect a sweep.
 
-Inputs: the run files of every point, in ``lem.sweep.points`` order. Output:
+Inputs: the run files of every point, in ``lem.studies.sweep.points`` order. Output:
 ``results/{sweep}.nc``. Params: ``sweep`` (that sweep's config), ``defaults`` (the scene).
 """
 
 from lem.joblog import job_log
 from lem.result import load_runs, write_atomic
-from lem.sweep import collect, points
+from lem.studies.sweep import collect, points
 
 
 def main(smk):

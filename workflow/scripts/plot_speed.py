@@ -1,9 +1,9 @@
-"""Plot results/speed_accuracy.nc: wall time against error (lem.plotting.plot_speed_accuracy)."""
+"""Plot results/speed_accuracy.nc: wall time against error (lem.studies.plotting.plot_speed_accuracy)."""
 
 import xarray as xr
 
 from lem.joblog import job_log
-from lem.plotting import plot_speed_accuracy
+from lem.studies.plotting import plot_speed_accuracy
 
 
 def main(smk):

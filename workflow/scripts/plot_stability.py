@@ -1,9 +1,9 @@
-"""Plot the stability map from the per-mode datasets (lem.plotting.plot_stability_map)."""
+"""Plot the stability map from the per-mode datasets (lem.studies.plotting.plot_stability_map)."""
 
 import xarray as xr
 
 from lem.joblog import job_log
-from lem.plotting import plot_stability_map
+from lem.studies.plotting import plot_stability_map
 
 
 def main(smk):

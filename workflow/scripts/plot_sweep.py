@@ -1,13 +1,13 @@
 """Plot a sweep.
 
 Inputs: ``dataset`` (results/{sweep}.nc), ``runs`` (the point files, for crack figures).
-Outputs: ``png``, ``pdf``. Params: ``figure``: curves (Figs. 3, 6, 7) or cracks (Fig. 5).
+Outputs: ``png``, ``pdf``. Params: ``figure``: cracks (Fig. 5) or a key of lem.studies.plotting.PLOTS.
 """
 
 import xarray as xr
 
 from lem.joblog import job_log
-from lem.plotting import plot_cracks, plot_curves
+from lem.studies.plotting import PLOTS, plot_cracks
 
 
 def main(smk):
@@ -16,7 +16,8 @@ def main(smk):
         plot_cracks(runs, smk.output.png, smk.output.pdf,
                     f"sweep '{smk.wildcards.sweep}': broken elements in red")
     else:
-        plot_curves(xr.open_dataset(smk.input.dataset), smk.output.png, smk.output.pdf)
+        PLOTS[smk.params.figure](xr.open_dataset(smk.input.dataset), smk.output.png,
+                                 smk.output.pdf)
     print("ok")
 
 

@@ -1,4 +1,4 @@
-"""Run one speed_accuracy case on one sample, timed (lem.speed.timed_run).
+"""Run one speed_accuracy case on one sample, timed (lem.studies.speed.timed_run).
 
 Output: the run's netCDF with ``wall_time_median_s`` and ``wall_time_repeats_s`` in its attrs.
 Params: ``scene`` (resolved), ``repeats``. Log: status and wall times.
@@ -6,7 +6,7 @@ Params: ``scene`` (resolved), ``repeats``. Log: status and wall times.
 
 from lem import scene_from_dict, write_atomic
 from lem.joblog import job_log
-from lem.speed import timed_run
+from lem.studies.speed import timed_run
 
 
 def main(smk):

@@ -1,9 +1,9 @@
-"""Run every cell of one stability mode (lem.stability.run_mode) and write it atomically.
+"""Run every cell of one stability mode (lem.studies.stability.run_mode) and write it atomically.
 Output: results/runs/stability/{mode}.nc. Log: the outcomes."""
 
 from lem.joblog import job_log
 from lem.result import write_atomic
-from lem.stability import run_mode
+from lem.studies.stability import run_mode
 
 
 def main(smk):

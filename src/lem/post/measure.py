@@ -18,7 +18,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .loading import Run
 
 
 @dataclass(frozen=True)
@@ -44,7 +43,8 @@ def crack_overlap(broken_a: np.ndarray, broken_b: np.ndarray) -> float:
     return 1.0 if union == 0 else np.count_nonzero(broken_a & broken_b) / union
 
 
-def measure(run: Run) -> Measures:
+def measure(run) -> Measures:
+    """The measures of a finished :class:`lem.drive.driver.Run`."""
     hist = run.history
     strain = np.asarray(hist.strain)
     ok = np.asarray(hist.converged)
@@ -54,9 +54,10 @@ def measure(run: Run) -> Measures:
     elastic = np.asarray(hist.elastic_stress)
     young = elastic[1] / strain[1]
     carrying = run.elastic_carrying
-    eps = (fitted_strain(run.lattice.positions[carrying], run.u_elastic[carrying])
-           if carrying.sum() >= 3 else np.zeros((2, 2)))
-    a = run.grips.load_axis
-    poisson = -eps[1 - a, 1 - a] / eps[a, a] if eps[a, a] != 0 else nan
+    poisson = nan
+    if run.model.length_columns and carrying.sum() >= 3:  # fuses have no Poisson ratio
+        eps = fitted_strain(run.network.positions[carrying], run.u_elastic[carrying][:, :2])
+        a = run.grips.load_axis
+        poisson = -eps[1 - a, 1 - a] / eps[a, a] if eps[a, a] != 0 else nan
     peak = int(np.nanargmax(np.abs(elastic)))
     return Measures(float(young), float(poisson), float(elastic[peak]), float(strain[peak]))

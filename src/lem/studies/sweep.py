@@ -20,7 +20,7 @@ import json
 import numpy as np
 import xarray as xr
 
-from .scene import SPEC, Scene, json_schema, scene_from_dict
+from ..scene import SPEC, Scene, element_keys, json_schema, scene_from_dict
 
 # scene keys a sweep sets through its own lists (or cannot vary: a notch is not a scalar)
 NOT_VARIED = ("lattice.nx", "lattice.ny", "lattice.alpha", "lattice.beta", "lattice.seed",
@@ -28,9 +28,15 @@ NOT_VARIED = ("lattice.nx", "lattice.ny", "lattice.alpha", "lattice.beta", "latt
 # Sweep names whose files would collide with other outputs: results/runs/speed_accuracy/...,
 # results/figures/stability_map.png, results/runs/stability/{mode}.nc
 RESERVED_NAMES = ("speed_accuracy", "stability_map", "stability")
-FIGURES = ("curves", "cracks")
+# curves: E and sigma_Y against the varied dim; cracks: broken elements per point (Fig. 5);
+# beam: E and nu against C_r with eq. 10-11; fuse: conductivity against beta with EMT and the
+# percolation threshold; bursts: burst-size distribution and exponent; spring_vs_beam: both
+# families against a varied key (lem.studies.plotting)
+FIGURES = ("curves", "cracks", "beam", "fuse", "bursts", "spring_vs_beam")
 
-SCALARS = ("young_modulus", "failure_stress", "poisson_ratio", "failure_strain")
+# the scalars collected from each run, by kind of element (lem.result.QUANTITIES)
+SCALARS = {"mechanical": ("young_modulus", "failure_stress", "poisson_ratio", "failure_strain"),
+           "electrical": ("conductivity", "failure_current", "failure_field")}
 
 
 def config_schema() -> dict:
@@ -70,7 +76,7 @@ def config_schema() -> dict:
                                          "not": {"enum": list(RESERVED_NAMES)}}},
             "speed_accuracy": speed_schema(scene),
             "stability_map": {"type": "boolean", "default": True,
-                              "description": "run the stability map (lem.stability): each "
+                              "description": "run the stability map (lem.studies.stability): each "
                                              "failure mode, method x parameter -> outcome"},
         },
         "required": ["sweeps"],
@@ -97,22 +103,24 @@ def vary_schema(scene: dict) -> dict:
 
 
 def speed_schema(scene: dict) -> dict:
-    """Schema of the ``speed_accuracy`` section (lem.speed): sizes, seeds, a base scene,
+    """Schema of the ``speed_accuracy`` section (lem.studies.speed): sizes, seeds, a base scene,
     the reference and the cases, each a method with its knobs."""
     solver = scene["properties"]["solver"]["properties"]
     loading = scene["properties"]["loading"]["properties"]
+    element = scene["properties"]["element"]["properties"]
     case = {"type": "object", "required": ["method"], "additionalProperties": False,
             "properties": {"method": {**solver["method"],
                                       "enum": [m for m in solver["method"]["enum"]
                                                if m != "auto"]},
                            "steps": loading["steps"], "tol": solver["tol"],
-                           "time_step": solver["time_step"], "damping": solver["damping"]}}
+                           "time_step": solver["time_step"], "damping": solver["damping"],
+                           "type": copy.deepcopy(element["type"])}}
     for p in case["properties"].values():
         p.pop("default", None)
     return {
         "type": ["object", "null"], "additionalProperties": False,
         "description": "null: no chart; else the speed against accuracy chart: each case on "
-                       "each (nx, seed), timed and compared with the reference run (lem.speed)",
+                       "each (nx, seed), timed and compared with the reference run (lem.studies.speed)",
         "required": ["nx", "seeds", "reference", "cases"],
         "properties": {
             "nx": {"type": "array", "items": {"type": "integer", "minimum": 4}, "minItems": 1,
@@ -178,7 +186,12 @@ def sweep_overrides(sweep: dict) -> dict:
 
 
 def check_sweep(name: str, sweep: dict) -> None:
-    """What the schema cannot say: a varied key that the sweep also fixes is ambiguous."""
+    """What the schema cannot say: a varied key that the sweep also fixes is ambiguous, and a
+    sweep over element.type cannot mix fuses (other quantities) with springs or beams."""
+    types = (sweep.get("vary") or {}).get("element.type", [])
+    if "fuse" in types and len(types) > 1:
+        raise ValueError(f"sweep '{name}': element.type varies over {types}; fuses measure "
+                         "conductivity, springs and beams moduli: sweep fuses on their own")
     for key in sweep.get("vary") or {}:
         section, _, field = key.partition(".")
         if field in (sweep.get(section) or {}):
@@ -196,7 +209,18 @@ def point_scene(defaults: dict, sweep: dict, point: tuple) -> Scene:
     for key, value in zip(sweep.get("vary") or {}, varied):
         section, _, field = key.partition(".")
         data.setdefault(section, {})[field] = value
+    if "element.type" in (sweep.get("vary") or {}):
+        data = family_keys(data)
     return scene_from_dict(data)
+
+
+def family_keys(data: dict) -> dict:
+    """A study that sets element.type per point (a sweep varying it, a speed case's ``type``)
+    gives each family its own element keys (stiffness for springs, ratio for beams...); the
+    keys of the other families are dropped here, not silently ignored later."""
+    element = data.get("element") or {}
+    keep = set(element_keys(element.get("type", SPEC["element"]["type"].default))) | {"type"}
+    return {**data, "element": {k: v for k, v in element.items() if k in keep}}
 
 
 def points(sweep: dict):
@@ -239,14 +263,20 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
     coords["seed"] = np.asarray(sweep["seeds"], dtype=np.int64)
     coord_attrs["seed"] = ("1", "random seed of the sample")
     shape = tuple(len(v) for v in coords.values())
-    names = list(SCALARS) + ["wall_time", "iterations", "converged", "n_broken"]
+    dim_names = tuple(coords)
+    first = runs[tuple(coords[d][0].item() for d in dim_names)]
+    kind = "electrical" if "conductivity" in first else "mechanical"
+    scalars = SCALARS[kind]
+    names = list(scalars) + ["wall_time", "iterations", "converged", "n_broken"]
     arrays = {n: np.full(shape, np.nan) for n in names}
     attrs = {}
-    dim_names = tuple(coords)
+    bursts = {}
     for index in np.ndindex(shape):
         point = tuple(coords[d][i].item() for d, i in zip(dim_names, index))
         ds = runs[point]
-        for n in SCALARS:
+        if sweep.get("figure") == "bursts":
+            bursts[index] = np.bincount(ds["burst_size"].values.astype(np.int64))
+        for n in scalars:
             arrays[n][index] = float(ds[n])
             attrs.setdefault(n, dict(ds[n].attrs))
         arrays["wall_time"][index] = float(ds.attrs["wall_time_s"])
@@ -254,8 +284,18 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
         arrays["converged"][index] = float(ds.attrs["converged"])
         arrays["n_broken"][index] = float(ds["n_broken"][-1])
     out = xr.Dataset(coords=coords)
-    for n in SCALARS:
+    for n in scalars:
         out[n] = (dim_names, arrays[n], attrs[n])
+    if bursts:
+        top = max(b.size for b in bursts.values())
+        hist = np.zeros(shape + (top,), dtype=np.int64)
+        for index, b in bursts.items():
+            hist[index][:b.size] = b
+        out = out.assign_coords(burst_size=np.arange(top))
+        out["burst_size"].attrs = {"units": "1", "long_name": "burst size s (elements)"}
+        out["burst_count"] = (dim_names + ("burst_size",), hist,
+                              {"units": "1", "long_name": "number of bursts of size s "
+                                                          "(post/bursts.py)"})
     out["wall_time"] = (dim_names, arrays["wall_time"],
                         {"units": "s", "long_name": "wall time of the run"})
     out["iterations"] = (dim_names, arrays["iterations"].astype(np.int64),
@@ -267,6 +307,7 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
     for d, (units, long) in coord_attrs.items():
         out[d].attrs = {"units": units, "long_name": long}
     out.attrs = {"title": f"lem sweep '{name}'",
+                 "quantities": kind,
                  "sweep": name,
                  "sweep_config": json.dumps(sweep),
                  "defaults": json.dumps(defaults),
@@ -279,7 +320,7 @@ def schema_yaml() -> str:
     """The committed workflow/schemas/config.schema.yaml (a test checks they agree)."""
     import yaml
 
-    return ("# Generated by: python -m lem.sweep --schema (do not edit; a test checks it)\n"
+    return ("# Generated by: python -m lem.studies.sweep --schema (do not edit; a test checks it)\n"
             + yaml.safe_dump(config_schema(), sort_keys=False))
 
 
@@ -287,5 +328,5 @@ if __name__ == "__main__":
     import sys
 
     if sys.argv[1:] != ["--schema"]:
-        sys.exit("usage: python -m lem.sweep --schema")
+        sys.exit("usage: python -m lem.studies.sweep --schema")
     sys.stdout.write(schema_yaml())

@@ -6,6 +6,8 @@ in half spacings. With that numbering the three lattice axes have *constant* ind
 (derivation in docs/derivations.md): an element is the slot ``(d, i)`` joining node ``i`` to node
 ``i + offset[d]`` with ``offset = (1, nx, nx - 1)`` for the axes at 0, 60 and 120 degrees. A slot
 exists unless it runs off a row end or off the top row; no neighbour search is ever made.
+:func:`build_lattice` generates the sample's :class:`~lem.geometry.network.Network` this way:
+an element's key is its slot id ``d N + i``, its label ``axis`` the lattice axis ``d``.
 """
 
 from __future__ import annotations
@@ -13,6 +15,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from ..streams import stream
+from .network import Network
 
 SQRT3_2 = np.sqrt(3.0) / 2.0
 
@@ -71,54 +76,6 @@ def slot_exists(nx: int, ny: int) -> np.ndarray:
     return exists
 
 
-@dataclass(frozen=True)
-class Lattice:
-    """A sample: reference node positions and the lattice slots that hold an element.
-
-    ``positions`` may be perturbed (geometric disorder); connectivity never changes, so the
-    index arithmetic of sec. 2 stays valid. ``present[d, i]`` is False for slots that do not exist
-    geometrically or were removed (random removal of a fraction beta, notch).
-    """
-
-    nx: int
-    ny: int
-    spacing: float
-    positions: np.ndarray  # (N, 2) reference positions
-    present: np.ndarray  # (3, N) bool
-
-    @property
-    def n_nodes(self) -> int:
-        return self.positions.shape[0]
-
-    @property
-    def offsets(self) -> np.ndarray:
-        return axis_offsets(self.nx)
-
-    @property
-    def size(self) -> tuple[float, float]:
-        return dimensions(self.nx, self.ny, self.spacing)
-
-    def element_slots(self) -> np.ndarray:
-        """Flat slot ids ``d * N + i`` of the present elements, axis-major (the sweep order)."""
-        return np.flatnonzero(self.present.ravel())
-
-    def slot_lengths(self) -> np.ndarray:
-        """Reference length of every slot ``(3, N)``, by contiguous slices along each axis
-        (0 where the slot runs off the node numbering)."""
-        p, n = self.positions, self.n_nodes
-        out = np.zeros(self.present.shape)
-        for d, o in enumerate(self.offsets):
-            out[d, :n - o] = np.hypot(*(p[o:] - p[:n - o]).T)
-        return out
-
-    def element_nodes(self, slots: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """End nodes ``(node_i, node_j)`` of the given (default: present) slots."""
-        if slots is None:
-            slots = self.element_slots()
-        d, i = np.divmod(slots, self.n_nodes)
-        return i, i + self.offsets[d]
-
-
 def all_slot_nodes(nx: int, ny: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Slot ids and end nodes of every element of the full lattice."""
     exists = slot_exists(nx, ny)
@@ -140,13 +97,14 @@ class MeshQuality:
 SHORT_ELEMENT = 0.1  # elements below a/10: the stability map's 'extreme alpha' (docs/solvers.md)
 
 
-def mesh_quality(lattice: "Lattice") -> MeshQuality:
+def mesh_quality(nx: int, ny: int, spacing: float, positions: np.ndarray,
+                 lengths: np.ndarray) -> MeshQuality:
     """Count inverted triangles and short elements of a (perturbed) lattice, by index
     arithmetic on contiguous slices (sec. 2): the up triangle ``(i, i+1, i+nx)`` over each
     horizontal element, the down triangle ``(j, j+nx, j+nx-1)`` under each one; both are
     counter-clockwise in the regular lattice, so a non-positive signed area is a fold."""
-    p, nx, n = lattice.positions, lattice.nx, lattice.n_nodes
-    exists = slot_exists(nx, lattice.ny)
+    p, n = positions, positions.shape[0]
+    exists = slot_exists(nx, ny)
     m = n - nx  # exists[1, i] (up-right) implies i < n - nx
 
     def cross(u, v):
@@ -158,7 +116,7 @@ def mesh_quality(lattice: "Lattice") -> MeshQuality:
     area_up = cross(p[1:m + 1] - base, p[nx:n] - base)
     area_down = cross(p[nx:n] - base, p[nx - 1:n - 1] - base)
     inverted = int((area_up[up] <= 0).sum() + (area_down[down] <= 0).sum())
-    length = lattice.slot_lengths()[lattice.present] / lattice.spacing
+    length = lengths / spacing
     return MeshQuality(int(up.sum() + down.sum()), inverted,
                        float(length.min()) if length.size else np.nan,
                        int((length < SHORT_ELEMENT).sum()))
@@ -199,23 +157,12 @@ def segments_cross(p: np.ndarray, q: np.ndarray, a: np.ndarray, b: np.ndarray) -
     return (o1 * o2 < 0) & (o3 * o4 < 0)
 
 
-# The independent random streams of a sample, by index of SeedSequence(seed).spawn: geometric
-# disorder, removal, element thresholds. Adding a stream never changes the earlier ones.
-STREAMS = ("disorder", "removal", "threshold")
-
-
-def stream(seed: int, name: str) -> np.random.Generator:
-    """The generator of one named stream of a sample's seed."""
-    index = STREAMS.index(name)
-    return np.random.default_rng(np.random.SeedSequence(seed).spawn(index + 1)[index])
-
-
 def build_lattice(nx: int, ny: int, spacing: float, alpha: float, beta: float,
                   notches: tuple[tuple[float, float, float, float], ...],
-                  seed: int) -> Lattice:
-    """Build a sample. All randomness comes from ``seed`` through independent streams
-    (disorder, removal), so changing alpha does not change which elements beta removes.
-    """
+                  seed: int) -> Network:
+    """Generate a sample's network. All randomness comes from ``seed`` through independent
+    streams (disorder, removal), so changing alpha does not change which elements beta removes.
+    The result's attributes carry the mesh counts (:class:`MeshQuality`)."""
     positions = regular_positions(nx, ny, spacing)
     positions = perturb_positions(positions, alpha, spacing, stream(seed, "disorder"))
     slots, node_i, node_j = all_slot_nodes(nx, ny)
@@ -225,7 +172,27 @@ def build_lattice(nx: int, ny: int, spacing: float, alpha: float, beta: float,
         a = np.array([x0, y0]) * span
         b = np.array([x1, y1]) * span
         keep &= ~segments_cross(positions[node_i], positions[node_j], a, b)
-    present = np.zeros(3 * positions.shape[0], dtype=bool)
-    present[slots[keep]] = True
-    return Lattice(nx=nx, ny=ny, spacing=spacing, positions=positions,
-                   present=present.reshape(3, -1))
+    row, col = row_and_column(nx, ny)
+    rowlen = np.where(row % 2 == 1, nx - 1, nx)
+    sides = {"y": (np.flatnonzero(row == 0), np.flatnonzero(row == ny - 1)),
+             "x": (np.flatnonzero(col == 0), np.flatnonzero(col == rowlen - 1))}
+    n = positions.shape[0]
+    net = Network(positions=positions, node_i=node_i[keep], node_j=node_j[keep],
+                  key=slots[keep], n_keys=3 * n, size=dimensions(nx, ny, spacing),
+                  spacing=spacing, sides=sides, labels={"axis": (slots[keep] // n)})
+    quality = mesh_quality(nx, ny, spacing, positions, net.lengths)
+    net.attrs.update(triangles=quality.triangles, inverted_triangles=quality.inverted,
+                     shortest_element=quality.shortest, short_elements=quality.short)
+    net.notes.extend(mesh_notes(quality, alpha))
+    return net
+
+
+def mesh_notes(mesh: MeshQuality, alpha: float) -> list[str]:
+    """A folded mesh is the user's choice of alpha, but never a silent one."""
+    if not mesh.inverted and not mesh.short:
+        return []
+    return [f"folded mesh: alpha = {alpha:g} inverted {mesh.inverted} of {mesh.triangles} "
+            f"triangles ({mesh.inverted / mesh.triangles:.2%}) and left {mesh.short} elements "
+            f"shorter than {SHORT_ELEMENT:g} a (shortest {mesh.shortest:.3g} a): the elements "
+            "of an inverted triangle cross one another (the mesh overlaps itself); lower alpha "
+            "unless this is the material meant"]

@@ -21,28 +21,48 @@ import time
 import numpy as np
 import xarray as xr
 
-from .measure import crack_overlap
-from .scene import scene_from_dict
-from .sweep import _merge
+from ..post.measure import crack_overlap
+from ..scene import scene_from_dict
+from .sweep import _merge, family_keys
 
-KNOBS = ("steps", "tol", "time_step", "damping")  # case key -> scene section below
-_SECTION = {"steps": "loading", "tol": "solver", "time_step": "solver", "damping": "solver"}
+# case key -> scene section; ``type`` puts another element family on the chart, each family
+# compared with its own reference (the reference's knobs with that type)
+KNOBS = ("steps", "tol", "time_step", "damping", "type")
+_SECTION = {"steps": "loading", "tol": "solver", "time_step": "solver", "damping": "solver",
+            "type": "element"}
 REFERENCE = "reference"
+
+
+def family(case: dict) -> str:
+    return case.get("type", "spring")
 
 
 def case_label(case: dict) -> str:
     """File-name-safe name of a case: the method, then its knobs in KNOBS order."""
-    parts = [case["method"]] + [f"{k}{case[k]:g}" for k in KNOBS if k in case]
+    parts = [case["method"]] + [f"{k}{case[k]}" if isinstance(case[k], str) else
+                                f"{k}{case[k]:g}" for k in KNOBS if k in case]
     return "-".join(parts).replace("+", "")
 
 
+def reference_label(case: dict) -> str:
+    """Label of the reference a case is compared with: ``reference`` for springs."""
+    t = family(case)
+    return REFERENCE if t == "spring" else f"{REFERENCE}-type{t}"
+
+
 def cases(section: dict) -> dict:
-    """label -> case, the reference included (label ``reference``)."""
+    """label -> case, the references included (``reference``, ``reference-type<family>``)."""
     out = {case_label(c): dict(c) for c in section["cases"]}
     if len(out) != len(section["cases"]):
         raise ValueError("speed_accuracy.cases: two cases have the same method and knobs")
-    out[REFERENCE] = dict(section["reference"])
+    for t in sorted({family(c) for c in section["cases"]} | {"spring"}):
+        ref = {**section["reference"], **({} if t == "spring" else {"type": t})}
+        out[reference_label(ref)] = ref
     return out
+
+
+def is_reference(label: str) -> bool:
+    return label == REFERENCE or label.startswith(REFERENCE + "-")
 
 
 def run_keys(section: dict) -> list[tuple[str, int, int]]:
@@ -57,7 +77,7 @@ def case_scene(defaults: dict, section: dict, case: dict, nx: int, seed: int):
     for key in KNOBS:
         if key in case:
             data.setdefault(_SECTION[key], {})[key] = case[key]
-    return scene_from_dict(data)
+    return scene_from_dict(family_keys(data))
 
 
 def timed_run(scene, budget_s: float = 3.0, repeats: int = 3):
@@ -65,7 +85,7 @@ def timed_run(scene, budget_s: float = 3.0, repeats: int = 3):
     method) and return (dataset, median wall time, all wall times). Short runs are repeated up
     to ``repeats`` times while the total stays under ``budget_s``: the median resists a noisy,
     shared machine."""
-    from . import run_scene
+    from .. import run_scene
 
     warm = copy.deepcopy(scene.to_dict())
     warm["lattice"].update(nx=6, ny=6, notch=None)
@@ -85,32 +105,31 @@ def collect_speed(section: dict, runs: dict) -> xr.Dataset:
     lem.result contract, with ``wall_time_median_s`` in its attrs); the reference's label is
     ``reference``."""
     table = cases(section)
-    labels = [k for k in table if k != REFERENCE]
+    labels = [k for k in table if not is_reference(k)]
     nxs, seeds = list(section["nx"]), list(section["seeds"])
     shape = (len(labels), len(nxs), len(seeds))
     names = ("wall_time", "young_modulus_error", "failure_stress_error", "crack_overlap",
-             "converged", "iterations", "young_modulus", "failure_stress")
+             "converged", "iterations", "young_modulus", "failure_stress",
+             "reference_young_modulus", "reference_failure_stress", "reference_wall_time")
     arr = {n: np.full(shape, np.nan) for n in names}
-    ref_e = np.full(shape[1:], np.nan)
-    ref_s = np.full(shape[1:], np.nan)
-    ref_t = np.full(shape[1:], np.nan)
     status = np.empty(shape, dtype=object)
     for (b, nx), (c, seed) in itertools.product(enumerate(nxs), enumerate(seeds)):
-        ref = runs[(REFERENCE, nx, seed)]
-        ref_e[b, c] = float(ref.young_modulus)
-        ref_s[b, c] = float(ref.failure_stress)
-        ref_t[b, c] = float(ref.attrs["wall_time_median_s"])
-        ref_broken = ref.broken_step.values >= 0
         for a, label in enumerate(labels):
+            ref = runs[(reference_label(table[label]), nx, seed)]
             ds = runs[(label, nx, seed)]
             i = (a, b, c)
+            ref_e, ref_s = float(ref.young_modulus), float(ref.failure_stress)
+            arr["reference_young_modulus"][i] = ref_e
+            arr["reference_failure_stress"][i] = ref_s
+            arr["reference_wall_time"][i] = float(ref.attrs["wall_time_median_s"])
+            ref_broken = ref.broken_step.values >= 0
             arr["wall_time"][i] = float(ds.attrs["wall_time_median_s"])
             arr["converged"][i] = float(ds.attrs["converged"])
             arr["iterations"][i] = float(ds.iterations.sum())
             arr["young_modulus"][i] = float(ds.young_modulus)
             arr["failure_stress"][i] = float(ds.failure_stress)
-            arr["young_modulus_error"][i] = abs(float(ds.young_modulus) / ref_e[b, c] - 1)
-            arr["failure_stress_error"][i] = abs(float(ds.failure_stress) / ref_s[b, c] - 1)
+            arr["young_modulus_error"][i] = abs(float(ds.young_modulus) / ref_e - 1)
+            arr["failure_stress_error"][i] = abs(float(ds.failure_stress) / ref_s - 1)
             arr["crack_overlap"][i] = crack_overlap(ds.broken_step.values >= 0, ref_broken)
             status[i] = ds.attrs["status"]
     dims = ("case", "nx", "seed")
@@ -124,6 +143,11 @@ def collect_speed(section: dict, runs: dict) -> xr.Dataset:
         "young_modulus": ("force / length (2D stress, unit thickness)", "Young modulus"),
         "failure_stress": ("force / length (2D stress, unit thickness)",
                            "failure stress sigma_Y"),
+        "reference_young_modulus": ("force / length (2D stress, unit thickness)",
+                                    "E of the case's reference (same family and sample)"),
+        "reference_failure_stress": ("force / length (2D stress, unit thickness)",
+                                     "sigma_Y of the case's reference"),
+        "reference_wall_time": ("s", "wall time of the case's reference"),
     }
     out = xr.Dataset(coords={"case": labels, "nx": np.asarray(nxs, dtype=np.int64),
                              "seed": np.asarray(seeds, dtype=np.int64)})
@@ -134,16 +158,11 @@ def collect_speed(section: dict, runs: dict) -> xr.Dataset:
     out["status"] = (dims, status.astype(str), {"units": "1", "long_name": "run status"})
     out["method"] = ("case", [table[k]["method"] for k in labels],
                      {"units": "1", "long_name": "solver.method"})
-    for key in KNOBS:
+    for key in KNOBS[:-1]:
         out[key] = ("case", [float(table[k].get(key, np.nan)) for k in labels],
                     {"units": "1", "long_name": f"knob {key} (NaN: the scene's value)"})
-    unit = "force / length (2D stress, unit thickness)"
-    out["reference_young_modulus"] = (("nx", "seed"), ref_e,
-                                      {"units": unit, "long_name": "reference E"})
-    out["reference_failure_stress"] = (("nx", "seed"), ref_s,
-                                       {"units": unit, "long_name": "reference sigma_Y"})
-    out["reference_wall_time"] = (("nx", "seed"), ref_t,
-                                  {"units": "s", "long_name": "wall time of the reference"})
+    out["family"] = ("case", [family(table[k]) for k in labels],
+                     {"units": "1", "long_name": "element.type of the case"})
     out["nx"].attrs = {"units": "1", "long_name": "nodes per row N_x (= N_y)"}
     out["seed"].attrs = {"units": "1", "long_name": "random seed of the sample"}
     out.attrs = {"title": "lem speed against accuracy (issue 4)",
@@ -169,12 +188,19 @@ def summary(ds: xr.Dataset, nx: int) -> xr.Dataset:
     for n in ERRORS:
         out[n] = out[n].where(~bad, np.inf)
     out["method"] = sub.method
+    out["family"] = sub.family if "family" in sub else ("case", ["spring"] * sub.sizes["case"])
     return out
 
 
-def pareto_front(ds: xr.Dataset, nx: int, error: str) -> list[str]:
-    """Cases no other case beats in both wall time and ``error`` (at size nx), fastest first."""
+def families(ds: xr.Dataset) -> list[str]:
+    return sorted(set(ds.family.values)) if "family" in ds else ["spring"]
+
+
+def pareto_front(ds: xr.Dataset, nx: int, error: str, family: str = "spring") -> list[str]:
+    """Cases of one element family that no other case of it beats in both wall time and
+    ``error`` (at size nx), fastest first: each family has its own reference."""
     s = summary(ds, nx)
+    s = s.where(s.family == family, drop=True)
     t, e = s.wall_time.values, s[error].values
     front = [i for i in range(t.size) if np.isfinite(e[i]) and not any(
         (t[j] <= t[i] and e[j] <= e[i]) and (t[j] < t[i] or e[j] < e[i]) for j in range(t.size))]
@@ -182,16 +208,18 @@ def pareto_front(ds: xr.Dataset, nx: int, error: str) -> list[str]:
 
 
 def front_table(ds: xr.Dataset) -> str:
-    """Markdown: the Pareto front of each error at the largest size, with its numbers."""
+    """Markdown: the Pareto front of each error at the largest size, per family."""
     nx = int(ds.nx.max())
     s = summary(ds, nx)
-    t_ref = float(ds.reference_wall_time.sel(nx=nx).median())
     lines = [f"Pareto front at N_x = {nx} (median over {ds.sizes['seed']} seeds; reference "
-             f"{ds.attrs['reference']}, median {t_ref:.3g} s)",
-             "", "| error | front (fastest first): case, wall time, error |", "|---|---|"]
-    for err in ERRORS:
-        front = pareto_front(ds, nx, err)
-        cells = ", ".join(f"`{c}` {float(s.wall_time.sel(case=c)):.3g} s "
-                          f"{float(s[err].sel(case=c)):.2g}" for c in front)
-        lines.append(f"| {err} | {cells} |")
+             f"{ds.attrs['reference']} of the same family)", "",
+             "| family | error | reference wall time | front (fastest first): case, wall time, "
+             "error |", "|---|---|---|---|"]
+    for fam in families(ds):
+        t_ref = float(ds.reference_wall_time.sel(nx=nx).where(ds.family == fam).median())
+        for err in ERRORS:
+            front = pareto_front(ds, nx, err, fam)
+            cells = ", ".join(f"`{c}` {float(s.wall_time.sel(case=c)):.3g} s "
+                              f"{float(s[err].sel(case=c)):.2g}" for c in front)
+            lines.append(f"| {fam} | {err} | {t_ref:.3g} s | {cells} |")
     return "\n".join(lines) + "\n"

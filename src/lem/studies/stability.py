@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from .scene import load_scene
+from ..scene import load_scene
 
 OUTCOMES = ("right", "noted", "failed", "unchecked", "wrong")
 METHODS = ("linear", "event", "cg", "dynamic")
@@ -64,6 +64,16 @@ MODES = {
                         "solver.max_iter=200000"],
         quantity="young_modulus", tol=1e-3, methods=METHODS, explains={},
         reference=["solver.method=linear"]),
+    # beams: bending stiffness ~ C_r^4 against axial ~ C_r^2, so slender beams make the
+    # rotations a slow, stiff-ratio mode: methods that factorise do not care, explicit dynamics
+    # (time step set by the axial mode) runs out of iterations
+    "slender_beams": dict(
+        parameter="element.ratio", values=(0.01, 0.03, 0.1, 0.3),
+        base=lambda v: ["lattice.nx=16", "lattice.ny=16", "lattice.alpha=0.3",
+                        "element.type=beam", *_ELASTIC],
+        quantity="young_modulus", tol=1e-2, methods=METHODS, explains={},
+        reference=["solver.method=linear"],
+        exact_reference=["solver.method=cg", "solver.tol=1e-10"]),
     "compression": dict(
         parameter="loading.max_strain", values=(0.01, 0.025, 0.03, 0.045),
         base=lambda v: [*_COLUMN, f"loading.steps={int(round(v * 1000))}"],
@@ -101,7 +111,7 @@ def classify(ds: xr.Dataset, reference: float, quantity: str, tol: float,
 def run_mode(mode: str, values=None) -> xr.Dataset:
     """Every cell of one mode (or of the given subset of its values): outcome, value,
     reference, status and notes."""
-    from . import run_scene
+    from .. import run_scene
 
     m = MODES[mode]
     methods, quantity = m["methods"], m["quantity"]
@@ -138,7 +148,7 @@ def run_mode(mode: str, values=None) -> xr.Dataset:
     dims = ("solver", "value")
     out = xr.Dataset(coords={"solver": list(methods), "value": np.asarray(values, float)})
     out["outcome"] = (dims, outcome.astype(str), {
-        "units": "1", "long_name": " | ".join(OUTCOMES) + " (lem.stability)"})
+        "units": "1", "long_name": " | ".join(OUTCOMES) + " (lem.studies.stability)"})
     out["measured"] = (dims, value, {"units": "as the quantity", "long_name": quantity})
     out["reference"] = (dims, reference, {"units": "as the quantity",
                                           "long_name": f"{quantity} of the cell's reference"})

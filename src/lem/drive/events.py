@@ -1,0 +1,91 @@
+"""Event-driven exact failure of linear elastic-brittle elements (``solver.method: event``).
+
+For a linear model every element's failure index is proportional to the imposed strain for a
+fixed set of intact elements (degree-1 criteria: springs, fuses, both beam criteria), so the
+strain at which the next element fails is known exactly, ``eps* = min_e lambda_e`` with
+``lambda_e`` the element's load factor on the unit-strain solution
+(``ElementModel.load_factors``); there is no strain-step error at all (the approach of Nukala &
+Simunovic for fuse and spring networks). Under strain control the load never goes back: the
+next event happens at ``max(eps, eps*)``, so an element that becomes critical below the current
+strain (an avalanche) breaks at the current strain.
+
+One event = one linear solve of the unit-strain problem, warm-started, with the factor of an
+earlier stiffness as preconditioner (``solve_linear``'s refresh policy). Each event is two rows
+at its strain: the stress just before the break (the critical element exactly at its threshold,
+where peaks lie), then the stress just after it.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ..solve.constraints import Constraints
+from .driver import Driver
+
+
+def run_events(driver: Driver, sign: float) -> tuple[np.ndarray, float]:
+    """Fill the driver's history event by event; returns (final u, 0: no overshoot)."""
+    scene, model = driver.scene, driver.model
+    eps_max = scene.loading.max_strain
+    h = driver.history
+    u1 = model.zeros()  # solution at unit strain along the load, warm start
+    eps = 0.0  # strain magnitude reached so far
+    events = 0
+    while True:
+        t0 = time.perf_counter()
+        c = driver.constraints
+        unit = Constraints(c.fixed, c.template, sign)
+        eq = driver.equilibrium(unit, u1, driver.unit_scale)
+        u1 = eq.u
+        if not eq.converged:
+            driver.status = f"not converged after event {events}: {eq.message}"
+            h.converged[-1] = False
+            break
+        sigma1 = driver.stress(eq)  # stress at unit strain (signed)
+        driver.elastic_state(u1)
+        if events:  # complete the row after the last break
+            driver.settled(eq.energy * eps * eps)
+            h.stress[-1] = h.elastic_stress[-1] = sigma1 * eps
+            h.energy[-1] = eq.energy * eps * eps
+            h.iterations[-1] = eq.iterations
+            h.residual[-1] = eq.residual
+            h.wall_time[-1] += time.perf_counter() - t0
+            if driver.stop(sigma1 * eps, f"event {events}"):
+                break
+        # u1 is the state at unit strain in the loading direction: load factors are strains
+        factors = model.load_factors(u1)
+        factors[~model.intact] = np.inf
+        best = int(np.argmin(factors)) if factors.size else 0
+        if not factors.size or not np.isfinite(factors[best]):
+            # nothing can break: the load goes elastically to max_strain
+            driver.record(sign * eps_max, sigma1 * eps_max, sigma1 * eps_max,
+                          eq.energy * eps_max ** 2, eq.iterations, 0, eq.residual, True, t0)
+            eps = eps_max
+            driver.status = f"no element is loaded towards its threshold after {events} events"
+            break
+        eps_event = max(eps, float(factors[best]))
+        if eps_event > eps_max:
+            driver.record(sign * eps_max, sigma1 * eps_max, sigma1 * eps_max,
+                          eq.energy * eps_max ** 2, eq.iterations, 0, eq.residual, True, t0)
+            eps = eps_max
+            driver.status = f"reached max_strain after {events} events"
+            break
+        if events >= scene.failure.max_cycles:
+            driver.status = f"stopped after {events} events (failure.max_cycles)"
+            break
+        events += 1
+        eps = eps_event
+        stress = sigma1 * eps
+        energy = eq.energy * eps * eps
+        driver.record(sign * eps, stress, stress, energy, eq.iterations, 0, eq.residual, True,
+                      t0)  # just before the break
+        driver.peak = max(driver.peak, abs(stress))
+        driver.break_elements(np.array([best]), events, u1, sign, stress, energy)
+        # just after: stress and energy filled by the next solve
+        driver.record(sign * eps, np.nan, np.nan, np.nan, eq.iterations, 1, eq.residual, True,
+                      time.perf_counter())
+        if driver.progress is not None:
+            driver.progress(events, scene.failure.max_cycles)
+    return u1 * eps, 0.0

@@ -1,0 +1,137 @@
+"""Grips and the constraints that keep every equilibrium well posed (sec. 4.3).
+
+The loaded grip (the network's high side along the load) moves by ``strain * L`` (L from eq. 2
+along the load); the opposite grip is held along the load. For springs and beams, frictionless
+grips leave the grip nodes free across the load, with one node pinned against rigid
+translation, and clamped grips fix them; beam rotations are free on frictionless grips and
+fixed on clamped ones. For fuses the "displacement along the load" is the potential: the grips
+impose a potential drop of ``field * L``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+
+from ..elements.base import ElementModel
+from ..solve.constraints import Constraints
+
+
+@dataclass(frozen=True)
+class Grips:
+    """Node sets of the two grips and the imposed-displacement pattern per unit strain."""
+
+    fixed_grip: np.ndarray  # nodes held along the load
+    loaded_grip: np.ndarray  # nodes displaced along the load
+    load_axis: int  # geometric axis of the load: 0 = x, 1 = y
+    load_column: int  # dof column driven by the grip (the potential's 0 for fuses)
+    length: float  # L along the load (eq. 2): strain = displacement / length
+    width: float  # L across the load (eq. 2): stress = force / width
+    constraints: Constraints
+
+
+def make_grips(model: ElementModel, axis: str, grips: str) -> Grips:
+    net = model.network
+    low, high = net.sides[axis]
+    lx, ly = net.size
+    load_axis, length, width = (1, ly, lx) if axis == "y" else (0, lx, ly)
+    d = model.dofs
+    column = load_axis if d >= 2 else 0
+    fixed = np.zeros((net.n_nodes, d), dtype=bool)
+    template = np.zeros((net.n_nodes, d))
+    fixed[low, column] = fixed[high, column] = True
+    template[high, column] = length
+    if d >= 2:
+        cross = 1 - load_axis
+        if grips == "clamped":
+            fixed[low, cross] = fixed[high, cross] = True
+            fixed[low, 2:] = fixed[high, 2:] = True  # beam rotations
+        else:
+            fixed[low[low.size // 2], cross] = True  # pin against rigid translation
+    return Grips(low, high, load_axis, column, length, width,
+                 Constraints(fixed.reshape(-1), template.reshape(-1)))
+
+
+def reaction(grad: np.ndarray, grips: Grips) -> float:
+    """Force the loaded grip applies along the load: sum of the energy gradient on its nodes."""
+    return float(grad[grips.loaded_grip, grips.load_column].sum())
+
+
+def stabilise(model: ElementModel, grips: Grips, u: np.ndarray, scale: float) -> Constraints:
+    """Constraints that leave no zero-energy mode the load cannot reach (sec. 4.3 aftermath).
+
+    Cracks and removed elements leave (1) nodes held by at most one element, whose element then
+    carries no force at equilibrium: they are pruned, repeatedly, their element made dormant and
+    the node held where it is; (2) fragments with rigid-body modes (``model.rigid_modes``) the
+    grips do not block (a piece cut loose, or the upper half of a cut sample with frictionless
+    grips): dofs of one or two of their nodes are held where they are. Neither changes the
+    equilibrium or any element force; both make the stiffness definite so that the solvers
+    converge. Returns the constraints at ``scale``.
+    """
+    base = grips.constraints
+    n, d = model.n_nodes, model.dofs
+    fixed = base.fixed.reshape(n, d).copy()
+    template = base.template.reshape(n, d).copy()
+    values = u.reshape(n, d) / scale if scale else np.zeros((n, d))
+    intact = np.flatnonzero(model.intact)
+    node_i, node_j = model.node_i[intact], model.node_j[intact]
+    held = fixed.any(axis=1)
+    alive = np.ones(intact.size, dtype=bool)
+    while True:
+        degree = np.bincount(node_i[alive], minlength=n) + np.bincount(node_j[alive], minlength=n)
+        loose = (degree <= 1) & ~held
+        drop = alive & (loose[node_i] | loose[node_j])
+        if not drop.any():
+            break
+        alive &= ~drop
+    free_node = (degree == 0) & ~fixed.all(axis=1)
+    dormant = np.zeros(model.intact.size, dtype=bool)
+    dormant[intact[~alive]] = True
+    if not np.array_equal(dormant, model.dormant):
+        model.set_dormant(dormant)
+    # nodes with no active element: held in place
+    newly = free_node[:, None] & ~fixed
+    fixed[newly] = True
+    template[newly] = values[newly]
+    # rigid modes of every connected piece must be blocked by its fixed dofs
+    graph = coo_matrix((np.ones(alive.sum()), (node_i[alive], node_j[alive])), shape=(n, n))
+    n_comp, label = connected_components(graph, directed=False)
+    pos = model.positions
+    order = np.argsort(label, kind="stable")
+    bounds = np.searchsorted(label[order], np.arange(n_comp + 1))
+    for comp in range(n_comp):
+        members = order[bounds[comp]:bounds[comp + 1]]
+        if members.size == 1 and free_node[members[0]]:
+            continue
+        modes = model.rigid_modes(pos[members])  # (n_modes, m, d)
+        need = modes.shape[0]
+
+        def rank(mask):
+            rows = modes[:, mask].T  # fixed dofs x modes
+            return np.linalg.matrix_rank(rows) if rows.size else 0
+
+        r = rank(fixed[members])
+        if r == need:
+            continue
+        a = 0
+        b = int(np.argmax(np.hypot(*(pos[members] - pos[members[0]]).T)))
+        for local in (a, b):
+            for c in range(d):
+                node = members[local]
+                if fixed[node, c]:
+                    continue
+                fixed[node, c] = True
+                trial = rank(fixed[members])
+                if trial > r:
+                    r = trial
+                    template[node, c] = values[node, c]
+                else:
+                    fixed[node, c] = False
+                if r == need:
+                    break
+            if r == need:
+                break
+    return Constraints(fixed.reshape(-1), template.reshape(-1), scale)

@@ -1,0 +1,84 @@
+"""Strain stepping (sec. 4.3): equal strain steps, an equilibrium per step, the failure rule
+with relaxation cycles at the same strain until no intact element is over its threshold."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ..solve.constraints import Constraints
+from .driver import Driver
+from .instability import escape_instability
+
+# Relative errors above 1 % that a run can measure on itself become notes (run.py).
+NOTE_THRESHOLD = 0.01
+
+
+def run_steps(driver: Driver, sign: float) -> tuple[np.ndarray, float]:
+    """Fill the driver's history step by step; returns (final u, largest overshoot of the
+    failure index at a step's first check)."""
+    scene, model = driver.scene, driver.model
+    steps = scene.loading.steps
+    u = model.zeros()
+    overshoot = 0.0
+    buckled = False
+    # buckling exists only in the exact model, and under compression (docs/solvers.md)
+    check_stability = not model.linear and scene.loading.mode == "compression"
+    for step in range(1, steps + 1):
+        t_step = time.perf_counter()
+        strain = sign * scene.loading.max_strain * step / steps
+        prev = driver.history.strain[-1]
+        if prev != 0.0:
+            u = u * (strain / prev)  # the linear response to the same stiffness scales with load
+        c = driver.constraints
+        constraints = Constraints(c.fixed, c.template, strain)
+        force_scale = driver.unit_scale * abs(strain)
+        its, cycles, ok, elastic = 0, 0, True, None
+        while True:
+            eq = driver.equilibrium(constraints, u, force_scale)
+            if eq.converged and check_stability:
+                eq, escapes = escape_instability(model, constraints, eq, driver.cache,
+                                                 force_scale, driver.equilibrium,
+                                                 model.network.spacing)
+                if escapes and not buckled:
+                    buckled = True
+                    driver.notes.append(
+                        f"buckling: the equilibrium at strain {strain:.6g} (step {step}) was "
+                        "unstable (negative tangent stiffness); it left along its lowest mode "
+                        "to the buckled branch")
+            its += eq.iterations
+            u = eq.u
+            if not eq.converged:
+                ok = False
+                driver.status = f"not converged at step {step}, cycle {cycles}: {eq.message}"
+                break
+            driver.settled(eq.energy)
+            stress = driver.stress(eq)
+            if elastic is None:
+                elastic = stress
+                driver.elastic_state(u)
+            chosen, largest = driver.critical(u)
+            if chosen.size == 0:
+                break
+            if cycles == 0:  # how far past the threshold the step went before it looked
+                overshoot = max(overshoot, largest - 1.0)
+            if cycles >= scene.failure.max_cycles:
+                ok = False
+                driver.status = (f"not converged at step {step}: still elements over threshold "
+                                 f"after {cycles} relaxation cycles (failure.max_cycles)")
+                break
+            driver.break_elements(chosen, step, u, strain, stress, eq.energy)
+            constraints = driver.constraints
+            cycles += 1
+        stress = driver.stress(eq)
+        driver.record(strain, stress, np.nan if elastic is None else elastic, eq.energy, its,
+                      cycles, eq.residual, ok, t_step)
+        if driver.progress is not None:
+            driver.progress(step, steps)
+        if not ok:
+            break
+        driver.peak = max(driver.peak, abs(stress))
+        if driver.stop(stress, f"step {step}"):
+            break
+    return u, overshoot

@@ -1,0 +1,213 @@
+"""Springs: central-force elastic-brittle elements (paper sec. 3.1, 4.1).
+
+``linear=False`` is the geometrically exact energy of eq. 15, ``U = k/2 (|X_ij + u_ij| - l0)^2``;
+``linear=True`` its small-displacement limit ``U = k/2 (n . u_ij)^2`` with ``n = X_ij / l0``.
+Rest lengths are the reference lengths ``|X_j - X_i|``: the sample is stress-free at ``u = 0``
+(sec. 5.2). The kernels sweep the element list in the generator's order (on the lattice: axis
+by axis, node by node, sec. 4 and Fig. 2b); ``k == 0`` marks an element left out.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .assembly import scatter
+from .base import ElementModel
+
+
+@njit(cache=True)
+def energy_gradient(pos, u, node_i, node_j, stiffness, linear, grad):
+    """Total energy (eq. 17) and its gradient (eq. 16) into ``grad`` (N, 2); returns energy."""
+    grad[:, :] = 0.0
+    energy = 0.0
+    for e in range(node_i.size):
+        k = stiffness[e]
+        if k == 0.0:
+            continue
+        i = node_i[e]
+        j = node_j[e]
+        X = pos[j, 0] - pos[i, 0]
+        Y = pos[j, 1] - pos[i, 1]
+        l0 = np.sqrt(X * X + Y * Y)
+        dux = u[j, 0] - u[i, 0]
+        duy = u[j, 1] - u[i, 1]
+        if linear:
+            ext = (X * dux + Y * duy) / l0
+            fx = k * ext * X / l0
+            fy = k * ext * Y / l0
+        else:
+            rx = X + dux
+            ry = Y + duy
+            length = np.sqrt(rx * rx + ry * ry)
+            ext = length - l0
+            s = k * ext / length
+            fx = s * rx
+            fy = s * ry
+        energy += 0.5 * k * ext * ext
+        grad[j, 0] += fx
+        grad[j, 1] += fy
+        grad[i, 0] -= fx
+        grad[i, 1] -= fy
+    return energy
+
+
+@njit(cache=True)
+def line_derivatives(pos, u, direction, t, node_i, node_j, stiffness, linear):
+    """First and second derivative of ``phi(t) = U(u + t direction)`` (for the line search)."""
+    d1 = 0.0
+    d2 = 0.0
+    for e in range(node_i.size):
+        k = stiffness[e]
+        if k == 0.0:
+            continue
+        i = node_i[e]
+        j = node_j[e]
+        X = pos[j, 0] - pos[i, 0]
+        Y = pos[j, 1] - pos[i, 1]
+        l0 = np.sqrt(X * X + Y * Y)
+        px = direction[j, 0] - direction[i, 0]
+        py = direction[j, 1] - direction[i, 1]
+        rx = X + u[j, 0] - u[i, 0] + t * px
+        ry = Y + u[j, 1] - u[i, 1] + t * py
+        if linear:
+            dn = (X * px + Y * py) / l0
+            ext = (X * (rx - X) + Y * (ry - Y)) / l0
+            d1 += k * ext * dn
+            d2 += k * dn * dn
+        else:
+            length = np.sqrt(rx * rx + ry * ry)
+            rp = (rx * px + ry * py) / length  # d length / dt
+            ext = length - l0
+            d1 += k * ext * rp
+            d2 += k * rp * rp + k * ext * (px * px + py * py - rp * rp) / length
+    return d1, d2
+
+
+@njit(cache=True)
+def element_forces(pos, u, node_i, node_j, stiffness, linear, out):
+    """Radial force ``f = k (l - l0)`` of every element (eq. 4; tension positive)."""
+    for e in range(node_i.size):
+        k = stiffness[e]
+        out[e] = 0.0
+        if k == 0.0:
+            continue
+        i = node_i[e]
+        j = node_j[e]
+        X = pos[j, 0] - pos[i, 0]
+        Y = pos[j, 1] - pos[i, 1]
+        l0 = np.sqrt(X * X + Y * Y)
+        dux = u[j, 0] - u[i, 0]
+        duy = u[j, 1] - u[i, 1]
+        if linear:
+            out[e] = k * (X * dux + Y * duy) / l0
+        else:
+            rx = X + dux
+            ry = Y + duy
+            out[e] = k * (np.sqrt(rx * rx + ry * ry) - l0)
+
+
+@njit(cache=True)
+def assemble(pos, u, node_i, node_j, stiffness, tangent, node_ptr, s_ii, s_ij, s_ji, s_jj,
+             data):
+    """Element blocks ``[[B, -B], [-B, B]]`` into the full CSR ``data``: ``B = k n n^T``
+    (small-displacement stiffness) or, with ``tangent``, the Hessian of eq. 15 at ``u``,
+    ``B = k n n^T + k (l - l0) / l (I - n n^T)`` (derivations.md): the second term, negative
+    in compression, is what lets a column buckle."""
+    block = np.empty((4, 4))
+    for e in range(node_i.size):
+        k = stiffness[e]
+        if k == 0.0:
+            continue
+        i = node_i[e]
+        j = node_j[e]
+        X = pos[j, 0] - pos[i, 0]
+        Y = pos[j, 1] - pos[i, 1]
+        l0 = np.sqrt(X * X + Y * Y)
+        geo = 0.0
+        if tangent:
+            X += u[j, 0] - u[i, 0]
+            Y += u[j, 1] - u[i, 1]
+            length = np.sqrt(X * X + Y * Y)
+            geo = 1.0 - l0 / length
+        else:
+            length = l0
+        nx = X / length
+        ny = Y / length
+        b00 = k * (nx * nx + geo * (1.0 - nx * nx))
+        b01 = k * (nx * ny - geo * nx * ny)
+        b11 = k * (ny * ny + geo * (1.0 - ny * ny))
+        for a in range(2):
+            for b in range(2):
+                sgn = 1.0 if a == b else -1.0
+                block[2 * a, 2 * b] = sgn * b00
+                block[2 * a, 2 * b + 1] = sgn * b01
+                block[2 * a + 1, 2 * b] = sgn * b01
+                block[2 * a + 1, 2 * b + 1] = sgn * b11
+        scatter(data, node_ptr, 2, i, j, s_ii[e], s_ij[e], s_ji[e], s_jj[e], block)
+
+
+class SpringModel(ElementModel):
+    """Elastic-brittle springs of stiffness k and rupture force f_c (eq. 4)."""
+
+    family = "spring"
+    dofs = 2
+    length_columns = (0, 1)
+    node_variables = (("ux", "length", "x displacement at the last step"),
+                      ("uy", "length", "y displacement at the last step"))
+    force_variables = (("force", "force", "radial force at the last step (tension positive, "
+                        "eq. 4)"),)
+
+    def __init__(self, network, stiffness: np.ndarray, threshold: np.ndarray, linear: bool):
+        if stiffness.shape != (network.n_elements,):
+            raise ValueError("stiffness must hold one value per element")
+        self.stiffness = np.asarray(stiffness, dtype=float)
+        super().__init__(network, threshold, linear)
+
+    def _update(self):
+        self._k = np.where(self.active, self.stiffness, 0.0)
+
+    def energy_gradient(self, u, grad):
+        return energy_gradient(self.positions, u, self.node_i, self.node_j, self._k,
+                               self.linear, grad)
+
+    def line_derivatives(self, u, direction, t):
+        return line_derivatives(self.positions, u, direction, t, self.node_i, self.node_j,
+                                self._k, self.linear)
+
+    def forces(self, u):
+        """``(M, 1)``: the radial force of every element (0 where left out)."""
+        out = np.empty(self.node_i.size)
+        element_forces(self.positions, u, self.node_i, self.node_j, self._k, self.linear, out)
+        return out[:, None]
+
+    def _assemble(self, data):
+        p = self._pattern
+        assemble(self.positions, self.positions, self.node_i, self.node_j, self._k, False,
+                 p.node_ptr, p.slot_ii, p.slot_ij, p.slot_ji, p.slot_jj, data)
+
+    def _assemble_tangent(self, u, data):
+        p = self._pattern
+        assemble(self.positions, u, self.node_i, self.node_j, self._k, not self.linear,
+                 p.node_ptr, p.slot_ii, p.slot_ij, p.slot_ji, p.slot_jj, data)
+
+    def failure_index(self, u):
+        """``f / f_c``: springs break in tension only (eq. 4)."""
+        out = self.forces(u)[:, 0] / self.threshold
+        out[~self.intact] = 0.0
+        return out
+
+    def load_measure(self, u):
+        return np.abs(self.forces(u)[:, 0])
+
+    def unit_force(self):
+        k = self.stiffness[self.intact]
+        return (float(k.mean()) if k.size else 1.0) * self.network.spacing
+
+    def rigid_modes(self, positions):
+        modes = np.zeros((3, positions.shape[0], 2))
+        modes[0, :, 0] = 1.0
+        modes[1, :, 1] = 1.0
+        modes[2, :, 0] = -positions[:, 1]
+        modes[2, :, 1] = positions[:, 0]
+        return modes

@@ -1,0 +1,1 @@
+"""Sample generators and the network they produce (sec. 2)."""

@@ -1,0 +1,1 @@
+"""What a finished run measures (sec. 5): macroscopic moduli and strength, fracture statistics."""

@@ -1,0 +1,186 @@
+"""Quasi-static equilibrium solvers (paper sec. 4, 4.1), for any element family.
+
+Two methods behind one call signature, both warm-started from the previous state and both
+reporting iterations, final residual and a converged flag:
+
+* :func:`solve_cg` minimises the total potential energy (eq. 17) by nonlinear conjugate gradient
+  (Polak-Ribiere+, restarts) with a safeguarded Newton line search on ``phi(t) = U(u + t d)``.
+  Preconditioned by the factorised small-displacement stiffness, or plain as in the paper.
+* :func:`solve_linear` solves the small-displacement problem ``K_ff u_f = -K_fp u_p`` by
+  conjugate gradient preconditioned with a (possibly stale) sparse Cholesky factor: right after a
+  factorisation it converges in one or two iterations; after elements break, the old factor
+  still preconditions well, and is refreshed when iterations pile up.
+
+The residual is ``max |force on a free dof| / force_scale`` with ``force_scale`` the typical
+element force ``k a |strain|`` (set by the caller), so ``tol`` means the same at every size;
+moments count as forces at an arm of one spacing (``model.residual_weights``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .constraints import Constraints, Equilibrium
+from .factor import SHIFT_MAX, Factor, StiffnessCache
+
+
+def _residual(grad_free: np.ndarray, weights: np.ndarray, force_scale: float) -> float:
+    """Largest free-dof force (moments over a length: ``weights``) over ``force_scale``."""
+    return float(np.max(np.abs(grad_free * weights))) / force_scale if grad_free.size else 0.0
+
+
+def solve_linear(model, constraints: Constraints, u0: np.ndarray, cache: StiffnessCache,
+                 tol: float, force_scale: float, max_iter: int) -> Equilibrium:
+    """Small-displacement equilibrium ``K_ff u_f = -K_fp u_p`` (``model.linear`` must be True)."""
+    free = ~constraints.fixed
+    matrix = cache.current()
+    rhs = constraints.scale * cache.unit_rhs
+    iterations = 0
+    for attempt in range(2):
+        factor = cache.preconditioner()
+        x, its, ok = _pcg(matrix, rhs, u0.reshape(-1)[free], factor, tol * force_scale,
+                          max_iter if attempt else min(max_iter, 50))
+        iterations += its
+        cache.charge_stale(its)
+        if ok or factor.version == model.version:
+            break
+        cache.refresh()  # stale factor no longer preconditions well enough
+    u = u0.reshape(-1).copy()
+    u[constraints.fixed] = constraints.values[constraints.fixed]
+    u[free] = x
+    u = u.reshape(u0.shape)
+    grad = np.empty_like(u)
+    energy = model.energy_gradient(u, grad)
+    res = _residual(grad.reshape(-1)[free], model.residual_weights()[free], force_scale)
+    ok = res <= tol
+    msg = "converged" if ok else f"linear solve stopped at residual {res:.3g} > tol {tol:.3g}"
+    return Equilibrium(u, grad, energy, iterations, res, ok, msg)
+
+
+def _pcg(matrix, rhs, x0, factor: Factor, abs_tol: float, max_iter: int):
+    """Preconditioned CG on ``matrix x = rhs`` to ``max |r| <= abs_tol``; (x, iterations, ok)."""
+    x = x0.copy()
+    r = rhs - matrix @ x
+    if r.size == 0 or np.max(np.abs(r)) <= abs_tol:
+        return x, 0, True
+    z = factor.solve(r)
+    p = z.copy()
+    rz = r @ z
+    for it in range(1, max_iter + 1):
+        q = matrix @ p
+        pq = p @ q
+        if pq <= 0:
+            return x, it, False
+        a = rz / pq
+        x += a * p
+        r -= a * q
+        if np.max(np.abs(r)) <= abs_tol:
+            return x, it, True
+        z = factor.solve(r)
+        rz_new = r @ z
+        p = z + (rz_new / rz) * p
+        rz = rz_new
+    return x, max_iter, False
+
+
+def solve_cg(model, constraints: Constraints, u0: np.ndarray, cache: StiffnessCache | None,
+             tol: float, force_scale: float, max_iter: int) -> Equilibrium:
+    """Minimise the total potential energy (eq. 15, 17) by preconditioned nonlinear CG.
+
+    ``cache`` gives the preconditioner (the factorised small-displacement stiffness, refreshed
+    when too stale); ``None`` runs plain NCG as in the paper.
+    """
+    free = ~constraints.fixed
+    free_nodes = free.reshape(u0.shape)
+    weights = model.residual_weights()[free]
+    u = u0.copy()
+    uf = u.reshape(-1)
+    uf[constraints.fixed] = constraints.values[constraints.fixed]
+    grad = np.empty_like(u)
+    energy = model.energy_gradient(u, grad)
+    g = np.where(free_nodes, grad, 0.0)
+    res = _residual(g.reshape(-1)[free], weights, force_scale)
+    if res <= tol:
+        return Equilibrium(u, grad, energy, 0, res, True, "converged")
+
+    def precondition(vec):
+        if cache is None:
+            return vec.copy()
+        out = np.zeros_like(vec)
+        out.reshape(-1)[free] = cache.preconditioner().solve(vec.reshape(-1)[free])
+        return out
+
+    z = precondition(g)
+    d = -z
+    gz = float(np.vdot(g, z))
+    step = None
+    stale_checks = 0
+    for it in range(1, max_iter + 1):
+        slope = float(np.vdot(g, d))
+        t, ok_ls = _line_search(model, u, d, slope, step)
+        if not ok_ls:
+            if cache is not None and cache.stale and stale_checks == 0:
+                cache.refresh()
+                stale_checks += 1
+                z = precondition(g)
+                d = -z
+                gz = float(np.vdot(g, z))
+                continue
+            return Equilibrium(u, grad, energy, it, res, False,
+                               f"line search failed at residual {res:.3g}")
+        step = t
+        u += t * d
+        energy_new = model.energy_gradient(u, grad)
+        g = np.where(free_nodes, grad, 0.0)
+        res = _residual(g.reshape(-1)[free], weights, force_scale)
+        if res <= tol:
+            return Equilibrium(u, grad, energy_new, it, res, True, "converged")
+        if not np.isfinite(res):
+            return Equilibrium(u, grad, energy_new, it, res, False, "diverged (non-finite forces)")
+        if cache is not None and it % 50 == 0:
+            if cache.stale:
+                cache.refresh()  # a stale preconditioner costs more than a new factor
+            elif it % 100 == 0 and cache.shift < SHIFT_MAX:
+                cache.shift = min(SHIFT_MAX, cache.shift * 1e3)  # slow: mechanisms, see above
+                cache.refresh()
+        energy = energy_new
+        z_new = precondition(g)
+        gz_new = float(np.vdot(g, z_new))
+        beta = max(0.0, (gz_new - float(np.vdot(g, z))) / gz) if gz > 0 else 0.0
+        d = -z_new + beta * d
+        if float(np.vdot(g, d)) >= 0.0:
+            d = -z_new  # restart along the preconditioned steepest descent
+        z, gz = z_new, gz_new
+    return Equilibrium(u, grad, energy, max_iter, res, False,
+                       f"no convergence in {max_iter} iterations (residual {res:.3g})")
+
+
+def _line_search(model, u, d, slope0: float, t_guess):
+    """Safeguarded Newton on ``phi'(t) = 0`` along ``d`` (descent: ``phi'(0) = slope0 < 0``).
+
+    Keeps a bracket [lo, hi] with ``phi'(lo) < 0 < phi'(hi)``; stops when
+    ``|phi'(t)| <= 1e-3 |phi'(0)|``. Returns (t, ok).
+    """
+    if not slope0 < 0.0:
+        return 0.0, False
+    lo, hi = 0.0, np.inf
+    d1, d2 = model.line_derivatives(u, d, 0.0)
+    t = -d1 / d2 if d2 > 0 else (t_guess or 1.0)
+    for _ in range(60):
+        d1, d2 = model.line_derivatives(u, d, t)
+        if not np.isfinite(d1):
+            hi = t
+            t = 0.5 * (lo + hi)
+            continue
+        if abs(d1) <= 1e-3 * abs(slope0):
+            return t, True
+        if d1 < 0:
+            lo = t
+        else:
+            hi = t
+        newton = t - d1 / d2 if d2 > 0 else np.nan
+        if np.isfinite(hi):
+            t = newton if lo < newton < hi else 0.5 * (lo + hi)
+        else:
+            t = newton if newton > t else 2.0 * t
+    return t, lo > 0.0

@@ -1,0 +1,184 @@
+"""Sparse factorisation of the small-displacement stiffness and its cache (sec. 4).
+
+:class:`Factor` is a sparse Cholesky (MKL PARDISO where available, else SuperLU);
+:class:`StiffnessCache` keeps the stiffness of the model's current state and a factor that may
+be stale (made before the last break) but still preconditions well, refreshed by a fixed
+budget of iterations (the 'ski rental' policy).
+"""
+
+from __future__ import annotations
+
+import ctypes
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from .constraints import Constraints
+
+
+class Factor:
+    """Sparse Cholesky factor of an SPD matrix (MKL PARDISO where available, else SuperLU).
+
+    Keeps only the factor; ``version`` records which model state it was made from.
+    """
+
+    def __init__(self, matrix: sp.csr_matrix, version: int, indefinite: bool = False):
+        self.version = version
+        self.n = matrix.shape[0]
+        self._mtype = -2 if indefinite else 2  # PARDISO: real symmetric indefinite / SPD
+        self._pardiso = _pardiso_library()
+        if self._pardiso is not None and self.n > 0:
+            self._init_pardiso(sp.triu(matrix, format="csr"))
+        else:
+            self._pardiso = None
+            self._lu = spla.splu(matrix.tocsc()) if self.n > 0 else None
+
+    def _init_pardiso(self, upper: sp.csr_matrix) -> None:
+        upper.sort_indices()
+        self._pt = np.zeros(64, dtype=np.int64)
+        self._iparm = np.zeros(64, dtype=np.int32)
+        self._iparm[0] = 1  # user iparm
+        self._iparm[1] = 3  # parallel nested dissection
+        self._iparm[9] = 13  # pivot perturbation 1e-13
+        self._iparm[34] = 1  # zero-based indices
+        self._data = np.ascontiguousarray(upper.data, dtype=np.float64)
+        self._ia = upper.indptr.astype(np.int32)
+        self._ja = upper.indices.astype(np.int32)
+        dummy = np.zeros(self.n)
+        self._call(12, dummy, dummy.copy())
+
+    def _call(self, phase: int, b: np.ndarray, x: np.ndarray) -> None:
+        P = ctypes.POINTER
+        err = ctypes.c_int32(0)
+        one = ctypes.c_int32(1)
+        self._pardiso(
+            self._pt.ctypes.data_as(P(ctypes.c_int64)), ctypes.byref(one), ctypes.byref(one),
+            ctypes.byref(ctypes.c_int32(self._mtype)), ctypes.byref(ctypes.c_int32(phase)),
+            ctypes.byref(ctypes.c_int32(self.n)), self._data.ctypes.data_as(P(ctypes.c_double)),
+            self._ia.ctypes.data_as(P(ctypes.c_int32)), self._ja.ctypes.data_as(P(ctypes.c_int32)),
+            None, ctypes.byref(one), self._iparm.ctypes.data_as(P(ctypes.c_int32)),
+            ctypes.byref(ctypes.c_int32(0)), b.ctypes.data_as(P(ctypes.c_double)),
+            x.ctypes.data_as(P(ctypes.c_double)), ctypes.byref(err))
+        if err.value != 0:
+            raise np.linalg.LinAlgError(f"PARDISO phase {phase} failed with error {err.value}")
+
+    @property
+    def negative_eigenvalues(self) -> int:
+        """Negative eigenvalues of the matrix (Sylvester's inertia of the LDL^T factor; only
+        for ``indefinite=True`` with PARDISO)."""
+        if self._mtype != -2 or self._pardiso is None:
+            raise ValueError("inertia needs Factor(..., indefinite=True) with PARDISO")
+        return int(self._iparm[22])
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        if self.n == 0:
+            return np.zeros(0)
+        if self._pardiso is None:
+            return self._lu.solve(b)
+        b = np.ascontiguousarray(b, dtype=np.float64)
+        x = np.empty_like(b)
+        # The triangular solves are memory-bound and short: one thread is faster than two,
+        # whose OpenMP hand-off and spin-waiting also slow the numpy work between solves
+        # (measured: 2.4x on a 64x64 fracture run). Factorisation keeps every thread.
+        previous = _MKL_THREADS_LOCAL[0](1) if _MKL_THREADS_LOCAL else None
+        try:
+            self._call(33, b, x)
+        finally:
+            if previous is not None:
+                _MKL_THREADS_LOCAL[0](previous)
+        return x
+
+    def __del__(self):
+        if getattr(self, "_pardiso", None) is not None:
+            try:
+                self._call(-1, np.zeros(1), np.zeros(1))
+            except Exception:  # interpreter shutdown: nothing left to free
+                pass
+
+
+# Preconditioner shift: tiny for the linear PCG (the load is consistent with the floppy modes,
+# CG never excites them). NCG escalates it when mechanisms (slack chains left by cracks) make
+# the near-singular preconditioner throw huge steps along them: measured on a 20x20 fracture run,
+# shift 1e-10 stalls, 1e-3 converges (docs/solvers.md).
+SHIFT_LINEAR = 1e-10
+SHIFT_MAX = 1e-3
+STALE_BUDGET = 30  # CG iterations a stale factor may cost before it is refreshed
+
+_PARDISO = []
+_MKL_THREADS_LOCAL = []
+
+
+def _pardiso_library():
+    """MKL's ``pardiso`` entry point through pypardiso's loader, or None."""
+    if not _PARDISO:
+        try:
+            import pypardiso
+
+            solver = pypardiso.PyPardisoSolver()
+            _PARDISO.append(solver._mkl_pardiso)
+            _MKL_THREADS_LOCAL.append(solver.libmkl.MKL_Set_Num_Threads_Local)
+        except Exception:  # no MKL on this platform: SuperLU fallback
+            _PARDISO.append(None)
+    return _PARDISO[0]
+
+
+def regularised(matrix: sp.csr_matrix, delta: float) -> sp.csr_matrix:
+    """``K + delta mean(diag K) I``: SPD even with floppy modes (whose load is zero); used only
+    as a preconditioner, so ``delta`` trades speed, never accuracy."""
+    diag = matrix.diagonal()
+    scale = float(diag[diag > 0].mean()) if np.any(diag > 0) else 1.0
+    return (matrix + sp.identity(matrix.shape[0], format="csr") * (delta * scale)).tocsr()
+
+
+class StiffnessCache:
+    """The small-displacement stiffness of the current model state and its factor.
+
+    The matrix is rebuilt when the model's ``version`` changes (an element broke); the factor is
+    rebuilt on request (``refresh``) so that a stale factor can keep preconditioning.
+    """
+
+    def __init__(self, model, constraints: Constraints):
+        self.model = model
+        self.template = constraints.template
+        self.free_index = constraints.free_index
+        self.matrix = None
+        self.unit_rhs = None
+        self.version = -1
+        self.factor: Factor | None = None
+        self.factorisations = 0
+        self.stale_cost = 0
+        self.shift = SHIFT_LINEAR
+
+    def current(self) -> sp.csr_matrix:
+        if self.version != self.model.version:
+            self.matrix, self.unit_rhs = self.model.stiffness_matrix(self.free_index,
+                                                                     self.template)
+            self.version = self.model.version
+        return self.matrix
+
+    def refresh(self) -> Factor:
+        self.factor = Factor(regularised(self.current(), self.shift), self.model.version)
+        self.stale_cost = 0
+        self.factorisations += 1
+        return self.factor
+
+    @property
+    def stale(self) -> bool:
+        """A factor exists but was made before the last change of the model."""
+        return self.factor is not None and self.factor.version != self.model.version
+
+    def charge_stale(self, iterations: int) -> None:
+        """Refactor policy ('ski rental'): once the CG iterations a stale factor has cost exceed
+        what a new factorisation costs, drop it for a fresh one. The price of a factorisation is
+        a fixed STALE_BUDGET iterations (measured ratio of factor to solve time on 64^2-128^2
+        lattices), not a clock reading: the same scene must give the same result, bit for bit."""
+        if self.stale:
+            self.stale_cost += iterations
+            if self.stale_cost > STALE_BUDGET:
+                self.factor = None
+
+    def preconditioner(self) -> Factor:
+        if self.factor is None:
+            self.refresh()
+        return self.factor

@@ -1,0 +1,2 @@
+"""Parameter studies on top of single runs: sweeps, speed against accuracy, stability map,
+figures."""

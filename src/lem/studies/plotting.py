@@ -1,0 +1,350 @@
+"""Figures of the studies: mesh influence (paper Figs. 3, 5, 6, 7), element families (beam
+moduli, fuse conductivity, spring against beam), fracture statistics (bursts), speed against
+accuracy, the stability map."""
+
+from __future__ import annotations
+
+import itertools
+import json
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
+
+from ..post.bursts import fit_exponent  # noqa: E402
+from ..post.theory import (BOND_PERCOLATION, E_SPRING, K_BULK, beam_lattice_moduli,  # noqa: E402
+                           fuse_emt)
+
+LABELS = {"nx": "sample size $N_x$ (= $N_y$)", "alpha": r"disorder $\alpha$",
+          "beta": r"removed fraction $\beta$", "ratio": r"beam section ratio $C_r = b/l$",
+          "threshold_spread": r"threshold spread $w$ ($f_c$ uniform in $[1-w, 1+w]\,f_c$)"}
+
+
+MODULUS = {"mechanical": "young_modulus", "electrical": "conductivity"}
+STRENGTH = {"mechanical": "failure_stress", "electrical": "failure_current"}
+
+
+def varied_dim(ds) -> str:
+    """The first dim (seed aside) with more than one value: the figure's x axis."""
+    for d in ds.converged.dims:
+        if d != "seed" and ds.sizes[d] > 1:
+            return d
+    return "nx"
+
+
+def _spread(ax, x, v, label=None, **kw):
+    """Mean +- 1 std over seeds, and the min-max band."""
+    mean, std = v.mean("seed").values, v.std("seed").values
+    ax.fill_between(x, v.min("seed").values, v.max("seed").values, alpha=0.2,
+                    label=f"min-max over {v.sizes['seed']} seed(s)" if label is None else None,
+                    **kw)
+    ax.errorbar(x, mean, yerr=std, marker="o", capsize=3,
+                label="mean $\\pm$ 1 std" if label is None else label, **kw)
+
+
+def _labels(ax, ds, dim, v, name):
+    ax.set_xlabel(LABELS.get(dim, ds[dim].attrs.get("long_name", dim).split(":")[0]))
+    ax.set_ylabel(f"{v.attrs.get('long_name', name).split(' (')[0]} "
+                  f"[{v.attrs.get('units', '').split(' (')[0]}]")
+
+
+def _finish(fig, ds, other, sub, path_png, path_pdf):
+    fixed = ", ".join(f"{d} = {sub[d].item():g}" if sub[d].dtype.kind in "iuf"
+                      else f"{d} = {sub[d].item()}" for d in other)
+    fig.suptitle(f"sweep '{ds.attrs['sweep']}' ({fixed})")
+    fig.savefig(path_png, dpi=150)
+    fig.savefig(path_pdf)
+    plt.close(fig)
+
+
+def plot_curves(ds, path_png, path_pdf):
+    """E and sigma_Y (fuses: conductivity and failure current) against the varied parameter:
+    mean and spread (min-max and +-1 std) over seeds, with the theory lines that exist."""
+    dim = varied_dim(ds)
+    other = [d for d in ds.converged.dims if d not in (dim, "seed")]
+    sub = ds.isel({d: 0 for d in other})
+    element = json.loads(ds.attrs["scene_example"])["element"]
+    kind = ds.attrs.get("quantities", "mechanical")
+    k = element.get("stiffness", 1.0)
+    x = sub[dim].values
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    for ax, name, title in ((axes[0], MODULUS[kind], "(a) modulus"),
+                            (axes[1], STRENGTH[kind], "(b) strength")):
+        v = sub[name].where(sub.converged == 1)
+        _spread(ax, x, v)
+        _labels(ax, ds, dim, v, name)
+        ax.set_title(title)
+    ax = axes[0]
+    if element["type"] != "spring":
+        pass
+    elif dim == "nx" or (dim == "alpha" and sub.beta.item() == 0):
+        ax.axhline(E_SPRING * k, color="k", ls="-", lw=1,
+                   label=r"regular lattice $E = 2k/\sqrt{3}$")
+    if dim == "nx" and element["type"] == "spring":
+        ax.axhline(K_BULK * k, color="r", ls="--", lw=1,
+                   label=r"$\sqrt{3}k/2$: the paper's 'E' = bulk modulus (eq. 5)")
+    if dim == "beta" and element["type"] == "spring":
+        e0 = float(sub.young_modulus.sel(beta=0.0).mean()) if 0.0 in x else E_SPRING * k
+        xs = np.linspace(0, min(1 / 3, x.max()), 50)
+        ax.plot(xs, e0 * (1 - 3 * xs), "k-", lw=1,
+                label=r"effective medium $E_0(1-3\beta)$")
+    for a in axes:
+        a.legend(fontsize=8)
+    _finish(fig, ds, other, sub, path_png, path_pdf)
+
+
+def plot_beam(ds, path_png, path_pdf):
+    """Beam lattice E and nu against C_r (dim ``ratio``), one curve per beam theory when the
+    sweep varies it, with eq. 10 and the corrected eq. 11 (Timoshenko: 12 I / (A l^2) over
+    1 + Phi)."""
+    dim = "ratio"
+    other = [d for d in ds.converged.dims if d not in (dim, "seed", "theory")]
+    sub = ds.isel({d: 0 for d in other})
+    el = json.loads(ds.attrs["scene_example"])["element"]
+    theories = list(sub.theory.values) if "theory" in sub.dims else [el["theory"]]
+    x = sub[dim].values
+    xs = np.linspace(x.min(), x.max(), 100)
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    for theory, color in zip(theories, ("tab:blue", "tab:orange")):
+        one = sub.sel(theory=theory) if "theory" in sub.dims else sub
+        E_th, nu_th = beam_lattice_moduli(xs, el["modulus"], el["poisson"], theory)
+        for ax, name, line in ((axes[0], "young_modulus", E_th),
+                               (axes[1], "poisson_ratio", nu_th)):
+            v = one[name].where(one.converged == 1)
+            _spread(ax, x, v, label=f"{theory}, lattice", color=color)
+            ax.plot(xs, line, "-", lw=1, color=color, label=f"{theory}, eq. 10-11 (corrected)")
+            _labels(ax, ds, dim, v, name)
+    axes[1].axhline(1 / 3, color="0.5", ls=":", lw=1, label="springs: 1/3")
+    axes[0].set_title(r"(a) Young modulus: eq. 10, $4k\mu/(k+\mu)$")
+    axes[1].set_title(r"(b) Poisson ratio: $(1-r)/(3+r)$; the printed eq. 11 ($-1$) is $< 0$")
+    for a in axes:
+        a.legend(fontsize=7)
+    _finish(fig, ds, other, sub, path_png, path_pdf)
+
+
+def plot_fuse(ds, path_png, path_pdf):
+    """Fuse network conductivity over sqrt(3) g against beta, with effective-medium theory and
+    the bond-percolation threshold."""
+    dim = "beta"
+    other = [d for d in ds.converged.dims if d not in (dim, "seed")]
+    sub = ds.isel({d: 0 for d in other})
+    g = json.loads(ds.attrs["scene_example"])["element"]["conductance"]
+    x = sub[dim].values
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    v = sub.conductivity.where(sub.converged == 1) / (np.sqrt(3) * g)
+    v.attrs = {"long_name": r"conductivity / $\sqrt{3}g$", "units": "1"}
+    _spread(axes[0], x, v)
+    xs = np.linspace(0, x.max(), 100)
+    axes[0].plot(xs, fuse_emt(xs), "k-", lw=1, label=r"EMT $1 - 3\beta/2$")
+    axes[0].axvline(1 - BOND_PERCOLATION, color="r", ls="--", lw=1,
+                    label=r"percolation $\beta_c = 1 - 2\sin(\pi/18)$")
+    _labels(axes[0], ds, dim, v, "conductivity")
+    axes[0].set_title("(a) conductivity")
+    s = sub.failure_current.where(sub.converged == 1)
+    _spread(axes[1], x, s)
+    _labels(axes[1], ds, dim, s, "failure_current")
+    axes[1].set_title("(b) failure current")
+    for a in axes:
+        a.legend(fontsize=8)
+    _finish(fig, ds, other, sub, path_png, path_pdf)
+
+
+def burst_sizes_of(ds) -> np.ndarray:
+    """Every burst size of a bursts sweep, from its histogram."""
+    counts = ds.burst_count.sum([d for d in ds.burst_count.dims if d != "burst_size"])
+    return np.repeat(ds.burst_size.values, counts.values.astype(np.int64))
+
+
+def plot_bursts(ds, path_png, path_pdf):
+    """Burst-size distribution over every point of the sweep, log-binned, with the maximum-
+    likelihood exponent and the reference slopes."""
+    sizes = burst_sizes_of(ds)
+    tau, se = fit_exponent(sizes, 2, None)
+    fig, ax = plt.subplots(figsize=(6, 4.5), constrained_layout=True)
+    edges = np.unique(np.round(np.logspace(0, np.log10(sizes.max() + 1), 20)).astype(int))
+    hist, _ = np.histogram(sizes, bins=edges)
+    width = np.diff(edges)
+    centre = np.sqrt(edges[:-1] * np.maximum(edges[1:] - 1, edges[:-1]))
+    density = hist / width / sizes.size
+    ok = hist > 0
+    ax.loglog(centre[ok], density[ok], "o", label=f"{sizes.size} bursts")
+    s = np.array([2.0, sizes.max()])
+    d0 = density[ok][min(1, ok.sum() - 1)]
+    c0 = centre[ok][min(1, ok.sum() - 1)]
+    ax.loglog(s, d0 * (s / c0) ** -tau, "k-", lw=1,
+              label=rf"fit $\tau = {tau:.2f} \pm {se:.2f}$ (ML, $s \geq 2$)")
+    ax.loglog(s, d0 * (s / c0) ** -2.5, "r--", lw=1, label=r"fibre bundle $\tau = 5/2$")
+    ax.set_xlabel("burst size s [elements]")
+    ax.set_ylabel("D(s) [1 / element]")
+    ax.legend(fontsize=8)
+    ax.set_title(f"sweep '{ds.attrs['sweep']}': bursts at one imposed load")
+    fig.savefig(path_png, dpi=150)
+    fig.savefig(path_pdf)
+    plt.close(fig)
+
+
+def plot_spring_vs_beam(ds, path_png, path_pdf):
+    """sigma_Y and E of spring and beam lattices against the varied key (threshold disorder),
+    and the beam/spring ratio of each."""
+    dim = [d for d in ds.converged.dims if d not in ("type", "seed") and ds.sizes[d] > 1][0]
+    other = [d for d in ds.converged.dims if d not in (dim, "seed", "type")]
+    sub = ds.isel({d: 0 for d in other})
+    x = sub[dim].values
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4), constrained_layout=True)
+    for family, color in (("spring", "tab:blue"), ("beam", "tab:orange")):
+        fam = sub.sel(type=family)
+        for ax, name in ((axes[0], "young_modulus"), (axes[1], "failure_stress")):
+            v = fam[name].where(fam.converged == 1)
+            _spread(ax, x, v, label=family, color=color)
+            _labels(ax, ds, dim, v, name)
+    ratio = {n: (sub[n].sel(type="beam") / sub[n].sel(type="spring")).mean("seed")
+             for n in ("young_modulus", "failure_stress")}
+    axes[2].plot(x, ratio["young_modulus"], "o-", label="E beam / spring")
+    axes[2].plot(x, ratio["failure_stress"], "s-", label=r"$\sigma_Y$ beam / spring")
+    axes[2].axhline(1.0, color="k", lw=0.8)
+    axes[2].set_xlabel(LABELS.get(dim, ds[dim].attrs.get("long_name", dim).split(":")[0]))
+    axes[2].set_ylabel("ratio (same seeds)")
+    for a, t in zip(axes, ("(a) Young modulus", "(b) failure stress", "(c) beam / spring")):
+        a.set_title(t)
+        a.legend(fontsize=8)
+    _finish(fig, ds, other, sub, path_png, path_pdf)
+
+
+PLOTS = {"curves": plot_curves, "beam": plot_beam, "fuse": plot_fuse, "bursts": plot_bursts,
+         "spring_vs_beam": plot_spring_vs_beam}
+
+
+def draw_lattice(ax, run, title):
+    """Intact elements thin grey, broken ones thick red (the crack)."""
+    x, y = run.x.values, run.y.values
+    i, j = run.node_i.values, run.node_j.values
+    broken = run.broken_step.values >= 0
+    seg = np.stack([np.column_stack([x[i], y[i]]), np.column_stack([x[j], y[j]])], axis=1)
+    ax.add_collection(LineCollection(seg[~broken], colors="0.6", linewidths=0.3))
+    ax.add_collection(LineCollection(seg[broken], colors="tab:red", linewidths=1.5))
+    ax.set_aspect("equal")
+    ax.autoscale()
+    ax.set_xlabel("x [length]")
+    ax.set_ylabel("y [length]")
+    ax.set_title(title, fontsize=9)
+
+
+def crack_label(run) -> str:
+    """Panel title of one run: its lattice parameters and how many elements broke."""
+    lat = json.loads(run.attrs["scene"])["lattice"]
+    return (f"alpha = {lat['alpha']:g}, beta = {lat['beta']:g}, N_x = {lat['nx']}, "
+            f"seed {lat['seed']}: {int((run.broken_step >= 0).sum())} broken")
+
+
+def plot_cracks(runs, path_png, path_pdf, suptitle):
+    labels = [crack_label(run) for run in runs]
+    n = len(runs)
+    fig, axes = plt.subplots(1, n, figsize=(5 * n, 5), constrained_layout=True, squeeze=False)
+    for ax, run, label in zip(axes[0], runs, labels):
+        draw_lattice(ax, run, label)
+    fig.suptitle(suptitle)
+    fig.savefig(path_png, dpi=150)
+    fig.savefig(path_pdf)
+    plt.close(fig)
+
+
+METHOD_COLORS = {"event": "tab:green", "linear": "tab:blue", "cg": "tab:orange",
+                 "dynamic": "tab:red"}
+ERROR_FLOOR = 1e-7  # an exact match (error 0) is drawn here on the log axis
+
+
+def plot_speed_accuracy(ds, path_png, path_pdf):
+    """Wall time against error, log-log: one curve per method and size (points ordered by
+    time), unconverged cases as crosses at the top, the Pareto front at the largest size as a
+    black step line. Three panels: E, sigma_Y, crack (1 - Jaccard overlap)."""
+    from .speed import ERRORS, families, pareto_front, summary
+
+    titles = {"young_modulus_error": r"(a) Young modulus: $|E/E_{ref}-1|$",
+              "failure_stress_error": r"(b) failure stress: $|\sigma_Y/\sigma_{Y,ref}-1|$",
+              "crack_mismatch": "(c) crack: 1 - overlap with the reference"}
+    sizes = [int(n) for n in ds.nx.values]
+    markers = dict(zip(sizes, "os^Dv<>"))
+    summaries = {nx: summary(ds, nx) for nx in sizes}
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6), constrained_layout=True)
+    for ax, err in zip(axes, ERRORS):
+        top = ERROR_FLOOR
+        for nx, s in summaries.items():
+            for (method, color), fam in itertools.product(METHOD_COLORS.items(),
+                                                          families(ds)):
+                sel = s.where((s.method == method) & (s.family == fam), drop=True)
+                if sel.sizes["case"] == 0:
+                    continue
+                order = np.argsort(sel.wall_time.values)
+                t = sel.wall_time.values[order]
+                e = np.maximum(sel[err].values[order], ERROR_FLOOR)
+                ok = np.isfinite(e)
+                top = max(top, e[ok].max(initial=ERROR_FLOOR))
+                beam = fam != "spring"
+                ax.plot(t[ok], e[ok], marker=markers[nx], color=color, lw=1,
+                        ls="--" if beam else "-", mfc="none" if beam else color,
+                        label=f"{method}{'' if not beam else ', ' + fam}, $N_x$ = {nx}")
+        for nx, s in summaries.items():
+            bad = ~np.isfinite(s[err].values)
+            if bad.any():
+                ax.plot(s.wall_time.values[bad], np.full(bad.sum(), 2 * top), "x", color="k",
+                        ms=8, label=f"not converged, $N_x$ = {nx}" if err == ERRORS[0] else None)
+        nx = max(sizes)
+        s = summaries[nx]
+        for fam in families(ds):
+            front = pareto_front(ds, nx, err, fam)
+            ft = [float(s.wall_time.sel(case=c)) for c in front]
+            fe = [max(float(s[err].sel(case=c)), ERROR_FLOOR) for c in front]
+            ax.step(ft, fe, where="post", color="k", lw=2, alpha=0.5,
+                    ls="-" if fam == "spring" else "--",
+                    label=f"Pareto front, {fam}, $N_x$ = {nx}")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("wall time [s]")
+        ax.set_ylabel("relative error [1]" if err != "crack_mismatch" else "mismatch [1]")
+        ax.set_title(titles[err], fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(fontsize=7, ncol=2)
+    fig.suptitle(f"speed against accuracy (median over {ds.sizes['seed']} seeds; errors "
+                 f"< {ERROR_FLOOR:g} drawn at {ERROR_FLOOR:g}); reference: "
+                 f"{ds.attrs['reference']}", fontsize=10)
+    fig.savefig(path_png, dpi=150)
+    fig.savefig(path_pdf)
+    plt.close(fig)
+
+
+OUTCOME_COLORS = {"right": "#4daf4a", "noted": "#ffbf00", "failed": "#377eb8",
+                  "unchecked": "#bbbbbb", "wrong": "#e41a1c"}
+
+
+def plot_stability_map(modes, path_png, path_pdf):
+    """One panel per failure mode: methods x parameter values, each cell coloured by its
+    outcome (lem.studies.stability: right / noted / failed with status / wrong)."""
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+
+    from .stability import OUTCOMES
+
+    cmap = ListedColormap([OUTCOME_COLORS[o] for o in OUTCOMES])
+    fig, axes = plt.subplots(1, len(modes), figsize=(3.4 * len(modes), 3.6),
+                             constrained_layout=True, squeeze=False)
+    for ax, ds in zip(axes[0], modes):
+        code = np.vectorize(OUTCOMES.index)(ds.outcome.values)
+        ax.imshow(code, cmap=cmap, vmin=-0.5, vmax=len(OUTCOMES) - 0.5, aspect="auto")
+        for (a, b), o in np.ndenumerate(ds.outcome.values):
+            ax.text(b, a, o, ha="center", va="center", fontsize=7)
+        ax.set_xticks(range(ds.sizes["value"]), [f"{v:g}" for v in ds.value.values])
+        ax.set_yticks(range(ds.sizes["solver"]), list(ds.solver.values))
+        ax.set_xlabel(ds.attrs["parameter"])
+        ref = ds.attrs["reference"].replace("solver.method=", "")
+        if ds.attrs["exact_reference"] != ds.attrs["reference"]:
+            ref += " / " + ds.attrs["exact_reference"].split()[0].replace("solver.method=", "")
+        ax.set_title(f"{ds.attrs['mode']}: {ds.attrs['quantity']}\nvs {ref}, "
+                     f"rtol {ds.attrs['tolerance']:g}", fontsize=9)
+    fig.legend(handles=[Patch(color=OUTCOME_COLORS[o], label=o) for o in OUTCOMES],
+               loc="outside lower center", ncol=len(OUTCOMES), fontsize=8)
+    fig.savefig(path_png, dpi=150)
+    fig.savefig(path_pdf)
+    plt.close(fig)
