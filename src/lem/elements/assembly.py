@@ -33,46 +33,58 @@ def scatter(data, node_ptr, dofs, i, j, s_ii, s_ij, s_ji, s_jj, block):
 
 
 @njit(cache=True)
-def restrict(indptr, indices, data, free_index, prescribed):
-    """Rows and columns of the free dofs (``free_index[dof] >= 0``) in CSR, and
-    ``rhs = -K_fp u_p`` from the prescribed values."""
+def restrict(node_ptr, node_cols, dofs, data, free_index, prescribed):
+    """Rows and columns of the free dofs (``free_index[dof] >= 0``) of the full matrix
+    ``data`` (layout of :func:`lem.geometry.network.dof_csr`, read from the node pattern, not
+    from a dof-level index array), in CSR, and ``rhs = -K_fp u_p`` from the prescribed values."""
     n_free = 0
     for q in range(free_index.size):
         if free_index[q] >= 0:
             n_free += 1
+    n = node_ptr.size - 1
     out_ptr = np.zeros(n_free + 1, dtype=np.int64)
-    for q in range(free_index.size):
-        r = free_index[q]
-        if r < 0:
-            continue
+    for a in range(n):
         cols = 0
-        for p in range(indptr[q], indptr[q + 1]):
-            if free_index[indices[p]] >= 0:
-                cols += 1
-        out_ptr[r + 1] = cols
+        for p in range(node_ptr[a], node_ptr[a + 1]):
+            b = node_cols[p]
+            for cc in range(dofs):
+                if free_index[b * dofs + cc] >= 0:
+                    cols += 1
+        for c in range(dofs):
+            r = free_index[a * dofs + c]
+            if r >= 0:
+                out_ptr[r + 1] = cols
     for r in range(n_free):
         out_ptr[r + 1] += out_ptr[r]
     out_idx = np.empty(out_ptr[n_free], dtype=np.int64)
     out_data = np.empty(out_ptr[n_free])
     rhs = np.zeros(n_free)
-    for q in range(free_index.size):
-        r = free_index[q]
-        if r < 0:
-            continue
-        w = out_ptr[r]
-        for p in range(indptr[q], indptr[q + 1]):
-            col = free_index[indices[p]]
-            if col >= 0:
-                out_idx[w] = col
-                out_data[w] = data[p]
-                w += 1
-            else:
-                rhs[r] -= data[p] * prescribed[indices[p]]
+    for a in range(n):
+        deg = node_ptr[a + 1] - node_ptr[a]
+        for c in range(dofs):
+            r = free_index[a * dofs + c]
+            if r < 0:
+                continue
+            w = out_ptr[r]
+            start = dofs * dofs * node_ptr[a] + c * dofs * deg
+            for s in range(deg):
+                b = node_cols[node_ptr[a] + s]
+                for cc in range(dofs):
+                    dof = b * dofs + cc
+                    v = data[start + s * dofs + cc]
+                    col = free_index[dof]
+                    if col >= 0:
+                        out_idx[w] = col
+                        out_data[w] = v
+                        w += 1
+                    else:
+                        rhs[r] -= v * prescribed[dof]
     return out_ptr, out_idx, out_data, rhs
 
 
-def free_matrix(indptr, indices, data, free_index, prescribed):
+def free_matrix(pattern, dofs, data, free_index, prescribed):
     """The restricted matrix as scipy CSR and its right-hand side."""
-    ptr, idx, vals, rhs = restrict(indptr, indices, data, free_index, prescribed)
+    ptr, idx, vals, rhs = restrict(pattern.node_ptr, pattern.node_cols, dofs, data, free_index,
+                                   prescribed)
     n = rhs.size
     return sp.csr_matrix((vals, idx, ptr), shape=(n, n)), rhs

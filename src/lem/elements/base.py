@@ -40,9 +40,8 @@ class ElementModel:
         self.intact = np.ones(network.n_elements, dtype=bool)
         self.dormant = np.zeros(network.n_elements, dtype=bool)
         self.version = 0
-        pattern = network.pattern
-        self._pattern = pattern
-        self._indptr, self._indices = pattern.dof_csr(self.dofs)
+        self._pattern = network.pattern
+        self._size = self.dofs * self.dofs * int(self._pattern.node_ptr[-1])  # full matrix nnz
         self._update()
 
     # ---- state -----------------------------------------------------------------------------
@@ -81,23 +80,23 @@ class ElementModel:
     # ---- matrices --------------------------------------------------------------------------
     def stiffness_matrix(self, free_index: np.ndarray, prescribed: np.ndarray):
         """Small-displacement stiffness on the free dofs (CSR) and ``-K_fp u_p``."""
-        data = np.zeros(self._indices.size)
+        data = np.zeros(self._size)
         self._assemble(data)
-        return free_matrix(self._indptr, self._indices, data, free_index, prescribed)
+        return free_matrix(self._pattern, self.dofs, data, free_index, prescribed)
 
     def tangent_matrix(self, u: np.ndarray, free_index: np.ndarray) -> sp.csr_matrix:
         """Hessian of the model's energy at ``u`` on the free dofs."""
-        data = np.zeros(self._indices.size)
+        data = np.zeros(self._size)
         self._assemble_tangent(u, data)
-        return free_matrix(self._indptr, self._indices, data, free_index,
-                           np.zeros(self.n_dofs))[0]
+        return free_matrix(self._pattern, self.dofs, data, free_index, np.zeros(self.n_dofs))[0]
 
     def full_stiffness(self) -> sp.csr_matrix:
         """Small-displacement stiffness on every dof (tests, rigid-mode checks)."""
-        data = np.zeros(self._indices.size)
+        data = np.zeros(self._size)
         self._assemble(data)
+        indptr, indices = self._pattern.dof_csr(self.dofs)
         n = self.n_dofs
-        return sp.csr_matrix((data, self._indices, self._indptr), shape=(n, n))
+        return sp.csr_matrix((data, indices, indptr), shape=(n, n))
 
     # ---- what the driver reads -------------------------------------------------------------
     def failure_index(self, u: np.ndarray) -> np.ndarray:

@@ -44,10 +44,15 @@ class Network:
         return self.node_i.size
 
     @functools.cached_property
+    def vectors(self) -> np.ndarray:
+        """Reference vector ``X_j - X_i`` of every element, (M, 2)."""
+        return self.positions[self.node_j] - self.positions[self.node_i]
+
+    @functools.cached_property
     def lengths(self) -> np.ndarray:
         """Reference length of every element."""
-        d = self.positions[self.node_j] - self.positions[self.node_i]
-        return np.hypot(d[:, 0], d[:, 1])
+        d = self.vectors
+        return np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])
 
     @functools.cached_property
     def pattern(self) -> "Pattern":
