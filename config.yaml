@@ -50,7 +50,7 @@ sweeps:
     nx: [30]
     alpha: [0.0]
     beta: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]
-    seeds: [1, 2, 3]
+    seeds: [1, 2]
     figure: fuse
     element: {type: fuse, threshold: 0.01, threshold_spread: 0.5}
     loading: {max_strain: 0.1}
@@ -59,7 +59,7 @@ sweeps:
     nx: [40]
     alpha: [0.0]
     beta: [0.0]
-    seeds: [1, 2, 3, 4, 5, 6, 7, 8]
+    seeds: [1, 2, 3, 4, 5, 6]
     figure: bursts
     element: {type: fuse, threshold: 0.01, threshold_spread: 0.9}
     loading: {max_strain: 0.2}
@@ -68,8 +68,8 @@ sweeps:
     nx: [30]
     alpha: [0.0]
     beta: [0.0]
-    seeds: [1, 2, 3]
-    vary: {element.type: [spring, beam], element.threshold_spread: [0.0, 0.25, 0.5, 0.75, 0.9]}
+    seeds: [1, 2]
+    vary: {element.type: [spring, beam], element.threshold_spread: [0.0, 0.3, 0.6, 0.9]}
     figure: spring_vs_beam
     # the same axial stiffness k = E_b C_r^2 a and rupture force for both families
     # (event: the small-displacement model, whose sigma_Y error here is ~1 %, docs/solvers.md)

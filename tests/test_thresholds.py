@@ -69,3 +69,25 @@ def test_first_break_is_the_weakest_equally_loaded_element(scene):
 def test_two_threshold_laws_at_once_are_refused(scene):
     with pytest.raises(SceneError, match="threshold_spread.*weibull_modulus"):
         scene("element.threshold_spread=0.2", "element.weibull_modulus=3")
+
+
+@pytest.mark.parametrize("family, key", [("spring", "stiffness"), ("beam", "modulus"),
+                                         ("fuse", "conductance")])
+def test_stiffness_spread_draws_each_family_property_on_its_own_stream(scene, family, key):
+    """element.stiffness_spread: each element's k (E_b, g) times a factor uniform in
+    [1 - w, 1 + w], on a stream independent of the thresholds'; the regular lattice's modulus
+    then falls below the uniform one (a weakest-path effect)."""
+    from lem.drive.run import build_sample
+
+    args = [*BASE, f"element.type={family}", "element.threshold_spread=0.3"]
+    plain, _ = build_sample(scene(*args), linear=True)
+    drawn, _ = build_sample(scene(*args, "element.stiffness_spread=0.5"), linear=True)
+    prop = {"spring": "stiffness", "beam": "modulus", "fuse": "conductance"}[family]
+    factor = getattr(drawn, prop) / getattr(plain, prop)
+    assert factor.min() >= 0.5 and factor.max() <= 1.5
+    assert st.kstest(factor, st.uniform(loc=0.5, scale=1.0).cdf).pvalue > 0.01
+    assert np.array_equal(drawn.threshold, plain.threshold)  # thresholds untouched
+    name = "conductivity" if family == "fuse" else "young_modulus"
+    uniform = float(run_scene(scene(*args))[name])
+    disordered = float(run_scene(scene(*args, "element.stiffness_spread=0.5"))[name])
+    assert disordered < uniform

@@ -105,11 +105,11 @@ def to_dataset(run: Run) -> xr.Dataset:
         named("response", ("step",), np.asarray(h.stress)),
         named("elastic", ("step",), np.asarray(h.elastic_stress)),
     ])
-    if model.length_columns:
+    if model.length_dofs:
         data["poisson_ratio"] = _var((), m.poisson_ratio, "1", "Poisson ratio (homogeneous "
                                      "strain fitted to the load-carrying nodes' displacements)")
     data.update({
-        "energy": _var(("step",), np.asarray(h.energy), "force length" if model.length_columns
+        "energy": _var(("step",), np.asarray(h.energy), "force length" if model.length_dofs
                        else "power", "elastic energy stored after the row (eq. 17)"),
         "n_broken": _var(("step",), np.asarray(h.n_broken, dtype=np.int64), "1",
                          "elements broken so far"),

@@ -32,8 +32,7 @@ def escape_instability(model, constraints, eq, cache, force_scale, equilibrium, 
         mode = np.zeros(model.n_dofs)
         mode[free] = lowest_mode(tangent, cache.preconditioner())
         mode = mode.reshape(eq.u.shape)
-        columns = list(model.length_columns)
-        mode = mode * (0.1 * spacing / np.abs(mode[:, columns]).max())
+        mode = mode * (0.1 * spacing / np.abs(mode[:, :model.length_dofs]).max())
         grad = np.empty_like(eq.u)
         trials = [eq.u + sign * mode for sign in (1.0, -1.0)]
         energies = [model.energy_gradient(t, grad) for t in trials]

@@ -23,7 +23,7 @@ from .assembly import free_matrix
 class ElementModel:
     family = ""
     dofs = 0
-    length_columns: tuple[int, ...] = ()  # dof columns that are displacements (lengths)
+    length_dofs = 0  # the leading dof columns that are displacements (lengths)
     # (name, units, long_name) of each dof column and of each column of forces()
     node_variables: tuple = ()
     force_variables: tuple = ()
@@ -129,13 +129,14 @@ class ElementModel:
         """Typical element force at unit strain (``k a``): the residual's yardstick."""
         raise NotImplementedError
 
-    def residual_weights(self) -> np.ndarray:
-        """Per dof, what turns a gradient entry into a force: 1 for forces, 1/a for moments."""
-        return np.ones(self.n_dofs)
+    def residual_weights(self) -> np.ndarray | None:
+        """Per dof, what turns a gradient entry into a force (1 for forces, 1/a for moments);
+        None: every entry is a force already."""
+        return None
 
-    def masses(self) -> np.ndarray:
-        """Per dof, the inertia of the dynamic method (unit nodal masses)."""
-        return np.ones(self.n_dofs)
+    def masses(self) -> np.ndarray | None:
+        """Per dof, the inertia of the dynamic method; None: unit nodal masses."""
+        return None
 
     def rigid_modes(self, positions: np.ndarray) -> np.ndarray:
         """``(n_modes, N, dofs)``: the zero-energy motions of a free piece."""

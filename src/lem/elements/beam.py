@@ -207,7 +207,7 @@ class BeamModel(ElementModel):
 
     family = "beam"
     dofs = 3
-    length_columns = (0, 1)
+    length_dofs = 2
     node_variables = (("ux", "length", "x displacement at the last step"),
                       ("uy", "length", "y displacement at the last step"),
                       ("rotation", "rad", "node rotation at the last step (counter-clockwise)"))

@@ -71,7 +71,7 @@ class FuseModel(ElementModel):
 
     family = "fuse"
     dofs = 1
-    length_columns = ()
+    length_dofs = 0
     node_variables = (("potential", "potential", "node potential at the last step"),)
     force_variables = (("element_current", "current", "current from node_i to node_j at the "
                         "last step"),)

@@ -161,7 +161,7 @@ class SpringModel(ElementModel):
 
     family = "spring"
     dofs = 2
-    length_columns = (0, 1)
+    length_dofs = 2
     node_variables = (("ux", "length", "x displacement at the last step"),
                       ("uy", "length", "y displacement at the last step"))
     force_variables = (("force", "force", "radial force at the last step (tension positive, "

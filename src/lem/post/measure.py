@@ -55,7 +55,7 @@ def measure(run) -> Measures:
     young = elastic[1] / strain[1]
     carrying = run.elastic_carrying
     poisson = nan
-    if run.model.length_columns and carrying.sum() >= 3:  # fuses have no Poisson ratio
+    if run.model.length_dofs and carrying.sum() >= 3:  # fuses have no Poisson ratio
         eps = fitted_strain(run.network.positions[carrying], run.u_elastic[carrying][:, :2])
         a = run.grips.load_axis
         poisson = -eps[1 - a, 1 - a] / eps[a, a] if eps[a, a] != 0 else nan

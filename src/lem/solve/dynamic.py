@@ -6,7 +6,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .constraints import Constraints, Equilibrium
-from .equilibrium import _residual
+from .equilibrium import _residual, free_weights
 from .factor import StiffnessCache
 
 
@@ -36,12 +36,13 @@ def solve_dynamic(model, constraints: Constraints, u0: np.ndarray, cache: Stiffn
     """
     free = ~constraints.fixed
     free_nodes = free.reshape(u0.shape)
-    weights = model.residual_weights()[free]
-    inverse_mass = (1.0 / model.masses()).reshape(u0.shape)
-    lengths = list(model.length_columns)
+    weights = free_weights(model, free)
+    masses = model.masses()
+    inverse_mass = None if masses is None else (1.0 / masses).reshape(u0.shape)
+    lengths = model.length_dofs
     u = u0.copy()
     u.reshape(-1)[constraints.fixed] = constraints.values[constraints.fixed]
-    dt_c = critical_time_step(cache.current(), model.masses()[free])
+    dt_c = critical_time_step(cache.current(), None if masses is None else masses[free])
     dt = time_step * dt_c
     dt_max = 10.0 * dt
     alpha, n_pos = damping, 0
@@ -66,8 +67,8 @@ def solve_dynamic(model, constraints: Constraints, u0: np.ndarray, cache: Stiffn
             v[:] = 0.0
             dt *= 0.5
             alpha, n_pos = damping, 0
-        v += dt * force * inverse_mass  # semi-implicit Euler
-        jump = dt * float(np.abs(v[:, lengths]).max()) if lengths else 0.0
+        v += dt * force if inverse_mass is None else dt * force * inverse_mass  # semi-implicit
+        jump = dt * float(np.abs(v[:, :lengths]).max()) if lengths else 0.0
         if jump > 0.25 * spacing:  # explicit integration blew up: nodes leap across cells
             return Equilibrium(u, grad, energy, it, res, False,
                                f"diverged: a node moved {jump:.3g} in one step (> a/4); "

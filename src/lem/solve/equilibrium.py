@@ -24,9 +24,19 @@ from .constraints import Constraints, Equilibrium
 from .factor import SHIFT_MAX, Factor, StiffnessCache
 
 
-def _residual(grad_free: np.ndarray, weights: np.ndarray, force_scale: float) -> float:
-    """Largest free-dof force (moments over a length: ``weights``) over ``force_scale``."""
-    return float(np.max(np.abs(grad_free * weights))) / force_scale if grad_free.size else 0.0
+def _residual(grad_free: np.ndarray, weights, force_scale: float) -> float:
+    """Largest free-dof force (moments over a length: ``weights``, None for all ones) over
+    ``force_scale``."""
+    if not grad_free.size:
+        return 0.0
+    forces = grad_free if weights is None else grad_free * weights
+    return float(np.max(np.abs(forces))) / force_scale
+
+
+def free_weights(model, free: np.ndarray):
+    """The model's residual weights on the free dofs (None: all ones)."""
+    w = model.residual_weights()
+    return None if w is None else w[free]
 
 
 def solve_linear(model, constraints: Constraints, u0: np.ndarray, cache: StiffnessCache,
@@ -51,7 +61,7 @@ def solve_linear(model, constraints: Constraints, u0: np.ndarray, cache: Stiffne
     u = u.reshape(u0.shape)
     grad = np.empty_like(u)
     energy = model.energy_gradient(u, grad)
-    res = _residual(grad.reshape(-1)[free], model.residual_weights()[free], force_scale)
+    res = _residual(grad.reshape(-1)[free], free_weights(model, free), force_scale)
     ok = res <= tol
     msg = "converged" if ok else f"linear solve stopped at residual {res:.3g} > tol {tol:.3g}"
     return Equilibrium(u, grad, energy, iterations, res, ok, msg)
@@ -92,7 +102,7 @@ def solve_cg(model, constraints: Constraints, u0: np.ndarray, cache: StiffnessCa
     """
     free = ~constraints.fixed
     free_nodes = free.reshape(u0.shape)
-    weights = model.residual_weights()[free]
+    weights = free_weights(model, free)
     u = u0.copy()
     uf = u.reshape(-1)
     uf[constraints.fixed] = constraints.values[constraints.fixed]

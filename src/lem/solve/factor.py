@@ -141,8 +141,20 @@ _MKL_THREADS_LOCAL = []
 
 
 def _pardiso_library():
-    """MKL's ``pardiso`` entry point through pypardiso's loader, or None."""
+    """MKL's ``pardiso`` entry point through pypardiso's loader, or None.
+
+    pypardiso looks for ``mkl_rt`` by a recursive glob of the whole environment (0.9 s, paid by
+    every process: every workflow job); the wheel puts it in ``<prefix>/lib``, so look there
+    first and hand the path over in the variable pypardiso reads."""
     if not _PARDISO:
+        import glob
+        import os
+        import sys
+
+        if "PYPARDISO_MKL_RT" not in os.environ:
+            found = sorted(glob.glob(os.path.join(sys.prefix, "lib", "libmkl_rt.so*")), key=len)
+            if found:
+                os.environ["PYPARDISO_MKL_RT"] = found[0]
         try:
             import pypardiso
 
