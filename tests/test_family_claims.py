@@ -14,6 +14,16 @@ from lem.post.bursts import fit_exponent
 from lem.studies.sweep import point_scene, points
 
 CONFIG = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
+TAU = 2.536  # docs/families.md and README: 2.54 +- 0.07 (1692 bursts)
+SIGMA_RATIO = {0.0: 1.072, 0.3: 1.081, 0.6: 1.057, 0.9: 1.346}  # beam / spring sigma_Y
+
+
+def e_ratio(ratio=0.3, poisson=0.2):
+    """Eq. 10 (Timoshenko) over the spring lattice's 2k/sqrt(3) at equal k = E_b C_r^2: the
+    factor mu_b (k + mu_s) / (mu_s (k + mu_b)) with mu_b / mu_s = 1 + C_r^2 / (1 + Phi)."""
+    k_c = (10 + 10 * poisson) / (12 + 11 * poisson)
+    r = ratio ** 2 / (1 + 2 * (1 + poisson) * ratio ** 2 / k_c)
+    return (1 + r) * 1.5 / (1 + 0.5 * (1 + r))  # k = 1, mu_s = 1/2 in units of k_eff
 
 
 def sweep_runs(name):
@@ -50,5 +60,5 @@ def test_springs_against_beams_under_threshold_disorder():
     for w in spreads:
         print(f"  {w:.1f} {ratio_e[w]:.4f} {ratio_s[w]:.3f}")
     for w in spreads:
-        assert ratio_e[w] == pytest.approx(E_RATIO, rel=2e-3)
+        assert ratio_e[w] == pytest.approx(e_ratio(), rel=2e-3)
         assert ratio_s[w] == pytest.approx(SIGMA_RATIO[w], abs=0.005)
