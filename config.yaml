@@ -72,7 +72,7 @@ sweeps:
     vary: {element.type: [spring, beam], element.threshold_spread: [0.0, 0.3, 0.6, 0.9]}
     figure: spring_vs_beam
     # the same axial stiffness k = E_b C_r^2 a and rupture force for both families
-    # (event: the small-displacement model, whose sigma_Y error here is ~1 %, docs/solvers.md)
+    # (event: the small-displacement model; auto's error estimate for it is 1.1 %, docs/solvers.md)
     element: {stiffness: 0.09, ratio: 0.3, threshold: 0.001}
     loading: {max_strain: 0.1}
     failure: {rule: most-critical}

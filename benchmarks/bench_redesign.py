@@ -38,6 +38,15 @@ except ImportError:
     model = SpringModel(lat, np.ones(lat.present.shape), np.full(lat.present.shape, np.inf), False)
     n_el = int(lat.present.sum())
 from lem import load_scene, simulate
+try:
+    import lem.solve.factor as factor_module
+except ImportError:
+    import lem.solvers as factor_module
+factor_time = [0.0]
+_init = factor_module.Factor.__init__
+def timed_init(self, *a, **k):  # PARDISO's analysis + factorisation, timed apart
+    t = time.perf_counter(); _init(self, *a, **k); factor_time[0] += time.perf_counter() - t
+factor_module.Factor.__init__ = timed_init
 u = 1e-3 * np.random.default_rng(0).standard_normal(model.positions.shape)
 g = np.empty_like(u)
 model.energy_gradient(u, g)
@@ -48,9 +57,10 @@ scene = load_scene(None, [f"lattice.nx={n}", f"lattice.ny={n}", "element.thresho
                           "loading.steps=1", "loading.max_strain=1.0e-3", "solver.method=linear"])
 simulate(load_scene(None, ["lattice.nx=6", "lattice.ny=6", "loading.steps=1",
                            "solver.method=linear"]))
+factor_time[0] = 0.0
 t = time.perf_counter(); run = simulate(scene); wall = time.perf_counter() - t
 assert all(run.history.converged)
-print(n_el, statistics.median(times), wall)
+print(n_el, statistics.median(times), wall, wall - factor_time[0])
 """
 
 
@@ -62,12 +72,12 @@ def export(rev: str, dest: Path) -> Path:
     return dest / "src"
 
 
-def measure(src: Path, n: int) -> tuple[int, float, float]:
+def measure(src: Path, n: int) -> tuple[int, float, float, float]:
     out = subprocess.run([sys.executable, "-c", SNIPPET, str(n)], check=True, text=True,
                          capture_output=True, env={"PYTHONPATH": str(src), "PATH": "/usr/bin",
                                                    "KMP_BLOCKTIME": "0"})
-    n_el, kernel, wall = out.stdout.split()
-    return int(n_el), float(kernel), float(wall)
+    n_el, kernel, wall, rest = out.stdout.split()
+    return int(n_el), float(kernel), float(wall), float(rest)
 
 
 def main():
@@ -86,7 +96,7 @@ def main():
                 res[name].append(measure(src, args.n))
                 print(name, r, res[name][-1], flush=True)
     n_el = res["after"][0][0]
-    med = {k: (statistics.median(x[1] for x in v), statistics.median(x[2] for x in v))
+    med = {k: tuple(statistics.median(x[i] for x in v) for i in (1, 2, 3))
            for k, v in res.items()}
     print(f"\n{args.rounds} alternating rounds, {args.n}x{args.n} ({n_el:,} elements), "
           f"before = {args.before}, after = working tree; medians\n")
@@ -97,6 +107,9 @@ def main():
     wb, wa = med["before"][1], med["after"][1]
     print(f"| linear path (build + assemble + factor + solve, one step) | {wb:.2f} s | "
           f"{wa:.2f} s | {wa / wb:.2f} |")
+    rb, ra = med["before"][2], med["after"][2]
+    print(f"| of it, everything but PARDISO's analysis and factorisation | {rb:.3f} s | "
+          f"{ra:.3f} s | {ra / rb:.2f} |")
 
 
 if __name__ == "__main__":

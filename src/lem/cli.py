@@ -67,9 +67,14 @@ def main(argv=None) -> int:
         return 3
     for note in filter(None, ds.attrs["notes"].split(" | ")):
         print(f"lem: note: {note}", file=sys.stderr)
-    print(f"lem: {args.output}: E = {float(ds.young_modulus):.6g}, nu = "
-          f"{float(ds.poisson_ratio):.4g}, sigma_Y = {float(ds.failure_stress):.6g} "
-          f"({ds.attrs['status']}, {ds.attrs['wall_time_s']:.2f} s)")
+    if "conductivity" in ds:  # fuses
+        summary = (f"conductivity = {float(ds.conductivity):.6g}, failure current = "
+                   f"{float(ds.failure_current):.6g}")
+    else:
+        summary = (f"E = {float(ds.young_modulus):.6g}, nu = {float(ds.poisson_ratio):.4g}, "
+                   f"sigma_Y = {float(ds.failure_stress):.6g}")
+    print(f"lem: {args.output}: {summary} ({ds.attrs['status']}, "
+          f"{ds.attrs['wall_time_s']:.2f} s)")
     return 0
 
 

@@ -1,7 +1,7 @@
 # Beams on the speed-against-accuracy chart, beside springs (issue 10). The beam reference
 # (geometrically exact co-rotational cg at fine steps) costs minutes per sample, more than
 # the default pipeline's 15-minute budget allows, so it is a preset:
-#   snakemake --cores 2 --configfile workflow/presets/beam_speed.yaml results/speed_accuracy.md
+#   snakemake --cores 2 results/speed_accuracy.md --configfile workflow/presets/beam_speed.yaml
 # Lists replace the defaults' lists (Snakemake merges mappings); the scene is config.yaml's
 # (alpha 0.3, strain 0.03, most-critical; beams with E_b C_r^2 = k, so both break alike).
 speed_accuracy:

@@ -106,16 +106,18 @@ def stabilise(model: ElementModel, grips: Grips, u: np.ndarray, scale: float) ->
         members = order[bounds[comp]:bounds[comp + 1]]
         if members.size == 1 and free_node[members[0]]:
             continue
+        held_here = members[fixed[members].any(axis=1)]
+        rows = model.rigid_modes(pos[held_here])[:, fixed[held_here]].T  # fixed dofs x modes
+        need = rows.shape[1]
+        if rows.shape[0] >= need and np.linalg.matrix_rank(rows) == need:
+            continue  # the fixed dofs block every rigid mode of the piece (the common case)
         modes = model.rigid_modes(pos[members])  # (n_modes, m, d)
-        need = modes.shape[0]
 
         def rank(mask):
             rows = modes[:, mask].T  # fixed dofs x modes
             return np.linalg.matrix_rank(rows) if rows.size else 0
 
         r = rank(fixed[members])
-        if r == need:
-            continue
         a = 0
         b = int(np.argmax(np.hypot(*(pos[members] - pos[members[0]]).T)))
         for local in (a, b):

@@ -56,7 +56,7 @@ def restrict(node_ptr, node_cols, dofs, data, free_index, prescribed):
                 out_ptr[r + 1] = cols
     for r in range(n_free):
         out_ptr[r + 1] += out_ptr[r]
-    out_idx = np.empty(out_ptr[n_free], dtype=np.int64)
+    out_idx = np.empty(out_ptr[n_free], dtype=np.int32)  # scipy's own index type: no copy
     out_data = np.empty(out_ptr[n_free])
     rhs = np.zeros(n_free)
     for a in range(n):
@@ -87,4 +87,6 @@ def free_matrix(pattern, dofs, data, free_index, prescribed):
     ptr, idx, vals, rhs = restrict(pattern.node_ptr, pattern.node_cols, dofs, data, free_index,
                                    prescribed)
     n = rhs.size
-    return sp.csr_matrix((vals, idx, ptr), shape=(n, n)), rhs
+    if ptr[-1] >= 2 ** 31:
+        raise ValueError("stiffness too large for 32-bit sparse indices")
+    return sp.csr_matrix((vals, idx, ptr.astype(np.int32)), shape=(n, n)), rhs

@@ -171,9 +171,7 @@ class SpringModel(ElementModel):
         if stiffness.shape != (network.n_elements,):
             raise ValueError("stiffness must hold one value per element")
         self.stiffness = np.asarray(stiffness, dtype=float)
-        self.reference = np.empty((network.n_elements, 3))  # (X, Y, l0) per element
-        self.reference[:, :2] = network.vectors
-        self.reference[:, 2] = network.lengths
+        self.reference = network.vectors  # (X, Y, l0) per element
         super().__init__(network, threshold, linear)
 
     def _update(self):

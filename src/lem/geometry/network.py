@@ -45,14 +45,13 @@ class Network:
 
     @functools.cached_property
     def vectors(self) -> np.ndarray:
-        """Reference vector ``X_j - X_i`` of every element, (M, 2)."""
-        return self.positions[self.node_j] - self.positions[self.node_i]
+        """Reference vector and length ``(X, Y, l0)`` of every element, (M, 3)."""
+        return element_vectors(np.ascontiguousarray(self.positions), self.node_i, self.node_j)
 
-    @functools.cached_property
+    @property
     def lengths(self) -> np.ndarray:
         """Reference length of every element."""
-        d = self.vectors
-        return np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])
+        return self.vectors[:, 2]
 
     @functools.cached_property
     def pattern(self) -> "Pattern":
@@ -76,6 +75,18 @@ class Pattern:
         ``dofs * node + c``), rows sorted: the layout :func:`lem.elements.assembly.scatter`
         writes into."""
         return dof_csr(self.node_ptr, self.node_cols, dofs)
+
+
+@njit(cache=True)
+def element_vectors(pos, node_i, node_j):
+    out = np.empty((node_i.size, 3))
+    for e in range(node_i.size):
+        x = pos[node_j[e], 0] - pos[node_i[e], 0]
+        y = pos[node_j[e], 1] - pos[node_i[e], 1]
+        out[e, 0] = x
+        out[e, 1] = y
+        out[e, 2] = np.sqrt(x * x + y * y)
+    return out
 
 
 @njit(cache=True)
@@ -106,6 +117,11 @@ def node_pattern(n, node_i, node_j):
                 cols[q + 1] = cols[q]
                 q -= 1
             cols[q + 1] = v
+    diag = np.empty(n, dtype=np.int64)  # position of the node itself in its row
+    for a in range(n):
+        for p in range(ptr[a], ptr[a + 1]):
+            if cols[p] == a:
+                diag[a] = p - ptr[a]
     m = node_i.size
     s_ii = np.empty(m, dtype=np.int64)
     s_ij = np.empty(m, dtype=np.int64)
@@ -113,15 +129,13 @@ def node_pattern(n, node_i, node_j):
     s_jj = np.empty(m, dtype=np.int64)
     for e in range(m):
         i, j = node_i[e], node_j[e]
+        s_ii[e] = diag[i]
+        s_jj[e] = diag[j]
         for p in range(ptr[i], ptr[i + 1]):
-            if cols[p] == i:
-                s_ii[e] = p - ptr[i]
-            elif cols[p] == j:
+            if cols[p] == j:
                 s_ij[e] = p - ptr[i]
         for p in range(ptr[j], ptr[j + 1]):
-            if cols[p] == j:
-                s_jj[e] = p - ptr[j]
-            elif cols[p] == i:
+            if cols[p] == i:
                 s_ji[e] = p - ptr[j]
     return ptr, cols, s_ii, s_ij, s_ji, s_jj
 

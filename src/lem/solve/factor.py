@@ -20,12 +20,12 @@ from .constraints import Constraints
 
 
 @njit(cache=True)
-def _upper(indptr, indices, data):
+def _upper(indptr, indices, data, tiny):
     n = indptr.size - 1
     ptr = np.zeros(n + 1, dtype=np.int64)
     for r in range(n):
         for p in range(indptr[r], indptr[r + 1]):
-            if indices[p] >= r:
+            if indices[p] > r and abs(data[p]) > tiny or indices[p] == r:
                 ptr[r + 1] += 1
     for r in range(n):
         ptr[r + 1] += ptr[r]
@@ -34,7 +34,7 @@ def _upper(indptr, indices, data):
     for r in range(n):
         w = ptr[r]
         for p in range(indptr[r], indptr[r + 1]):
-            if indices[p] >= r:
+            if indices[p] > r and abs(data[p]) > tiny or indices[p] == r:
                 idx[w] = indices[p]
                 val[w] = data[p]
                 w += 1
@@ -43,8 +43,15 @@ def _upper(indptr, indices, data):
 
 def upper_triangle(matrix: sp.csr_matrix) -> sp.csr_matrix:
     """The upper triangle (diagonal included) of a CSR matrix with sorted rows, in one pass
-    (PARDISO reads a symmetric matrix from it; scipy's triu goes through COO, 7x slower)."""
-    ptr, idx, val = _upper(matrix.indptr, matrix.indices, matrix.data)
+    (PARDISO reads a symmetric matrix from it; scipy's triu goes through COO, 7x slower).
+    Zeros off the diagonal are dropped, and so is round-off: the pattern keeps every block of
+    a node pair (a spring along x has zero xy and yy entries), and a node's own block sums its
+    elements' (the xy entry of a regular lattice's node comes out ~1e-17, not 0); entries
+    below 1e-13 of the mean diagonal would only change the ordering and fill the factor
+    (measured: 1.5 % more entries, 5 % slower PARDISO at 580^2)."""
+    diag = np.abs(matrix.diagonal())
+    tiny = 1e-13 * (float(diag.mean()) if diag.size else 0.0)
+    ptr, idx, val = _upper(matrix.indptr, matrix.indices, matrix.data, tiny)
     return sp.csr_matrix((val, idx, ptr), shape=matrix.shape)
 
 
@@ -74,8 +81,8 @@ class Factor:
         self._iparm[9] = 13  # pivot perturbation 1e-13
         self._iparm[34] = 1  # zero-based indices
         self._data = np.ascontiguousarray(upper.data, dtype=np.float64)
-        self._ia = upper.indptr.astype(np.int32)
-        self._ja = upper.indices.astype(np.int32)
+        self._ia = np.ascontiguousarray(upper.indptr, dtype=np.int32)
+        self._ja = np.ascontiguousarray(upper.indices, dtype=np.int32)
         dummy = np.zeros(self.n)
         self._call(12, dummy, dummy.copy())
 
