@@ -26,11 +26,19 @@ CONFIG = {
         "removal": {"nx": [10], "alpha": [0.0], "beta": [0.0, 0.2], "seeds": [1]},
         "notch": {"nx": [12], "alpha": [0.0], "beta": [0.0], "seeds": [1],
                   "lattice": {"notch": [[0.0, 0.5, 0.3, 0.5]]}},
+        # config.yaml's element-family sweeps, tiny (the config merges onto config.yaml's)
+        "beam": {"nx": [8], "seeds": [1], "vary": {"element.theory": ["timoshenko"],
+                                                   "element.ratio": [0.1, 0.5]}},
+        "fuse": {"nx": [8], "beta": [0.0, 0.3], "seeds": [1]},
+        "bursts": {"nx": [8], "seeds": [1]},
+        "spring_vs_beam": {"nx": [8], "seeds": [1],
+                           "vary": {"element.type": ["spring", "beam"],
+                                    "element.threshold_spread": [0.5]}},
     },
     "speed_accuracy": None,  # timings belong to one machine, not a cluster
     "stability_map": False,
 }
-N_POINTS = 7
+N_POINTS = 7 + 2 + 2 + 1 + 2
 
 
 def opted_in() -> bool:

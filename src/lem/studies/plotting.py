@@ -189,7 +189,9 @@ def plot_bursts(ds, path_png, path_pdf):
 def plot_spring_vs_beam(ds, path_png, path_pdf):
     """sigma_Y and E of spring and beam lattices against the varied key (threshold disorder),
     and the beam/spring ratio of each."""
-    dim = [d for d in ds.converged.dims if d not in ("type", "seed") and ds.sizes[d] > 1][0]
+    # the x axis: the first dim with several values, else the last (a varied key of one value)
+    candidates = [d for d in ds.converged.dims if d not in ("type", "seed")]
+    dim = next((d for d in candidates if ds.sizes[d] > 1), candidates[-1])
     other = [d for d in ds.converged.dims if d not in (dim, "seed", "type")]
     sub = ds.isel({d: 0 for d in other})
     x = sub[dim].values
