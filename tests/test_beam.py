@@ -310,3 +310,17 @@ def test_printed_beam_equations_against_the_frame_element():
                         + uq(*(-e_a - e_c))) / (4 * h * h)
     with_uq = np.linalg.solve(H, [P, 0])[0]
     assert with_uq < eb_tip < timo_tip
+    # and the printed pair eq. 22 + 23 alone, with eq. 23's free mode, is 4.7x too soft
+    # (docs/paper-notes.md: 0.92 against 0.198 for these values)
+    Hp = np.zeros((2, 2))
+    for a in range(2):
+        for c in range(2):
+            def up(x, y):
+                d = np.zeros(6)
+                d[4], d[5] = x, y
+                return printed_uq(d) + printed_um(d)
+            e_a, e_c = np.eye(2)[a] * h, np.eye(2)[c] * h
+            Hp[a, c] = (up(*(e_a + e_c)) - up(*(e_a - e_c)) - up(*(-e_a + e_c))
+                        + up(*(-e_a - e_c))) / (4 * h * h)
+    printed_tip = np.linalg.solve(Hp, [P, 0])[0]
+    assert printed_tip / eb_tip == pytest.approx(4.66, rel=0.01)

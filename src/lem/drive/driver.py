@@ -131,6 +131,7 @@ class Driver:
         self.status = "completed"
         self.notes: list[str] = []
         self.peak = 0.0
+        self.n_broken = 0
         self._floor_noted = False
 
     # ---- equilibrium -----------------------------------------------------------------------
@@ -179,6 +180,7 @@ class Driver:
         ``energy`` is the elastic energy of the state they broke from; the energy released is
         completed by :meth:`settled` at the next equilibrium."""
         self.broken_step[elements] = stamp
+        self.n_broken += elements.size
         b = self.breaks
         b.pending = (len(b.element), elements.size, energy)
         b.element.extend(int(e) for e in elements)
@@ -207,7 +209,7 @@ class Driver:
         h.stress.append(stress)
         h.elastic_stress.append(elastic)
         h.energy.append(energy)
-        h.n_broken.append(int((self.broken_step >= 0).sum()))
+        h.n_broken.append(self.n_broken)
         h.iterations.append(iterations)
         h.cycles.append(cycles)
         h.residual.append(residual)
@@ -218,7 +220,7 @@ class Driver:
         """Stop once elements broke and the stress fell below failure.stop_stress_ratio of its
         peak (sets the status)."""
         ratio = self.scene.failure.stop_stress_ratio
-        if (ratio > 0 and self.peak > 0 and self.broken_step.max(initial=-1) >= 0
+        if (ratio > 0 and self.peak > 0 and self.n_broken > 0
                 and abs(stress) <= ratio * self.peak):
             self.status = f"sample failed: stress fell below {ratio:g} of its peak at {where}"
             return True

@@ -101,6 +101,12 @@ class ElementModel:
     # ---- what the driver reads -------------------------------------------------------------
     def failure_index(self, u: np.ndarray) -> np.ndarray:
         """Per element: >= 1 means it breaks (0 for elements already broken)."""
+        index = self._index(u)
+        index[~self.intact] = 0.0
+        return index
+
+    def _index(self, u: np.ndarray) -> np.ndarray:
+        """The family's failure criterion, every element."""
         raise NotImplementedError
 
     def load_factors(self, u_unit: np.ndarray) -> np.ndarray:
@@ -113,8 +119,9 @@ class ElementModel:
             return np.where(index > 0, 1.0 / index, np.inf)
 
     def load_measure(self, u: np.ndarray) -> np.ndarray:
-        """A per-element magnitude of what it carries (force units), for carrying_nodes."""
-        raise NotImplementedError
+        """A per-element magnitude of what it carries (force units), for carrying_nodes: the
+        first force column (radial force, current) unless the family says otherwise."""
+        return np.abs(self.forces(u)[:, 0])
 
     def carrying_nodes(self, u: np.ndarray, rel: float = 1e-6) -> np.ndarray:
         """Nodes with at least one element carrying more than ``rel`` times the largest load:
@@ -125,9 +132,12 @@ class ElementModel:
         out[self.node_i[carry]] = out[self.node_j[carry]] = True
         return out
 
+    axial: np.ndarray  # per element, force per unit extension (k, E_b A / l, g): set by the family
+
     def unit_force(self) -> float:
         """Typical element force at unit strain (``k a``): the residual's yardstick."""
-        raise NotImplementedError
+        k = self.axial[self.intact]
+        return (float(k.mean()) if k.size else 1.0) * self.network.spacing
 
     def residual_weights(self) -> np.ndarray | None:
         """Per dof, what turns a gradient entry into a force (1 for forces, 1/a for moments);
@@ -139,5 +149,12 @@ class ElementModel:
         return None
 
     def rigid_modes(self, positions: np.ndarray) -> np.ndarray:
-        """``(n_modes, N, dofs)``: the zero-energy motions of a free piece."""
-        raise NotImplementedError
+        """``(n_modes, N, dofs)``: the zero-energy motions of a free piece; for the planar
+        families two translations and a rotation (which turns a beam's nodes too)."""
+        modes = np.zeros((3, positions.shape[0], self.dofs))
+        modes[0, :, 0] = 1.0
+        modes[1, :, 1] = 1.0
+        modes[2, :, 0] = -positions[:, 1]
+        modes[2, :, 1] = positions[:, 0]
+        modes[2, :, 2:] = 1.0
+        return modes

@@ -225,7 +225,7 @@ class BeamModel(ElementModel):
         area = b * b
         inertia = b ** 4 / 12.0
         self.modulus = np.asarray(modulus, dtype=float) * np.ones(length.size)
-        self.axial_stiffness = self.modulus * area / length
+        self.axial_stiffness = self.axial = self.modulus * area / length
         bend = self.modulus * inertia / (length * (1.0 + shear))
         self._c4_all = bend * (4.0 + shear)
         self._c2_all = bend * (2.0 - shear)
@@ -277,23 +277,17 @@ class BeamModel(ElementModel):
                  self.linear, True, self.network.spacing, p.node_ptr, p.slot_ii, p.slot_ij,
                  p.slot_ji, p.slot_jj, data)
 
-    def failure_index(self, u):
+    def _index(self, u):
         """Axial: ``N / F_c``. Combined (Schlangen & Garboczi): the largest tensile stress at
         an end, ``N / A + alpha_b max(|M_i|, |M_j|) / W``, over ``F_c / A``."""
         f = self.forces(u)
-        index = (f[:, 0] + self.bending_weight * np.maximum(np.abs(f[:, 2]), np.abs(f[:, 3])))
-        index = index / self.threshold
-        index[~self.intact] = 0.0
-        return index
+        bending = self.bending_weight * np.maximum(np.abs(f[:, 2]), np.abs(f[:, 3]))
+        return (f[:, 0] + bending) / self.threshold
 
     def load_measure(self, u):
         f = self.forces(u)
         return (np.abs(f[:, 0]) + np.abs(f[:, 1])
                 + (np.abs(f[:, 2]) + np.abs(f[:, 3])) / self.network.lengths)
-
-    def unit_force(self):
-        k = self.axial_stiffness[self.intact]
-        return (float(k.mean()) if k.size else 1.0) * self.network.spacing
 
     def residual_weights(self):
         w = np.ones((self.n_nodes, 3))
@@ -304,12 +298,3 @@ class BeamModel(ElementModel):
         m = np.ones((self.n_nodes, 3))
         m[:, 2] = ROTATIONAL_INERTIA * self.network.spacing ** 2
         return m.reshape(-1)
-
-    def rigid_modes(self, positions):
-        modes = np.zeros((3, positions.shape[0], 3))
-        modes[0, :, 0] = 1.0
-        modes[1, :, 1] = 1.0
-        modes[2, :, 0] = -positions[:, 1]
-        modes[2, :, 1] = positions[:, 0]
-        modes[2, :, 2] = 1.0
-        return modes

@@ -79,7 +79,7 @@ class FuseModel(ElementModel):
     def __init__(self, network, conductance: np.ndarray, threshold: np.ndarray):
         if conductance.shape != (network.n_elements,):
             raise ValueError("conductance must hold one value per element")
-        self.conductance = np.asarray(conductance, dtype=float)
+        self.conductance = self.axial = np.asarray(conductance, dtype=float)
         super().__init__(network, threshold, linear=True)
 
     def _update(self):
@@ -103,17 +103,8 @@ class FuseModel(ElementModel):
     def _assemble_tangent(self, u, data):
         self._assemble(data)
 
-    def failure_index(self, u):
-        out = np.abs(self.forces(u)[:, 0]) / self.threshold
-        out[~self.intact] = 0.0
-        return out
-
-    def load_measure(self, u):
-        return np.abs(self.forces(u)[:, 0])
-
-    def unit_force(self):
-        g = self.conductance[self.intact]
-        return (float(g.mean()) if g.size else 1.0) * self.network.spacing
+    def _index(self, u):
+        return np.abs(self.forces(u)[:, 0]) / self.threshold
 
     def rigid_modes(self, positions):
         return np.ones((1, positions.shape[0], 1))

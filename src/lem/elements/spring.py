@@ -170,7 +170,7 @@ class SpringModel(ElementModel):
     def __init__(self, network, stiffness: np.ndarray, threshold: np.ndarray, linear: bool):
         if stiffness.shape != (network.n_elements,):
             raise ValueError("stiffness must hold one value per element")
-        self.stiffness = np.asarray(stiffness, dtype=float)
+        self.stiffness = self.axial = np.asarray(stiffness, dtype=float)
         self.reference = network.vectors  # (X, Y, l0) per element
         super().__init__(network, threshold, linear)
 
@@ -201,23 +201,6 @@ class SpringModel(ElementModel):
         assemble(self.reference, u, self.node_i, self.node_j, self._k, not self.linear,
                  p.node_ptr, p.slot_ii, p.slot_ij, p.slot_ji, p.slot_jj, data)
 
-    def failure_index(self, u):
+    def _index(self, u):
         """``f / f_c``: springs break in tension only (eq. 4)."""
-        out = self.forces(u)[:, 0] / self.threshold
-        out[~self.intact] = 0.0
-        return out
-
-    def load_measure(self, u):
-        return np.abs(self.forces(u)[:, 0])
-
-    def unit_force(self):
-        k = self.stiffness[self.intact]
-        return (float(k.mean()) if k.size else 1.0) * self.network.spacing
-
-    def rigid_modes(self, positions):
-        modes = np.zeros((3, positions.shape[0], 2))
-        modes[0, :, 0] = 1.0
-        modes[1, :, 1] = 1.0
-        modes[2, :, 0] = -positions[:, 1]
-        modes[2, :, 1] = positions[:, 0]
-        return modes
+        return self.forces(u)[:, 0] / self.threshold
