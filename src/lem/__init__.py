@@ -15,9 +15,10 @@ from .post.measure import measure  # noqa: E402
 from .result import to_dataset, write_atomic  # noqa: E402
 
 
-def run_scene(scene: Scene, progress=None):
-    """Simulate a scene and return its result as an xarray Dataset (the netCDF contract)."""
-    return to_dataset(simulate(scene, progress=progress))
+def run_scene(scene: Scene, progress=None, packing=None):
+    """Simulate a scene and return its result as an xarray Dataset (the netCDF contract);
+    ``packing``: the scene's packing (lem.geometry.packing), packed here if None."""
+    return to_dataset(simulate(scene, progress=progress, packing=packing))
 
 
 __all__ = ["Scene", "SceneError", "load_scene", "scene_from_dict", "simulate", "measure",

@@ -42,21 +42,40 @@ def _parser() -> argparse.ArgumentParser:
                    metavar="SECTION.KEY=VALUE", help="override one scene key (repeatable)")
     r.add_argument("--progress", choices=("auto", "on", "off"), default="auto",
                    help="progress bar on stderr (auto: only on a terminal)")
+    r.add_argument("--packing", metavar="FILE", help="packing file of the scene (lem pack); "
+                   "without it a scene with particles is packed in this run")
+    k = sub.add_parser("pack", help="pack the disks of a scene and write the packing file")
+    k.add_argument("scene", help="scene YAML file")
+    k.add_argument("-o", "--output", required=True, help="packing netCDF to write")
+    k.add_argument("--set", dest="overrides", action="append", default=[],
+                   metavar="SECTION.KEY=VALUE", help="override one scene key (repeatable)")
+    e = sub.add_parser("export", help="write a result as VTK files for ParaView")
+    e.add_argument("result", help="netCDF result of lem run")
+    e.add_argument("--vtu", required=True, metavar="DIR", help="directory of the .vtu files")
     return p
 
 
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
+    if args.command == "export":
+        return _export(args)
     try:
         scene = load_scene(None if args.scene == "-" else args.scene, args.overrides)
+        if args.command == "pack":
+            return _pack(scene, args.output)
+        packing = None
+        if args.packing:
+            from .geometry.packing import load_packing, packing_spec
+
+            packing = load_packing(args.packing, packing_spec(scene))
+        from . import run_scene, write_atomic  # heavy imports only after validation
+
+        show = args.progress == "on" or (args.progress == "auto" and sys.stderr.isatty())
+        progress = _progress_bar if show else None
+        ds = run_scene(scene, progress=progress, packing=packing)
     except SceneError as exc:
         print(f"lem: error: {exc}", file=sys.stderr)
         return 2
-    from . import run_scene, write_atomic  # heavy imports only after validation
-
-    show = args.progress == "on" or (args.progress == "auto" and sys.stderr.isatty())
-    progress = _progress_bar if show else None
-    ds = run_scene(scene, progress=progress)
     try:
         write_atomic(ds, args.output)
     except OSError as exc:
@@ -75,6 +94,31 @@ def main(argv=None) -> int:
                    f"sigma_Y = {float(ds.failure_stress):.6g}")
     print(f"lem: {args.output}: {summary} ({ds.attrs['status']}, "
           f"{ds.attrs['wall_time_s']:.2f} s)")
+    return 0
+
+
+def _pack(scene, output: str) -> int:
+    from .geometry.packing import pack, packing_spec, save_packing
+
+    if scene.packing.particles == 0:
+        raise SceneError("scene key 'packing.particles': 0 (no particles); allowed: an integer "
+                         ">= 1 to pack")
+    packing = pack(packing_spec(scene))
+    save_packing(packing, output)
+    print(f"lem: {output}: {packing.n_particles} disks, fraction {packing.fraction:.4f} "
+          f"({packing.status}, {packing.wall_time:.2f} s)")
+    return 0
+
+
+def _export(args) -> int:
+    from .export import export_vtu
+
+    try:
+        files = export_vtu(args.result, args.vtu)
+    except (OSError, ValueError) as exc:
+        print(f"lem: error: {exc}", file=sys.stderr)
+        return 2
+    print(f"lem: wrote {len(files)} VTK files to {args.vtu}")
     return 0
 
 

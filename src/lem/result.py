@@ -17,17 +17,20 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
 from ._version import __version__
+from .atomic import write_atomic  # noqa: F401 (re-exported: lem.write_atomic)
 from .drive.driver import Run
 from .post.bursts import burst_sizes
+from .geometry.phases import MATRIX, NODE_PHASES, PARTICLE
+from .post.contacts import contact_forces
 from .post.measure import measure
+from .post.stress import mean_stress, node_stress
+from .scene import PHASES
 
 FORCE_PER_LENGTH = "force / length (2D stress, unit thickness)"
 
@@ -162,8 +165,13 @@ def to_dataset(run: Run) -> xr.Dataset:
         "burst_size": _var(("burst",), burst_sizes(np.asarray(b.stress, dtype=float)), "1",
                            "elements broken in each burst at one imposed load (post/bursts.py)"),
     })
+    if model.length_dofs >= 2:
+        data.update(stress_variables(model, run.u_final))
+    data.update(phase_variables(net))
     ds = xr.Dataset(data, coords={"step": np.arange(nsteps)})
     ds["step"].attrs = {"units": "1", "long_name": "load row (0 = unloaded)"}
+    if net.particles is not None and "phase_stress_xx" in ds:
+        ds = ds.assign_coords(solid_phase=["particle", "matrix"])
     ds.attrs = {
         "title": "lem: lattice element method run",
         "lem_version": __version__,
@@ -188,6 +196,72 @@ def to_dataset(run: Run) -> xr.Dataset:
     return ds
 
 
+STRESS = (("xx", 0, 0), ("yy", 1, 1))
+
+
+def stress_variables(model, u: np.ndarray) -> dict:
+    """Node stresses (post/stress.py) and, on a granular network, the phase means and the
+    contact forces (post/contacts.py), all at the last step."""
+    net = model.network
+    sigma = node_stress(model, u)
+    out = {f"stress_{c}": _var(("node",), sigma[:, a, b], FORCE_PER_LENGTH,
+                               f"node stress sigma_{c} (virial of its elements over its cell "
+                               "area, tension positive; last step)") for c, a, b in STRESS}
+    out["stress_xy"] = _var(("node",), 0.5 * (sigma[:, 0, 1] + sigma[:, 1, 0]), FORCE_PER_LENGTH,
+                            "node shear stress sigma_xy (symmetric part; last step)")
+    out["cell_area"] = _var(("node",), net.cell_area, "length^2", "area the node stands for")
+    if net.particles is None:
+        return out
+    phase = net.node_labels["phase"]
+    means = np.array([mean_stress(sigma, net.cell_area, np.flatnonzero(phase == code))
+                      for code in (PARTICLE, MATRIX)])
+    for c, a, b in STRESS + (("xy", 0, 1),):
+        sym = 0.5 * (means[:, a, b] + means[:, b, a])
+        out[f"phase_stress_{c}"] = _var(("solid_phase",), sym, FORCE_PER_LENGTH,
+                                        f"area-weighted mean sigma_{c} of the phase's nodes")
+    con = contact_forces(net, model.end_forces(u), sigma, model.active)
+    out.update({
+        "particle_i": _var(("contact",), con.particle_i, "1", "first particle (p < q)"),
+        "particle_j": _var(("contact",), con.particle_j, "1", "second particle"),
+        "normal_force": _var(("contact",), con.normal_force, "force", "normal contact force: "
+                             "sum over the contact section, tension positive (eq. 25)"),
+        "tangential_force": _var(("contact",), con.tangential_force, "force",
+                                 "tangential contact force along t = n turned +90 deg"),
+        "normal_x": _var(("contact",), con.normal[:, 0], "1", "contact normal n (branch "
+                         "vector, centre of particle_i to centre of particle_j), x"),
+        "normal_y": _var(("contact",), con.normal[:, 1], "1", "contact normal n, y"),
+        "contact_length": _var(("contact",), con.contact_length, "length",
+                               "length L of the contact section (line-crossing count)"),
+        "stress_normal_force": _var(("contact",), con.stress_normal_force, "force",
+                                    "L n.sigma.n: eq. 25 integrated over the section"),
+        "stress_tangential_force": _var(("contact",), con.stress_tangential_force, "force",
+                                        "-L t.sigma.n: eq. 25 integrated over the section"),
+        "contact_elements": _var(("contact",), con.n_elements, "1",
+                                 "elements in the contact's section"),
+    })
+    return out
+
+
+def phase_variables(net) -> dict:
+    """Node and element phases, particle ids and the particles of a granular network."""
+    if net.particles is None:
+        return {}
+    return {
+        "phase": _var(("node",), net.node_labels["phase"], "1", "phase of the node",
+                      flag_values=np.arange(len(NODE_PHASES), dtype=np.int8),
+                      flag_meanings=" ".join(NODE_PHASES)),
+        "particle": _var(("node",), net.node_labels["particle"].astype(np.int64), "1",
+                         "particle the node lies in (-1: matrix or pore)"),
+        "element_phase": _var(("element",), net.labels["phase"], "1", "phase of the element",
+                              flag_values=np.arange(len(PHASES), dtype=np.int8),
+                              flag_meanings=" ".join(PHASES)),
+        "particle_x": _var(("particle",), net.particles["x"], "length", "particle centre x"),
+        "particle_y": _var(("particle",), net.particles["y"], "length", "particle centre y"),
+        "particle_radius": _var(("particle",), net.particles["radius"], "length",
+                                "particle radius"),
+    }
+
+
 def q_threshold(family: str) -> str:
     return "current" if family == "fuse" else "force"
 
@@ -199,17 +273,3 @@ def load_runs(keys, paths) -> dict:
         with xr.open_dataset(path) as ds:
             runs[key] = ds.load()
     return runs
-
-
-def write_atomic(ds: xr.Dataset, path: str | Path) -> None:
-    """Write to a temporary file beside ``path`` and rename: a killed run leaves no partial file."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        ds.to_netcdf(tmp, engine="netcdf4")
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise

@@ -33,6 +33,7 @@ class Key:
     allow_inf: bool = False
     unit: str = "1"  # netCDF units of the key's value (a sweep dim); "1": a number or a name
     families: tuple[str, ...] = ()  # element types the key belongs to (empty: all)
+    per_phase: bool = False  # an element key each phase may set (phases.<phase>.<key>)
 
 
 SPEC: dict[str, dict[str, Key]] = {
@@ -54,13 +55,13 @@ SPEC: dict[str, dict[str, Key]] = {
                     "beam (sec. 3.2, 3 dofs: u_x, u_y, rotation) or fuse (sec. 3, 1 dof: the "
                     "potential)", choices=("spring", "beam", "fuse")),
         "stiffness": Key("float", 1.0, "spring stiffness k (force/length), eq. 4", low=0,
-                         low_open=True, unit="force / length", families=("spring",)),
+                         low_open=True, unit="force / length", families=("spring",), per_phase=True),
         "stiffness_scaling": Key("choice", "uniform", "uniform: every element has stiffness k; "
                                  "inverse_length: k a / l0, an element of fixed section and "
                                  "modulus (k = EA/l) on a disordered mesh",
                                  choices=("uniform", "inverse_length"), families=("spring",)),
         "modulus": Key("float", 1.0, "beam Young modulus E_b (force/length^2), eq. 7-9", low=0,
-                       low_open=True, unit="force / length^2", families=("beam",)),
+                       low_open=True, unit="force / length^2", families=("beam",), per_phase=True),
         "ratio": Key("float", 0.3, "beam section ratio C_r = b / l (square section b = C_r l, "
                      "A = b^2, I = b^4 / 12), eq. 20", low=0, high=1, low_open=True,
                      families=("beam",)),
@@ -77,19 +78,45 @@ SPEC: dict[str, dict[str, Key]] = {
                               "outer-fibre stress of a beam in bending)", low=0,
                               families=("beam",)),
         "conductance": Key("float", 1.0, "fuse conductance g (current / potential)", low=0,
-                           low_open=True, unit="current / potential", families=("fuse",)),
+                           low_open=True, unit="current / potential", families=("fuse",), per_phase=True),
         "threshold": Key("float", 0.01, "rupture threshold: force f_c (spring, eq. 4), axial "
                          "force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable",
-                         low=0, low_open=True, allow_inf=True, unit="force"),
+                         low=0, low_open=True, allow_inf=True, unit="force", per_phase=True),
         "threshold_spread": Key("float", 0.0, "threshold disorder: each threshold uniform in "
                                 "[f_c (1 - w), f_c (1 + w)], w this value (0: none)", low=0,
-                                high=1, high_open=True),
+                                high=1, high_open=True, per_phase=True),
         "weibull_modulus": Key("float", float("inf"), "threshold disorder: each threshold "
                                "Weibull of shape m = this value and scale f_c (.inf: none); not "
-                               "with threshold_spread", low=0, low_open=True, allow_inf=True),
+                               "with threshold_spread", low=0, low_open=True, allow_inf=True, per_phase=True),
         "stiffness_spread": Key("float", 0.0, "stiffness disorder: each element's k, E_b or g "
                                 "times a factor uniform in [1 - w, 1 + w] (0: none)", low=0,
-                                high=1, high_open=True),
+                                high=1, high_open=True, per_phase=True),
+    },
+    "packing": {
+        "particles": Key("int", 0, "number of disks packed in the lattice's box (sec. 5.3, 6); "
+                         "0: no particles, the homogeneous lattice", low=0),
+        "size_ratio": Key("float", 1.5, "large over small disk diameter (bidisperse), or "
+                          "largest over smallest (uniform)", low=1),
+        "small_fraction": Key("float", 0.5, "number fraction of small disks (bidisperse)",
+                              low=0, high=1),
+        "distribution": Key("choice", "bidisperse", "disk sizes: bidisperse (two diameters) or "
+                            "uniform (diameters uniform between the two)",
+                            choices=("bidisperse", "uniform")),
+        "fraction": Key("float", 0.0, "area fraction to pack to; 0: grow the disks until the "
+                        "packing jams (about 0.82-0.84)", low=0, high=1, high_open=True),
+        "seed": Key("int", 1, "seed of the packing (radii, packer), independent of "
+                    "lattice.seed", low=0),
+    },
+    "matrix": {
+        "fraction": Key("float", 0.2, "fraction of the pore space filled with binding matrix, "
+                        "bridges at the contacts first (docs/granular.md); the rest are pores, "
+                        "where no element exists", low=0, high=1),
+    },
+    "phases": {
+        name: Key("phase", None, f"element keys of the {name.replace('_', '-')} "
+                  f"{'phase' if name in ('particle', 'matrix') else 'interface'} (null or a "
+                  "mapping of per-phase element keys; unset keys: the element section's)")
+        for name in ("particle", "matrix", "particle_matrix", "particle_particle")
     },
     "loading": {
         "mode": Key("choice", "tension", "uniaxial tension or compression, sec. 4.3",
@@ -169,6 +196,38 @@ class ElementScene:
 
 
 @dataclass(frozen=True)
+class PackingScene:
+    particles: int
+    size_ratio: float
+    small_fraction: float
+    distribution: str
+    fraction: float
+    seed: int
+
+
+@dataclass(frozen=True)
+class MatrixScene:
+    fraction: float
+
+
+@dataclass(frozen=True)
+class PhasesScene:
+    """Per phase, the element keys it sets (a tuple of (key, value) pairs; empty: none)."""
+
+    particle: tuple
+    matrix: tuple
+    particle_matrix: tuple
+    particle_particle: tuple
+
+    def given(self) -> dict:
+        """phase -> {key: value} of the keys set."""
+        return {name: dict(getattr(self, name)) for name in PHASES}
+
+
+PHASES = ("particle", "matrix", "particle_matrix", "particle_particle")
+
+
+@dataclass(frozen=True)
 class LoadingScene:
     mode: str
     axis: str
@@ -199,6 +258,9 @@ class SolverScene:
 class Scene:
     lattice: LatticeScene
     element: ElementScene
+    packing: PackingScene
+    matrix: MatrixScene
+    phases: PhasesScene
     loading: LoadingScene
     failure: FailureScene
     solver: SolverScene
@@ -211,10 +273,12 @@ class Scene:
         d["lattice"]["notch"] = [list(s) for s in notch] if notch else None
         keep = set(element_keys(self.element.type)) | {"type"}
         d["element"] = {k: v for k, v in d["element"].items() if k in keep}
+        d["phases"] = {k: dict(v) or None for k, v in self.phases.given().items()}
         return d
 
 
-_SECTIONS = {"lattice": LatticeScene, "element": ElementScene, "loading": LoadingScene,
+_SECTIONS = {"lattice": LatticeScene, "element": ElementScene, "packing": PackingScene,
+             "matrix": MatrixScene, "phases": PhasesScene, "loading": LoadingScene,
              "failure": FailureScene, "solver": SolverScene}
 
 
@@ -223,6 +287,8 @@ def _describe(key: Key) -> str:
         return "one of " + ", ".join(repr(c) for c in key.choices)
     if key.kind == "notch":
         return "null, [x0, y0, x1, y1] or a list of such, each in [0, 1]"
+    if key.kind == "phase":
+        return "null or a mapping of " + ", ".join(phase_keys())
     parts = ["an integer" if key.kind == "int" else "a number"]
     if key.low is not None:
         parts.append(f"{'>' if key.low_open else '>='} {key.low:g}")
@@ -241,6 +307,17 @@ def _check(name: str, key: Key, value: Any) -> Any:
         return value
     if key.kind == "notch":
         return _check_notch(name, value, allowed)
+    if key.kind == "phase":
+        if value is None:
+            return ()
+        if not isinstance(value, dict):
+            raise SceneError(f"scene key '{name}': got {value!r}; allowed: {allowed}")
+        unknown = sorted(set(value) - set(phase_keys()))
+        if unknown:
+            raise SceneError(f"unknown scene key '{name}.{unknown[0]}'; allowed: "
+                             f"{', '.join(phase_keys())}")
+        return tuple((k, _check(f"{name}.{k}", SPEC["element"][k], value[k]))
+                     for k in sorted(value))
     if key.kind == "float" and isinstance(value, str):
         try:  # PyYAML reads 1e-4 (no dot) as a string: accept what is plainly a number
             value = float(value)
@@ -311,11 +388,37 @@ def scene_from_dict(data: dict | None) -> Scene:
             raise SceneError(f"scene key 'element.{name}' belongs to element.type "
                              f"{' or '.join(fam)}, not {element.type!r}; the keys of "
                              f"{element.type!r}: {', '.join(element_keys(element.type))}")
-    if element.threshold_spread > 0 and math.isfinite(element.weibull_modulus):
-        raise SceneError("scene keys 'element.threshold_spread' and 'element.weibull_modulus' "
+    _check_laws("element", dict(threshold_spread=element.threshold_spread,
+                                weibull_modulus=element.weibull_modulus))
+    phases = sections["phases"].given()
+    for phase, keys in phases.items():
+        for name in keys:
+            fam = SPEC["element"][name].families
+            if fam and element.type not in fam:
+                raise SceneError(f"scene key 'phases.{phase}.{name}' belongs to element.type "
+                                 f"{' or '.join(fam)}, not {element.type!r}; allowed: "
+                                 f"{', '.join(phase_keys(element.type))}")
+        _check_laws(f"phases.{phase}", {**dict(threshold_spread=element.threshold_spread,
+                                               weibull_modulus=element.weibull_modulus), **keys})
+    if sections["packing"].particles == 0 and any(phases.values()):
+        given = next(p for p, k in phases.items() if k)
+        raise SceneError(f"scene key 'phases.{given}' needs particles: set packing.particles "
+                         "> 0 (without a packing every element is one phase, the element "
+                         "section)")
+    return Scene(**sections)
+
+
+def _check_laws(where: str, keys: dict) -> None:
+    if keys["threshold_spread"] > 0 and math.isfinite(keys["weibull_modulus"]):
+        raise SceneError(f"scene keys '{where}.threshold_spread' and '{where}.weibull_modulus' "
                          "are two threshold laws: set one (uniform spread > 0, or a finite "
                          "Weibull modulus), not both")
-    return Scene(**sections)
+
+
+def phase_keys(family: str | None = None) -> list[str]:
+    """The element keys a phase may set (all families, or one family's)."""
+    return [n for n, k in SPEC["element"].items() if k.per_phase and
+            (family is None or not k.families or family in k.families)]
 
 
 def element_keys(family: str) -> list[str]:
@@ -378,6 +481,12 @@ def json_schema() -> dict:
         for name, key in keys.items():
             if key.kind == "choice":
                 prop = {"type": "string", "enum": list(key.choices)}
+            elif key.kind == "phase":
+                element = sections["element"]["properties"]
+                prop = {"anyOf": [{"type": "null"}, {
+                    "type": "object", "additionalProperties": False,
+                    "properties": {k: {kk: vv for kk, vv in element[k].items()
+                                       if kk != "default"} for k in phase_keys()}}]}
             elif key.kind == "notch":
                 seg = {"type": "array", "items": {"type": "number", "minimum": 0, "maximum": 1},
                        "minItems": 4, "maxItems": 4}

@@ -6,7 +6,7 @@ import numpy as np
 
 # The independent random streams of a sample, by index of SeedSequence(seed).spawn: geometric
 # disorder, removal, element thresholds. Adding a stream never changes the earlier ones.
-STREAMS = ("disorder", "removal", "threshold", "stiffness")
+STREAMS = ("disorder", "removal", "threshold", "stiffness", "packing")
 
 
 def stream(seed: int, name: str) -> np.random.Generator:

@@ -163,6 +163,239 @@ properties:
             default: 0.0
         additionalProperties: false
         default: {}
+      packing:
+        type: object
+        properties:
+          particles:
+            type: integer
+            minimum: 0
+            description: 'number of disks packed in the lattice''s box (sec. 5.3,
+              6); 0: no particles, the homogeneous lattice'
+            default: 0
+          size_ratio:
+            type: number
+            minimum: 1
+            description: large over small disk diameter (bidisperse), or largest over
+              smallest (uniform)
+            default: 1.5
+          small_fraction:
+            type: number
+            minimum: 0
+            maximum: 1
+            description: number fraction of small disks (bidisperse)
+            default: 0.5
+          distribution:
+            type: string
+            enum:
+            - bidisperse
+            - uniform
+            description: 'disk sizes: bidisperse (two diameters) or uniform (diameters
+              uniform between the two)'
+            default: bidisperse
+          fraction:
+            type: number
+            minimum: 0
+            exclusiveMaximum: 1
+            description: 'area fraction to pack to; 0: grow the disks until the packing
+              jams (about 0.82-0.84)'
+            default: 0.0
+          seed:
+            type: integer
+            minimum: 0
+            description: seed of the packing (radii, packer), independent of lattice.seed
+            default: 1
+        additionalProperties: false
+        default: {}
+      matrix:
+        type: object
+        properties:
+          fraction:
+            type: number
+            minimum: 0
+            maximum: 1
+            description: fraction of the pore space filled with binding matrix, bridges
+              at the contacts first (docs/granular.md); the rest are pores, where
+              no element exists
+            default: 0.2
+        additionalProperties: false
+        default: {}
+      phases:
+        type: object
+        properties:
+          particle:
+            anyOf:
+            - type: 'null'
+            - type: object
+              additionalProperties: false
+              properties:
+                stiffness:
+                  type: number
+                  exclusiveMinimum: 0
+                  description: spring stiffness k (force/length), eq. 4
+                modulus:
+                  type: number
+                  exclusiveMinimum: 0
+                  description: beam Young modulus E_b (force/length^2), eq. 7-9
+                conductance:
+                  type: number
+                  exclusiveMinimum: 0
+                  description: fuse conductance g (current / potential)
+                threshold:
+                  type: number
+                  exclusiveMinimum: 0
+                  description: 'rupture threshold: force f_c (spring, eq. 4), axial
+                    force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'
+                threshold_spread:
+                  type: number
+                  minimum: 0
+                  exclusiveMaximum: 1
+                  description: 'threshold disorder: each threshold uniform in [f_c
+                    (1 - w), f_c (1 + w)], w this value (0: none)'
+                weibull_modulus:
+                  type: number
+                  exclusiveMinimum: 0
+                  description: 'threshold disorder: each threshold Weibull of shape
+                    m = this value and scale f_c (.inf: none); not with threshold_spread'
+                stiffness_spread:
+                  type: number
+                  minimum: 0
+                  exclusiveMaximum: 1
+                  description: 'stiffness disorder: each element''s k, E_b or g times
+                    a factor uniform in [1 - w, 1 + w] (0: none)'
+            description: 'element keys of the particle phase (null or a mapping of
+              per-phase element keys; unset keys: the element section''s)'
+            default: null
+          matrix:
+            anyOf:
+            - type: 'null'
+            - type: object
+              additionalProperties: false
+              properties:
+                stiffness:
+                  type: number
+                  exclusiveMinimum: 0
+                  description: spring stiffness k (force/length), eq. 4
+                modulus:
+                  type: number
+                  exclusiveMinimum: 0
+                  description: beam Young modulus E_b (force/length^2), eq. 7-9
+                conductance:
+                  type: number
+                  exclusiveMinimum: 0
+                  description: fuse conductance g (current / potential)
+                threshold:
+                  type: number
+                  exclusiveMinimum: 0
+                  description: 'rupture threshold: force f_c (spring, eq. 4), axial
+                    force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'
+                threshold_spread:
+                  type: number
+                  minimum: 0
+                  exclusiveMaximum: 1
+                  description: 'threshold disorder: each threshold uniform in [f_c
+                    (1 - w), f_c (1 + w)], w this value (0: none)'
+                weibull_modulus:
+                  type: number
+                  exclusiveMinimum: 0
+                  description: 'threshold disorder: each threshold Weibull of shape
+                    m = this value and scale f_c (.inf: none); not with threshold_spread'
+                stiffness_spread:
+                  type: number
+                  minimum: 0
+                  exclusiveMaximum: 1
+                  description: 'stiffness disorder: each element''s k, E_b or g times
+                    a factor uniform in [1 - w, 1 + w] (0: none)'
+            description: 'element keys of the matrix phase (null or a mapping of per-phase
+              element keys; unset keys: the element section''s)'
+            default: null
+          particle_matrix:
+            anyOf:
+            - type: 'null'
+            - type: object
+              additionalProperties: false
+              properties:
+                stiffness:
+                  type: number
+                  exclusiveMinimum: 0
+                  description: spring stiffness k (force/length), eq. 4
+                modulus:
+                  type: number
+                  exclusiveMinimum: 0
+                  description: beam Young modulus E_b (force/length^2), eq. 7-9
+                conductance:
+                  type: number
+                  exclusiveMinimum: 0
+                  description: fuse conductance g (current / potential)
+                threshold:
+                  type: number
+                  exclusiveMinimum: 0
+                  description: 'rupture threshold: force f_c (spring, eq. 4), axial
+                    force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'
+                threshold_spread:
+                  type: number
+                  minimum: 0
+                  exclusiveMaximum: 1
+                  description: 'threshold disorder: each threshold uniform in [f_c
+                    (1 - w), f_c (1 + w)], w this value (0: none)'
+                weibull_modulus:
+                  type: number
+                  exclusiveMinimum: 0
+                  description: 'threshold disorder: each threshold Weibull of shape
+                    m = this value and scale f_c (.inf: none); not with threshold_spread'
+                stiffness_spread:
+                  type: number
+                  minimum: 0
+                  exclusiveMaximum: 1
+                  description: 'stiffness disorder: each element''s k, E_b or g times
+                    a factor uniform in [1 - w, 1 + w] (0: none)'
+            description: 'element keys of the particle-matrix interface (null or a
+              mapping of per-phase element keys; unset keys: the element section''s)'
+            default: null
+          particle_particle:
+            anyOf:
+            - type: 'null'
+            - type: object
+              additionalProperties: false
+              properties:
+                stiffness:
+                  type: number
+                  exclusiveMinimum: 0
+                  description: spring stiffness k (force/length), eq. 4
+                modulus:
+                  type: number
+                  exclusiveMinimum: 0
+                  description: beam Young modulus E_b (force/length^2), eq. 7-9
+                conductance:
+                  type: number
+                  exclusiveMinimum: 0
+                  description: fuse conductance g (current / potential)
+                threshold:
+                  type: number
+                  exclusiveMinimum: 0
+                  description: 'rupture threshold: force f_c (spring, eq. 4), axial
+                    force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'
+                threshold_spread:
+                  type: number
+                  minimum: 0
+                  exclusiveMaximum: 1
+                  description: 'threshold disorder: each threshold uniform in [f_c
+                    (1 - w), f_c (1 + w)], w this value (0: none)'
+                weibull_modulus:
+                  type: number
+                  exclusiveMinimum: 0
+                  description: 'threshold disorder: each threshold Weibull of shape
+                    m = this value and scale f_c (.inf: none); not with threshold_spread'
+                stiffness_spread:
+                  type: number
+                  minimum: 0
+                  exclusiveMaximum: 1
+                  description: 'stiffness disorder: each element''s k, E_b or g times
+                    a factor uniform in [1 - w, 1 + w] (0: none)'
+            description: 'element keys of the particle-particle interface (null or
+              a mapping of per-phase element keys; unset keys: the element section''s)'
+            default: null
+        additionalProperties: false
+        default: {}
       loading:
         type: object
         properties:
@@ -507,6 +740,80 @@ properties:
               uniqueItems: true
               description: 'values of element.stiffness_spread: the dataset''s dim
                 ''stiffness_spread'''
+            packing.particles:
+              type: array
+              items:
+                type: integer
+                minimum: 0
+                description: 'number of disks packed in the lattice''s box (sec. 5.3,
+                  6); 0: no particles, the homogeneous lattice'
+              minItems: 1
+              uniqueItems: true
+              description: 'values of packing.particles: the dataset''s dim ''particles'''
+            packing.size_ratio:
+              type: array
+              items:
+                type: number
+                minimum: 1
+                description: large over small disk diameter (bidisperse), or largest
+                  over smallest (uniform)
+              minItems: 1
+              uniqueItems: true
+              description: 'values of packing.size_ratio: the dataset''s dim ''size_ratio'''
+            packing.small_fraction:
+              type: array
+              items:
+                type: number
+                minimum: 0
+                maximum: 1
+                description: number fraction of small disks (bidisperse)
+              minItems: 1
+              uniqueItems: true
+              description: 'values of packing.small_fraction: the dataset''s dim ''small_fraction'''
+            packing.distribution:
+              type: array
+              items:
+                type: string
+                enum:
+                - bidisperse
+                - uniform
+                description: 'disk sizes: bidisperse (two diameters) or uniform (diameters
+                  uniform between the two)'
+              minItems: 1
+              uniqueItems: true
+              description: 'values of packing.distribution: the dataset''s dim ''distribution'''
+            packing.fraction:
+              type: array
+              items:
+                type: number
+                minimum: 0
+                exclusiveMaximum: 1
+                description: 'area fraction to pack to; 0: grow the disks until the
+                  packing jams (about 0.82-0.84)'
+              minItems: 1
+              uniqueItems: true
+              description: 'values of packing.fraction: the dataset''s dim ''fraction'''
+            packing.seed:
+              type: array
+              items:
+                type: integer
+                minimum: 0
+                description: seed of the packing (radii, packer), independent of lattice.seed
+              minItems: 1
+              uniqueItems: true
+              description: 'values of packing.seed: the dataset''s dim ''seed'''
+            matrix.fraction:
+              type: array
+              items:
+                type: number
+                minimum: 0
+                maximum: 1
+                description: fraction of the pore space filled with binding matrix,
+                  bridges at the contacts first (docs/granular.md); the rest are pores,
+                  where no element exists
+              minItems: 1
+              uniqueItems: true
+              description: 'values of matrix.fraction: the dataset''s dim ''fraction'''
             loading.mode:
               type: array
               items:
@@ -840,6 +1147,242 @@ properties:
           additionalProperties: false
           default: {}
           description: overrides of the scene's element keys
+        packing:
+          type: object
+          properties:
+            particles:
+              type: integer
+              minimum: 0
+              description: 'number of disks packed in the lattice''s box (sec. 5.3,
+                6); 0: no particles, the homogeneous lattice'
+              default: 0
+            size_ratio:
+              type: number
+              minimum: 1
+              description: large over small disk diameter (bidisperse), or largest
+                over smallest (uniform)
+              default: 1.5
+            small_fraction:
+              type: number
+              minimum: 0
+              maximum: 1
+              description: number fraction of small disks (bidisperse)
+              default: 0.5
+            distribution:
+              type: string
+              enum:
+              - bidisperse
+              - uniform
+              description: 'disk sizes: bidisperse (two diameters) or uniform (diameters
+                uniform between the two)'
+              default: bidisperse
+            fraction:
+              type: number
+              minimum: 0
+              exclusiveMaximum: 1
+              description: 'area fraction to pack to; 0: grow the disks until the
+                packing jams (about 0.82-0.84)'
+              default: 0.0
+            seed:
+              type: integer
+              minimum: 0
+              description: seed of the packing (radii, packer), independent of lattice.seed
+              default: 1
+          additionalProperties: false
+          default: {}
+          description: overrides of the scene's packing keys
+        matrix:
+          type: object
+          properties:
+            fraction:
+              type: number
+              minimum: 0
+              maximum: 1
+              description: fraction of the pore space filled with binding matrix,
+                bridges at the contacts first (docs/granular.md); the rest are pores,
+                where no element exists
+              default: 0.2
+          additionalProperties: false
+          default: {}
+          description: overrides of the scene's matrix keys
+        phases:
+          type: object
+          properties:
+            particle:
+              anyOf:
+              - type: 'null'
+              - type: object
+                additionalProperties: false
+                properties:
+                  stiffness:
+                    type: number
+                    exclusiveMinimum: 0
+                    description: spring stiffness k (force/length), eq. 4
+                  modulus:
+                    type: number
+                    exclusiveMinimum: 0
+                    description: beam Young modulus E_b (force/length^2), eq. 7-9
+                  conductance:
+                    type: number
+                    exclusiveMinimum: 0
+                    description: fuse conductance g (current / potential)
+                  threshold:
+                    type: number
+                    exclusiveMinimum: 0
+                    description: 'rupture threshold: force f_c (spring, eq. 4), axial
+                      force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'
+                  threshold_spread:
+                    type: number
+                    minimum: 0
+                    exclusiveMaximum: 1
+                    description: 'threshold disorder: each threshold uniform in [f_c
+                      (1 - w), f_c (1 + w)], w this value (0: none)'
+                  weibull_modulus:
+                    type: number
+                    exclusiveMinimum: 0
+                    description: 'threshold disorder: each threshold Weibull of shape
+                      m = this value and scale f_c (.inf: none); not with threshold_spread'
+                  stiffness_spread:
+                    type: number
+                    minimum: 0
+                    exclusiveMaximum: 1
+                    description: 'stiffness disorder: each element''s k, E_b or g
+                      times a factor uniform in [1 - w, 1 + w] (0: none)'
+              description: 'element keys of the particle phase (null or a mapping
+                of per-phase element keys; unset keys: the element section''s)'
+              default: null
+            matrix:
+              anyOf:
+              - type: 'null'
+              - type: object
+                additionalProperties: false
+                properties:
+                  stiffness:
+                    type: number
+                    exclusiveMinimum: 0
+                    description: spring stiffness k (force/length), eq. 4
+                  modulus:
+                    type: number
+                    exclusiveMinimum: 0
+                    description: beam Young modulus E_b (force/length^2), eq. 7-9
+                  conductance:
+                    type: number
+                    exclusiveMinimum: 0
+                    description: fuse conductance g (current / potential)
+                  threshold:
+                    type: number
+                    exclusiveMinimum: 0
+                    description: 'rupture threshold: force f_c (spring, eq. 4), axial
+                      force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'
+                  threshold_spread:
+                    type: number
+                    minimum: 0
+                    exclusiveMaximum: 1
+                    description: 'threshold disorder: each threshold uniform in [f_c
+                      (1 - w), f_c (1 + w)], w this value (0: none)'
+                  weibull_modulus:
+                    type: number
+                    exclusiveMinimum: 0
+                    description: 'threshold disorder: each threshold Weibull of shape
+                      m = this value and scale f_c (.inf: none); not with threshold_spread'
+                  stiffness_spread:
+                    type: number
+                    minimum: 0
+                    exclusiveMaximum: 1
+                    description: 'stiffness disorder: each element''s k, E_b or g
+                      times a factor uniform in [1 - w, 1 + w] (0: none)'
+              description: 'element keys of the matrix phase (null or a mapping of
+                per-phase element keys; unset keys: the element section''s)'
+              default: null
+            particle_matrix:
+              anyOf:
+              - type: 'null'
+              - type: object
+                additionalProperties: false
+                properties:
+                  stiffness:
+                    type: number
+                    exclusiveMinimum: 0
+                    description: spring stiffness k (force/length), eq. 4
+                  modulus:
+                    type: number
+                    exclusiveMinimum: 0
+                    description: beam Young modulus E_b (force/length^2), eq. 7-9
+                  conductance:
+                    type: number
+                    exclusiveMinimum: 0
+                    description: fuse conductance g (current / potential)
+                  threshold:
+                    type: number
+                    exclusiveMinimum: 0
+                    description: 'rupture threshold: force f_c (spring, eq. 4), axial
+                      force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'
+                  threshold_spread:
+                    type: number
+                    minimum: 0
+                    exclusiveMaximum: 1
+                    description: 'threshold disorder: each threshold uniform in [f_c
+                      (1 - w), f_c (1 + w)], w this value (0: none)'
+                  weibull_modulus:
+                    type: number
+                    exclusiveMinimum: 0
+                    description: 'threshold disorder: each threshold Weibull of shape
+                      m = this value and scale f_c (.inf: none); not with threshold_spread'
+                  stiffness_spread:
+                    type: number
+                    minimum: 0
+                    exclusiveMaximum: 1
+                    description: 'stiffness disorder: each element''s k, E_b or g
+                      times a factor uniform in [1 - w, 1 + w] (0: none)'
+              description: 'element keys of the particle-matrix interface (null or
+                a mapping of per-phase element keys; unset keys: the element section''s)'
+              default: null
+            particle_particle:
+              anyOf:
+              - type: 'null'
+              - type: object
+                additionalProperties: false
+                properties:
+                  stiffness:
+                    type: number
+                    exclusiveMinimum: 0
+                    description: spring stiffness k (force/length), eq. 4
+                  modulus:
+                    type: number
+                    exclusiveMinimum: 0
+                    description: beam Young modulus E_b (force/length^2), eq. 7-9
+                  conductance:
+                    type: number
+                    exclusiveMinimum: 0
+                    description: fuse conductance g (current / potential)
+                  threshold:
+                    type: number
+                    exclusiveMinimum: 0
+                    description: 'rupture threshold: force f_c (spring, eq. 4), axial
+                      force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'
+                  threshold_spread:
+                    type: number
+                    minimum: 0
+                    exclusiveMaximum: 1
+                    description: 'threshold disorder: each threshold uniform in [f_c
+                      (1 - w), f_c (1 + w)], w this value (0: none)'
+                  weibull_modulus:
+                    type: number
+                    exclusiveMinimum: 0
+                    description: 'threshold disorder: each threshold Weibull of shape
+                      m = this value and scale f_c (.inf: none); not with threshold_spread'
+                  stiffness_spread:
+                    type: number
+                    minimum: 0
+                    exclusiveMaximum: 1
+                    description: 'stiffness disorder: each element''s k, E_b or g
+                      times a factor uniform in [1 - w, 1 + w] (0: none)'
+              description: 'element keys of the particle-particle interface (null
+                or a mapping of per-phase element keys; unset keys: the element section''s)'
+              default: null
+          additionalProperties: false
+          default: {}
+          description: overrides of the scene's phases keys
         loading:
           type: object
           properties:
@@ -1167,6 +1710,249 @@ properties:
                 description: 'stiffness disorder: each element''s k, E_b or g times
                   a factor uniform in [1 - w, 1 + w] (0: none)'
                 default: 0.0
+            additionalProperties: false
+            default: {}
+          packing:
+            type: object
+            properties:
+              particles:
+                type: integer
+                minimum: 0
+                description: 'number of disks packed in the lattice''s box (sec. 5.3,
+                  6); 0: no particles, the homogeneous lattice'
+                default: 0
+              size_ratio:
+                type: number
+                minimum: 1
+                description: large over small disk diameter (bidisperse), or largest
+                  over smallest (uniform)
+                default: 1.5
+              small_fraction:
+                type: number
+                minimum: 0
+                maximum: 1
+                description: number fraction of small disks (bidisperse)
+                default: 0.5
+              distribution:
+                type: string
+                enum:
+                - bidisperse
+                - uniform
+                description: 'disk sizes: bidisperse (two diameters) or uniform (diameters
+                  uniform between the two)'
+                default: bidisperse
+              fraction:
+                type: number
+                minimum: 0
+                exclusiveMaximum: 1
+                description: 'area fraction to pack to; 0: grow the disks until the
+                  packing jams (about 0.82-0.84)'
+                default: 0.0
+              seed:
+                type: integer
+                minimum: 0
+                description: seed of the packing (radii, packer), independent of lattice.seed
+                default: 1
+            additionalProperties: false
+            default: {}
+          matrix:
+            type: object
+            properties:
+              fraction:
+                type: number
+                minimum: 0
+                maximum: 1
+                description: fraction of the pore space filled with binding matrix,
+                  bridges at the contacts first (docs/granular.md); the rest are pores,
+                  where no element exists
+                default: 0.2
+            additionalProperties: false
+            default: {}
+          phases:
+            type: object
+            properties:
+              particle:
+                anyOf:
+                - type: 'null'
+                - type: object
+                  additionalProperties: false
+                  properties:
+                    stiffness:
+                      type: number
+                      exclusiveMinimum: 0
+                      description: spring stiffness k (force/length), eq. 4
+                    modulus:
+                      type: number
+                      exclusiveMinimum: 0
+                      description: beam Young modulus E_b (force/length^2), eq. 7-9
+                    conductance:
+                      type: number
+                      exclusiveMinimum: 0
+                      description: fuse conductance g (current / potential)
+                    threshold:
+                      type: number
+                      exclusiveMinimum: 0
+                      description: 'rupture threshold: force f_c (spring, eq. 4),
+                        axial force F_c = sigma_c A (beam) or current i_c (fuse);
+                        .inf = unbreakable'
+                    threshold_spread:
+                      type: number
+                      minimum: 0
+                      exclusiveMaximum: 1
+                      description: 'threshold disorder: each threshold uniform in
+                        [f_c (1 - w), f_c (1 + w)], w this value (0: none)'
+                    weibull_modulus:
+                      type: number
+                      exclusiveMinimum: 0
+                      description: 'threshold disorder: each threshold Weibull of
+                        shape m = this value and scale f_c (.inf: none); not with
+                        threshold_spread'
+                    stiffness_spread:
+                      type: number
+                      minimum: 0
+                      exclusiveMaximum: 1
+                      description: 'stiffness disorder: each element''s k, E_b or
+                        g times a factor uniform in [1 - w, 1 + w] (0: none)'
+                description: 'element keys of the particle phase (null or a mapping
+                  of per-phase element keys; unset keys: the element section''s)'
+                default: null
+              matrix:
+                anyOf:
+                - type: 'null'
+                - type: object
+                  additionalProperties: false
+                  properties:
+                    stiffness:
+                      type: number
+                      exclusiveMinimum: 0
+                      description: spring stiffness k (force/length), eq. 4
+                    modulus:
+                      type: number
+                      exclusiveMinimum: 0
+                      description: beam Young modulus E_b (force/length^2), eq. 7-9
+                    conductance:
+                      type: number
+                      exclusiveMinimum: 0
+                      description: fuse conductance g (current / potential)
+                    threshold:
+                      type: number
+                      exclusiveMinimum: 0
+                      description: 'rupture threshold: force f_c (spring, eq. 4),
+                        axial force F_c = sigma_c A (beam) or current i_c (fuse);
+                        .inf = unbreakable'
+                    threshold_spread:
+                      type: number
+                      minimum: 0
+                      exclusiveMaximum: 1
+                      description: 'threshold disorder: each threshold uniform in
+                        [f_c (1 - w), f_c (1 + w)], w this value (0: none)'
+                    weibull_modulus:
+                      type: number
+                      exclusiveMinimum: 0
+                      description: 'threshold disorder: each threshold Weibull of
+                        shape m = this value and scale f_c (.inf: none); not with
+                        threshold_spread'
+                    stiffness_spread:
+                      type: number
+                      minimum: 0
+                      exclusiveMaximum: 1
+                      description: 'stiffness disorder: each element''s k, E_b or
+                        g times a factor uniform in [1 - w, 1 + w] (0: none)'
+                description: 'element keys of the matrix phase (null or a mapping
+                  of per-phase element keys; unset keys: the element section''s)'
+                default: null
+              particle_matrix:
+                anyOf:
+                - type: 'null'
+                - type: object
+                  additionalProperties: false
+                  properties:
+                    stiffness:
+                      type: number
+                      exclusiveMinimum: 0
+                      description: spring stiffness k (force/length), eq. 4
+                    modulus:
+                      type: number
+                      exclusiveMinimum: 0
+                      description: beam Young modulus E_b (force/length^2), eq. 7-9
+                    conductance:
+                      type: number
+                      exclusiveMinimum: 0
+                      description: fuse conductance g (current / potential)
+                    threshold:
+                      type: number
+                      exclusiveMinimum: 0
+                      description: 'rupture threshold: force f_c (spring, eq. 4),
+                        axial force F_c = sigma_c A (beam) or current i_c (fuse);
+                        .inf = unbreakable'
+                    threshold_spread:
+                      type: number
+                      minimum: 0
+                      exclusiveMaximum: 1
+                      description: 'threshold disorder: each threshold uniform in
+                        [f_c (1 - w), f_c (1 + w)], w this value (0: none)'
+                    weibull_modulus:
+                      type: number
+                      exclusiveMinimum: 0
+                      description: 'threshold disorder: each threshold Weibull of
+                        shape m = this value and scale f_c (.inf: none); not with
+                        threshold_spread'
+                    stiffness_spread:
+                      type: number
+                      minimum: 0
+                      exclusiveMaximum: 1
+                      description: 'stiffness disorder: each element''s k, E_b or
+                        g times a factor uniform in [1 - w, 1 + w] (0: none)'
+                description: 'element keys of the particle-matrix interface (null
+                  or a mapping of per-phase element keys; unset keys: the element
+                  section''s)'
+                default: null
+              particle_particle:
+                anyOf:
+                - type: 'null'
+                - type: object
+                  additionalProperties: false
+                  properties:
+                    stiffness:
+                      type: number
+                      exclusiveMinimum: 0
+                      description: spring stiffness k (force/length), eq. 4
+                    modulus:
+                      type: number
+                      exclusiveMinimum: 0
+                      description: beam Young modulus E_b (force/length^2), eq. 7-9
+                    conductance:
+                      type: number
+                      exclusiveMinimum: 0
+                      description: fuse conductance g (current / potential)
+                    threshold:
+                      type: number
+                      exclusiveMinimum: 0
+                      description: 'rupture threshold: force f_c (spring, eq. 4),
+                        axial force F_c = sigma_c A (beam) or current i_c (fuse);
+                        .inf = unbreakable'
+                    threshold_spread:
+                      type: number
+                      minimum: 0
+                      exclusiveMaximum: 1
+                      description: 'threshold disorder: each threshold uniform in
+                        [f_c (1 - w), f_c (1 + w)], w this value (0: none)'
+                    weibull_modulus:
+                      type: number
+                      exclusiveMinimum: 0
+                      description: 'threshold disorder: each threshold Weibull of
+                        shape m = this value and scale f_c (.inf: none); not with
+                        threshold_spread'
+                    stiffness_spread:
+                      type: number
+                      minimum: 0
+                      exclusiveMaximum: 1
+                      description: 'stiffness disorder: each element''s k, E_b or
+                        g times a factor uniform in [1 - w, 1 + w] (0: none)'
+                description: 'element keys of the particle-particle interface (null
+                  or a mapping of per-phase element keys; unset keys: the element
+                  section''s)'
+                default: null
             additionalProperties: false
             default: {}
           loading:

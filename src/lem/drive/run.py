@@ -10,6 +10,8 @@ import numpy as np
 
 from ..elements import build_model
 from ..geometry.lattice import build_lattice
+from ..geometry.packing import Packing, PackingError, pack, packing_spec
+from ..geometry.phases import mesh_phases
 from ..scene import Scene
 from .auto import choose_method
 from .driver import METHODS, Driver, Run
@@ -25,23 +27,36 @@ def load_sign(scene: Scene) -> float:
     return 1.0 if scene.loading.mode == "tension" else -1.0
 
 
-def build_network(scene: Scene):
+def build_network(scene: Scene, packing: Packing | None = None):
+    """The scene's network: the lattice (sec. 2, 5.2) and, with particles, its phases (sec.
+    5.3) on the scene's packing (``packing``, e.g. read from the workflow's packing file, or
+    packed here)."""
     s = scene.lattice
-    return build_lattice(s.nx, s.ny, s.spacing, s.alpha, s.beta, s.notch, s.seed)
+    network = build_lattice(s.nx, s.ny, s.spacing, s.alpha, s.beta, s.notch, s.seed)
+    if scene.packing.particles == 0:
+        return network
+    spec = packing_spec(scene)
+    if packing is None:
+        packing = pack(spec)
+    elif packing.spec != spec:
+        raise PackingError("the packing given was made for other keys: "
+                           f"{packing.spec} against the scene's {spec}")
+    return mesh_phases(network, packing, scene.matrix.fraction)
 
 
-def build_sample(scene: Scene, linear: bool):
+def build_sample(scene: Scene, linear: bool, packing: Packing | None = None):
     """The scene's model (on its generated network) and grips."""
-    network = build_network(scene)
-    model = build_model(scene.element, network, scene.lattice.seed, linear)
+    network = build_network(scene, packing)
+    model = build_model(scene.element, network, scene.lattice.seed, linear,
+                        scene.phases.given())
     return model, make_grips(model, scene.loading.axis, scene.loading.grips)
 
 
-def simulate(scene: Scene, progress=None) -> Run:
+def simulate(scene: Scene, progress=None, packing: Packing | None = None) -> Run:
     """Run the load path of a scene: steps or events, equilibria, failure rule (sec. 4.3)."""
     start = time.perf_counter()
     method, reason = choose_method(scene)
-    model, grips = build_sample(scene, METHODS[method].linear)
+    model, grips = build_sample(scene, METHODS[method].linear, packing)
     driver = Driver(scene, model, grips, method, progress)
     driver.notes.extend(model.network.notes)
     if (model.linear and scene.loading.mode == "compression" and model.family != "fuse"):

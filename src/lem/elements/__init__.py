@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..geometry.network import Network
+from ..scene import PHASES, phase_keys
 from ..streams import stream
 from .base import ElementModel
 from .beam import BeamModel, shear_parameter
@@ -30,24 +31,47 @@ def draw_per_element(network: Network, value: float, spread: float, weibull_modu
     return full[network.key]
 
 
-def build_model(element, network: Network, seed: int, linear: bool) -> ElementModel:
-    """The model of a scene's ``element`` section on ``network``; thresholds and stiffnesses
-    drawn on their own streams of ``seed`` (independent of alpha and beta)."""
-    threshold = draw_per_element(network, element.threshold, element.threshold_spread,
-                                 element.weibull_modulus, stream(seed, "threshold"))
-    spread = draw_per_element(network, 1.0, element.stiffness_spread, np.inf,
-                              stream(seed, "stiffness"))
+# the key of each family's per-element modulus-like property
+PROPERTY = {"spring": "stiffness", "beam": "modulus", "fuse": "conductance"}
+
+
+def phase_properties(element, phases: dict, network: Network, seed: int):
+    """Per element: rupture threshold and the family's property (k, E_b or g), each element
+    with the keys of its phase (sec. 5.3: ``phases.<phase>`` over the element section). The
+    draws of every phase use the same variates (one stream per quantity), so phases given one
+    set of keys reproduce the homogeneous sample exactly."""
+    n = network.n_elements
+    code = network.labels.get("phase")
+    groups = [(np.ones(n, dtype=bool), {})] if code is None else [
+        (code == c, phases.get(name) or {}) for c, name in enumerate(PHASES)]
+    name = PROPERTY[element.type]
+    threshold, value = np.empty(n), np.empty(n)
+    for mask, given in groups:
+        keys = {k: given.get(k, getattr(element, k)) for k in phase_keys(element.type)}
+        th = draw_per_element(network, keys["threshold"], keys["threshold_spread"],
+                              keys["weibull_modulus"], stream(seed, "threshold"))
+        spread = draw_per_element(network, 1.0, keys["stiffness_spread"], np.inf,
+                                  stream(seed, "stiffness"))
+        threshold[mask] = th[mask]
+        value[mask] = keys[name] * spread[mask]
+    return threshold, value
+
+
+def build_model(element, network: Network, seed: int, linear: bool,
+                phases: dict | None = None) -> ElementModel:
+    """The model of a scene's ``element`` section (and ``phases``, on a network labelled by
+    phase) on ``network``; thresholds and stiffnesses drawn on their own streams of ``seed``
+    (independent of alpha and beta)."""
+    threshold, value = phase_properties(element, phases or {}, network, seed)
     if element.type == "fuse":
-        return FuseModel(network, element.conductance * spread, threshold)
+        return FuseModel(network, value, threshold)
     if element.type == "beam":
         phi = shear_parameter(element.ratio, element.poisson, element.theory)
         bending = element.bending_factor if element.criterion == "combined" else 0.0
-        return BeamModel(network, element.modulus * spread, element.ratio, phi, threshold,
-                         linear, bending)
-    stiffness = element.stiffness * spread
+        return BeamModel(network, value, element.ratio, phi, threshold, linear, bending)
     if element.stiffness_scaling == "inverse_length":
-        stiffness = stiffness * network.spacing / network.lengths
-    return SpringModel(network, stiffness, threshold, linear)
+        value = value * network.spacing / network.lengths
+    return SpringModel(network, value, threshold, linear)
 
 
 __all__ = ["FAMILIES", "ElementModel", "SpringModel", "BeamModel", "FuseModel", "build_model",

@@ -132,6 +132,29 @@ class ElementModel:
         out[self.node_i[carry]] = out[self.node_j[carry]] = True
         return out
 
+    def chords(self, u: np.ndarray) -> np.ndarray:
+        """Element vectors ``x_j - x_i`` (M, 2) in the frame the model's forces act in: the
+        reference chord for the small-displacement model, the current one otherwise."""
+        r = self.network.vectors[:, :2].copy()
+        if not self.linear:
+            r += u[self.node_j, :2] - u[self.node_i, :2]
+        return r
+
+    def end_forces(self, u: np.ndarray) -> np.ndarray:
+        """Force (M, 2) each element exerts on its node i (node j gets the opposite): the
+        radial force along the chord plus, for beams, the shear force across it (sec. 3);
+        0 for elements left out of the solves. Mechanical families only."""
+        if self.length_dofs < 2:
+            raise ValueError(f"{self.family} elements carry no forces (no displacements)")
+        f = self.forces(u)
+        r = self.chords(u)
+        t = r / np.linalg.norm(r, axis=1)[:, None]
+        out = f[:, :1] * t
+        if f.shape[1] > 1:  # beams: shear (M_i + M_j) / l across the chord (beam.py, _local)
+            out += f[:, 1:2] * np.column_stack([t[:, 1], -t[:, 0]])
+        out[~self.active] = 0.0
+        return out
+
     axial: np.ndarray  # per element, force per unit extension (k, E_b A / l, g): set by the family
 
     def unit_force(self) -> float:

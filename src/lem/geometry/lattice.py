@@ -122,6 +122,26 @@ def mesh_quality(nx: int, ny: int, spacing: float, positions: np.ndarray,
                        int((length < SHORT_ELEMENT).sum()))
 
 
+def cell_areas(nx: int, ny: int, positions: np.ndarray) -> np.ndarray:
+    """Area each node stands for: a third of every lattice triangle it is a corner of (the
+    triangles of :func:`mesh_quality`, of the full lattice at the perturbed positions). The
+    areas sum to the triangulated area; an interior node of the regular lattice gets
+    sqrt(3)/2 a^2, a side node half of it."""
+    p, n = positions, positions.shape[0]
+    exists = slot_exists(nx, ny)
+    m = n - nx
+    area = np.zeros(n)
+    up = np.flatnonzero(exists[0, :m] & exists[1, :m] & exists[2, 1:m + 1])
+    down = np.flatnonzero(exists[2, :m] & exists[1, :m] & exists[0, nx - 1:n - 1])
+    for tri in (np.column_stack([up, up + 1, up + nx]),
+                np.column_stack([down, down + nx, down + nx - 1])):
+        u, v = p[tri[:, 1]] - p[tri[:, 0]], p[tri[:, 2]] - p[tri[:, 0]]
+        third = np.abs(u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]) / 6.0
+        for c in range(3):
+            area += np.bincount(tri[:, c], weights=third, minlength=n)
+    return area
+
+
 def perturb_positions(positions: np.ndarray, alpha: float, spacing: float,
                       rng: np.random.Generator) -> np.ndarray:
     """Geometric disorder (sec. 5.2): each node uniform in a square of side ``2 alpha a``."""
@@ -179,7 +199,8 @@ def build_lattice(nx: int, ny: int, spacing: float, alpha: float, beta: float,
     n = positions.shape[0]
     net = Network(positions=positions, node_i=node_i[keep], node_j=node_j[keep],
                   key=slots[keep], n_keys=3 * n, size=dimensions(nx, ny, spacing),
-                  spacing=spacing, sides=sides, labels={"axis": (slots[keep] // n)})
+                  spacing=spacing, sides=sides, labels={"axis": (slots[keep] // n)},
+                  cell_area=cell_areas(nx, ny, positions))
     quality = mesh_quality(nx, ny, spacing, positions, net.lengths)
     net.attrs.update(triangles=quality.triangles, inverted_triangles=quality.inverted,
                      shortest_element=quality.shortest, short_elements=quality.short)

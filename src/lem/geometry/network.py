@@ -34,6 +34,9 @@ class Network:
     labels: dict = field(default_factory=dict)  # per-element generator labels (e.g. axis)
     attrs: dict = field(default_factory=dict)  # generator facts for the result's attributes
     notes: list = field(default_factory=list)  # warnings about the generated sample
+    cell_area: np.ndarray | None = None  # (N,) area each node stands for (node stresses)
+    node_labels: dict = field(default_factory=dict)  # per-node labels (phase, particle, owner)
+    particles: dict | None = None  # the meshed particles: "x", "y", "radius" (P,) arrays
 
     @property
     def n_nodes(self) -> int:

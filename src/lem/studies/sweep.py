@@ -24,7 +24,8 @@ from ..scene import SPEC, Scene, element_keys, json_schema, scene_from_dict
 
 # scene keys a sweep sets through its own lists (or cannot vary: a notch is not a scalar)
 NOT_VARIED = ("lattice.nx", "lattice.ny", "lattice.alpha", "lattice.beta", "lattice.seed",
-              "lattice.notch")
+              "lattice.notch", "phases.particle", "phases.matrix", "phases.particle_matrix",
+              "phases.particle_particle")
 # Sweep names whose files would collide with other outputs: results/runs/speed_accuracy/...,
 # results/figures/stability_map.png, results/runs/stability/{mode}.nc
 RESERVED_NAMES = ("speed_accuracy", "stability_map", "stability")

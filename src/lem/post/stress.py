@@ -1,0 +1,51 @@
+"""Stresses inside the phases (sec. 6): node stress tensors from the element forces.
+
+The stress of node i is the virial of its elements over its area,
+``sigma_i = 1 / (2 Omega_i) sum_j r_ij (x) f_ij`` with ``r_ij = x_j - x_i`` and ``f_ij`` the force
+element ij exerts on node i; ``Omega_i`` is the node's cell area (a third of each lattice
+triangle it is a corner of). Each element appears at both of its nodes with the same
+``r (x) f``, so ``sum_i Omega_i sigma_i = sum_elements r (x) f``, which at equilibrium equals
+the virial ``sum_k x_k (x) F_k`` of the forces the grips apply: the identity the tests check.
+Tension is positive. Beams add an antisymmetric part (their end moments); the symmetric part is
+reported.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def element_virials(model, u: np.ndarray) -> np.ndarray:
+    """``r (x) f`` of every element, (M, 2, 2): ``[a, b] = r_a f_b``."""
+    r = model.chords(u)
+    f = model.end_forces(u)
+    return r[:, :, None] * f[:, None, :]
+
+
+def node_stress(model, u: np.ndarray) -> np.ndarray:
+    """Stress tensor of every node, (N, 2, 2) (0 at nodes without elements)."""
+    net = model.network
+    if net.cell_area is None:
+        raise ValueError("node stresses need the network's cell areas (the lattice has them)")
+    virial = element_virials(model, u).reshape(-1, 4)
+    total = np.zeros((net.n_nodes, 4))
+    for c in range(4):
+        total[:, c] = (np.bincount(net.node_i, weights=virial[:, c], minlength=net.n_nodes)
+                       + np.bincount(net.node_j, weights=virial[:, c], minlength=net.n_nodes))
+    return (total / (2.0 * net.cell_area[:, None])).reshape(-1, 2, 2)
+
+
+def boundary_virial(positions: np.ndarray, u: np.ndarray, gradient: np.ndarray,
+                    linear: bool) -> np.ndarray:
+    """``sum_k x_k (x) F_k`` of the nodal forces ``F = dU/du`` (the external forces at
+    equilibrium: grip reactions), at the reference (linear) or current positions."""
+    x = positions if linear else positions + u[:, :2]
+    return x.T @ gradient[:, :2]
+
+
+def mean_stress(stress: np.ndarray, area: np.ndarray, nodes: np.ndarray) -> np.ndarray:
+    """Area-weighted mean stress (2, 2) over a node set (NaN if it is empty)."""
+    w = area[nodes]
+    if w.sum() == 0:
+        return np.full((2, 2), np.nan)
+    return np.tensordot(w, stress[nodes], axes=1) / w.sum()
