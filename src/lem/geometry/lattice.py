@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..streams import stream
-from .network import Network
+from .network import Network, signed_areas
 
 SQRT3_2 = np.sqrt(3.0) / 2.0
 
@@ -99,47 +99,27 @@ SHORT_ELEMENT = 0.1  # elements below a/10: the stability map's 'extreme alpha' 
 
 def mesh_quality(nx: int, ny: int, spacing: float, positions: np.ndarray,
                  lengths: np.ndarray) -> MeshQuality:
-    """Count inverted triangles and short elements of a (perturbed) lattice, by index
-    arithmetic on contiguous slices (sec. 2): the up triangle ``(i, i+1, i+nx)`` over each
-    horizontal element, the down triangle ``(j, j+nx, j+nx-1)`` under each one; both are
-    counter-clockwise in the regular lattice, so a non-positive signed area is a fold."""
-    p, n = positions, positions.shape[0]
-    exists = slot_exists(nx, ny)
-    m = n - nx  # exists[1, i] (up-right) implies i < n - nx
-
-    def cross(u, v):
-        return u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
-
-    base = p[:m]
-    up = exists[0, :m] & exists[1, :m] & exists[2, 1:m + 1]
-    down = exists[2, :m] & exists[1, :m] & exists[0, nx - 1:n - 1]
-    area_up = cross(p[1:m + 1] - base, p[nx:n] - base)
-    area_down = cross(p[nx:n] - base, p[nx - 1:n - 1] - base)
-    inverted = int((area_up[up] <= 0).sum() + (area_down[down] <= 0).sum())
+    """Count inverted triangles (non-positive signed area: the lattice's triangles are all
+    counter-clockwise before disorder, so that is a fold) and short elements."""
+    tri = lattice_triangles(nx, ny)
+    inverted = int((signed_areas(positions, tri) <= 0).sum())
     length = lengths / spacing
-    return MeshQuality(int(up.sum() + down.sum()), inverted,
+    return MeshQuality(int(tri.shape[0]), inverted,
                        float(length.min()) if length.size else np.nan,
                        int((length < SHORT_ELEMENT).sum()))
 
 
-def cell_areas(nx: int, ny: int, positions: np.ndarray) -> np.ndarray:
-    """Area each node stands for: a third of every lattice triangle it is a corner of (the
-    triangles of :func:`mesh_quality`, of the full lattice at the perturbed positions). The
-    areas sum to the triangulated area; an interior node of the regular lattice gets
-    sqrt(3)/2 a^2, a side node half of it."""
-    p, n = positions, positions.shape[0]
+def lattice_triangles(nx: int, ny: int) -> np.ndarray:
+    """Corner nodes (T, 3) of every triangle of the full lattice, counter-clockwise in the
+    regular lattice: the up triangle ``(i, i+1, i+nx)`` over each horizontal element and the
+    down triangle ``(j, j+nx, j+nx-1)`` (index arithmetic, sec. 2)."""
+    n = node_count(nx, ny)
     exists = slot_exists(nx, ny)
-    m = n - nx
-    area = np.zeros(n)
+    m = n - nx  # exists[1, i] (up-right) implies i < n - nx
     up = np.flatnonzero(exists[0, :m] & exists[1, :m] & exists[2, 1:m + 1])
     down = np.flatnonzero(exists[2, :m] & exists[1, :m] & exists[0, nx - 1:n - 1])
-    for tri in (np.column_stack([up, up + 1, up + nx]),
-                np.column_stack([down, down + nx, down + nx - 1])):
-        u, v = p[tri[:, 1]] - p[tri[:, 0]], p[tri[:, 2]] - p[tri[:, 0]]
-        third = np.abs(u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]) / 6.0
-        for c in range(3):
-            area += np.bincount(tri[:, c], weights=third, minlength=n)
-    return area
+    return np.vstack([np.column_stack([up, up + 1, up + nx]),
+                      np.column_stack([down, down + nx, down + nx - 1])])
 
 
 def perturb_positions(positions: np.ndarray, alpha: float, spacing: float,
@@ -200,7 +180,7 @@ def build_lattice(nx: int, ny: int, spacing: float, alpha: float, beta: float,
     net = Network(positions=positions, node_i=node_i[keep], node_j=node_j[keep],
                   key=slots[keep], n_keys=3 * n, size=dimensions(nx, ny, spacing),
                   spacing=spacing, sides=sides, labels={"axis": (slots[keep] // n)},
-                  cell_area=cell_areas(nx, ny, positions))
+                  triangles=lattice_triangles(nx, ny))
     quality = mesh_quality(nx, ny, spacing, positions, net.lengths)
     net.attrs.update(triangles=quality.triangles, inverted_triangles=quality.inverted,
                      shortest_element=quality.shortest, short_elements=quality.short)

@@ -34,7 +34,7 @@ class Network:
     labels: dict = field(default_factory=dict)  # per-element generator labels (e.g. axis)
     attrs: dict = field(default_factory=dict)  # generator facts for the result's attributes
     notes: list = field(default_factory=list)  # warnings about the generated sample
-    cell_area: np.ndarray | None = None  # (N,) area each node stands for (node stresses)
+    triangles: np.ndarray | None = None  # (T, 3) corner nodes of the generator's cells
     node_labels: dict = field(default_factory=dict)  # per-node labels (phase, particle, owner)
     particles: dict | None = None  # the meshed particles: "x", "y", "radius" (P,) arrays
 
@@ -55,6 +55,17 @@ class Network:
     def lengths(self) -> np.ndarray:
         """Reference length of every element."""
         return self.vectors[:, 2]
+
+    @functools.cached_property
+    def cell_area(self) -> np.ndarray:
+        """Area each node stands for (node stresses): a third of every triangle it is a corner
+        of. The areas sum to the triangulated area; an interior node of the regular lattice
+        gets sqrt(3)/2 a^2, a node on a side half of it."""
+        if self.triangles is None:
+            raise ValueError("this network has no triangles: node areas (and stresses) need them")
+        third = np.abs(signed_areas(self.positions, self.triangles)) / 3.0
+        return sum(np.bincount(self.triangles[:, c], weights=third, minlength=self.n_nodes)
+                   for c in range(3))
 
     @functools.cached_property
     def pattern(self) -> "Pattern":
@@ -78,6 +89,13 @@ class Pattern:
         ``dofs * node + c``), rows sorted: the layout :func:`lem.elements.assembly.scatter`
         writes into."""
         return dof_csr(self.node_ptr, self.node_cols, dofs)
+
+
+def signed_areas(positions: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """Signed area of each triangle (positive counter-clockwise)."""
+    u = positions[triangles[:, 1]] - positions[triangles[:, 0]]
+    v = positions[triangles[:, 2]] - positions[triangles[:, 0]]
+    return 0.5 * (u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0])
 
 
 @njit(cache=True)

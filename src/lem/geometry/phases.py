@@ -24,7 +24,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ..scene import PHASES
-from .network import Network
+from .network import Network, signed_areas
 from .packing import Packing
 
 # node phase codes; element phase codes are indices into PHASES
@@ -80,6 +80,24 @@ def element_phases(node_phase: np.ndarray, particle: np.ndarray, node_i: np.ndar
     return out
 
 
+def area_fractions(network: Network, phase: np.ndarray, particle: np.ndarray) -> dict:
+    """Area fractions of the phases as the lattice represents them: a triangle is particle
+    material if its three corners lie in one particle, pore if any corner is in a pore, matrix
+    otherwise (it holds at least two matrix or interface elements). The node cells would count
+    each particle's boundary ring of soft interface elements as particle (docs/granular.md)."""
+    tri = network.triangles
+    if tri is None:
+        return {}
+    area = np.abs(signed_areas(network.positions, tri))
+    ptri = particle[tri]
+    solid = (ptri[:, 0] >= 0) & (ptri[:, 0] == ptri[:, 1]) & (ptri[:, 1] == ptri[:, 2])
+    pore = (phase[tri] == PORE).any(axis=1)
+    total = area.sum()
+    return {"particle": float(area[solid].sum() / total),
+            "matrix": float(area[~solid & ~pore].sum() / total),
+            "pore": float(area[pore].sum() / total)}
+
+
 def mesh_phases(network: Network, packing: Packing, matrix_fraction: float) -> Network:
     """The network of a granular sample: the generator's network with its nodes labelled, its
     elements in pores left out and the rest labelled by phase."""
@@ -89,10 +107,12 @@ def mesh_phases(network: Network, packing: Packing, matrix_fraction: float) -> N
     labels = {k: v[keep] for k, v in network.labels.items()}
     labels["phase"] = eph[keep]
     n_pore_space = int((phase != PARTICLE).sum())
+    fractions = area_fractions(network, phase, particle)
     attrs = dict(network.attrs)
     attrs.update(
         particles=packing.n_particles, packing_fraction=packing.fraction,
         packing_status=packing.status,
+        **{f"area_fraction_{name}": f for name, f in fractions.items()},
         matrix_fraction_nodes=float((phase == MATRIX).sum() / n_pore_space)
         if n_pore_space else 0.0,
         **{f"nodes_{name}": int((phase == code).sum()) for code, name in enumerate(NODE_PHASES)},
