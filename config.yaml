@@ -2,7 +2,8 @@
 # defaults: the scene every sweep starts from (keys and allowed values: `lem --help`).
 # sweeps: name -> lists nx (= ny), alpha, beta, seeds; vary: {section.key: [values]} for any
 # other scene key (each a dim of the dataset, e.g. vary: {element.threshold_spread: [0, 0.3]});
-# figure: curves | cracks | beam | fuse | bursts | spring_vs_beam; and any scene keys to override
+# figure: curves | cracks | beam | fuse | bursts | spring_vs_beam | granular | force_network |
+# granular_cracks; and any scene keys to override
 # for that sweep, in the scene's nested form (a sweep varying element.type gives each family
 # its own element keys). A point's lattice.seed is its seed value. Validated against
 # workflow/schemas/config.schema.yaml before any job runs.
@@ -77,6 +78,43 @@ sweeps:
     loading: {max_strain: 0.1}
     failure: {rule: most-critical}
     solver: {method: event}
+  granular:    # sec. 5.3-6: E, sigma_Y and contact-force statistics against the matrix content
+    nx: [60]
+    alpha: [0.2]
+    beta: [0.0]
+    seeds: [1, 2]
+    # element.stiffness is the matrix's (and the interfaces'): k_p / k_m = 1 and 10
+    vary: {matrix.fraction: [0.1, 0.3, 0.6, 1.0], element.stiffness: [1.0, 0.1]}
+    figure: granular
+    packing: {particles: 30}
+    element: {threshold: 0.005, threshold_spread: 0.3}
+    phases: {particle: {stiffness: 1.0, threshold: 0.05}, particle_matrix: {threshold: 0.003},
+             particle_particle: {threshold: 0.003}}
+    loading: {mode: compression, max_strain: 0.03, steps: 100}
+    solver: {method: linear}
+  force_network:   # Figs. 10-11: normal force network and force densities in compression
+    nx: [200]
+    alpha: [0.0]
+    beta: [0.0]
+    seeds: [1, 2, 3]
+    figure: force_network
+    packing: {particles: 400}
+    matrix: {fraction: 0.1}
+    element: {threshold: .inf}
+    phases: {particle: {stiffness: 10.0}}
+    loading: {mode: compression, max_strain: 1.0e-3, steps: 1}
+    solver: {method: linear}
+  notch_granular:  # Fig. 8: notched sample with stiff inclusions, regular vs irregular mesh
+    nx: [80]
+    alpha: [0.0, 0.3]
+    beta: [0.0]
+    seeds: [1, 2, 3]
+    vary: {packing.particles: [0, 40]}   # without particles (Fig. 5) and with them
+    figure: granular_cracks
+    lattice: {notch: [[0.0, 0.5, 0.2, 0.5], [0.8, 0.5, 1.0, 0.5]]}
+    matrix: {fraction: 1.0}
+    element: {threshold_spread: 0.2}
+    phases: {particle: {stiffness: 10.0, threshold: 0.1}}
 
 # Speed against accuracy (results/speed_accuracy.nc, figures/speed_accuracy.png): each case (a
 # method and its knobs) on each (nx, seed), timed (median of repeats after a warm-up, one job at

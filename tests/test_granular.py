@@ -64,7 +64,7 @@ def test_node_stresses_sum_to_grip_virial(compressed, family, method):
 def test_particles_in_force_balance_from_their_contacts(compressed, family, method):
     run = compressed[family, method]
     model, u, net = run.model, run.u_final, run.network
-    con = contact_forces(net, model.end_forces(u), node_stress(model, u), model.active)
+    con = contact_forces(net, model.end_forces(u), node_stress(model, u))
     n_p = net.particles["x"].size
     owner = net.node_labels["owner"]
     fixed = run.grips.constraints.fixed.reshape(net.n_nodes, -1).any(axis=1)
@@ -83,7 +83,7 @@ def test_section_forces_against_integrated_stress(compressed):
     forces up to the section's discretisation (measured: Pearson 0.989, median 6.5 %)."""
     run = compressed["spring", "linear"]
     model, u = run.model, run.u_final
-    con = contact_forces(run.network, model.end_forces(u), node_stress(model, u), model.active)
+    con = contact_forces(run.network, model.end_forces(u), node_stress(model, u))
     wide = con.n_elements >= 3
     r = np.corrcoef(con.normal_force[wide], con.stress_normal_force[wide])[0, 1]
     rel = np.median(np.abs(con.stress_normal_force[wide] / con.normal_force[wide] - 1))
@@ -258,12 +258,50 @@ def test_bad_packing_is_one_clear_error(tmp_path, data, key):
      "phases.particle.modulus"),
     ({"packing": {"particles": 5}, "phases": {"particle": {"ratio": 0.2}}},
      "phases.particle.ratio"),
-    ({"phases": {"matrix": {"stiffness": 2.0}}}, "phases.matrix"),
     ({"packing": {"particles": 5}, "phases": {"grain": {"stiffness": 2.0}}}, "phases.grain"),
 ])
 def test_bad_phase_keys_named(data, key):
     with pytest.raises(SceneError, match=key.replace(".", r"\.")):
         scene_from_dict(data)
+
+
+def test_phases_without_particles_are_noted():
+    run = simulate(scene_from_dict({"lattice": {"nx": 8, "ny": 8},
+                                    "phases": {"matrix": {"stiffness": 2.0}},
+                                    "loading": {"steps": 2}}))
+    assert any("phases.* unused" in note for note in run.notes)
+    assert np.all(run.model.stiffness == 1.0)
+
+
+def test_force_statistics_of_an_exponential():
+    """p(x) = exp(-x): weak fraction 1 - 1/e, strong decay 1 (memoryless), either sign."""
+    from lem.post.forces import force_statistics
+
+    x = np.random.default_rng(1).exponential(size=200_000)
+    stats = force_statistics(np.concatenate([-3.0 * x, 0.5 * x[:50_000]]))
+    assert stats["compression"]["contacts"] == 200_000
+    assert abs(stats["compression"]["weak_fraction"] - (1 - np.exp(-1))) < 3e-3
+    assert abs(stats["compression"]["strong_decay"] - 1.0) < 0.01
+    assert abs(stats["tension"]["strong_decay"] - 1.0) < 0.02
+
+
+def test_crack_distance():
+    from lem.studies.granular import crack_distance
+
+    def fake(xs):
+        n = len(xs)
+        return xr.Dataset({"x": ("node", np.r_[xs, xs]), "y": ("node", np.r_[np.zeros(n),
+                                                                             np.ones(n)]),
+                           "node_i": ("element", np.arange(n)),
+                           "node_j": ("element", np.arange(n) + n),
+                           "broken_step": ("element", np.zeros(n, dtype=int))},
+                          attrs={"scene": '{"lattice": {"spacing": 1.0}}'})
+
+    a = fake(np.arange(10.0))
+    assert crack_distance(a, a) == 0
+    b = fake(np.arange(10.0))
+    b["y"] = b.y + 2.0
+    assert crack_distance(a, b) == pytest.approx(2.0)
 
 
 def test_packing_file_through_the_cli(tmp_path):

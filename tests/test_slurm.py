@@ -34,11 +34,16 @@ CONFIG = {
         "spring_vs_beam": {"nx": [8], "seeds": [1],
                            "vary": {"element.type": ["spring", "beam"],
                                     "element.threshold_spread": [0.5]}},
+        "granular": {"nx": [24], "seeds": [1], "packing": {"particles": 8},
+                     "vary": {"matrix.fraction": [0.3], "element.stiffness": [1.0]}},
+        "force_network": {"nx": [24], "seeds": [1], "packing": {"particles": 8}},
+        "notch_granular": {"nx": [16], "alpha": [0.0], "seeds": [1],
+                           "vary": {"packing.particles": [4]}},
     },
     "speed_accuracy": None,  # timings belong to one machine, not a cluster
     "stability_map": False,
 }
-N_POINTS = 7 + 2 + 2 + 1 + 2
+N_POINTS = 7 + 2 + 2 + 1 + 2 + 3
 
 
 def opted_in() -> bool:

@@ -38,6 +38,11 @@ TINY = {
         "spring_vs_beam": {"nx": [8], "seeds": [1],
                            "vary": {"element.type": ["spring", "beam"],
                                     "element.threshold_spread": [0.0, 0.5]}},
+        # the granular sweeps (packings shared through rule pack)
+        "granular": {"nx": [30], "seeds": [1], "packing": {"particles": 12},
+                     "vary": {"matrix.fraction": [0.3, 1.0], "element.stiffness": [1.0]}},
+        "force_network": {"nx": [40], "seeds": [1], "packing": {"particles": 20}},
+        "notch_granular": {"nx": [24], "seeds": [1], "vary": {"packing.particles": [0, 8]}},
     },
     "speed_accuracy": {
         "nx": [8], "seeds": [1],
@@ -49,7 +54,7 @@ TINY = {
     },
     "stability_map": False,  # its modes are tested in test_stability
 }
-N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4  # sweep points
+N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4  # sweep points
 N_RUNS = N_POINTS + 7  # then the speed cases and the two references (spring, beam)
 
 
@@ -80,7 +85,7 @@ def test_every_rule_has_a_log_and_a_benchmark():
         for block in re.split(r"^rule ", path.read_text(), flags=re.M)[1:]:
             name = block.split(":", 1)[0].strip()
             rules[name] = block
-    assert len(rules) == 8
+    assert len(rules) == 9
     for name, block in rules.items():
         assert re.search(r"^\s+log:", block, re.M), name
         assert re.search(r"^\s+benchmark:", block, re.M), name
@@ -95,12 +100,18 @@ def test_lint_is_clean():
     assert out.returncode == 0, out.stdout + out.stderr
 
 
-def test_scene_key_names_are_unique_across_sections():
-    """A varied key's dim is its name without the section: names must not repeat."""
+def test_varied_dims_are_unique():
+    """A varied key's dim is its name without the section, or section_name where the name is
+    in two sections: no two keys (and no sweep list) make the same dim."""
     from lem.scene import SPEC
+    from lem.studies.sweep import NOT_VARIED, dim_name
 
-    names = [name for keys in SPEC.values() for name in keys]
-    assert len(names) == len(set(names))
+    dims = [dim_name(f"{s}.{n}") for s, keys in SPEC.items() for n in keys
+            if f"{s}.{n}" not in NOT_VARIED]
+    assert len(dims) == len(set(dims))
+    assert not set(dims) & {"nx", "alpha", "beta", "seed"}
+    assert dim_name("matrix.fraction") == "matrix_fraction"
+    assert dim_name("packing.seed") == "packing_seed" and dim_name("element.ratio") == "ratio"
 
 
 def test_committed_schema_is_generated_from_the_scene_table():
@@ -171,6 +182,28 @@ def test_element_family_sweeps(tiny_run):
     assert set(svb.young_modulus.dims) == {"type", "threshold_spread"}
     assert np.all(svb.young_modulus.sel(type="beam") > svb.young_modulus.sel(type="spring"))
     for name in ("beam", "fuse", "bursts", "spring_vs_beam"):
+        assert (tiny_run / "results" / "figures" / f"{name}.png").stat().st_size > 5000
+
+
+def test_granular_sweeps(tiny_run):
+    """granular, force_network and notch_granular: dims, force statistics and densities, the
+    crack distance of Fig. 8, one packing file per packing spec, the figures."""
+    gran = xr.open_dataset(tiny_run / "results/granular.nc")
+    assert {"matrix_fraction", "stiffness"} <= set(gran.young_modulus.dims)
+    assert gran.weak_fraction_compression.notnull().all()
+    assert gran.force_density.dims[-2:] == ("sign", "force_bin")
+    assert (gran.young_modulus.sel(matrix_fraction=1.0)
+            > gran.young_modulus.sel(matrix_fraction=0.3)).all()
+    net = xr.open_dataset(tiny_run / "results/force_network.nc")
+    dens = net.force_density.squeeze()
+    width = float(net.force_bin[1] - net.force_bin[0])
+    assert 0.8 < float(dens.sel(sign="compression").sum()) * width <= 1.0 + 1e-9
+    notch = xr.open_dataset(tiny_run / "results/notch_granular.nc")
+    assert notch.crack_distance.dims == ("nx", "beta", "particles", "seed")
+    assert np.isfinite(notch.crack_distance).all()
+    # one packing per spec: granular's two points share one, notch_granular's two alphas too
+    assert len(list((tiny_run / "results" / "packings").glob("*.nc"))) == 3
+    for name in ("granular", "force_network", "notch_granular"):
         assert (tiny_run / "results" / "figures" / f"{name}.png").stat().st_size > 5000
 
 
@@ -252,7 +285,7 @@ def test_config_override_adds_only_the_new_points(tiny_run):
     out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(tiny_run / "tiny.yaml"),
                     "--config", "defaults={'element': {'threshold': 0.02}}")
     n = int(re.search(r"run_point\s+(\d+)", out.stdout + out.stderr).group(1))
-    assert n == N_POINTS - (4 + 2 + 2 + 4)
+    assert n == N_POINTS - (4 + 2 + 2 + 4 + 2 + 1)  # the sweeps with their own threshold
 
 
 @pytest.mark.parametrize("edit, key", [

@@ -28,6 +28,7 @@ from .drive.driver import Run
 from .post.bursts import burst_sizes
 from .geometry.phases import MATRIX, NODE_PHASES, PARTICLE
 from .post.contacts import contact_forces
+from .post.forces import force_statistics
 from .post.measure import measure
 from .post.stress import mean_stress, node_stress
 from .scene import PHASES
@@ -166,7 +167,7 @@ def to_dataset(run: Run) -> xr.Dataset:
                            "elements broken in each burst at one imposed load (post/bursts.py)"),
     })
     if model.length_dofs >= 2:
-        data.update(stress_variables(model, run.u_final))
+        data.update(stress_variables(model, run.u_final, run.elastic_end_forces))
     data.update(phase_variables(net))
     ds = xr.Dataset(data, coords={"step": np.arange(nsteps)})
     ds["step"].attrs = {"units": "1", "long_name": "load row (0 = unloaded)"}
@@ -199,9 +200,10 @@ def to_dataset(run: Run) -> xr.Dataset:
 STRESS = (("xx", 0, 0), ("yy", 1, 1))
 
 
-def stress_variables(model, u: np.ndarray) -> dict:
+def stress_variables(model, u: np.ndarray, elastic_end_forces=None) -> dict:
     """Node stresses (post/stress.py) and, on a granular network, the phase means and the
-    contact forces (post/contacts.py), all at the last step."""
+    contact forces (post/contacts.py) at the last step; the contacts' normal forces also at the
+    first step's equilibrium (before any break), with their statistics (post/forces.py)."""
     net = model.network
     sigma = node_stress(model, u)
     out = {f"stress_{c}": _var(("node",), sigma[:, a, b], FORCE_PER_LENGTH,
@@ -219,7 +221,7 @@ def stress_variables(model, u: np.ndarray) -> dict:
         sym = 0.5 * (means[:, a, b] + means[:, b, a])
         out[f"phase_stress_{c}"] = _var(("solid_phase",), sym, FORCE_PER_LENGTH,
                                         f"area-weighted mean sigma_{c} of the phase's nodes")
-    con = contact_forces(net, model.end_forces(u), sigma, model.active)
+    con = contact_forces(net, model.end_forces(u), sigma)
     out.update({
         "particle_i": _var(("contact",), con.particle_i, "1", "first particle (p < q)"),
         "particle_j": _var(("contact",), con.particle_j, "1", "second particle"),
@@ -239,6 +241,24 @@ def stress_variables(model, u: np.ndarray) -> dict:
         "contact_elements": _var(("contact",), con.n_elements, "1",
                                  "elements in the contact's section"),
     })
+    if elastic_end_forces is None:
+        return out
+    first = contact_forces(net, elastic_end_forces, sigma)
+    out["elastic_normal_force"] = _var(("contact",), first.normal_force, "force",
+                                       "normal contact force at the first step's equilibrium "
+                                       "(before any break), tension positive")
+    out["elastic_tangential_force"] = _var(("contact",), first.tangential_force, "force",
+                                           "tangential contact force at the first step's "
+                                           "equilibrium")
+    for sign, stats in force_statistics(first.normal_force).items():
+        out[f"contacts_{sign}"] = _var((), stats["contacts"], "1",
+                                       f"contacts in {sign} (first step)")
+        out[f"weak_fraction_{sign}"] = _var((), stats["weak_fraction"], "1",
+                                            f"fraction of the contacts in {sign} carrying less "
+                                            "than their mean force (first step; Fig. 11)")
+        out[f"strong_decay_{sign}"] = _var((), stats["strong_decay"], "1",
+                                           f"decay rate b of p(f/<f>) ~ exp(-b f/<f>) above the "
+                                           f"mean, {sign} (first step; post/forces.py)")
     return out
 
 

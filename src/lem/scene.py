@@ -400,11 +400,6 @@ def scene_from_dict(data: dict | None) -> Scene:
                                  f"{', '.join(phase_keys(element.type))}")
         _check_laws(f"phases.{phase}", {**dict(threshold_spread=element.threshold_spread,
                                                weibull_modulus=element.weibull_modulus), **keys})
-    if sections["packing"].particles == 0 and any(phases.values()):
-        given = next(p for p, k in phases.items() if k)
-        raise SceneError(f"scene key 'phases.{given}' needs particles: set packing.particles "
-                         "> 0 (without a packing every element is one phase, the element "
-                         "section)")
     return Scene(**sections)
 
 

@@ -1,5 +1,6 @@
 # Helpers shared by the rules: sweep names, point paths, resolved scenes.
 
+import lem.geometry.packing
 import lem.result
 import lem.studies.speed
 import lem.studies.sweep
@@ -23,6 +24,7 @@ wildcard_constraints:
     point=r"nx~\d+/alpha~[^/]+/beta~[^/]+/([a-z]+\.[a-z_]+~[^/]+/)*seed~\d+",
     nx=r"\d+",
     seed=r"\d+",
+    digest=r"[0-9a-f]{16}",
 
 
 def sweep_runs(wildcards):
@@ -40,6 +42,27 @@ def point_scene(wildcards):
     scene = lem.studies.sweep.point_scene(config.get("defaults") or {}, config["sweeps"][wildcards.sweep],
                                   point_of(wildcards))
     return scene.to_dict()
+
+
+def point_packing(wildcards):
+    """The packing file a point needs (none without particles): one per packing spec, so every
+    point of a sweep on the same packing shares it (rule pack)."""
+    scene = lem.studies.sweep.point_scene(config.get("defaults") or {},
+                                          config["sweeps"][wildcards.sweep], point_of(wildcards))
+    if scene.packing.particles == 0:
+        return []
+    spec = lem.geometry.packing.packing_spec(scene)
+    return [f"results/packings/{lem.geometry.packing.packing_digest(spec)}.nc"]
+
+
+# packing digest -> spec, over every point of every sweep (rule pack)
+PACKINGS = {}
+for _name, _sweep in config["sweeps"].items():
+    for _point in lem.studies.sweep.points(_sweep):
+        _scene = lem.studies.sweep.point_scene(config.get("defaults") or {}, _sweep, _point)
+        if _scene.packing.particles:
+            _spec = lem.geometry.packing.packing_spec(_scene)
+            PACKINGS[lem.geometry.packing.packing_digest(_spec)] = _spec
 
 
 def point_mem_mb(wildcards):

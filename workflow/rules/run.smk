@@ -1,5 +1,27 @@
+rule pack:
+    """One disk packing (lem.geometry.packing), shared by every point that uses it."""
+    output:
+        "results/packings/{digest}.nc",
+    log:
+        "logs/pack/{digest}.log",
+    benchmark:
+        "results/benchmarks/pack/{digest}.tsv"
+    params:
+        spec=lambda w: PACKINGS[w.digest],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=30,
+    conda:
+        "../envs/lem.yaml"
+    script:
+        "../scripts/pack.py"
+
+
 rule run_point:
     """One sweep point (nx, alpha, beta, varied keys, seed): its lem run, written atomically."""
+    input:
+        packing=point_packing,
     output:
         "results/runs/{sweep}/{point}.nc",
     log:

@@ -568,6 +568,9 @@ properties:
           - fuse
           - bursts
           - spring_vs_beam
+          - granular
+          - force_network
+          - granular_cracks
           default: curves
           description: 'curves: E and sigma_Y with spread over seeds; cracks: the
             lattice with its broken elements, one panel per point'

@@ -7,17 +7,25 @@ Outputs: ``png``, ``pdf``. Params: ``figure``: cracks (Fig. 5) or a key of lem.s
 import xarray as xr
 
 from lem.joblog import job_log
+from lem.studies.granular_plots import DATASET_PLOTS, DATASET_RUN_PLOTS, RUN_PLOTS
 from lem.studies.plotting import PLOTS, plot_cracks
 
 
 def main(smk):
-    if smk.params.figure == "cracks":
+    figure = smk.params.figure
+    title = f"sweep '{smk.wildcards.sweep}'"
+    if figure in ("cracks", *RUN_PLOTS, *DATASET_RUN_PLOTS):
         runs = [xr.open_dataset(path).load() for path in smk.input.runs]
-        plot_cracks(runs, smk.output.png, smk.output.pdf,
-                    f"sweep '{smk.wildcards.sweep}': broken elements in red")
+    if figure == "cracks":
+        plot_cracks(runs, smk.output.png, smk.output.pdf, f"{title}: broken elements in red")
+    elif figure in RUN_PLOTS:
+        RUN_PLOTS[figure](runs, smk.output.png, smk.output.pdf, title)
+    elif figure in DATASET_RUN_PLOTS:
+        DATASET_RUN_PLOTS[figure](xr.open_dataset(smk.input.dataset), runs, smk.output.png,
+                                  smk.output.pdf, f"{title}: broken elements in red")
     else:
-        PLOTS[smk.params.figure](xr.open_dataset(smk.input.dataset), smk.output.png,
-                                 smk.output.pdf)
+        {**PLOTS, **DATASET_PLOTS}[figure](xr.open_dataset(smk.input.dataset),
+                                           smk.output.png, smk.output.pdf)
     print("ok")
 
 

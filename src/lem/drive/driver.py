@@ -72,6 +72,7 @@ class Run:
     wall_time: float
     notes: list = field(default_factory=list)  # warnings a user must read (result attrs)
     step_overshoot: float = 0.0  # largest failure index - 1 at a step's first failure check
+    elastic_end_forces: np.ndarray | None = None  # (M, 2) ElementModel.end_forces at u_elastic
 
 
 def _linear(driver, constraints, u, tol, force_scale):
@@ -127,6 +128,7 @@ class Driver:
         self.breaks = Breaks()
         self.broken_step = np.full(model.network.n_elements, -1, dtype=np.int64)
         self.u_elastic = None
+        self.elastic_end_forces = None
         self.carrying = np.zeros(model.n_nodes, dtype=bool)
         self.status = "completed"
         self.notes: list[str] = []
@@ -159,6 +161,8 @@ class Driver:
         if self.u_elastic is None:
             self.u_elastic = u.copy()
             self.carrying = self.model.carrying_nodes(u)
+            if self.model.network.particles is not None and self.model.length_dofs:  # contacts (post/contacts.py)
+                self.elastic_end_forces = self.model.end_forces(u)
 
     # ---- failure ---------------------------------------------------------------------------
     def critical(self, u: np.ndarray) -> tuple[np.ndarray, float]:
@@ -233,4 +237,4 @@ class Driver:
         return Run(self.scene, self.model.network, self.model, self.grips, self.history,
                    self.breaks, self.broken_step, u, self.u_elastic, self.carrying, method,
                    reason, self.status, self.factorisations + self.cache.factorisations,
-                   time.perf_counter() - t_start, self.notes, overshoot)
+                   time.perf_counter() - t_start, self.notes, overshoot, self.elastic_end_forces)

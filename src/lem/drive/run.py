@@ -59,6 +59,9 @@ def simulate(scene: Scene, progress=None, packing: Packing | None = None) -> Run
     model, grips = build_sample(scene, METHODS[method].linear, packing)
     driver = Driver(scene, model, grips, method, progress)
     driver.notes.extend(model.network.notes)
+    if scene.packing.particles == 0 and any(scene.phases.given().values()):
+        driver.notes.append("phases.* unused: packing.particles is 0, so every element takes "
+                            "the element section's keys")
     if (model.linear and scene.loading.mode == "compression" and model.family != "fuse"):
         driver.notes.append("the small-displacement model cannot buckle: under compression its "
                             "stresses hold only below the buckling strain of the sample; "

@@ -49,23 +49,24 @@ class Contacts:
         return self.particle_i.size
 
 
-def section_elements(network, active: np.ndarray):
+def section_elements(network):
     """Elements joining two cells: indices, their (p, q) with p < q, and whether node i is on
-    the p side."""
+    the p side. Broken or not: the contacts of a sample are fixed, a broken section element
+    carries no force."""
     owner = network.node_labels["owner"]
     oi, oj = owner[network.node_i], owner[network.node_j]
-    cross = np.flatnonzero(active & (oi >= 0) & (oj >= 0) & (oi != oj))
+    cross = np.flatnonzero((oi >= 0) & (oj >= 0) & (oi != oj))
     p = np.minimum(oi[cross], oj[cross])
     q = np.maximum(oi[cross], oj[cross])
     return cross, p, q, oi[cross] == p
 
 
-def contact_forces(network, end_force: np.ndarray, stress: np.ndarray,
-                   active: np.ndarray) -> Contacts:
+def contact_forces(network, end_force: np.ndarray, stress: np.ndarray) -> Contacts:
     """The contacts of a granular network from the elements' end forces (force on node i,
-    ElementModel.end_forces) and the node stresses (post/stress.py)."""
+    ElementModel.end_forces, 0 where broken) and the node stresses (post/stress.py). The
+    contact list depends on the network only, so the states of one run share it."""
     n_p = network.particles["x"].size
-    cross, p, q, i_on_p = section_elements(network, active)
+    cross, p, q, i_on_p = section_elements(network)
     pair, inverse = np.unique(p * n_p + q, return_inverse=True)
     k = pair.size
     # force exerted by p's side on q's side: on the q-end node of each section element

@@ -7,7 +7,7 @@ point is one (nx, alpha, beta, varied values..., seed); its scene is the default
 the sweep's overrides, then ``lattice.nx = lattice.ny = nx`` (square samples, as in the
 paper), ``alpha``, ``beta``, the varied keys and ``lattice.seed = seed``. Each varied key is a
 dim of the sweep's dataset, named like the key (``element.threshold_spread`` ->
-``threshold_spread``). The seed of a point is its own seed value: it depends on nothing else
+``threshold_spread``; ``matrix.fraction`` -> ``matrix_fraction``, as fraction is in two sections). The seed of a point is its own seed value: it depends on nothing else
 (not job order, not ``--cores``), and one seed gives common random numbers across the dims.
 """
 
@@ -20,7 +20,9 @@ import json
 import numpy as np
 import xarray as xr
 
+from ..post.forces import PDF_EDGES, SIGNS
 from ..scene import SPEC, Scene, element_keys, json_schema, scene_from_dict
+from .granular import GRANULAR_SCALARS, granular_variables
 
 # scene keys a sweep sets through its own lists (or cannot vary: a notch is not a scalar)
 NOT_VARIED = ("lattice.nx", "lattice.ny", "lattice.alpha", "lattice.beta", "lattice.seed",
@@ -33,7 +35,11 @@ RESERVED_NAMES = ("speed_accuracy", "stability_map", "stability")
 # beam: E and nu against C_r with eq. 10-11; fuse: conductivity against beta with EMT and the
 # percolation threshold; bursts: burst-size distribution and exponent; spring_vs_beam: both
 # families against a varied key (lem.studies.plotting)
-FIGURES = ("curves", "cracks", "beam", "fuse", "bursts", "spring_vs_beam")
+# granular: E, sigma_Y and the force statistics against the matrix fraction; force_network:
+# Figs. 10-11 from the runs; granular_cracks: Fig. 8, cracks on two meshes with and without
+# particles (lem.studies.granular_plots)
+FIGURES = ("curves", "cracks", "beam", "fuse", "bursts", "spring_vs_beam", "granular",
+           "force_network", "granular_cracks")
 
 # the scalars collected from each run, by kind of element (lem.result.QUANTITIES)
 SCALARS = {"mechanical": ("young_modulus", "failure_stress", "poisson_ratio", "failure_strain"),
@@ -171,6 +177,15 @@ def _coerce(obj, schema: dict):
     return obj
 
 
+def dim_name(key: str) -> str:
+    """The dataset dim of a varied key: its name without the section (``element.ratio`` ->
+    ``ratio``), or ``section_name`` where the name is in several sections (``matrix.fraction``
+    -> ``matrix_fraction``, ``packing.seed`` -> ``packing_seed``), so dims never clash."""
+    section, _, field = key.partition(".")
+    shared = sum(field in keys for keys in SPEC.values()) > 1
+    return f"{section}_{field}" if shared else field
+
+
 def _merge(base: dict, over: dict) -> dict:
     out = copy.deepcopy(base)
     for key, value in over.items():
@@ -259,15 +274,15 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
         section, _, field = key.partition(".")
         spec = SPEC[section][field]
         kind = {"int": np.int64, "float": float}.get(spec.kind, str)
-        coords[field] = np.asarray(values, dtype=kind)
-        coord_attrs[field] = (spec.unit, f"{key}: {spec.help}")
+        coords[dim_name(key)] = np.asarray(values, dtype=kind)
+        coord_attrs[dim_name(key)] = (spec.unit, f"{key}: {spec.help}")
     coords["seed"] = np.asarray(sweep["seeds"], dtype=np.int64)
     coord_attrs["seed"] = ("1", "random seed of the sample")
     shape = tuple(len(v) for v in coords.values())
     dim_names = tuple(coords)
     first = runs[tuple(coords[d][0].item() for d in dim_names)]
     kind = "electrical" if "conductivity" in first else "mechanical"
-    scalars = SCALARS[kind]
+    scalars = SCALARS[kind] + (GRANULAR_SCALARS if "weak_fraction_compression" in first else ())
     names = list(scalars) + ["wall_time", "iterations", "converged", "n_broken"]
     arrays = {n: np.full(shape, np.nan) for n in names}
     attrs = {}
@@ -287,6 +302,13 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
     out = xr.Dataset(coords=coords)
     for n in scalars:
         out[n] = (dim_names, arrays[n], attrs[n])
+    extra = granular_variables(dim_names, shape, coords, runs, sweep.get("figure"))
+    if extra:
+        out = out.assign_coords(sign=list(SIGNS), force_bin=0.5 * (PDF_EDGES[1:] + PDF_EDGES[:-1]))
+        out["sign"].attrs = {"units": "1", "long_name": "sign of the normal force"}
+        out["force_bin"].attrs = {"units": "1", "long_name": "bin centre of |f_n| / <|f_n|>"}
+        for n, v in extra.items():
+            out[n] = v
     if bursts:
         top = max(b.size for b in bursts.values())
         hist = np.zeros(shape + (top,), dtype=np.int64)

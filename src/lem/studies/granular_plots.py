@@ -1,0 +1,169 @@
+"""Figures of the granular studies: the force network and force densities (Figs. 10-11), the
+cracks of notched granular samples on two meshes (Fig. 8), the sweep over matrix content and
+stiffness contrast."""
+
+from __future__ import annotations
+
+import json
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import LineCollection, PatchCollection  # noqa: E402
+
+from ..post.forces import PDF_EDGES, normalised  # noqa: E402
+from .plotting import _finish, _spread  # noqa: E402
+
+
+def _particles(ax, run, color="0.85"):
+    patches = [plt.Circle((x, y), r) for x, y, r in zip(run.particle_x.values,
+                                                        run.particle_y.values,
+                                                        run.particle_radius.values)]
+    ax.add_collection(PatchCollection(patches, facecolor=color, edgecolor="0.6", lw=0.3))
+
+
+def draw_force_network(ax, run, title):
+    """Fig. 10: particles, and a line between the centres of each contact, width ~ |f_n|
+    (first step), compression black and tension red."""
+    _particles(ax, run)
+    f = run.elastic_normal_force.values
+    i, j = run.particle_i.values, run.particle_j.values
+    cx, cy = run.particle_x.values, run.particle_y.values
+    seg = np.stack([np.column_stack([cx[i], cy[i]]), np.column_stack([cx[j], cy[j]])], axis=1)
+    width = 4.0 * np.abs(f) / np.abs(f).max()
+    for mask, color, label in ((f < 0, "k", "compression"), (f > 0, "tab:red", "tension")):
+        ax.add_collection(LineCollection(seg[mask], colors=color, linewidths=width[mask],
+                                         label=f"{label} ({mask.sum()})"))
+    ax.set_aspect("equal")
+    ax.autoscale()
+    ax.legend(fontsize=7, loc="upper right")
+    ax.set_title(title, fontsize=9)
+
+
+def draw_force_density(ax, forces, sign):
+    """Fig. 11: p(f/<f>) of one sign, log-linear, with the weak fraction and the exponential
+    of the strong network (maximum-likelihood decay, post/forces.py)."""
+    pooled = np.concatenate([normalised(f, sign) * 1.0 for f in forces])
+    if not pooled.size:
+        ax.set_title(f"no contacts in {sign}")
+        return
+    counts, _ = np.histogram(pooled, bins=PDF_EDGES)
+    density = counts / (pooled.size * np.diff(PDF_EDGES))
+    centres = 0.5 * (PDF_EDGES[1:] + PDF_EDGES[:-1])
+    ax.semilogy(centres[counts > 0], density[counts > 0], "o", ms=4,
+                label=f"LEM, {pooled.size} contacts")
+    weak = float((pooled < 1).mean())
+    strong = pooled[pooled > 1]
+    if strong.size >= 5:
+        b = 1.0 / (strong - 1.0).mean()
+        xs = np.linspace(1, PDF_EDGES[-1], 50)
+        ax.semilogy(xs, (1 - weak) * b * np.exp(-b * (xs - 1)), "k-", lw=1,
+                    label=f"strong: exp(-{b:.2f} x)")
+    ax.axvline(1.0, color="0.5", ls=":", lw=1, label=f"weak (x < 1): {weak:.0%}")
+    ax.set_xlabel(r"$x = |f_n| / \langle |f_n| \rangle$")
+    ax.set_ylabel("probability density")
+    ax.set_title(f"normal forces in {sign}", fontsize=9)
+    ax.legend(fontsize=7)
+
+
+def plot_force_network(runs, path_png, path_pdf, suptitle):
+    """Fig. 10 (the first run's network) and Fig. 11 (densities pooled over the runs)."""
+    fig, axes = plt.subplots(1, 3, figsize=(16, 5.2), constrained_layout=True,
+                             gridspec_kw={"width_ratios": [1.4, 1, 1]})
+    first = runs[0]
+    draw_force_network(axes[0], first, f"(a) normal forces, {first.sizes['particle']} "
+                       "particles (first step)")
+    forces = [run.elastic_normal_force.values for run in runs]
+    for ax, sign, tag in ((axes[1], "compression", "(b)"), (axes[2], "tension", "(c)")):
+        draw_force_density(ax, forces, sign)
+        ax.set_title(f"{tag} {ax.get_title()}", fontsize=9)
+    fig.suptitle(suptitle)
+    fig.savefig(path_png, dpi=150)
+    fig.savefig(path_pdf)
+    plt.close(fig)
+
+
+def draw_crack_over_phases(ax, run, title):
+    if "particle_x" in run:
+        _particles(ax, run, color="tab:blue")
+    x, y = run.x.values, run.y.values
+    i, j = run.node_i.values, run.node_j.values
+    broken = run.broken_step.values >= 0
+    seg = np.stack([np.column_stack([x[i], y[i]]), np.column_stack([x[j], y[j]])], axis=1)
+    ax.add_collection(LineCollection(seg[broken], colors="tab:red", linewidths=1.5))
+    ax.set_xlim(x.min(), x.max())
+    ax.set_ylim(y.min(), y.max())
+    ax.set_aspect("equal")
+    ax.set_title(title, fontsize=9)
+
+
+def plot_granular_cracks(ds, runs, path_png, path_pdf, suptitle):
+    """Fig. 8: the crack of a notched sample on the regular and the irregular mesh, with and
+    without particles (first seed), and the distance between the two meshes' cracks over
+    seeds (``crack_distance`` of the dataset)."""
+    first = {}
+    for run in runs:
+        scene = json.loads(run.attrs["scene"])
+        key = (scene["packing"]["particles"], scene["lattice"]["alpha"])
+        first.setdefault(key, run)
+    keys = sorted(first)
+    fig, axes = plt.subplots(1, len(keys) + 1, figsize=(4.2 * (len(keys) + 1), 4.4),
+                             constrained_layout=True, squeeze=False)
+    for ax, key in zip(axes[0], keys):
+        draw_crack_over_phases(ax, first[key], f"{key[0]} particles, alpha = {key[1]:g}")
+    ax = axes[0, -1]
+    if "crack_distance" not in ds:
+        ax.text(0.5, 0.5, "one alpha: no second mesh to compare", ha="center",
+                transform=ax.transAxes)
+        fig.suptitle(suptitle)
+        fig.savefig(path_png, dpi=150)
+        fig.savefig(path_pdf)
+        plt.close(fig)
+        return
+    d = ds.crack_distance
+    labels = [f"{int(p)} particles" for p in d.particles.values]
+    for k, p in enumerate(d.particles.values):
+        v = d.sel(particles=p).values.ravel()
+        ax.plot(np.full(v.size, k), v, "o", alpha=0.6)
+        ax.errorbar(k + 0.15, np.nanmean(v), yerr=np.nanstd(v), fmt="ks", capsize=3)
+    ax.set_xticks(range(len(labels)), labels)
+    ax.set_ylabel("crack distance, regular vs irregular mesh [a]")
+    ax.set_title("mean distance between the two cracks", fontsize=9)
+    fig.suptitle(suptitle)
+    fig.savefig(path_png, dpi=150)
+    fig.savefig(path_pdf)
+    plt.close(fig)
+
+
+def plot_granular(ds, path_png, path_pdf):
+    """The granular sweep: E, sigma_Y, weak fraction and strong decay (compression) against
+    the matrix fraction, one curve per matrix stiffness (particle over matrix contrast)."""
+    dim = "matrix_fraction"
+    other = [d for d in ds.converged.dims if d not in (dim, "seed", "stiffness")]
+    sub = ds.isel({d: 0 for d in other})
+    scene = json.loads(ds.attrs["scene_example"])
+    k_p = (scene["phases"].get("particle") or {}).get("stiffness", scene["element"]
+                                                       .get("stiffness", 1.0))
+    stiff = sub.stiffness.values if "stiffness" in sub.dims else [None]
+    fig, axes = plt.subplots(1, 4, figsize=(18, 4), constrained_layout=True)
+    names = ("young_modulus", "failure_stress", "weak_fraction_compression",
+             "strong_decay_compression")
+    for ax, name in zip(axes, names):
+        for k in stiff:
+            v = sub[name] if k is None else sub[name].sel(stiffness=k)
+            label = None if k is None else f"$k_p / k_m$ = {k_p / k:g}"
+            _spread(ax, sub[dim].values, v.where(np.isfinite(v)), label=label)
+        ax.set_xlabel("matrix fraction of the pore space")
+        ax.set_ylabel(f"{name} [{ds[name].attrs.get('units', '1').split(' (')[0]}]")
+        ax.legend(fontsize=7)
+    axes[2].axhline(0.6, color="0.5", ls=":", lw=1, label="paper: about 60 %")
+    axes[2].legend(fontsize=7)
+    _finish(fig, ds, other, sub, path_png, path_pdf)
+
+
+# figures drawn from the run files (plot_sweep.py passes them) and from the dataset
+RUN_PLOTS = {"force_network": plot_force_network}
+DATASET_RUN_PLOTS = {"granular_cracks": plot_granular_cracks}
+DATASET_PLOTS = {"granular": plot_granular}
