@@ -1,11 +1,13 @@
 # lem workflow config: `snakemake --cores 2` runs every sweep below.
 # defaults: the scene every sweep starts from (keys and allowed values: `lem --help`).
 # sweeps: name -> lists nx (= ny), alpha, beta, seeds; vary: {section.key: [values]} for any
-# other scene key (each a dim of the dataset, e.g. vary: {element.threshold_spread: [0, 0.3]});
+# other scene key (each a dim of the dataset, e.g. vary: {element.threshold_spread: [0, 0.3]};
+# named without the section unless two sections share the name: matrix.fraction -> matrix_fraction);
 # figure: curves | cracks | beam | fuse | bursts | spring_vs_beam | granular | force_network |
 # granular_cracks; and any scene keys to override
 # for that sweep, in the scene's nested form (a sweep varying element.type gives each family
-# its own element keys). A point's lattice.seed is its seed value. Validated against
+# its own element keys). A point's lattice.seed is its seed value, and so is its packing.seed
+# unless the sweep sets one (each seed a new packing; its alphas share it). Validated against
 # workflow/schemas/config.schema.yaml before any job runs.
 defaults:
   lattice: {spacing: 1.0}
@@ -108,7 +110,7 @@ sweeps:
     nx: [80]
     alpha: [0.0, 0.3]
     beta: [0.0]
-    seeds: [1, 2, 3]
+    seeds: [1, 2, 3, 4, 5, 6]
     vary: {packing.particles: [0, 40]}   # without particles (Fig. 5) and with them
     figure: granular_cracks
     lattice: {notch: [[0.0, 0.5, 0.2, 0.5], [0.8, 0.5, 1.0, 0.5]]}

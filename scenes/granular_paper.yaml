@@ -9,4 +9,4 @@ matrix: {fraction: 0.1}
 phases:
   particle: {stiffness: 10.0}
 loading: {mode: compression, axis: y, grips: frictionless, max_strain: 1.0e-3, steps: 1}
-solver: {method: linear}
+solver: {method: cg, tol: 1.0e-8}   # the exact model: it would buckle, the small-displacement one cannot

@@ -19,6 +19,12 @@ result (netCDF, written atomically; read with xarray.open_dataset):
             notes (warnings: strain steps too large, buckling, folded mesh, ...),
             strain_step_overshoot, triangles, inverted_triangles, shortest_element,
             short_elements, lem_version, lem_source_hash
+  stresses  stress_xx, stress_yy, stress_xy, cell_area along node (last step; springs, beams)
+  granular  (packing.particles > 0) node phase, particle; element element_phase; particle_x,
+            particle_y, particle_radius; phase_stress_* along solid_phase; along contact:
+            particle_i, particle_j, normal_force (tension positive), tangential_force,
+            normal_x, normal_y, contact_length, stress_normal_force (eq. 25 integrated),
+            elastic_normal_force (first step); weak_fraction_*, strong_decay_* (docs/granular.md)
   failure_stress is the peak of the stress carried just before a break (every method);
   poisson_ratio is fitted over the nodes that carry load.
   A run whose solver did not converge keeps converged = 0 on the failing step, NaN
@@ -29,8 +35,9 @@ result (netCDF, written atomically; read with xarray.open_dataset):
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="lem", formatter_class=argparse.RawDescriptionHelpFormatter,
-        description="Lattice element method: fracture of a 2D lattice of springs under "
-                    "uniaxial load (Topin, Delenne & Radjai).",
+        description="Lattice element method: fracture of 2D lattices of fuses, springs or "
+                    "beams, homogeneous or meshing the particles and matrix of a cemented "
+                    "granular sample, under uniaxial load (Topin, Delenne & Radjai).",
         epilog="scene keys (YAML; any key may be omitted):\n" + spec_text() + "\n\n" + RESULT_TEXT)
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run one scene and write its netCDF result",

@@ -5,7 +5,8 @@ A workflow config has ``defaults`` (a scene) and ``sweeps``: name -> lists ``nx`
 ``figure`` kind, and any scene keys to override for that sweep in the scene's nested form. A
 point is one (nx, alpha, beta, varied values..., seed); its scene is the defaults, updated by
 the sweep's overrides, then ``lattice.nx = lattice.ny = nx`` (square samples, as in the
-paper), ``alpha``, ``beta``, the varied keys and ``lattice.seed = seed``. Each varied key is a
+paper), ``alpha``, ``beta``, the varied keys and ``lattice.seed = seed`` (and
+``packing.seed = seed`` unless the defaults or the sweep set it: each seed a new packing). Each varied key is a
 dim of the sweep's dataset, named like the key (``element.threshold_spread`` ->
 ``threshold_spread``; ``matrix.fraction`` -> ``matrix_fraction``, as fraction is in two sections). The seed of a point is its own seed value: it depends on nothing else
 (not job order, not ``--cores``), and one seed gives common random numbers across the dims.
@@ -222,6 +223,9 @@ def point_scene(defaults: dict, sweep: dict, point: tuple) -> Scene:
     nx, alpha, beta, *varied, seed = point
     lattice = data.setdefault("lattice", {})
     lattice.update(nx=int(nx), ny=int(nx), alpha=float(alpha), beta=float(beta), seed=int(seed))
+    if "seed" not in (data.get("packing") or {}) and "packing.seed" not in (sweep.get("vary")
+                                                                              or {}):
+        data.setdefault("packing", {})["seed"] = int(seed)  # a new seed: a new packing too
     for key, value in zip(sweep.get("vary") or {}, varied):
         section, _, field = key.partition(".")
         data.setdefault(section, {})[field] = value
