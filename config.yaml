@@ -4,7 +4,7 @@
 # other scene key (each a dim of the dataset, e.g. vary: {element.threshold_spread: [0, 0.3]};
 # named without the section unless two sections share the name: matrix.fraction -> matrix_fraction);
 # figure: curves | cracks | beam | fuse | bursts | spring_vs_beam | granular | force_network |
-# granular_cracks; and any scene keys to override
+# granular_cracks | models; and any scene keys to override
 # for that sweep, in the scene's nested form (a sweep varying element.type gives each family
 # its own element keys). A point's lattice.seed is its seed value, and so is its packing.seed
 # unless the sweep sets one (each seed a new packing; its alphas share it). Validated against
@@ -117,6 +117,18 @@ sweeps:
     matrix: {fraction: 1.0}
     element: {threshold_spread: 0.2}
     phases: {particle: {stiffness: 10.0, threshold: 0.1}}
+  models:          # sec. 6-7: the LEM against the beam-particle model and LAMMPS's DEM
+    nx: [60]
+    alpha: [0.0]
+    beta: [0.0]
+    seeds: [1, 2]
+    vary: {matrix.fraction: [0.05, 0.2, 0.5, 1.0], model.type: [lattice, beam-particle, dem]}
+    figure: models
+    packing: {particles: 40}
+    # beams everywhere: the LEM's lattice beams (particles 10 times stiffer), the bonds' beams
+    element: {type: beam, modulus: 1.0, ratio: 0.3, poisson: 0.0, threshold: .inf}
+    phases: {particle: {modulus: 10.0}}
+    loading: {mode: compression, max_strain: 1.0e-4, steps: 1}
 
 # Speed against accuracy (results/speed_accuracy.nc, figures/speed_accuracy.png): each case (a
 # method and its knobs) on each (nx, seed), timed (median of repeats after a warm-up, one job at

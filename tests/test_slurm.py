@@ -39,11 +39,13 @@ CONFIG = {
         "force_network": {"nx": [24], "seeds": [1], "packing": {"particles": 8}},
         "notch_granular": {"nx": [16], "alpha": [0.0], "seeds": [1],
                            "vary": {"packing.particles": [4]}},
+        "models": {"nx": [24], "seeds": [1], "packing": {"particles": 8},
+                   "vary": {"matrix.fraction": [0.2], "model.type": ["lattice", "beam-particle"]}},
     },
     "speed_accuracy": None,  # timings belong to one machine, not a cluster
     "stability_map": False,
 }
-N_POINTS = 7 + 2 + 2 + 1 + 2 + 3
+N_POINTS = 7 + 2 + 2 + 1 + 2 + 3 + 2
 
 
 def opted_in() -> bool:

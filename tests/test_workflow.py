@@ -43,6 +43,9 @@ TINY = {
                      "vary": {"matrix.fraction": [0.3, 1.0], "element.stiffness": [1.0]}},
         "force_network": {"nx": [40], "seeds": [1], "packing": {"particles": 20}},
         "notch_granular": {"nx": [24], "seeds": [1], "vary": {"packing.particles": [0, 8]}},
+        "models": {"nx": [30], "seeds": [1], "packing": {"particles": 12},
+                   "vary": {"matrix.fraction": [0.2],
+                            "model.type": ["lattice", "beam-particle", "dem"]}},
     },
     "speed_accuracy": {
         "nx": [8], "seeds": [1],
@@ -54,7 +57,7 @@ TINY = {
     },
     "stability_map": False,  # its modes are tested in test_stability
 }
-N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4  # sweep points
+N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 3  # sweep points
 N_RUNS = N_POINTS + 7  # then the speed cases and the two references (spring, beam)
 
 
@@ -112,6 +115,7 @@ def test_varied_dims_are_unique():
     assert not set(dims) & {"nx", "alpha", "beta", "seed"}
     assert dim_name("matrix.fraction") == "matrix_fraction"
     assert dim_name("packing.seed") == "packing_seed" and dim_name("element.ratio") == "ratio"
+    assert dim_name("element.type") == "type" and dim_name("model.type") == "model_type"
 
 
 def test_committed_schema_is_generated_from_the_scene_table():
@@ -201,9 +205,15 @@ def test_granular_sweeps(tiny_run):
     notch = xr.open_dataset(tiny_run / "results/notch_granular.nc")
     assert notch.crack_distance.dims == ("nx", "beta", "particles", "seed")
     assert np.isfinite(notch.crack_distance).all()
-    # one packing per spec: granular's two points share one, notch_granular's two alphas too
-    assert len(list((tiny_run / "results" / "packings").glob("*.nc"))) == 3
-    for name in ("granular", "force_network", "notch_granular"):
+    # one packing per spec: granular's two points share one, notch_granular's two alphas too,
+    # models' three model types too
+    assert len(list((tiny_run / "results" / "packings").glob("*.nc"))) == 4
+    models = xr.open_dataset(tiny_run / "results/models.nc").squeeze()
+    assert list(models.compared_model.values) == ["beam-particle", "dem"]
+    assert 0.3 < float(models.pearson.sel(compared_model="beam-particle")) < 1.0
+    # LAMMPS's DEM and the beam-particle model: the same bonds, the same forces
+    assert float(models.pearson_dem_vs_beam_particle) > 0.99
+    for name in ("granular", "force_network", "notch_granular", "models"):
         assert (tiny_run / "results" / "figures" / f"{name}.png").stat().st_size > 5000
 
 
@@ -285,7 +295,7 @@ def test_config_override_adds_only_the_new_points(tiny_run):
     out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(tiny_run / "tiny.yaml"),
                     "--config", "defaults={'element': {'threshold': 0.02}}")
     n = int(re.search(r"run_point\s+(\d+)", out.stdout + out.stderr).group(1))
-    assert n == N_POINTS - (4 + 2 + 2 + 4 + 2 + 1)  # the sweeps with their own threshold
+    assert n == N_POINTS - (4 + 2 + 2 + 4 + 2 + 1 + 3)  # the sweeps with their own threshold
 
 
 @pytest.mark.parametrize("edit, key", [

@@ -15,6 +15,7 @@ in those of stiffness x length; 2D stresses are forces per unit length (unit thi
 from __future__ import annotations
 
 import functools
+from dataclasses import replace
 import hashlib
 import json
 from pathlib import Path
@@ -205,23 +206,33 @@ def stress_variables(model, u: np.ndarray, elastic_end_forces=None) -> dict:
     contact forces (post/contacts.py) at the last step; the contacts' normal forces also at the
     first step's equilibrium (before any break), with their statistics (post/forces.py)."""
     net = model.network
-    sigma = node_stress(model, u)
-    out = {f"stress_{c}": _var(("node",), sigma[:, a, b], FORCE_PER_LENGTH,
-                               f"node stress sigma_{c} (virial of its elements over its cell "
-                               "area, tension positive; last step)") for c, a, b in STRESS}
-    out["stress_xy"] = _var(("node",), 0.5 * (sigma[:, 0, 1] + sigma[:, 1, 0]), FORCE_PER_LENGTH,
-                            "node shear stress sigma_xy (symmetric part; last step)")
-    out["cell_area"] = _var(("node",), net.cell_area, "length^2", "area the node stands for")
+    out = {}
+    sigma = None
+    if net.triangles is not None:
+        sigma = node_stress(model, u)
+        out.update({f"stress_{c}": _var(("node",), sigma[:, a, b], FORCE_PER_LENGTH,
+                                        f"node stress sigma_{c} (virial of its elements over "
+                                        "its cell area, tension positive; last step)")
+                    for c, a, b in STRESS})
+        out["stress_xy"] = _var(("node",), 0.5 * (sigma[:, 0, 1] + sigma[:, 1, 0]),
+                                FORCE_PER_LENGTH, "node shear stress sigma_xy (symmetric part; "
+                                "last step)")
+        out["cell_area"] = _var(("node",), net.cell_area, "length^2",
+                                "area the node stands for")
     if net.particles is None:
         return out
-    phase = net.node_labels["phase"]
-    means = np.array([mean_stress(sigma, net.cell_area, np.flatnonzero(phase == code))
-                      for code in (PARTICLE, MATRIX)])
-    for c, a, b in STRESS + (("xy", 0, 1),):
-        sym = 0.5 * (means[:, a, b] + means[:, b, a])
-        out[f"phase_stress_{c}"] = _var(("solid_phase",), sym, FORCE_PER_LENGTH,
-                                        f"area-weighted mean sigma_{c} of the phase's nodes")
     con = contact_forces(net, model.end_forces(u), sigma)
+    if sigma is None and net.triangles is None and hasattr(model, "ratio"):
+        # the beam-particle model: each contact is one bond, its section the beam's width
+        con = replace(con, contact_length=model.ratio * net.lengths)
+    if sigma is not None:
+        phase = net.node_labels["phase"]
+        means = np.array([mean_stress(sigma, net.cell_area, np.flatnonzero(phase == code))
+                          for code in (PARTICLE, MATRIX)])
+        for c, a, b in STRESS + (("xy", 0, 1),):
+            sym = 0.5 * (means[:, a, b] + means[:, b, a])
+            out[f"phase_stress_{c}"] = _var(("solid_phase",), sym, FORCE_PER_LENGTH,
+                                            f"area-weighted mean sigma_{c} of the phase's nodes")
     out.update({
         "particle_i": _var(("contact",), con.particle_i, "1", "first particle (p < q)"),
         "particle_j": _var(("contact",), con.particle_j, "1", "second particle"),
@@ -243,7 +254,7 @@ def stress_variables(model, u: np.ndarray, elastic_end_forces=None) -> dict:
     })
     if elastic_end_forces is None:
         return out
-    first = contact_forces(net, elastic_end_forces, sigma)
+    first = contact_forces(net, elastic_end_forces, None)
     out["elastic_normal_force"] = _var(("contact",), first.normal_force, "force",
                                        "normal contact force at the first step's equilibrium "
                                        "(before any break), tension positive")

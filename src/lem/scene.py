@@ -70,10 +70,15 @@ SPEC: dict[str, dict[str, Key]] = {
                       choices=("euler-bernoulli", "timoshenko"), families=("beam",)),
         "poisson": Key("float", 0.2, "beam material Poisson ratio nu_b (G = E_b / (2 (1 + "
                        "nu_b)), Timoshenko only)", low=0, high=0.5, families=("beam",)),
-        "criterion": Key("choice", "axial", "beam failure: axial (N > F_c, as springs) or "
+        "criterion": Key("choice", "axial", "beam failure: axial (N > F_c, as springs), "
                          "combined (N / A + alpha_b max(|M_i|, |M_j|) / W > F_c / A, the tensile "
-                         "stress at the beam's end; Schlangen & Garboczi 1997)",
-                         choices=("axial", "combined"), families=("beam",)),
+                         "stress at the beam's end; Schlangen & Garboczi 1997) or beam-particle "
+                         "(eq. 30: (N+ / F_c)^2 + max(|psi_i|, |psi_j|) / psi_max >= 1)",
+                         choices=("axial", "combined", "beam-particle"), families=("beam",)),
+        "rotation_threshold": Key("float", float("inf"), "psi_max of the beam-particle "
+                                  "criterion (eq. 30): end rotation from the chord at failure",
+                                  low=0, low_open=True, allow_inf=True, unit="rad",
+                                  families=("beam",)),
         "bending_factor": Key("float", 1.0, "alpha_b of the combined beam criterion (1: the "
                               "outer-fibre stress of a beam in bending)", low=0,
                               families=("beam",)),
@@ -91,6 +96,17 @@ SPEC: dict[str, dict[str, Key]] = {
         "stiffness_spread": Key("float", 0.0, "stiffness disorder: each element's k, E_b or g "
                                 "times a factor uniform in [1 - w, 1 + w] (0: none)", low=0,
                                 high=1, high_open=True, per_phase=True),
+    },
+    "model": {
+        "type": Key("choice", "lattice", "lattice: the LEM, a lattice meshing particles and "
+                    "matrix (sec. 2-6); beam-particle: one beam between the centres of each "
+                    "bonded pair of particles of the packing (sec. 7; element.type beam); dem: "
+                    "that network solved by LAMMPS bpm/rotational, the cohesive DEM reference "
+                    "(one elastic step; lem.reference.lammps_bpm)",
+                    choices=("lattice", "beam-particle", "dem")),
+        "bond_gap": Key("float", 0.05, "beam-particle: particles within this gap (a fraction "
+                        "of the mean radius) of contact are bonded; also which touch a wall",
+                        low=0),
     },
     "packing": {
         "particles": Key("int", 0, "number of disks packed in the lattice's box (sec. 5.3, 6); "
@@ -188,11 +204,18 @@ class ElementScene:
     poisson: float
     criterion: str
     bending_factor: float
+    rotation_threshold: float
     conductance: float
     threshold: float
     threshold_spread: float
     weibull_modulus: float
     stiffness_spread: float
+
+
+@dataclass(frozen=True)
+class ModelScene:
+    type: str
+    bond_gap: float
 
 
 @dataclass(frozen=True)
@@ -258,6 +281,7 @@ class SolverScene:
 class Scene:
     lattice: LatticeScene
     element: ElementScene
+    model: ModelScene
     packing: PackingScene
     matrix: MatrixScene
     phases: PhasesScene
@@ -277,7 +301,8 @@ class Scene:
         return d
 
 
-_SECTIONS = {"lattice": LatticeScene, "element": ElementScene, "packing": PackingScene,
+_SECTIONS = {"lattice": LatticeScene, "element": ElementScene, "model": ModelScene,
+             "packing": PackingScene,
              "matrix": MatrixScene, "phases": PhasesScene, "loading": LoadingScene,
              "failure": FailureScene, "solver": SolverScene}
 
@@ -390,6 +415,24 @@ def scene_from_dict(data: dict | None) -> Scene:
                              f"{element.type!r}: {', '.join(element_keys(element.type))}")
     _check_laws("element", dict(threshold_spread=element.threshold_spread,
                                 weibull_modulus=element.weibull_modulus))
+    model = sections["model"].type
+    if model != "lattice" and (element.type != "beam" or sections["packing"].particles == 0):
+        raise SceneError(f"scene key 'model.type': {model} needs element.type beam and "
+                         "packing.particles > 0 (the bonds join the packing's particles); got "
+                         f"element.type {element.type!r}, packing.particles "
+                         f"{sections['packing'].particles}")
+    if model == "dem":
+        loading = sections["loading"]
+        bad = [(k, v, want) for k, v, want in (
+            ("loading.steps", loading.steps, "1 (one elastic equilibrium)"),
+            ("element.threshold", element.threshold, ".inf (LAMMPS bonds do not break here)"),
+            ("loading.grips", loading.grips, "frictionless"),
+            ("solver.method", sections["solver"].method, "auto (LAMMPS solves it)"))
+            if v != {"loading.steps": 1, "element.threshold": math.inf,
+                     "loading.grips": "frictionless", "solver.method": "auto"}[k]]
+        if bad:
+            k, v, want = bad[0]
+            raise SceneError(f"scene key '{k}': {v!r} with model.type dem; allowed: {want}")
     phases = sections["phases"].given()
     for phase, keys in phases.items():
         for name in keys:

@@ -120,10 +120,18 @@ properties:
             enum:
             - axial
             - combined
-            description: 'beam failure: axial (N > F_c, as springs) or combined (N
-              / A + alpha_b max(|M_i|, |M_j|) / W > F_c / A, the tensile stress at
-              the beam''s end; Schlangen & Garboczi 1997)'
+            - beam-particle
+            description: 'beam failure: axial (N > F_c, as springs), combined (N /
+              A + alpha_b max(|M_i|, |M_j|) / W > F_c / A, the tensile stress at the
+              beam''s end; Schlangen & Garboczi 1997) or beam-particle (eq. 30: (N+
+              / F_c)^2 + max(|psi_i|, |psi_j|) / psi_max >= 1)'
             default: axial
+          rotation_threshold:
+            type: number
+            exclusiveMinimum: 0
+            description: 'psi_max of the beam-particle criterion (eq. 30): end rotation
+              from the chord at failure'
+            default: .inf
           bending_factor:
             type: number
             minimum: 0
@@ -161,6 +169,29 @@ properties:
             description: 'stiffness disorder: each element''s k, E_b or g times a
               factor uniform in [1 - w, 1 + w] (0: none)'
             default: 0.0
+        additionalProperties: false
+        default: {}
+      model:
+        type: object
+        properties:
+          type:
+            type: string
+            enum:
+            - lattice
+            - beam-particle
+            - dem
+            description: 'lattice: the LEM, a lattice meshing particles and matrix
+              (sec. 2-6); beam-particle: one beam between the centres of each bonded
+              pair of particles of the packing (sec. 7; element.type beam); dem: that
+              network solved by LAMMPS bpm/rotational, the cohesive DEM reference
+              (one elastic step; lem.reference.lammps_bpm)'
+            default: lattice
+          bond_gap:
+            type: number
+            minimum: 0
+            description: 'beam-particle: particles within this gap (a fraction of
+              the mean radius) of contact are bonded; also which touch a wall'
+            default: 0.05
         additionalProperties: false
         default: {}
       packing:
@@ -571,6 +602,7 @@ properties:
           - granular
           - force_network
           - granular_cracks
+          - models
           default: curves
           description: 'curves: E and sigma_Y with spread over seeds; cracks: the
             lattice with its broken elements, one panel per point'
@@ -673,12 +705,25 @@ properties:
                 enum:
                 - axial
                 - combined
-                description: 'beam failure: axial (N > F_c, as springs) or combined
+                - beam-particle
+                description: 'beam failure: axial (N > F_c, as springs), combined
                   (N / A + alpha_b max(|M_i|, |M_j|) / W > F_c / A, the tensile stress
-                  at the beam''s end; Schlangen & Garboczi 1997)'
+                  at the beam''s end; Schlangen & Garboczi 1997) or beam-particle
+                  (eq. 30: (N+ / F_c)^2 + max(|psi_i|, |psi_j|) / psi_max >= 1)'
               minItems: 1
               uniqueItems: true
               description: 'values of element.criterion: the dataset''s dim ''criterion'''
+            element.rotation_threshold:
+              type: array
+              items:
+                type: number
+                exclusiveMinimum: 0
+                description: 'psi_max of the beam-particle criterion (eq. 30): end
+                  rotation from the chord at failure'
+              minItems: 1
+              uniqueItems: true
+              description: 'values of element.rotation_threshold: the dataset''s dim
+                ''rotation_threshold'''
             element.bending_factor:
               type: array
               items:
@@ -743,6 +788,32 @@ properties:
               uniqueItems: true
               description: 'values of element.stiffness_spread: the dataset''s dim
                 ''stiffness_spread'''
+            model.type:
+              type: array
+              items:
+                type: string
+                enum:
+                - lattice
+                - beam-particle
+                - dem
+                description: 'lattice: the LEM, a lattice meshing particles and matrix
+                  (sec. 2-6); beam-particle: one beam between the centres of each
+                  bonded pair of particles of the packing (sec. 7; element.type beam);
+                  dem: that network solved by LAMMPS bpm/rotational, the cohesive
+                  DEM reference (one elastic step; lem.reference.lammps_bpm)'
+              minItems: 1
+              uniqueItems: true
+              description: 'values of model.type: the dataset''s dim ''type'''
+            model.bond_gap:
+              type: array
+              items:
+                type: number
+                minimum: 0
+                description: 'beam-particle: particles within this gap (a fraction
+                  of the mean radius) of contact are bonded; also which touch a wall'
+              minItems: 1
+              uniqueItems: true
+              description: 'values of model.bond_gap: the dataset''s dim ''bond_gap'''
             packing.particles:
               type: array
               items:
@@ -1106,10 +1177,18 @@ properties:
               enum:
               - axial
               - combined
-              description: 'beam failure: axial (N > F_c, as springs) or combined
-                (N / A + alpha_b max(|M_i|, |M_j|) / W > F_c / A, the tensile stress
-                at the beam''s end; Schlangen & Garboczi 1997)'
+              - beam-particle
+              description: 'beam failure: axial (N > F_c, as springs), combined (N
+                / A + alpha_b max(|M_i|, |M_j|) / W > F_c / A, the tensile stress
+                at the beam''s end; Schlangen & Garboczi 1997) or beam-particle (eq.
+                30: (N+ / F_c)^2 + max(|psi_i|, |psi_j|) / psi_max >= 1)'
               default: axial
+            rotation_threshold:
+              type: number
+              exclusiveMinimum: 0
+              description: 'psi_max of the beam-particle criterion (eq. 30): end rotation
+                from the chord at failure'
+              default: .inf
             bending_factor:
               type: number
               minimum: 0
@@ -1150,6 +1229,30 @@ properties:
           additionalProperties: false
           default: {}
           description: overrides of the scene's element keys
+        model:
+          type: object
+          properties:
+            type:
+              type: string
+              enum:
+              - lattice
+              - beam-particle
+              - dem
+              description: 'lattice: the LEM, a lattice meshing particles and matrix
+                (sec. 2-6); beam-particle: one beam between the centres of each bonded
+                pair of particles of the packing (sec. 7; element.type beam); dem:
+                that network solved by LAMMPS bpm/rotational, the cohesive DEM reference
+                (one elastic step; lem.reference.lammps_bpm)'
+              default: lattice
+            bond_gap:
+              type: number
+              minimum: 0
+              description: 'beam-particle: particles within this gap (a fraction of
+                the mean radius) of contact are bonded; also which touch a wall'
+              default: 0.05
+          additionalProperties: false
+          default: {}
+          description: overrides of the scene's model keys
         packing:
           type: object
           properties:
@@ -1672,10 +1775,18 @@ properties:
                 enum:
                 - axial
                 - combined
-                description: 'beam failure: axial (N > F_c, as springs) or combined
+                - beam-particle
+                description: 'beam failure: axial (N > F_c, as springs), combined
                   (N / A + alpha_b max(|M_i|, |M_j|) / W > F_c / A, the tensile stress
-                  at the beam''s end; Schlangen & Garboczi 1997)'
+                  at the beam''s end; Schlangen & Garboczi 1997) or beam-particle
+                  (eq. 30: (N+ / F_c)^2 + max(|psi_i|, |psi_j|) / psi_max >= 1)'
                 default: axial
+              rotation_threshold:
+                type: number
+                exclusiveMinimum: 0
+                description: 'psi_max of the beam-particle criterion (eq. 30): end
+                  rotation from the chord at failure'
+                default: .inf
               bending_factor:
                 type: number
                 minimum: 0
@@ -1713,6 +1824,29 @@ properties:
                 description: 'stiffness disorder: each element''s k, E_b or g times
                   a factor uniform in [1 - w, 1 + w] (0: none)'
                 default: 0.0
+            additionalProperties: false
+            default: {}
+          model:
+            type: object
+            properties:
+              type:
+                type: string
+                enum:
+                - lattice
+                - beam-particle
+                - dem
+                description: 'lattice: the LEM, a lattice meshing particles and matrix
+                  (sec. 2-6); beam-particle: one beam between the centres of each
+                  bonded pair of particles of the packing (sec. 7; element.type beam);
+                  dem: that network solved by LAMMPS bpm/rotational, the cohesive
+                  DEM reference (one elastic step; lem.reference.lammps_bpm)'
+                default: lattice
+              bond_gap:
+                type: number
+                minimum: 0
+                description: 'beam-particle: particles within this gap (a fraction
+                  of the mean radius) of contact are bonded; also which touch a wall'
+                default: 0.05
             additionalProperties: false
             default: {}
           packing:

@@ -35,6 +35,9 @@ def expected_linear_error(scene: Scene) -> float:
 
 def choose_method(scene: Scene) -> tuple[str, str]:
     """The solver for ``method: auto`` and why."""
+    if scene.model.type == "dem":
+        return "lammps", ("model.type dem: the beam-particle network relaxed to rest by LAMMPS "
+                          "bpm/rotational (lem.reference.lammps_bpm)")
     if scene.solver.method != "auto":
         return scene.solver.method, "requested in the scene"
     if scene.loading.mode == "compression" and scene.element.type != "fuse":

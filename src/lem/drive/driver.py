@@ -92,6 +92,22 @@ def _dynamic(driver, constraints, u, tol, force_scale):
                          s.max_iter, s.time_step, s.damping, driver.model.network.spacing)
 
 
+def _lammps(driver, constraints, u, tol, force_scale):
+    """The cohesive DEM reference: LAMMPS's damped dynamics to rest (lem.reference.lammps_bpm).
+    Converged means LAMMPS's own residual met ``tol``; the gradient is our element's at
+    LAMMPS's state (the grip reaction of the same bonds). Damped dynamics creeps below
+    ``TOL_FLOOR`` (1e-7: 3e5 steps on 30 disks, 1e-8: 2e6): solver.tol is raised to it."""
+    from ..reference.lammps_bpm import TOL_FLOOR, run_bpm
+
+    ref = run_bpm(driver.model, constraints, tol=max(tol, TOL_FLOOR))
+    grad = np.empty_like(ref.u)
+    energy = driver.model.energy_gradient(ref.u, grad)
+    msg = (f"LAMMPS: {ref.steps} steps, residual {ref.residual:.2g}, {ref.bad_rows} bad "
+           "bond/local rows" if ref.converged else
+           f"LAMMPS did not come to rest in {ref.steps} steps (residual {ref.residual:.2g})")
+    return Equilibrium(ref.u, grad, energy, ref.steps, ref.residual, ref.converged, msg)
+
+
 @dataclass(frozen=True)
 class Method:
     """A solver.method: which energy (small-displacement or exact), which equilibrium solver,
@@ -108,6 +124,7 @@ METHODS = {
     "event": Method(True, _linear, "events"),
     "cg": Method(False, _cg, "steps"),
     "dynamic": Method(False, _dynamic, "steps"),
+    "lammps": Method(True, _lammps, "steps"),  # model.type dem only (drive/auto.py)
 }
 
 

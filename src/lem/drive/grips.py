@@ -60,6 +60,23 @@ def reaction(grad: np.ndarray, grips: Grips) -> float:
     return float(grad[grips.loaded_grip, grips.load_column].sum())
 
 
+RANK_TOL = 1e-6  # a rigid mode blocked by a lever under 1e-6 of the piece's size is not blocked
+
+
+def net_scale(model) -> float:
+    return float(model.network.spacing)
+
+
+def _rank(rows: np.ndarray, extent: float) -> int:
+    """Rank of (fixed dofs x rigid modes) with the rotation measured over the piece's extent,
+    so that a rotation held only through a vanishing lever (two held nodes on one line with
+    the rotation centre, to round-off) counts as free: the stiffness would be singular."""
+    scaled = rows.copy()
+    if scaled.shape[1] > 2:
+        scaled[:, 2] /= extent
+    return int(np.linalg.matrix_rank(scaled, tol=RANK_TOL))
+
+
 def stabilise(model: ElementModel, grips: Grips, u: np.ndarray, scale: float) -> Constraints:
     """Constraints that leave no zero-energy mode the load cannot reach (sec. 4.3 aftermath).
 
@@ -107,15 +124,17 @@ def stabilise(model: ElementModel, grips: Grips, u: np.ndarray, scale: float) ->
         if members.size == 1 and free_node[members[0]]:
             continue
         held_here = members[fixed[members].any(axis=1)]
-        rows = model.rigid_modes(pos[held_here])[:, fixed[held_here]].T  # fixed dofs x modes
+        centre = pos[members].mean(axis=0)
+        extent = max(float(np.ptp(pos[members], axis=0).max()), net_scale(model))
+        rows = model.rigid_modes(pos[held_here] - centre)[:, fixed[held_here]].T
         need = rows.shape[1]
-        if rows.shape[0] >= need and np.linalg.matrix_rank(rows) == need:
+        if rows.shape[0] >= need and _rank(rows, extent) == need:
             continue  # the fixed dofs block every rigid mode of the piece (the common case)
-        modes = model.rigid_modes(pos[members])  # (n_modes, m, d)
+        modes = model.rigid_modes(pos[members] - centre)  # (n_modes, m, d)
 
         def rank(mask):
             rows = modes[:, mask].T  # fixed dofs x modes
-            return np.linalg.matrix_rank(rows) if rows.size else 0
+            return _rank(rows, extent) if rows.size else 0
 
         r = rank(fixed[members])
         a = 0

@@ -9,6 +9,7 @@ import time
 import numpy as np
 
 from ..elements import build_model
+from ..geometry.bonds import bond_network
 from ..geometry.lattice import build_lattice
 from ..geometry.packing import Packing, PackingError, pack, packing_spec
 from ..geometry.phases import mesh_phases
@@ -32,23 +33,26 @@ def build_network(scene: Scene, packing: Packing | None = None):
     5.3) on the scene's packing (``packing``, e.g. read from the workflow's packing file, or
     packed here)."""
     s = scene.lattice
+    if scene.packing.particles:
+        spec = packing_spec(scene)
+        if packing is None:
+            packing = pack(spec)
+        elif packing.spec != spec:
+            raise PackingError("the packing given was made for other keys: "
+                               f"{packing.spec} against the scene's {spec}")
+        if scene.model.type != "lattice":  # sec. 7: the lattice only sizes the box
+            return bond_network(packing, scene.model.bond_gap)
     network = build_lattice(s.nx, s.ny, s.spacing, s.alpha, s.beta, s.notch, s.seed)
     if scene.packing.particles == 0:
         return network
-    spec = packing_spec(scene)
-    if packing is None:
-        packing = pack(spec)
-    elif packing.spec != spec:
-        raise PackingError("the packing given was made for other keys: "
-                           f"{packing.spec} against the scene's {spec}")
     return mesh_phases(network, packing, scene.matrix.fraction)
 
 
 def build_sample(scene: Scene, linear: bool, packing: Packing | None = None):
     """The scene's model (on its generated network) and grips."""
     network = build_network(scene, packing)
-    model = build_model(scene.element, network, scene.lattice.seed, linear,
-                        scene.phases.given())
+    phases = {} if scene.model.type != "lattice" else scene.phases.given()
+    model = build_model(scene.element, network, scene.lattice.seed, linear, phases)
     return model, make_grips(model, scene.loading.axis, scene.loading.grips)
 
 
@@ -59,10 +63,13 @@ def simulate(scene: Scene, progress=None, packing: Packing | None = None) -> Run
     model, grips = build_sample(scene, METHODS[method].linear, packing)
     driver = Driver(scene, model, grips, method, progress)
     driver.notes.extend(model.network.notes)
-    if scene.packing.particles == 0 and any(scene.phases.given().values()):
-        driver.notes.append("phases.* unused: packing.particles is 0, so every element takes "
+    if ((scene.packing.particles == 0 or scene.model.type != "lattice")
+            and any(scene.phases.given().values())):
+        driver.notes.append("phases.* unused: without particles, or in the beam-particle model "
+                            "(every bond is a particle-particle contact), every element takes "
                             "the element section's keys")
-    if (model.linear and scene.loading.mode == "compression" and model.family != "fuse"):
+    if (model.linear and scene.loading.mode == "compression" and model.family != "fuse"
+            and scene.model.type != "dem"):  # LAMMPS's bonds are geometrically exact
         driver.notes.append("the small-displacement model cannot buckle: under compression its "
                             "stresses hold only below the buckling strain of the sample; "
                             "solver.method: cg follows the buckled branch (docs/solvers.md)")

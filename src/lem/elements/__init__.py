@@ -11,6 +11,7 @@ from ..scene import PHASES, phase_keys
 from ..streams import stream
 from .base import ElementModel
 from .beam import BeamModel, shear_parameter
+from .beam_particle import BeamParticleModel
 from .fuse import FuseModel
 from .spring import SpringModel
 
@@ -67,6 +68,9 @@ def build_model(element, network: Network, seed: int, linear: bool,
         return FuseModel(network, value, threshold)
     if element.type == "beam":
         phi = shear_parameter(element.ratio, element.poisson, element.theory)
+        if element.criterion == "beam-particle":
+            return BeamParticleModel(network, value, element.ratio, phi, threshold,
+                                     element.rotation_threshold, linear)
         bending = element.bending_factor if element.criterion == "combined" else 0.0
         return BeamModel(network, value, element.ratio, phi, threshold, linear, bending)
     if element.stiffness_scaling == "inverse_length":
@@ -74,5 +78,6 @@ def build_model(element, network: Network, seed: int, linear: bool,
     return SpringModel(network, value, threshold, linear)
 
 
-__all__ = ["FAMILIES", "ElementModel", "SpringModel", "BeamModel", "FuseModel", "build_model",
+__all__ = ["FAMILIES", "ElementModel", "SpringModel", "BeamModel", "BeamParticleModel",
+           "FuseModel", "build_model",
            "draw_per_element"]

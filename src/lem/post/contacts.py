@@ -61,9 +61,10 @@ def section_elements(network):
     return cross, p, q, oi[cross] == p
 
 
-def contact_forces(network, end_force: np.ndarray, stress: np.ndarray) -> Contacts:
+def contact_forces(network, end_force: np.ndarray, stress: np.ndarray | None) -> Contacts:
     """The contacts of a granular network from the elements' end forces (force on node i,
-    ElementModel.end_forces, 0 where broken) and the node stresses (post/stress.py). The
+    ElementModel.end_forces, 0 where broken) and the node stresses (post/stress.py; None on a
+    network without cells, the beam-particle model's: no section length, no eq. 25). The
     contact list depends on the network only, so the states of one run share it."""
     n_p = network.particles["x"].size
     cross, p, q, i_on_p = section_elements(network)
@@ -79,6 +80,11 @@ def contact_forces(network, end_force: np.ndarray, stress: np.ndarray) -> Contac
     normal = branch / np.linalg.norm(branch, axis=1)[:, None]
     tangent = np.column_stack([-normal[:, 1], normal[:, 0]])
     count = np.bincount(inverse, minlength=k).astype(float)
+    if stress is None:
+        nan = np.full(k, np.nan)
+        return Contacts(pi, pj, force, normal, -np.einsum("ka,ka->k", force, normal),
+                        np.einsum("ka,ka->k", force, tangent), nan, nan, nan,
+                        count.astype(np.int64))
     area = 0.5 * (network.cell_area[network.node_i[cross]]
                   + network.cell_area[network.node_j[cross]])
     mean_area = np.bincount(inverse, weights=area, minlength=k) / count

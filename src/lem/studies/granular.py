@@ -70,5 +70,79 @@ def granular_variables(dims, shape, coords, runs, figure) -> dict:
         out["crack_distance"] = (rest, dist, {
             "units": "spacing", "long_name": f"mean distance between the cracks at alpha = "
             f"{coords['alpha'][0]:g} and {coords['alpha'][-1]:g} (Fig. 8)"})
+    if figure == "models" and "model_type" in dims:
+        out.update(model_comparison(dims, shape, coords, runs, point))
     return out
 
+
+
+COMPARED = ("beam-particle", "dem")  # the pair-wise models, each against the LEM (lattice)
+
+
+def pair_forces(run) -> dict:
+    """(particle_i, particle_j) -> normal force at the first step."""
+    return dict(zip(zip(run.particle_i.values.tolist(), run.particle_j.values.tolist()),
+                    run.elastic_normal_force.values.tolist()))
+
+
+def pearson(a: dict, b: dict) -> tuple[float, int]:
+    """Pearson correlation of two contact-force maps over their common pairs, and how many."""
+    common = sorted(set(a) & set(b))
+    if len(common) < 3:
+        return float("nan"), len(common)
+    x, y = np.array([a[k] for k in common]), np.array([b[k] for k in common])
+    return float(np.corrcoef(x, y)[0, 1]), len(common)
+
+
+def ks_distance(a: np.ndarray, b: np.ndarray) -> float:
+    """Kolmogorov-Smirnov distance between two samples of |f_n| / <|f_n|>."""
+    if not a.size or not b.size:
+        return float("nan")
+    grid = np.sort(np.concatenate([a, b]))
+    fa = np.searchsorted(np.sort(a), grid, side="right") / a.size
+    fb = np.searchsorted(np.sort(b), grid, side="right") / b.size
+    return float(np.abs(fa - fb).max())
+
+
+def model_comparison(dims, shape, coords, runs, point) -> dict:
+    """The LEM against the pair-wise models on the same packing (sec. 6-7), per point of the
+    other dims: Pearson correlation of the normal forces matched by particle pair, the KS
+    distance of the compressive force distributions, the common pairs; and DEM against the
+    beam-particle model (the cross-check of the two pair-wise models)."""
+    k = dims.index("model_type")
+    kinds = [str(v) for v in coords["model_type"]]
+    if "lattice" not in kinds:
+        return {}
+    rest = tuple(d for d in dims if d != "model_type")
+    rest_shape = tuple(n for i, n in enumerate(shape) if i != k)
+    r = np.full(rest_shape + (len(COMPARED),), np.nan)
+    ks = np.full_like(r, np.nan)
+    common = np.zeros(rest_shape + (len(COMPARED),), dtype=np.int64)
+    cross = np.full(rest_shape, np.nan)
+    for ix in np.ndindex(rest_shape):
+        def run_of(kind):
+            return runs[point[ix[:k] + (kinds.index(kind),) + ix[k:]]]
+
+        lem = run_of("lattice")
+        ref = pair_forces(lem)
+        f_lem = normalised(lem.elastic_normal_force.values, "compression")
+        for c, kind in enumerate(COMPARED):
+            if kind in kinds:
+                other = run_of(kind)
+                r[ix][c], common[ix][c] = pearson(ref, pair_forces(other))
+                ks[ix][c] = ks_distance(f_lem, normalised(other.elastic_normal_force.values,
+                                                          "compression"))
+        if all(kind in kinds for kind in COMPARED):
+            cross[ix] = pearson(pair_forces(run_of("beam-particle")),
+                                pair_forces(run_of("dem")))[0]
+    dims_c = rest + ("compared_model",)
+    return {
+        "pearson": (dims_c, r, {"units": "1", "long_name": "Pearson correlation of the normal "
+                                "forces matched by particle pair, against the LEM (first step)"}),
+        "ks_distance": (dims_c, ks, {"units": "1", "long_name": "Kolmogorov-Smirnov distance "
+                                     "of |f_n|/<|f_n|> in compression, against the LEM"}),
+        "common_pairs": (dims_c, common, {"units": "1", "long_name": "particle pairs in both"}),
+        "pearson_dem_vs_beam_particle": (rest, cross, {
+            "units": "1", "long_name": "Pearson correlation of the normal forces of LAMMPS's "
+            "DEM against the beam-particle model (the same bonds)"}),
+    }

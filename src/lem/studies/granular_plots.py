@@ -163,7 +163,74 @@ def plot_granular(ds, path_png, path_pdf):
     _finish(fig, ds, other, sub, path_png, path_pdf)
 
 
+MODEL_STYLE = {"lattice": ("k", "LEM (lattice)"), "beam-particle": ("tab:blue", "beam-particle"),
+               "dem": ("tab:orange", "DEM (LAMMPS)")}
+
+
+def plot_models(ds, runs, path_png, path_pdf, suptitle):
+    """The LEM against the pair-wise models on one packing (sec. 6-7, Figs. 10-11): the three
+    force networks (first matrix fraction, first seed), the compressive force densities, the
+    correlation with the LEM against the matrix fraction, and cost against accuracy."""
+    by = {}
+    for run in runs:
+        scene = json.loads(run.attrs["scene"])
+        by.setdefault((scene["model"]["type"], scene["matrix"]["fraction"]), []).append(run)
+    kinds = [k for k in MODEL_STYLE if any(key[0] == k for key in by)]
+    fracs = sorted({key[1] for key in by})
+    fig, axes = plt.subplots(2, 3, figsize=(16, 10), constrained_layout=True)
+    for ax, kind in zip(axes[0], kinds):
+        draw_force_network(ax, by[kind, fracs[0]][0], f"{MODEL_STYLE[kind][1]}, matrix fraction "
+                           f"{fracs[0]:g}")
+    ax = axes[1, 0]
+    for kind in kinds:
+        pooled = np.concatenate([normalised(r.elastic_normal_force.values, "compression")
+                                 for r in by[kind, fracs[0]]])
+        counts, _ = np.histogram(pooled, bins=PDF_EDGES)
+        dens = counts / (pooled.size * np.diff(PDF_EDGES))
+        c = 0.5 * (PDF_EDGES[1:] + PDF_EDGES[:-1])
+        ax.semilogy(c[counts > 0], dens[counts > 0], "o-", color=MODEL_STYLE[kind][0], ms=3,
+                    label=f"{MODEL_STYLE[kind][1]}: weak {np.mean(pooled < 1):.0%}")
+    ax.set_xlabel(r"$|f_n| / \langle |f_n| \rangle$ (compression)")
+    ax.set_ylabel("probability density")
+    ax.legend(fontsize=7)
+    ax.set_title(f"(d) force densities, matrix fraction {fracs[0]:g}", fontsize=9)
+    ax = axes[1, 1]
+    x = ds.matrix_fraction.values
+    for kind in ds.compared_model.values:
+        v = ds.pearson.sel(compared_model=kind).squeeze()
+        other = [d for d in v.dims if d not in ("matrix_fraction", "seed")]
+        v = v.isel({d: 0 for d in other})
+        ax.errorbar(x, v.mean("seed"), yerr=v.std("seed"), marker="o", capsize=3,
+                    color=MODEL_STYLE[str(kind)][0], label=f"{MODEL_STYLE[str(kind)][1]} vs LEM")
+    ax.axhline(0.9, color="0.5", ls=":", lw=1, label="paper: 0.9 (low matrix content)")
+    ax.set_xlabel("matrix fraction of the pore space")
+    ax.set_ylabel("Pearson correlation of f_n by particle pair")
+    ax.legend(fontsize=7)
+    ax.set_title("(e) agreement with the LEM", fontsize=9)
+    ax = axes[1, 2]
+    wall = ds.wall_time.squeeze()
+    for kind in ds.model_type.values:
+        t = wall.sel(model_type=kind)
+        t = t.isel({d: 0 for d in t.dims if d not in ("matrix_fraction", "seed")})
+        if str(kind) == "lattice":
+            err = np.full(t.shape, 1e-3)
+        else:
+            p = ds.pearson.sel(compared_model=kind).squeeze()
+            p = p.isel({d: 0 for d in p.dims if d not in ("matrix_fraction", "seed")})
+            err = np.maximum(1.0 - p.values, 1e-3)
+        ax.loglog(t.values.ravel(), np.ravel(err), "o", color=MODEL_STYLE[str(kind)][0],
+                  label=MODEL_STYLE[str(kind)][1])
+    ax.set_xlabel("wall time of the run [s]")
+    ax.set_ylabel("1 - Pearson against the LEM (LEM drawn at 1e-3)")
+    ax.legend(fontsize=7)
+    ax.set_title("(f) cost against agreement", fontsize=9)
+    fig.suptitle(suptitle)
+    fig.savefig(path_png, dpi=150)
+    fig.savefig(path_pdf)
+    plt.close(fig)
+
+
 # figures drawn from the run files (plot_sweep.py passes them) and from the dataset
 RUN_PLOTS = {"force_network": plot_force_network}
-DATASET_RUN_PLOTS = {"granular_cracks": plot_granular_cracks}
+DATASET_RUN_PLOTS = {"granular_cracks": plot_granular_cracks, "models": plot_models}
 DATASET_PLOTS = {"granular": plot_granular}

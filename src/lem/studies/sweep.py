@@ -23,7 +23,7 @@ import xarray as xr
 
 from ..post.forces import PDF_EDGES, SIGNS
 from ..scene import SPEC, Scene, element_keys, json_schema, scene_from_dict
-from .granular import GRANULAR_SCALARS, granular_variables
+from .granular import COMPARED, GRANULAR_SCALARS, granular_variables
 
 # scene keys a sweep sets through its own lists (or cannot vary: a notch is not a scalar)
 NOT_VARIED = ("lattice.nx", "lattice.ny", "lattice.alpha", "lattice.beta", "lattice.seed",
@@ -38,9 +38,10 @@ RESERVED_NAMES = ("speed_accuracy", "stability_map", "stability")
 # families against a varied key (lem.studies.plotting)
 # granular: E, sigma_Y and the force statistics against the matrix fraction; force_network:
 # Figs. 10-11 from the runs; granular_cracks: Fig. 8, cracks on two meshes with and without
-# particles (lem.studies.granular_plots)
+# particles; models: the LEM against the beam-particle model and the LAMMPS DEM (sec. 6-7)
+# (lem.studies.granular_plots)
 FIGURES = ("curves", "cracks", "beam", "fuse", "bursts", "spring_vs_beam", "granular",
-           "force_network", "granular_cracks")
+           "force_network", "granular_cracks", "models")
 
 # the scalars collected from each run, by kind of element (lem.result.QUANTITIES)
 SCALARS = {"mechanical": ("young_modulus", "failure_stress", "poisson_ratio", "failure_strain"),
@@ -180,11 +181,12 @@ def _coerce(obj, schema: dict):
 
 def dim_name(key: str) -> str:
     """The dataset dim of a varied key: its name without the section (``element.ratio`` ->
-    ``ratio``), or ``section_name`` where the name is in several sections (``matrix.fraction``
-    -> ``matrix_fraction``, ``packing.seed`` -> ``packing_seed``), so dims never clash."""
+    ``ratio``); where a later section of the scene table reuses a name, ``section_name`` for it
+    (``matrix.fraction`` -> ``matrix_fraction``, ``model.type`` -> ``model_type``,
+    ``packing.seed`` -> ``packing_seed``), so dims never clash."""
     section, _, field = key.partition(".")
-    shared = sum(field in keys for keys in SPEC.values()) > 1
-    return f"{section}_{field}" if shared else field
+    first = next(s for s, keys in SPEC.items() if field in keys)
+    return field if first == section else f"{section}_{field}"
 
 
 def _merge(base: dict, over: dict) -> dict:
@@ -287,7 +289,7 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
     first = runs[tuple(coords[d][0].item() for d in dim_names)]
     kind = "electrical" if "conductivity" in first else "mechanical"
     scalars = SCALARS[kind] + (GRANULAR_SCALARS if "weak_fraction_compression" in first else ())
-    names = list(scalars) + ["wall_time", "iterations", "converged", "n_broken"]
+    names = list(scalars) + ["wall_time", "iterations", "converged", "n_broken", "dofs"]
     arrays = {n: np.full(shape, np.nan) for n in names}
     attrs = {}
     bursts = {}
@@ -303,6 +305,7 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
         arrays["iterations"][index] = float(ds["iterations"].sum())
         arrays["converged"][index] = float(ds.attrs["converged"])
         arrays["n_broken"][index] = float(ds["n_broken"][-1])
+        arrays["dofs"][index] = float(ds.attrs["n_nodes"] * ds.attrs["dofs_per_node"])
     out = xr.Dataset(coords=coords)
     for n in scalars:
         out[n] = (dim_names, arrays[n], attrs[n])
@@ -311,6 +314,10 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
         out = out.assign_coords(sign=list(SIGNS), force_bin=0.5 * (PDF_EDGES[1:] + PDF_EDGES[:-1]))
         out["sign"].attrs = {"units": "1", "long_name": "sign of the normal force"}
         out["force_bin"].attrs = {"units": "1", "long_name": "bin centre of |f_n| / <|f_n|>"}
+        if "pearson" in extra:
+            out = out.assign_coords(compared_model=list(COMPARED))
+            out["compared_model"].attrs = {"units": "1", "long_name": "pair-wise model "
+                                           "compared with the LEM (model.type)"}
         for n, v in extra.items():
             out[n] = v
     if bursts:
@@ -331,6 +338,8 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
                         {"units": "1", "long_name": "1 if every equilibrium converged"})
     out["n_broken"] = (dim_names, arrays["n_broken"].astype(np.int64),
                        {"units": "1", "long_name": "elements broken at the end of the run"})
+    out["dofs"] = (dim_names, arrays["dofs"].astype(np.int64),
+                   {"units": "1", "long_name": "degrees of freedom of the run (nodes x dofs)"})
     for d, (units, long) in coord_attrs.items():
         out[d].attrs = {"units": units, "long_name": long}
     out.attrs = {"title": f"lem sweep '{name}'",
