@@ -196,10 +196,11 @@ def plot_models(ds, runs, path_png, path_pdf, suptitle):
     ax.set_title(f"(d) force densities, matrix fraction {fracs[0]:g}", fontsize=9)
     ax = axes[1, 1]
     x = ds.matrix_fraction.values
+    def keep(v):  # the first value of every dim but the matrix fraction and the seed
+        return v.isel({d: 0 for d in v.dims if d not in ("matrix_fraction", "seed")})
+
     for kind in ds.compared_model.values:
-        v = ds.pearson.sel(compared_model=kind).squeeze()
-        other = [d for d in v.dims if d not in ("matrix_fraction", "seed")]
-        v = v.isel({d: 0 for d in other})
+        v = keep(ds.pearson.sel(compared_model=kind))
         ax.errorbar(x, v.mean("seed"), yerr=v.std("seed"), marker="o", capsize=3,
                     color=MODEL_STYLE[str(kind)][0], label=f"{MODEL_STYLE[str(kind)][1]} vs LEM")
     ax.axhline(0.9, color="0.5", ls=":", lw=1, label="paper: 0.9 (low matrix content)")
@@ -208,16 +209,12 @@ def plot_models(ds, runs, path_png, path_pdf, suptitle):
     ax.legend(fontsize=7)
     ax.set_title("(e) agreement with the LEM", fontsize=9)
     ax = axes[1, 2]
-    wall = ds.wall_time.squeeze()
     for kind in ds.model_type.values:
-        t = wall.sel(model_type=kind)
-        t = t.isel({d: 0 for d in t.dims if d not in ("matrix_fraction", "seed")})
+        t = keep(ds.wall_time.sel(model_type=kind))
         if str(kind) == "lattice":
             err = np.full(t.shape, 1e-3)
         else:
-            p = ds.pearson.sel(compared_model=kind).squeeze()
-            p = p.isel({d: 0 for d in p.dims if d not in ("matrix_fraction", "seed")})
-            err = np.maximum(1.0 - p.values, 1e-3)
+            err = np.maximum(1.0 - keep(ds.pearson.sel(compared_model=kind)).values, 1e-3)
         ax.loglog(t.values.ravel(), np.ravel(err), "o", color=MODEL_STYLE[str(kind)][0],
                   label=MODEL_STYLE[str(kind)][1])
     ax.set_xlabel("wall time of the run [s]")
