@@ -4,7 +4,7 @@
 # other scene key (each a dim of the dataset, e.g. vary: {element.threshold_spread: [0, 0.3]};
 # named without the section unless two sections share the name: matrix.fraction -> matrix_fraction);
 # figure: curves | cracks | beam | fuse | bursts | spring_vs_beam | granular | force_network |
-# granular_cracks | models; and any scene keys to override
+# granular_cracks | models | models_failure; and any scene keys to override
 # for that sweep, in the scene's nested form (a sweep varying element.type gives each family
 # its own element keys). A point's lattice.seed is its seed value, and so is its packing.seed
 # unless the sweep sets one (each seed a new packing; its alphas share it). Validated against
@@ -129,6 +129,26 @@ sweeps:
     element: {type: beam, modulus: 1.0, ratio: 0.3, poisson: 0.0, threshold: .inf}
     phases: {particle: {modulus: 10.0}}
     loading: {mode: compression, max_strain: 1.0e-4, steps: 1}
+  models_failure:  # sec. 7: the beam-particle model's failure (eq. 30) against the LEM's
+    nx: [80]
+    alpha: [0.0]
+    beta: [0.0]
+    seeds: [1, 2, 3]
+    vary: {model.type: [lattice, beam-particle]}
+    figure: models_failure
+    lattice: {notch: [[0.0, 0.5, 0.2, 0.5], [0.8, 0.5, 1.0, 0.5]]}
+    packing: {particles: 40}
+    matrix: {fraction: 0.3}
+    # one bond strength sigma_c = F_c / A = 0.0111 E_b in both models: the LEM's lattice beams
+    # (A = (0.3 a)^2) take theirs from the phases, the bonds (A = (0.3 l)^2, mean l = 12.2 a
+    # on these packings) from element.threshold; eq. 30 with the same psi_max for both
+    element: {type: beam, modulus: 1.0, ratio: 0.3, poisson: 0.0, threshold: 0.148,
+              threshold_spread: 0.2, criterion: beam-particle, rotation_threshold: 0.05}
+    phases: {particle: {modulus: 10.0, threshold: .inf}, matrix: {threshold: 0.001},
+             particle_matrix: {threshold: 0.001}, particle_particle: {threshold: 0.001}}
+    loading: {mode: tension, max_strain: 0.5}   # event: the run ends when the sample fails
+    failure: {rule: most-critical}
+    solver: {method: event}
 
 # Speed against accuracy (results/speed_accuracy.nc, figures/speed_accuracy.png): each case (a
 # method and its knobs) on each (nx, seed), timed (median of repeats after a warm-up, one job at

@@ -41,11 +41,12 @@ CONFIG = {
                            "vary": {"packing.particles": [4]}},
         "models": {"nx": [24], "seeds": [1], "packing": {"particles": 8},
                    "vary": {"matrix.fraction": [0.2], "model.type": ["lattice", "beam-particle"]}},
+        "models_failure": {"nx": [24], "seeds": [1], "packing": {"particles": 8}},
     },
     "speed_accuracy": None,  # timings belong to one machine, not a cluster
     "stability_map": False,
 }
-N_POINTS = 7 + 2 + 2 + 1 + 2 + 3 + 2
+N_POINTS = 7 + 2 + 2 + 1 + 2 + 3 + 2 + 2
 
 
 def opted_in() -> bool:

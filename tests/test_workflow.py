@@ -46,6 +46,7 @@ TINY = {
         "models": {"nx": [30], "seeds": [1], "packing": {"particles": 12},
                    "vary": {"matrix.fraction": [0.2],
                             "model.type": ["lattice", "beam-particle", "dem"]}},
+        "models_failure": {"nx": [30], "seeds": [1], "packing": {"particles": 12}},
     },
     "speed_accuracy": {
         "nx": [8], "seeds": [1],
@@ -57,7 +58,7 @@ TINY = {
     },
     "stability_map": False,  # its modes are tested in test_stability
 }
-N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 3  # sweep points
+N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 3 + 2  # sweep points
 N_RUNS = N_POINTS + 7  # then the speed cases and the two references (spring, beam)
 
 
@@ -213,7 +214,10 @@ def test_granular_sweeps(tiny_run):
     assert 0.3 < float(models.pearson.sel(compared_model="beam-particle")) < 1.0
     # LAMMPS's DEM and the beam-particle model: the same bonds, the same forces
     assert float(models.pearson_dem_vs_beam_particle) > 0.99
-    for name in ("granular", "force_network", "notch_granular", "models"):
+    failure = xr.open_dataset(tiny_run / "results/models_failure.nc")
+    for name in ("model_crack_distance", "failure_stress_ratio", "failure_strain_ratio"):
+        assert np.isfinite(failure[name]).all() and float(failure[name].min()) > 0, name
+    for name in ("granular", "force_network", "notch_granular", "models", "models_failure"):
         assert (tiny_run / "results" / "figures" / f"{name}.png").stat().st_size > 5000
 
 
@@ -295,7 +299,7 @@ def test_config_override_adds_only_the_new_points(tiny_run):
     out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(tiny_run / "tiny.yaml"),
                     "--config", "defaults={'element': {'threshold': 0.02}}")
     n = int(re.search(r"run_point\s+(\d+)", out.stdout + out.stderr).group(1))
-    assert n == N_POINTS - (4 + 2 + 2 + 4 + 2 + 1 + 3)  # the sweeps with their own threshold
+    assert n == N_POINTS - (4 + 2 + 2 + 4 + 2 + 1 + 3 + 2)  # the sweeps with their own threshold
 
 
 @pytest.mark.parametrize("edit, key", [

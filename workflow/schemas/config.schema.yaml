@@ -603,6 +603,7 @@ properties:
           - force_network
           - granular_cracks
           - models
+          - models_failure
           default: curves
           description: 'curves: E and sigma_Y with spread over seeds; cracks: the
             lattice with its broken elements, one panel per point'

@@ -41,7 +41,7 @@ def build_network(scene: Scene, packing: Packing | None = None):
             raise PackingError("the packing given was made for other keys: "
                                f"{packing.spec} against the scene's {spec}")
         if scene.model.type != "lattice":  # sec. 7: the lattice only sizes the box
-            return bond_network(packing, scene.model.bond_gap)
+            return bond_network(packing, scene.model.bond_gap, s.notch)
     network = build_lattice(s.nx, s.ny, s.spacing, s.alpha, s.beta, s.notch, s.seed)
     if scene.packing.particles == 0:
         return network

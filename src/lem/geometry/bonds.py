@@ -14,6 +14,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ..scene import PHASES
+from .lattice import segments_cross
 from .network import Network
 from .packing import Packing
 from .phases import PARTICLE
@@ -33,8 +34,12 @@ def bonded_pairs(packing: Packing, gap: float) -> tuple[np.ndarray, np.ndarray]:
     return i[keep][order].astype(np.int64), j[keep][order].astype(np.int64)
 
 
-def bond_network(packing: Packing, gap: float) -> Network:
-    """The beam-particle model's network on ``packing`` (walls from its spec)."""
+def bond_network(packing: Packing, gap: float,
+                 notches: tuple[tuple[float, float, float, float], ...] = ()) -> Network:
+    """The beam-particle model's network on ``packing`` (walls from its spec). ``notches``:
+    the lattice's notch segments, in fractions of the lattice's node span (the box less one
+    spacing on each side); a bond whose centre-to-centre segment crosses one is left out, as
+    the lattice's elements are."""
     spec = packing.spec
     c, r = packing.centres, packing.radii
     a = spec["spacing"]
@@ -48,6 +53,13 @@ def bond_network(packing: Packing, gap: float) -> Network:
         size.append(float(c[high, k].mean() - c[low, k].mean()) if low.size and high.size
                     else walls[axis][1] - walls[axis][0])
     node_i, node_j = bonded_pairs(packing, gap)
+    if notches:
+        span = np.array([spec["box_x"] - 2 * a, spec["box_y"] - 2 * a])
+        keep = np.ones(node_i.size, dtype=bool)
+        for x0, y0, x1, y1 in notches:
+            keep &= ~segments_cross(c[node_i], c[node_j], np.array([x0, y0]) * span,
+                                    np.array([x1, y1]) * span)
+        node_i, node_j = node_i[keep], node_j[keep]
     n_p = packing.n_particles
     lengths = np.linalg.norm(c[node_j] - c[node_i], axis=1)
     code = PHASES.index("particle_particle")

@@ -72,6 +72,8 @@ def granular_variables(dims, shape, coords, runs, figure) -> dict:
             f"{coords['alpha'][0]:g} and {coords['alpha'][-1]:g} (Fig. 8)"})
     if figure == "models" and "model_type" in dims:
         out.update(model_comparison(dims, shape, coords, runs, point))
+    if figure == "models_failure" and "model_type" in dims:
+        out.update(failure_comparison(dims, shape, coords, runs, point))
     return out
 
 
@@ -145,4 +147,32 @@ def model_comparison(dims, shape, coords, runs, point) -> dict:
         "pearson_dem_vs_beam_particle": (rest, cross, {
             "units": "1", "long_name": "Pearson correlation of the normal forces of LAMMPS's "
             "DEM against the beam-particle model (the same bonds)"}),
+    }
+
+
+def failure_comparison(dims, shape, coords, runs, point) -> dict:
+    """The beam-particle model's failure against the LEM's on the same notched sample (sec. 7):
+    per point of the other dims, the distance between the two cracks (broken bonds' midpoints,
+    between the two centres, against broken elements' midpoints) and the ratios of the peak
+    stress and of the strain at the peak (beam-particle over LEM)."""
+    k = dims.index("model_type")
+    kinds = [str(v) for v in coords["model_type"]]
+    if not {"lattice", "beam-particle"} <= set(kinds):
+        return {}
+    rest = tuple(d for d in dims if d != "model_type")
+    rest_shape = tuple(n for i, n in enumerate(shape) if i != k)
+    dist, stress, strain = (np.full(rest_shape, np.nan) for _ in range(3))
+    for ix in np.ndindex(rest_shape):
+        lem = runs[point[ix[:k] + (kinds.index("lattice"),) + ix[k:]]]
+        bp = runs[point[ix[:k] + (kinds.index("beam-particle"),) + ix[k:]]]
+        dist[ix] = crack_distance(lem, bp)
+        stress[ix] = float(bp.failure_stress) / float(lem.failure_stress)
+        strain[ix] = float(bp.failure_strain) / float(lem.failure_strain)
+    return {
+        "model_crack_distance": (rest, dist, {"units": "spacing", "long_name": "mean distance "
+                                 "between the LEM's crack and the beam-particle model's"}),
+        "failure_stress_ratio": (rest, stress, {"units": "1", "long_name": "peak stress, "
+                                 "beam-particle over LEM"}),
+        "failure_strain_ratio": (rest, strain, {"units": "1", "long_name": "strain at the "
+                                 "peak, beam-particle over LEM"}),
     }

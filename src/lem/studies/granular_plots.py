@@ -227,7 +227,53 @@ def plot_models(ds, runs, path_png, path_pdf, suptitle):
     plt.close(fig)
 
 
+def draw_broken_bonds(ax, run, title):
+    """The beam-particle model's crack: its broken bonds, centre to centre, over the disks."""
+    _particles(ax, run)
+    x, y = run.x.values, run.y.values
+    i, j = run.node_i.values, run.node_j.values
+    broken = run.broken_step.values >= 0
+    seg = np.stack([np.column_stack([x[i], y[i]]), np.column_stack([x[j], y[j]])], axis=1)
+    ax.add_collection(LineCollection(seg[~broken], colors="0.5", linewidths=0.4))
+    ax.add_collection(LineCollection(seg[broken], colors="tab:red", linewidths=2.0))
+    ax.set_aspect("equal")
+    ax.autoscale()
+    ax.set_title(title, fontsize=9)
+
+
+def plot_models_failure(ds, runs, path_png, path_pdf, suptitle):
+    """The LEM's crack and the beam-particle model's on the same notched packing (first seed),
+    and per seed the crack distance and the peak stress and strain ratios."""
+    first = {}
+    for run in runs:
+        first.setdefault(json.loads(run.attrs["scene"])["model"]["type"], run)
+    fig, axes = plt.subplots(1, 3, figsize=(16, 5), constrained_layout=True)
+    if "lattice" in first:
+        draw_crack_over_phases(axes[0], first["lattice"], "LEM: broken elements")
+    if "beam-particle" in first:
+        draw_broken_bonds(axes[1], first["beam-particle"], "beam-particle (eq. 30): broken "
+                          "bonds")
+    ax = axes[2]
+    if "model_crack_distance" in ds:
+        seeds = ds.seed.values
+        keep = {d: 0 for d in ds.model_crack_distance.dims if d != "seed"}
+        ax.plot(seeds, ds.model_crack_distance.isel(keep).values, "o-",
+                label="crack distance [spacings]")
+        ax.plot(seeds, ds.failure_stress_ratio.isel(keep).values, "s-",
+                label="peak stress ratio (beam-particle / LEM)")
+        ax.plot(seeds, ds.failure_strain_ratio.isel(keep).values, "^-",
+                label="peak strain ratio (beam-particle / LEM)")
+        ax.set_xlabel("seed (packing)")
+        ax.legend(fontsize=7)
+    ax.set_title("the two models' failure, per packing", fontsize=9)
+    fig.suptitle(suptitle)
+    fig.savefig(path_png, dpi=150)
+    fig.savefig(path_pdf)
+    plt.close(fig)
+
+
 # figures drawn from the run files (plot_sweep.py passes them) and from the dataset
 RUN_PLOTS = {"force_network": plot_force_network}
-DATASET_RUN_PLOTS = {"granular_cracks": plot_granular_cracks, "models": plot_models}
+DATASET_RUN_PLOTS = {"granular_cracks": plot_granular_cracks, "models": plot_models,
+                     "models_failure": plot_models_failure}
 DATASET_PLOTS = {"granular": plot_granular}

@@ -38,10 +38,11 @@ RESERVED_NAMES = ("speed_accuracy", "stability_map", "stability")
 # families against a varied key (lem.studies.plotting)
 # granular: E, sigma_Y and the force statistics against the matrix fraction; force_network:
 # Figs. 10-11 from the runs; granular_cracks: Fig. 8, cracks on two meshes with and without
-# particles; models: the LEM against the beam-particle model and the LAMMPS DEM (sec. 6-7)
+# particles; models: the LEM against the beam-particle model and the LAMMPS DEM (sec. 6-7);
+# models_failure: the LEM's crack and peak against the beam-particle model's (sec. 7)
 # (lem.studies.granular_plots)
 FIGURES = ("curves", "cracks", "beam", "fuse", "bursts", "spring_vs_beam", "granular",
-           "force_network", "granular_cracks", "models")
+           "force_network", "granular_cracks", "models", "models_failure")
 
 # the scalars collected from each run, by kind of element (lem.result.QUANTITIES)
 SCALARS = {"mechanical": ("young_modulus", "failure_stress", "poisson_ratio", "failure_strain"),
