@@ -97,8 +97,12 @@ def _lammps(driver, constraints, u, tol, force_scale):
     Converged means LAMMPS's own residual met ``tol``; the gradient is our element's at
     LAMMPS's state (the grip reaction of the same bonds). Damped dynamics creeps below
     ``TOL_FLOOR`` (1e-7: 3e5 steps on 30 disks, 1e-8: 2e6): solver.tol is raised to it."""
-    from ..reference.lammps_bpm import TOL_FLOOR, run_bpm
+    from ..reference.lammps_bpm import TOL_FLOOR, run_bpm, unavailable
+    from ..scene import SceneError
 
+    reason = unavailable()
+    if reason:
+        raise SceneError(f"scene key 'model.type': dem needs LAMMPS: {reason}")
     ref = run_bpm(driver.model, constraints, tol=max(tol, TOL_FLOOR))
     grad = np.empty_like(ref.u)
     energy = driver.model.energy_gradient(ref.u, grad)

@@ -37,10 +37,10 @@ import numpy as np
 def unavailable() -> str | None:
     """Why LAMMPS cannot run here (None: it can)."""
     try:
-        _load()
+        _load().close()
     except Exception as exc:  # noqa: BLE001 (any failure to load is the reason)
-        return f"LAMMPS is not usable here ({type(exc).__name__}: {exc}); install the extra: " \
-               "pip install -e '.[test]' (lammps, mpich)"
+        return (f"LAMMPS is not usable here ({type(exc).__name__}: {exc}); install it with the "
+                "project's extras: pip install -e '.[workflow]' or '.[test]' (lammps, mpich)")
     return None
 
 
