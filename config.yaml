@@ -122,7 +122,9 @@ sweeps:
     alpha: [0.0]
     beta: [0.0]
     seeds: [1, 2]
-    vary: {matrix.fraction: [0.05, 0.2, 0.5, 1.0], model.type: [lattice, beam-particle, dem]}
+    # element.modulus is the binder's and the bonds' (particles 10): k_p / k_m = 10 and 1
+    vary: {matrix.fraction: [0.05, 0.2, 0.5, 1.0], element.modulus: [1.0, 10.0],
+           model.type: [lattice, beam-particle, dem]}
     figure: models
     packing: {particles: 40}
     # beams everywhere: the LEM's lattice beams (particles 10 times stiffer), the bonds' beams
