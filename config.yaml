@@ -128,7 +128,7 @@ sweeps:
     figure: models
     packing: {particles: 40}
     # beams everywhere: the LEM's lattice beams (particles 10 times stiffer), the bonds' beams
-    element: {type: beam, modulus: 1.0, ratio: 0.3, poisson: 0.0, threshold: .inf}
+    element: {type: beam, ratio: 0.3, poisson: 0.0, threshold: .inf}
     phases: {particle: {modulus: 10.0}}
     loading: {mode: compression, max_strain: 1.0e-4, steps: 1}
   models_failure:  # sec. 7: the beam-particle model's failure (eq. 30) against the LEM's
