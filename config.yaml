@@ -127,7 +127,7 @@ sweeps:
            model.type: [lattice, beam-particle, dem]}
     figure: models
     packing: {particles: 40}
-    # beams everywhere: the LEM's lattice beams (particles 10 times stiffer), the bonds' beams
+    # beams everywhere: the LEM's lattice beams (particles of modulus 10), the bonds' beams
     element: {type: beam, ratio: 0.3, poisson: 0.0, threshold: .inf}
     phases: {particle: {modulus: 10.0}}
     loading: {mode: compression, max_strain: 1.0e-4, steps: 1}
