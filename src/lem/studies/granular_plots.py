@@ -14,7 +14,14 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import LineCollection, PatchCollection  # noqa: E402
 
 from ..post.forces import PDF_EDGES, normalised  # noqa: E402
-from .plotting import _finish, _spread  # noqa: E402
+from .plotting import _finish, _spread, draw_lattice  # noqa: E402
+
+
+def _save(fig, suptitle, path_png, path_pdf):
+    fig.suptitle(suptitle)
+    fig.savefig(path_png, dpi=150)
+    fig.savefig(path_pdf)
+    plt.close(fig)
 
 
 def _particles(ax, run, color="0.85"):
@@ -79,10 +86,7 @@ def plot_force_network(runs, path_png, path_pdf, suptitle):
     for ax, sign, tag in ((axes[1], "compression", "(b)"), (axes[2], "tension", "(c)")):
         draw_force_density(ax, forces, sign)
         ax.set_title(f"{tag} {ax.get_title()}", fontsize=9)
-    fig.suptitle(suptitle)
-    fig.savefig(path_png, dpi=150)
-    fig.savefig(path_pdf)
-    plt.close(fig)
+    _save(fig, suptitle, path_png, path_pdf)
 
 
 def draw_crack_over_phases(ax, run, title):
@@ -131,10 +135,7 @@ def plot_granular_cracks(ds, runs, path_png, path_pdf, suptitle):
     ax.set_xticks(range(len(labels)), labels)
     ax.set_ylabel("crack distance, regular vs irregular mesh [a]")
     ax.set_title("mean distance between the two cracks", fontsize=9)
-    fig.suptitle(suptitle)
-    fig.savefig(path_png, dpi=150)
-    fig.savefig(path_pdf)
-    plt.close(fig)
+    _save(fig, suptitle, path_png, path_pdf)
 
 
 def plot_granular(ds, path_png, path_pdf):
@@ -221,24 +222,13 @@ def plot_models(ds, runs, path_png, path_pdf, suptitle):
     ax.set_ylabel("1 - Pearson against the LEM (LEM drawn at 1e-3)")
     ax.legend(fontsize=7)
     ax.set_title("(f) cost against agreement", fontsize=9)
-    fig.suptitle(suptitle)
-    fig.savefig(path_png, dpi=150)
-    fig.savefig(path_pdf)
-    plt.close(fig)
+    _save(fig, suptitle, path_png, path_pdf)
 
 
 def draw_broken_bonds(ax, run, title):
     """The beam-particle model's crack: its broken bonds, centre to centre, over the disks."""
     _particles(ax, run)
-    x, y = run.x.values, run.y.values
-    i, j = run.node_i.values, run.node_j.values
-    broken = run.broken_step.values >= 0
-    seg = np.stack([np.column_stack([x[i], y[i]]), np.column_stack([x[j], y[j]])], axis=1)
-    ax.add_collection(LineCollection(seg[~broken], colors="0.5", linewidths=0.4))
-    ax.add_collection(LineCollection(seg[broken], colors="tab:red", linewidths=2.0))
-    ax.set_aspect("equal")
-    ax.autoscale()
-    ax.set_title(title, fontsize=9)
+    draw_lattice(ax, run, title)
 
 
 def plot_models_failure(ds, runs, path_png, path_pdf, suptitle):
@@ -266,10 +256,7 @@ def plot_models_failure(ds, runs, path_png, path_pdf, suptitle):
         ax.set_xlabel("seed (packing)")
         ax.legend(fontsize=7)
     ax.set_title("the two models' failure, per packing", fontsize=9)
-    fig.suptitle(suptitle)
-    fig.savefig(path_png, dpi=150)
-    fig.savefig(path_pdf)
-    plt.close(fig)
+    _save(fig, suptitle, path_png, path_pdf)
 
 
 # figures drawn from the run files (plot_sweep.py passes them) and from the dataset
