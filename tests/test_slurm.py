@@ -40,7 +40,8 @@ CONFIG = {
         "notch_granular": {"nx": [16], "alpha": [0.0], "seeds": [1],
                            "vary": {"packing.particles": [4]}},
         "models": {"nx": [24], "seeds": [1], "packing": {"particles": 8},
-                   "vary": {"matrix.fraction": [0.2], "model.type": ["lattice", "beam-particle"]}},
+                   "vary": {"matrix.fraction": [0.2], "element.modulus": [1.0],
+                            "model.type": ["lattice", "beam-particle"]}},
         "models_failure": {"nx": [24], "seeds": [1], "packing": {"particles": 8}},
     },
     "speed_accuracy": None,  # timings belong to one machine, not a cluster

@@ -44,7 +44,8 @@ TINY = {
         "force_network": {"nx": [40], "seeds": [1], "packing": {"particles": 20}},
         "notch_granular": {"nx": [24], "seeds": [1], "vary": {"packing.particles": [0, 8]}},
         "models": {"nx": [30], "seeds": [1], "packing": {"particles": 12},
-                   "vary": {"matrix.fraction": [0.2],
+                   # vary merges with config.yaml's: every key of it is set here
+                   "vary": {"matrix.fraction": [0.2], "element.modulus": [1.0],
                             "model.type": ["lattice", "beam-particle", "dem"]}},
         "models_failure": {"nx": [30], "seeds": [1], "packing": {"particles": 12}},
     },
