@@ -39,7 +39,7 @@ def pair(length=2.0, linear=True, rotation_threshold=0.01, threshold=1.0):
                              linear)
 
 
-def paper_forces(model, u):
+def paper_forces(model, u, printed=False):
     """Eq. 27-29 at the paper's a, b, c of eq. 26, on particle i, in the bond frame (x along
     the bond), eq. 29 with '+ delta l^2 (psi_j - psi_i)' (docs/beam-particle.md)."""
     l = model.network.lengths[0]
@@ -56,7 +56,8 @@ def paper_forces(model, u):
     (uxi, uyi, pi), (uxj, uyj, pj) = u
     fx = alpha * (uxj - uxi)
     fy = beta * (uyj - uyi) - beta * l / 2 * (pi + pj)
-    mz = beta * l / 2 * (uyj - uyi - l * pj) + delta * l * l * (pj - pi)
+    sign = -1.0 if printed else 1.0  # eq. 29 as printed: '- delta l^2 (psi_j - psi_i)'
+    mz = beta * l / 2 * (uyj - uyi - l * pj) + sign * delta * l * l * (pj - pi)
     return np.array([fx, fy, mz])
 
 
@@ -85,13 +86,10 @@ def test_printed_eq_29_sign_is_wrong():
     grad = np.zeros((2, 3))
     model.energy_gradient(u, grad)
     corrected = paper_forces(model, u)[2]
-    l = model.network.lengths[0]
-    beta_l_2 = corrected + 0.0  # the beta l / 2 term vanishes for this motion
-    printed = -beta_l_2  # flipping the sign of the only remaining (delta) term
+    printed = paper_forces(model, u, printed=True)[2]
     assert -grad[0, 2] == pytest.approx(corrected)
     assert corrected * theta < 0 < printed * theta
     assert corrected == pytest.approx(-model._c4_all[0] * theta)  # M_i = c4 psi_i
-    assert l > 0
 
 
 def test_rigid_rotation_breaks_nothing():

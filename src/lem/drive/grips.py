@@ -63,10 +63,6 @@ def reaction(grad: np.ndarray, grips: Grips) -> float:
 RANK_TOL = 1e-6  # a rigid mode blocked by a lever under 1e-6 of the piece's size is not blocked
 
 
-def net_scale(model) -> float:
-    return float(model.network.spacing)
-
-
 def _rank(rows: np.ndarray, extent: float) -> int:
     """Rank of (fixed dofs x rigid modes) with the rotation measured over the piece's extent,
     so that a rotation held only through a vanishing lever (two held nodes on one line with
@@ -125,7 +121,7 @@ def stabilise(model: ElementModel, grips: Grips, u: np.ndarray, scale: float) ->
             continue
         held_here = members[fixed[members].any(axis=1)]
         centre = pos[members].mean(axis=0)
-        extent = max(float(np.ptp(pos[members], axis=0).max()), net_scale(model))
+        extent = max(float(np.ptp(pos[members], axis=0).max()), float(model.network.spacing))
         rows = model.rigid_modes(pos[held_here] - centre)[:, fixed[held_here]].T
         need = rows.shape[1]
         if rows.shape[0] >= need and _rank(rows, extent) == need:

@@ -28,6 +28,7 @@ import ctypes
 import glob
 import sys
 import tempfile
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -99,8 +100,6 @@ def run_bpm(model, constraints, tol: float = 1e-6, chunk: int = 20000,
             max_steps: int = 2_000_000) -> BPMResult:
     """Equilibrium of ``model`` (a beam-particle model) under ``constraints`` (the grips at
     their imposed displacement) by LAMMPS damped dynamics."""
-    import time
-
     from lammps import LMP_STYLE_LOCAL, LMP_TYPE_ARRAY
 
     start = time.perf_counter()
@@ -194,7 +193,7 @@ def _match_rows(model, u, rows, atoms):
     against our element's force at LAMMPS's final state (small displacements: the two agree to
     second order); a row off by more than 1e-3 of the largest bond force is a bad row."""
     net = model.network
-    ours = model.end_forces(u) if model.linear else model.end_forces(u)
+    ours = model.end_forces(u)
     index = {(int(i), int(j)): e for e, (i, j) in enumerate(zip(net.node_i, net.node_j))}
     out = np.full((net.n_elements, 2), np.nan)
     scale = np.abs(ours).max() if ours.size else 1.0
