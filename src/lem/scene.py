@@ -171,6 +171,10 @@ SPEC: dict[str, dict[str, Key]] = {
                         "within it (docs/solvers.md). tol is the equilibrium residual",
                         low=0, high=1, low_open=True, high_open=True),
         "max_iter": Key("int", 20000, "iterations allowed to one equilibrium", low=1),
+        "residual_stiffness": Key("float", 1.0e-10, "linear, event: stiffness a broken element "
+                                  "keeps, relative to its own, so that one factor serves the "
+                                  "whole run (error of this order against deleting it; "
+                                  "docs/solvers.md)", low=0, high=1e-3, low_open=True),
         "preconditioner": Key("choice", "stiffness", "cg preconditioner: stiffness (factorised "
                               "small-displacement stiffness) or none (plain NCG)",
                               choices=("stiffness", "none")),
@@ -272,6 +276,7 @@ class SolverScene:
     tol: float
     accuracy: float
     max_iter: int
+    residual_stiffness: float
     preconditioner: str
     time_step: float
     damping: float

@@ -16,6 +16,7 @@ from ..solve.constraints import Constraints, Equilibrium
 from ..solve.dynamic import solve_dynamic
 from ..solve.equilibrium import solve_cg, solve_linear
 from ..solve.factor import StiffnessCache
+from ..solve.updates import LinearSystem
 from .grips import Grips, reaction, stabilise
 
 # the exact energy's forces carry a round-off of ~eps k a per element, a residual floor of
@@ -142,7 +143,12 @@ class Driver:
         self.method = METHODS[method]
         self.progress = progress
         self.constraints = stabilise(model, grips, model.zeros(), 0.0)
-        self.cache = StiffnessCache(model, self.constraints)
+        # small-displacement methods: broken elements keep a residual stiffness, the free set
+        # is fixed and one factor is updated (solve/updates.py); the exact energy re-pins
+        # what breaks leave loose and preconditions with a refreshed factor
+        self.fixed_pattern = self.method.linear
+        self.cache = (LinearSystem if self.fixed_pattern else StiffnessCache)(model,
+                                                                              self.constraints)
         self.factorisations = 0
         self.unit_scale = model.unit_force()
         self.history = History()
@@ -201,7 +207,8 @@ class Driver:
 
     def break_elements(self, elements: np.ndarray, stamp: int, u: np.ndarray, scale: float,
                        stress: float, energy: float) -> None:
-        """Break, log, and re-stabilise; the factor is rebuilt only if the free set changed.
+        """Break, log, and (exact energy) re-stabilise; the factor is rebuilt only if the free
+        set changed.
         ``energy`` is the elastic energy of the state they broke from; the energy released is
         completed by :meth:`settled` at the next equilibrium."""
         self.broken_step[elements] = stamp
@@ -212,6 +219,10 @@ class Driver:
         b.stress.extend([stress] * elements.size)
         b.energy_released.extend([np.nan] * elements.size)
         self.model.break_elements(elements)
+        if self.fixed_pattern:  # the residual stiffness keeps it definite (solve/updates.py)
+            c = self.constraints
+            self.constraints = Constraints(c.fixed, c.template, scale)
+            return
         new = stabilise(self.model, self.grips, u, scale)
         if not np.array_equal(new.fixed, self.constraints.fixed):
             self.factorisations += self.cache.factorisations

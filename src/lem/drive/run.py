@@ -53,6 +53,8 @@ def build_sample(scene: Scene, linear: bool, packing: Packing | None = None):
     network = build_network(scene, packing)
     phases = {} if scene.model.type != "lattice" else scene.phases.given()
     model = build_model(scene.element, network, scene.lattice.seed, linear, phases)
+    if linear:  # the exact energy deletes broken elements (drive/driver.py)
+        model.residual = scene.solver.residual_stiffness
     return model, make_grips(model, scene.loading.axis, scene.loading.grips)
 
 

@@ -28,6 +28,11 @@ class ElementModel:
     node_variables: tuple = ()
     force_variables: tuple = ()
 
+    # stiffness a broken element keeps, relative to its own (solver.residual_stiffness): with
+    # it the stiffness keeps its structure and stays definite through the whole fracture, so
+    # the small-displacement solves update one factor (lem.solve.updates); 0 removes it
+    residual = 0.0
+
     def __init__(self, network: Network, threshold: np.ndarray, linear: bool):
         self.network = network
         self.positions = np.ascontiguousarray(network.positions)
@@ -51,6 +56,12 @@ class ElementModel:
         return self.intact & ~self.dormant
 
     @property
+    def weights(self) -> np.ndarray:
+        """Per element, the share of its stiffness the solves see: 1 active, ``residual``
+        broken, 0 dormant."""
+        return np.where(self.active, 1.0, np.where(self.intact, 0.0, self.residual))
+
+    @property
     def n_nodes(self) -> int:
         return self.positions.shape[0]
 
@@ -62,7 +73,7 @@ class ElementModel:
         return np.zeros((self.n_nodes, self.dofs))
 
     def break_elements(self, elements: np.ndarray) -> None:
-        """Rupture (sec. 4.3): the element is gone from then on."""
+        """Rupture (sec. 4.3): the element is gone from then on (but for its ``residual``)."""
         self.intact[elements] = False
         self.version += 1
         self._update()
@@ -83,6 +94,11 @@ class ElementModel:
         data = np.zeros(self._size)
         self._assemble(data)
         return free_matrix(self._pattern, self.dofs, data, free_index, prescribed)
+
+    def element_stiffness(self, elements: np.ndarray) -> np.ndarray:
+        """``(k, 2 dofs, 2 dofs)``: the small-displacement stiffness of each given element at full
+        strength, on its local dofs ``[node_i dofs, node_j dofs]`` in global axes."""
+        raise NotImplementedError
 
     def tangent_matrix(self, u: np.ndarray, free_index: np.ndarray) -> sp.csr_matrix:
         """Hessian of the model's energy at ``u`` on the free dofs."""
@@ -143,7 +159,8 @@ class ElementModel:
     def end_forces(self, u: np.ndarray) -> np.ndarray:
         """Force (M, 2) each element exerts on its node i (node j gets the opposite): the
         radial force along the chord plus, for beams, the shear force across it (sec. 3);
-        0 for elements left out of the solves. Mechanical families only."""
+        0 for dormant elements, the residual stiffness's force for broken ones (so that every
+        node balances). Mechanical families only."""
         if self.length_dofs < 2:
             raise ValueError(f"{self.family} elements carry no forces (no displacements)")
         f = self.forces(u)
@@ -152,7 +169,6 @@ class ElementModel:
         out = f[:, :1] * t
         if f.shape[1] > 1:  # beams: shear (M_i + M_j) / l across the chord (beam.py, _local)
             out += f[:, 1:2] * np.column_stack([t[:, 1], -t[:, 0]])
-        out[~self.active] = 0.0
         return out
 
     axial: np.ndarray  # per element, force per unit extension (k, E_b A / l, g): set by the family

@@ -236,10 +236,31 @@ class BeamModel(ElementModel):
         super().__init__(network, threshold, linear)
 
     def _update(self):
-        on = self.active
-        self._ka = np.where(on, self.axial_stiffness, 0.0)
-        self._c4 = np.where(on, self._c4_all, 0.0)
-        self._c2 = np.where(on, self._c2_all, 0.0)
+        w = self.weights
+        self._ka = w * self.axial_stiffness
+        self._c4 = w * self._c4_all
+        self._c2 = w * self._c2_all
+
+    def element_stiffness(self, elements):
+        """The closed form of :func:`assemble`: ``k_a de de^T + c4 (dpi dpi^T + dpj dpj^T)
+        + c2 (dpi dpj^T + dpj dpi^T)`` (eq. 20)."""
+        X, Y = (self.positions[self.node_j[elements]] - self.positions[self.node_i[elements]]).T
+        l0 = np.hypot(X, Y)
+        nx, ny = X / l0, Y / l0
+        mx, my = -ny / l0, nx / l0
+        zero, one = np.zeros_like(l0), np.ones_like(l0)
+        de = np.stack([-nx, -ny, zero, nx, ny, zero], axis=1)
+        dpi = np.stack([mx, my, one, -mx, -my, zero], axis=1)
+        dpj = np.stack([mx, my, zero, -mx, -my, one], axis=1)
+
+        def outer(a, b):
+            return a[:, :, None] * b[:, None, :]
+
+        ka = self.axial_stiffness[elements, None, None]
+        c4 = self._c4_all[elements, None, None]
+        c2 = self._c2_all[elements, None, None]
+        return (ka * outer(de, de) + c4 * (outer(dpi, dpi) + outer(dpj, dpj))
+                + c2 * (outer(dpi, dpj) + outer(dpj, dpi)))
 
     def energy_gradient(self, u, grad):
         return energy_gradient(self.positions, u, self.node_i, self.node_j, self._ka, self._c4,

@@ -83,7 +83,12 @@ class FuseModel(ElementModel):
         super().__init__(network, threshold, linear=True)
 
     def _update(self):
-        self._g = np.where(self.active, self.conductance, 0.0)
+        self._g = self.weights * self.conductance
+
+    def element_stiffness(self, elements):
+        """``g [[1, -1], [-1, 1]]`` (Kirchhoff's law, sec. 3)."""
+        unit = np.array([[1.0, -1.0], [-1.0, 1.0]])
+        return self.conductance[elements, None, None] * unit
 
     def energy_gradient(self, u, grad):
         return energy_gradient(u, self.node_i, self.node_j, self._g, grad)

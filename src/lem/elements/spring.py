@@ -175,7 +175,14 @@ class SpringModel(ElementModel):
         super().__init__(network, threshold, linear)
 
     def _update(self):
-        self._k = np.where(self.active, self.stiffness, 0.0)
+        self._k = self.weights * self.stiffness
+
+    def element_stiffness(self, elements):
+        """``k [[B, -B], [-B, B]]``, ``B = n n^T`` (eq. 4 linearised)."""
+        ref = self.reference[elements]
+        n = ref[:, :2] / ref[:, 2:3]
+        b = np.concatenate([n, -n], axis=1)
+        return self.stiffness[elements, None, None] * b[:, :, None] * b[:, None, :]
 
     def energy_gradient(self, u, grad):
         return energy_gradient(self.reference, u, self.node_i, self.node_j, self._k,

@@ -6,10 +6,9 @@ reporting iterations, final residual and a converged flag:
 * :func:`solve_cg` minimises the total potential energy (eq. 17) by nonlinear conjugate gradient
   (Polak-Ribiere+, restarts) with a safeguarded Newton line search on ``phi(t) = U(u + t d)``.
   Preconditioned by the factorised small-displacement stiffness, or plain as in the paper.
-* :func:`solve_linear` solves the small-displacement problem ``K_ff u_f = -K_fp u_p`` by
-  conjugate gradient preconditioned with a (possibly stale) sparse Cholesky factor: right after a
-  factorisation it converges in one or two iterations; after elements break, the old factor
-  still preconditions well, and is refreshed when iterations pile up.
+* :func:`solve_linear` solves the small-displacement problem ``K_ff u_f = -K_fp u_p`` directly,
+  on a factor kept current through breaks by low-rank updates (:mod:`lem.solve.updates`), and
+  checks the residual: PCG on the same factor mops up any drift.
 
 The residual is ``max |force on a free dof| / force_scale`` with ``force_scale`` the typical
 element force ``k a |strain|`` (set by the caller), so ``tol`` means the same at every size;
@@ -21,7 +20,8 @@ from __future__ import annotations
 import numpy as np
 
 from .constraints import Constraints, Equilibrium
-from .factor import SHIFT_MAX, Factor, StiffnessCache
+from .factor import SHIFT_MAX, StiffnessCache
+from .updates import LinearSystem
 
 
 def _residual(grad_free: np.ndarray, weights, force_scale: float) -> float:
@@ -39,35 +39,39 @@ def free_weights(model, free: np.ndarray):
     return None if w is None else w[free]
 
 
-def solve_linear(model, constraints: Constraints, u0: np.ndarray, cache: StiffnessCache,
+def solve_linear(model, constraints: Constraints, u0: np.ndarray, system: LinearSystem,
                  tol: float, force_scale: float, max_iter: int) -> Equilibrium:
-    """Small-displacement equilibrium ``K_ff u_f = -K_fp u_p`` (``model.linear`` must be True)."""
+    """Small-displacement equilibrium ``K_ff u_f = -K_fp u_p`` (``model.linear`` must be True):
+    the system's direct solution at unit load, scaled; if the residual check finds that the
+    updates drifted, PCG from it preconditioned by the same factor, then by a fresh one."""
+    if not np.array_equal(constraints.fixed, system.fixed):
+        raise ValueError("solve_linear: the constraints' free set is not the system's")
     free = ~constraints.fixed
-    matrix = cache.current()
-    rhs = constraints.scale * cache.unit_rhs
-    iterations = 0
-    for attempt in range(2):
-        factor = cache.preconditioner()
-        x, its, ok = _pcg(matrix, rhs, u0.reshape(-1)[free], factor, tol * force_scale,
-                          max_iter if attempt else min(max_iter, 50))
-        iterations += its
-        cache.charge_stale(its)
-        if ok or factor.version == model.version:
+    weights = free_weights(model, free)
+    x = constraints.scale * system.solution()
+    iterations = 1
+    for attempt in range(3):
+        u = u0.reshape(-1).copy()
+        u[constraints.fixed] = constraints.values[constraints.fixed]
+        u[free] = x
+        u = u.reshape(u0.shape)
+        grad = np.empty_like(u)
+        energy = model.energy_gradient(u, grad)
+        res = _residual(grad.reshape(-1)[free], weights, force_scale)
+        if res <= tol or attempt == 2:
             break
-        cache.refresh()  # stale factor no longer preconditions well enough
-    u = u0.reshape(-1).copy()
-    u[constraints.fixed] = constraints.values[constraints.fixed]
-    u[free] = x
-    u = u.reshape(u0.shape)
-    grad = np.empty_like(u)
-    energy = model.energy_gradient(u, grad)
-    res = _residual(grad.reshape(-1)[free], free_weights(model, free), force_scale)
+        if attempt == 1:
+            system.refresh()  # the updated factor no longer solves well enough
+        rhs = constraints.scale * system.unit_rhs
+        x, its, _ = _pcg(system.current(), rhs, x, system.preconditioner(), tol * force_scale,
+                         max_iter if attempt else min(max_iter, 20))
+        iterations += its
     ok = res <= tol
     msg = "converged" if ok else f"linear solve stopped at residual {res:.3g} > tol {tol:.3g}"
     return Equilibrium(u, grad, energy, iterations, res, ok, msg)
 
 
-def _pcg(matrix, rhs, x0, factor: Factor, abs_tol: float, max_iter: int):
+def _pcg(matrix, rhs, x0, factor, abs_tol: float, max_iter: int):
     """Preconditioned CG on ``matrix x = rhs`` to ``max |r| <= abs_tol``; (x, iterations, ok)."""
     x = x0.copy()
     r = rhs - matrix @ x

@@ -41,16 +41,18 @@ def _upper(indptr, indices, data, tiny):
     return ptr, idx, val
 
 
-def upper_triangle(matrix: sp.csr_matrix) -> sp.csr_matrix:
+def upper_triangle(matrix: sp.csr_matrix, drop: bool = True) -> sp.csr_matrix:
     """The upper triangle (diagonal included) of a CSR matrix with sorted rows, in one pass
     (PARDISO reads a symmetric matrix from it; scipy's triu goes through COO, 7x slower).
-    Zeros off the diagonal are dropped, and so is round-off: the pattern keeps every block of
-    a node pair (a spring along x has zero xy and yy entries), and a node's own block sums its
-    elements' (the xy entry of a regular lattice's node comes out ~1e-17, not 0); entries
-    below 1e-13 of the mean diagonal would only change the ordering and fill the factor
-    (measured: 1.5 % more entries, 5 % slower PARDISO at 580^2)."""
+    With ``drop``, zeros off the diagonal are dropped, and so is round-off: the pattern keeps
+    every block of a node pair (a spring along x has zero xy and yy entries), and a node's own
+    block sums its elements' (the xy entry of a regular lattice's node comes out ~1e-17, not
+    0); entries below 1e-13 of the mean diagonal would only change the ordering and fill the
+    factor (measured: 1.5 % more entries, 5 % slower PARDISO at 580^2). Without ``drop`` the
+    structure is the pattern's, whatever the values: a factor refactored on it numerically
+    (:meth:`Factor.refactor`) keeps one analysis for a whole run."""
     diag = np.abs(matrix.diagonal())
-    tiny = 1e-13 * (float(diag.mean()) if diag.size else 0.0)
+    tiny = 1e-13 * (float(diag.mean()) if diag.size else 0.0) if drop else -1.0
     ptr, idx, val = _upper(matrix.indptr, matrix.indices, matrix.data, tiny)
     return sp.csr_matrix((val, idx, ptr), shape=matrix.shape)
 
@@ -58,19 +60,28 @@ def upper_triangle(matrix: sp.csr_matrix) -> sp.csr_matrix:
 class Factor:
     """Sparse Cholesky factor of an SPD matrix (MKL PARDISO where available, else SuperLU).
 
-    Keeps only the factor; ``version`` records which model state it was made from.
+    Keeps only the factor; ``version`` records which model state it was made from. With
+    ``fixed_pattern`` the structure is kept whatever the values, so :meth:`refactor` redoes
+    only the numerical factorisation (PARDISO phase 22: the ordering and symbolic analysis are
+    done once per run). ``fill`` is the factor's entry count (what a solve reads).
     """
 
-    def __init__(self, matrix: sp.csr_matrix, version: int, indefinite: bool = False):
+    def __init__(self, matrix: sp.csr_matrix, version: int, indefinite: bool = False,
+                 fixed_pattern: bool = False):
         self.version = version
         self.n = matrix.shape[0]
+        self.fixed_pattern = fixed_pattern
         self._mtype = -2 if indefinite else 2  # PARDISO: real symmetric indefinite / SPD
         self._pardiso = _pardiso_library()
         if self._pardiso is not None and self.n > 0:
-            self._init_pardiso(upper_triangle(matrix))
+            self._init_pardiso(upper_triangle(matrix, drop=not fixed_pattern))
         else:
             self._pardiso = None
-            self._lu = spla.splu(matrix.tocsc()) if self.n > 0 else None
+            self._superlu(matrix)
+
+    def _superlu(self, matrix):
+        self._lu = spla.splu(matrix.tocsc()) if self.n > 0 else None
+        self.fill = int(self._lu.L.nnz + self._lu.U.nnz) if self.n > 0 else 0
 
     def _init_pardiso(self, upper: sp.csr_matrix) -> None:
         upper.sort_indices()
@@ -79,14 +90,33 @@ class Factor:
         self._iparm[0] = 1  # user iparm
         self._iparm[1] = 3  # parallel nested dissection
         self._iparm[9] = 13  # pivot perturbation 1e-13
+        self._iparm[17] = -1  # report the factor's entries
         self._iparm[34] = 1  # zero-based indices
         self._data = np.ascontiguousarray(upper.data, dtype=np.float64)
         self._ia = np.ascontiguousarray(upper.indptr, dtype=np.int32)
         self._ja = np.ascontiguousarray(upper.indices, dtype=np.int32)
         dummy = np.zeros(self.n)
         self._call(12, dummy, dummy.copy())
+        self.fill = int(self._iparm[17])
 
-    def _call(self, phase: int, b: np.ndarray, x: np.ndarray) -> None:
+    def refactor(self, matrix: sp.csr_matrix, version: int) -> None:
+        """Factor new values of the same structure (``fixed_pattern`` only): numerical phase
+        alone, the analysis kept."""
+        if not self.fixed_pattern:
+            raise ValueError("refactor needs Factor(..., fixed_pattern=True)")
+        self.version = version
+        if self._pardiso is None:
+            self._superlu(matrix)
+            return
+        upper = upper_triangle(matrix, drop=False)
+        upper.sort_indices()
+        if not (np.array_equal(upper.indptr, self._ia) and np.array_equal(upper.indices, self._ja)):
+            raise ValueError("refactor: the matrix structure changed")
+        self._data[:] = upper.data
+        dummy = np.zeros(self.n)
+        self._call(22, dummy, dummy.copy())
+
+    def _call(self, phase: int, b: np.ndarray, x: np.ndarray, nrhs: int = 1) -> None:
         P = ctypes.POINTER
         err = ctypes.c_int32(0)
         one = ctypes.c_int32(1)
@@ -95,9 +125,10 @@ class Factor:
             ctypes.byref(ctypes.c_int32(self._mtype)), ctypes.byref(ctypes.c_int32(phase)),
             ctypes.byref(ctypes.c_int32(self.n)), self._data.ctypes.data_as(P(ctypes.c_double)),
             self._ia.ctypes.data_as(P(ctypes.c_int32)), self._ja.ctypes.data_as(P(ctypes.c_int32)),
-            None, ctypes.byref(one), self._iparm.ctypes.data_as(P(ctypes.c_int32)),
-            ctypes.byref(ctypes.c_int32(0)), b.ctypes.data_as(P(ctypes.c_double)),
-            x.ctypes.data_as(P(ctypes.c_double)), ctypes.byref(err))
+            None, ctypes.byref(ctypes.c_int32(nrhs)),
+            self._iparm.ctypes.data_as(P(ctypes.c_int32)), ctypes.byref(ctypes.c_int32(0)),
+            b.ctypes.data_as(P(ctypes.c_double)), x.ctypes.data_as(P(ctypes.c_double)),
+            ctypes.byref(err))
         if err.value != 0:
             raise np.linalg.LinAlgError(f"PARDISO phase {phase} failed with error {err.value}")
 
@@ -110,21 +141,20 @@ class Factor:
         return int(self._iparm[22])
 
     def solve(self, b: np.ndarray) -> np.ndarray:
+        """``A^-1 b`` for a vector or the columns of an (n, k) array (one pass over the factor
+        for all k)."""
         if self.n == 0:
-            return np.zeros(0)
+            return np.zeros(b.shape)
         if self._pardiso is None:
             return self._lu.solve(b)
-        b = np.ascontiguousarray(b, dtype=np.float64)
-        x = np.empty_like(b)
-        # The triangular solves are memory-bound and short: one thread is faster than two,
-        # whose OpenMP hand-off and spin-waiting also slow the numpy work between solves
-        # (measured: 2.4x on a 64x64 fracture run). Factorisation keeps every thread.
-        previous = _MKL_THREADS_LOCAL[0](1) if _MKL_THREADS_LOCAL else None
-        try:
-            self._call(33, b, x)
-        finally:
-            if previous is not None:
-                _MKL_THREADS_LOCAL[0](previous)
+        nrhs = 1 if b.ndim == 1 else b.shape[1]
+        b = np.asfortranarray(b, dtype=np.float64)
+        x = np.empty_like(b, order="F")
+        # Every thread, as in the factorisation: switching MKL to one thread for the solves
+        # makes the next numerical refactorisation (phase 22) crash, and the solves are faster
+        # on two (14 against 22 ms at 256^2); KMP_BLOCKTIME=0 (_pardiso_library) stops the
+        # idle OpenMP threads spinning against the numpy work between solves.
+        self._call(33, b, x, nrhs)
         return x
 
     def __del__(self):
@@ -144,7 +174,6 @@ SHIFT_MAX = 1e-3
 STALE_BUDGET = 30  # CG iterations a stale factor may cost before it is refreshed
 
 _PARDISO = []
-_MKL_THREADS_LOCAL = []
 
 
 def _pardiso_library():
@@ -158,6 +187,7 @@ def _pardiso_library():
         import os
         import sys
 
+        os.environ.setdefault("KMP_BLOCKTIME", "0")  # before MKL's OpenMP starts
         if "PYPARDISO_MKL_RT" not in os.environ:
             found = sorted(glob.glob(os.path.join(sys.prefix, "lib", "libmkl_rt.so*")), key=len)
             if found:
@@ -167,7 +197,6 @@ def _pardiso_library():
 
             solver = pypardiso.PyPardisoSolver()
             _PARDISO.append(solver._mkl_pardiso)
-            _MKL_THREADS_LOCAL.append(solver.libmkl.MKL_Set_Num_Threads_Local)
         except Exception:  # no MKL on this platform: SuperLU fallback
             _PARDISO.append(None)
     return _PARDISO[0]

@@ -1,0 +1,232 @@
+"""The small-displacement system of a whole fracture run on one factor (sec. 4, 4.3).
+
+A broken element keeps ``residual`` (solver.residual_stiffness, default 1e-10) of its
+stiffness, so the stiffness keeps its structure and its free set from the first step to the
+last, and stays definite without re-pinning dangling nodes or loose pieces; the cost is an
+error of order ``residual`` against exact deletion (tests/test_updates.py measures it).
+
+Breaking elements changes the stiffness by a low-rank term: an element's block has rank 1
+(spring, fuse) or 3 (beam), ``dK = (w_new - w_old) sum_r lambda_r v_r v_r^T``.
+:class:`LowRankFactor` keeps ``K = A + U diag(mu) U^T`` on a factor of ``A`` by the
+Sherman-Morrison-Woodbury identity, with the columns ``W = A^-1 U`` and the capacitance
+``C = diag(1/mu) + U^T W``. The right-hand side of the prescribed grips,
+``b = -K_fp u_p``, changes in the span of the same columns, so the solution at unit load
+costs one product with ``W`` and no solve: each break costs one solve (its new columns, all
+in one pass over the factor) plus that product, which grows with the number of columns.
+:class:`LinearSystem` decides when a numerical refactorisation (the analysis kept: PARDISO
+phase 22) is cheaper, by the ski-rental rule: the extra cost of the updates is accumulated
+and the factor is bought again once it reaches the price of a factorisation.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+from numba import njit
+
+from .constraints import Constraints
+from .factor import Factor
+
+# Price of a numerical refactorisation in solves with the same factor (PARDISO phase 22 over
+# phase 33 at one right-hand side, both on every thread; measured 19 at 256^2: benchmarks/bench_updates.py).
+FACTOR_SOLVES = 19.0
+# Eigenvalues of an element block below this fraction of its largest are its rigid modes.
+RANK_TOL = 1e-12
+
+
+@njit(cache=True)
+def _combine(x, W, m, y):
+    """``x + W[:, :m] @ y`` in one thread: numpy's BLAS would leave its threads spinning
+    against PARDISO's (the next solve measured 24 instead of 14 ms at 256^2)."""
+    out = x.copy()
+    for j in range(m):
+        c = y[j]
+        for i in range(out.size):
+            out[i] += W[i, j] * c
+    return out
+
+
+class LowRankFactor:
+    """``K^-1`` of ``K = A + U diag(mu) U^T`` from a factor of ``A`` (Woodbury).
+
+    Each column of ``U`` has a few entries (an element's free dofs): stored as ``rows`` (index
+    ``n`` marks a prescribed dof, where the entry is 0) and ``vals``. ``x0 = A^-1 b0`` is the
+    solution for the right-hand side ``b0`` the factor was made with; the current right-hand
+    side is ``b0 + U c``.
+    """
+
+    def __init__(self, factor: Factor, rhs0: np.ndarray):
+        self.base = factor
+        self.n = factor.n
+        self.x0 = factor.solve(rhs0)
+        self.m = 0
+        self.W = np.empty((self.n, 0), order="F")
+        self.rows = np.empty((0, 0), dtype=np.int64)
+        self.vals = np.empty((0, 0))
+        self.mu = np.empty(0)
+        self.c = np.empty(0)
+        self.P = np.empty((0, 0))  # U^T W
+        self._capacitance = None
+
+    def _ut(self, y: np.ndarray) -> np.ndarray:
+        """``U^T y`` for y (n,) or (n, k)."""
+        ext = np.concatenate([y, np.zeros((1,) + y.shape[1:])])
+        return np.einsum("mq,mq...->m...", self.vals, ext[self.rows])
+
+    def add(self, rows: np.ndarray, vals: np.ndarray, mu: np.ndarray, c: np.ndarray) -> None:
+        """Append k rank-1 terms ``mu_j u_j u_j^T`` (u_j from ``rows``/``vals``, (k, q)) and
+        their right-hand-side coefficients ``c`` (k,): one solve with k right-hand sides."""
+        k = rows.shape[0]
+        dense = np.zeros((self.n + 1, k), order="F")
+        np.add.at(dense, (rows, np.arange(k)[:, None]), vals)
+        w_new = self.base.solve(np.asfortranarray(dense[:-1]))
+        if w_new.ndim == 1:
+            w_new = w_new[:, None]
+        if self.W.shape[1] < self.m + k:  # grow by doubling, columns contiguous
+            grown = np.empty((self.n, max(2 * self.W.shape[1], self.m + k, 8)), order="F")
+            grown[:, :self.m] = self.W[:, :self.m]
+            self.W = grown
+        self.W[:, self.m:self.m + k] = w_new
+        old = self.m
+        self.rows = rows.copy() if not old else np.concatenate([self.rows, rows])
+        self.vals = vals.copy() if not old else np.concatenate([self.vals, vals])
+        self.mu = np.concatenate([self.mu, mu])
+        self.c = np.concatenate([self.c, c])
+        self.m = old + k
+        P = np.empty((self.m, self.m))
+        P[:old, :old] = self.P
+        P[:, old:] = self._ut(w_new)  # U^T W_new, every row
+        P[old:, :old] = P[:old, old:].T  # symmetric: U_new^T W_old = (U_old^T W_new)^T
+        self.P = P
+        self._capacitance = None
+
+    def _solve_capacitance(self, r: np.ndarray) -> np.ndarray:
+        if self._capacitance is None:
+            self._capacitance = np.diag(1.0 / self.mu) + 0.5 * (self.P + self.P.T)
+        return np.linalg.solve(self._capacitance, r)
+
+    def solution(self) -> np.ndarray:
+        """``K^-1 (b0 + U c)``: ``x0 + W (c - C^-1 (U^T x0 + P c))``, no solve."""
+        if not self.m:
+            return self.x0.copy()
+        y = self.c - self._solve_capacitance(self._ut(self.x0) + self.P @ self.c)
+        return _combine(self.x0, self.W, self.m, y)
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        """``K^-1 b`` for any b: one solve with the factor of A and the correction."""
+        z = self.base.solve(b)
+        if not self.m:
+            return z
+        return _combine(z, self.W, self.m, -self._solve_capacitance(self._ut(z)))
+
+    @property
+    def version(self) -> int:
+        return self.base.version
+
+
+class LinearSystem:
+    """The small-displacement stiffness on a fixed free set and its factor, kept current
+    through breaks by low-rank updates or numerical refactorisations (ski rental).
+
+    The driver reports every change of element weights (:meth:`update`); :meth:`solution`
+    is ``K^-1 b`` at unit load for the current state, to round-off.
+    """
+
+    def __init__(self, model, constraints: Constraints):
+        self.model = model
+        self.template = constraints.template
+        self.fixed = constraints.fixed
+        self.free_index = constraints.free_index
+        self.factor: LowRankFactor | None = None
+        self.factorisations = 0
+        self.updates = 0  # rank-1 terms added to a factor
+        self.rent = 0.0  # extra cost of the updates since the last factorisation, in solves
+        self._matrix = None
+        self._matrix_version = -1
+        self.version = model.version
+        self._weights = model.weights
+
+    def current(self) -> sp.csr_matrix:
+        """The stiffness of the model's current state on the free dofs (assembled on demand)."""
+        if self._matrix_version != self.model.version:
+            self._matrix, self._rhs = self.model.stiffness_matrix(self.free_index, self.template)
+            self._matrix_version = self.model.version
+        return self._matrix
+
+    @property
+    def unit_rhs(self) -> np.ndarray:
+        self.current()
+        return self._rhs
+
+    def refresh(self) -> LowRankFactor:
+        """Factor the current stiffness: numerically only after the first time."""
+        matrix = self.current()  # definite as it is: a shift would be an error of the solution
+        version = self.model.version
+        if self.factor is None:
+            base = Factor(matrix, version, fixed_pattern=True)
+        else:
+            base = self.factor.base
+            base.refactor(matrix, version)
+        self.factor = LowRankFactor(base, self._rhs)
+        self.factorisations += 1
+        self.rent = 0.0
+        self.version = version
+        self._weights = self.model.weights
+        return self.factor
+
+    def preconditioner(self) -> LowRankFactor:
+        """The factor of the current state (made if there is none)."""
+        if self.factor is None or self.version != self.model.version:
+            self.update()
+        return self.factor
+
+    def update(self) -> None:
+        """Bring the factor to the model's current weights: the changed elements as low-rank
+        terms, or a refactorisation once the updates have cost as much as one (ski rental)."""
+        if self.factor is None:
+            self.refresh()
+            return
+        weights = self.model.weights
+        changed = np.flatnonzero(weights != self._weights)
+        if not changed.size:
+            self.version = self.model.version
+            return
+        terms = self._terms(changed, weights[changed] - self._weights[changed])
+        f = self.factor
+        k = terms[0].shape[0]
+        # a fresh factor also costs one solve per event; the updates cost k solves and a
+        # product with all m + k columns at the next solution (8 n (m+k) bytes against the
+        # 24 fill bytes of a solve)
+        excess = k - 1 + (f.m + k) * f.n / (3.0 * max(f.base.fill, 1))
+        if self.rent + excess > FACTOR_SOLVES:
+            self.refresh()
+            return
+        self.rent += excess
+        f.add(*terms)
+        self.updates += k
+        self.version = self.model.version
+        self._weights = weights
+
+    def _terms(self, elements, dw):
+        """Rank-1 terms of ``sum_e dw_e K_e`` on the free dofs: rows, values, mu and the
+        right-hand-side coefficient ``c = -mu v_p . u_p`` of the prescribed part."""
+        model = self.model
+        d = model.dofs
+        blocks = model.element_stiffness(elements)
+        lam, vec = np.linalg.eigh(blocks)  # (k, 2d), (k, 2d, 2d)
+        keep = lam > RANK_TOL * lam.max(axis=1, keepdims=True)
+        which, mode = np.nonzero(keep)
+        v = vec[which, :, mode]  # (t, 2d)
+        mu = dw[which] * lam[which, mode]
+        nodes = np.stack([model.node_i[elements], model.node_j[elements]], axis=1)[which]
+        dofs = (d * nodes[:, :, None] + np.arange(d)).reshape(len(which), 2 * d)
+        index = self.free_index[dofs]
+        prescribed = index < 0
+        c = -mu * np.sum(np.where(prescribed, v * self.template[dofs], 0.0), axis=1)
+        rows = np.where(prescribed, self.factor.n, index)
+        vals = np.where(prescribed, 0.0, v)
+        return rows, vals, mu, c
+
+    def solution(self) -> np.ndarray:
+        """``K^-1 b`` at unit load on the free dofs, for the current state."""
+        return self.preconditioner().solution()
