@@ -32,6 +32,7 @@ from lem.solve.constraints import Constraints
 from lem.solve.dynamic import solve_dynamic
 from lem.solve.equilibrium import solve_cg, solve_linear
 from lem.solve.factor import StiffnessCache
+from lem.solve.updates import LinearSystem
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -201,7 +202,7 @@ def one_equilibrium(method, n, strain, tol, repeats):
     times, eq = [], None
     for _ in range(repeats):
         t = time.perf_counter()
-        cache = StiffnessCache(model, constraints)
+        cache = (LinearSystem if method == "linear" else StiffnessCache)(model, constraints)
         if method == "linear":
             eq = solve_linear(model, constraints, u0, cache, tol, force_scale, 10000)
         elif method == "cg":

@@ -22,7 +22,7 @@ from lem.geometry.packing import Packing
 from lem.reference import lammps_bpm
 from lem.scene import SceneError, scene_from_dict
 from lem.solve.equilibrium import solve_linear
-from lem.solve.factor import StiffnessCache
+from lem.solve.updates import LinearSystem
 
 INF = float("inf")
 E_B, RATIO, NU = 2.0, 0.3, 0.0  # the paper's b = 2: E_b / G_b = 2, nu_b = 0
@@ -190,7 +190,7 @@ def test_against_lammps_bpm():
     model, grips = build_sample(scene, True)
     strain = -1e-4
     cons = stabilise(model, grips, np.zeros((model.n_nodes, 3)), strain)
-    eq = solve_linear(model, cons, np.zeros((model.n_nodes, 3)), StiffnessCache(model, cons),
+    eq = solve_linear(model, cons, np.zeros((model.n_nodes, 3)), LinearSystem(model, cons),
                       1e-12, model.unit_force() * abs(strain), 1000)
     assert eq.converged
     ref = lammps_bpm.run_bpm(model, cons, tol=1e-7)

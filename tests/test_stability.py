@@ -106,7 +106,7 @@ def test_floppy_mechanisms_buckle_at_any_tensile_strain():
     from lem.solve.constraints import Constraints
     from lem.solve.curvature import negative_curvature
     from lem.solve.equilibrium import solve_linear
-    from lem.solve.factor import StiffnessCache
+    from lem.solve.updates import LinearSystem
 
     counts = {}
     for beta in (0.0, 0.3):
@@ -116,7 +116,7 @@ def test_floppy_mechanisms_buckle_at_any_tensile_strain():
         c = stabilise(lin, grips, lin.zeros(), 0.0)
         exact.set_dormant(lin.dormant)
         c = Constraints(c.fixed, c.template, 2e-5)
-        eq = solve_linear(lin, c, lin.zeros(), StiffnessCache(lin, c), 1e-10, 2e-5, 1000)
+        eq = solve_linear(lin, c, lin.zeros(), LinearSystem(lin, c), 1e-10, 2e-5, 1000)
         counts[beta] = negative_curvature(exact.tangent_matrix(eq.u, c.free_index), 1e-12)
     assert counts[0.0] == 0 and counts[0.3] >= 1
 
