@@ -15,7 +15,8 @@ result (netCDF, written atomically; read with xarray.open_dataset):
   node      x, y (reference), ux, uy (last step)
   element   node_i, node_j, axis, broken_step (-1 if intact), threshold (drawn f_c)
   attrs     scene (resolved, JSON), solver_method, solver_method_reason, status,
-            converged, factorisations, wall_time_s, L_x, L_y, n_nodes, n_elements,
+            converged, factorisations, low_rank_updates, wall_time_s, L_x, L_y, n_nodes,
+            n_elements,
             notes (warnings: strain steps too large, buckling, folded mesh, ...),
             strain_step_overshoot, triangles, inverted_triangles, shortest_element,
             short_elements, lem_version, lem_source_hash

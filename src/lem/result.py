@@ -185,6 +185,7 @@ def to_dataset(run: Run) -> xr.Dataset:
         "status": run.status,
         "converged": int(all(h.converged)),
         "factorisations": run.factorisations,
+        "low_rank_updates": run.updates,
         "wall_time_s": run.wall_time,
         "notes": " | ".join(run.notes),
         "strain_step_overshoot": run.step_overshoot,

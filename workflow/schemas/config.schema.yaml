@@ -527,6 +527,14 @@ properties:
             minimum: 1
             description: iterations allowed to one equilibrium
             default: 20000
+          residual_stiffness:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 0.001
+            description: 'linear, event: stiffness a broken element keeps, relative
+              to its own, so that one factor serves the whole run (error of this order
+              against deleting it; docs/solvers.md)'
+            default: 1.0e-10
           preconditioner:
             type: string
             enum:
@@ -1027,6 +1035,19 @@ properties:
               minItems: 1
               uniqueItems: true
               description: 'values of solver.max_iter: the dataset''s dim ''max_iter'''
+            solver.residual_stiffness:
+              type: array
+              items:
+                type: number
+                exclusiveMinimum: 0
+                maximum: 0.001
+                description: 'linear, event: stiffness a broken element keeps, relative
+                  to its own, so that one factor serves the whole run (error of this
+                  order against deleting it; docs/solvers.md)'
+              minItems: 1
+              uniqueItems: true
+              description: 'values of solver.residual_stiffness: the dataset''s dim
+                ''residual_stiffness'''
             solver.preconditioner:
               type: array
               items:
@@ -1594,6 +1615,14 @@ properties:
               minimum: 1
               description: iterations allowed to one equilibrium
               default: 20000
+            residual_stiffness:
+              type: number
+              exclusiveMinimum: 0
+              maximum: 0.001
+              description: 'linear, event: stiffness a broken element keeps, relative
+                to its own, so that one factor serves the whole run (error of this
+                order against deleting it; docs/solvers.md)'
+              default: 1.0e-10
             preconditioner:
               type: string
               enum:
@@ -2193,6 +2222,14 @@ properties:
                 minimum: 1
                 description: iterations allowed to one equilibrium
                 default: 20000
+              residual_stiffness:
+                type: number
+                exclusiveMinimum: 0
+                maximum: 0.001
+                description: 'linear, event: stiffness a broken element keeps, relative
+                  to its own, so that one factor serves the whole run (error of this
+                  order against deleting it; docs/solvers.md)'
+                default: 1.0e-10
               preconditioner:
                 type: string
                 enum:

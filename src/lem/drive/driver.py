@@ -74,6 +74,7 @@ class Run:
     notes: list = field(default_factory=list)  # warnings a user must read (result attrs)
     step_overshoot: float = 0.0  # largest failure index - 1 at a step's first failure check
     elastic_end_forces: np.ndarray | None = None  # (M, 2) ElementModel.end_forces at u_elastic
+    updates: int = 0  # rank-1 terms added to factors instead of refactorising (solve/updates.py)
 
 
 def _linear(driver, constraints, u, tol, force_scale):
@@ -269,4 +270,5 @@ class Driver:
         return Run(self.scene, self.model.network, self.model, self.grips, self.history,
                    self.breaks, self.broken_step, u, self.u_elastic, self.carrying, method,
                    reason, self.status, self.factorisations + self.cache.factorisations,
-                   time.perf_counter() - t_start, self.notes, overshoot, self.elastic_end_forces)
+                   time.perf_counter() - t_start, self.notes, overshoot, self.elastic_end_forces,
+                   getattr(self.cache, "updates", 0))

@@ -9,7 +9,6 @@ import numpy as np
 
 from ..solve.constraints import Constraints
 from .driver import Driver
-from .instability import escape_instability
 
 # Relative errors above 1 % that a run can measure on itself become notes (run.py).
 NOTE_THRESHOLD = 0.01
@@ -25,6 +24,8 @@ def run_steps(driver: Driver, sign: float) -> tuple[np.ndarray, float]:
     buckled = False
     # buckling exists only in the exact model, and under compression (docs/solvers.md)
     check_stability = not model.linear and scene.loading.mode == "compression"
+    if check_stability:  # imported here: its eigensolver is 0.1 s of every start-up
+        from .instability import escape_instability
     for step in range(1, steps + 1):
         t_step = time.perf_counter()
         strain = sign * scene.loading.max_strain * step / steps

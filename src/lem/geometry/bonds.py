@@ -11,7 +11,6 @@ contacts of post/contacts.py are the bonds themselves, in the LEM's ``contact`` 
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from ..scene import PHASES
 from .lattice import segments_cross
@@ -24,6 +23,7 @@ def bonded_pairs(packing: Packing, gap: float) -> tuple[np.ndarray, np.ndarray]:
     """Pairs (i < j, sorted) whose surfaces are within ``gap`` times the mean radius."""
     r = packing.radii
     reach = gap * r.mean()
+    from scipy.spatial import cKDTree  # here: 0.2 s of every start-up otherwise
     pairs = cKDTree(packing.centres).query_pairs(2.0 * r.max() + reach, output_type="ndarray")
     if not len(pairs):
         return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)

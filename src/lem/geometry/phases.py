@@ -21,7 +21,6 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from ..scene import PHASES
 from .network import Network, signed_areas
@@ -37,6 +36,7 @@ def surface_distances(positions: np.ndarray, packing: Packing):
     """For every node: the nearest and second-nearest disk (by distance to the surface) and
     those distances (negative inside a disk)."""
     k = min(NEIGHBOURS, packing.n_particles)
+    from scipy.spatial import cKDTree  # here: 0.2 s of every start-up otherwise
     dist, idx = cKDTree(packing.centres).query(positions, k=k)
     dist, idx = dist.reshape(len(positions), k), idx.reshape(len(positions), k)
     surface = dist - packing.radii[idx]

@@ -12,7 +12,6 @@ import ctypes
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from numba import njit
 
@@ -80,6 +79,8 @@ class Factor:
             self._superlu(matrix)
 
     def _superlu(self, matrix):
+        import scipy.sparse.linalg as spla  # the fallback only: 0.09 s of start-up
+
         self._lu = spla.splu(matrix.tocsc()) if self.n > 0 else None
         self.fill = int(self._lu.L.nnz + self._lu.U.nnz) if self.n > 0 else 0
 

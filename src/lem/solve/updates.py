@@ -25,11 +25,18 @@ import scipy.sparse as sp
 from numba import njit
 
 from .constraints import Constraints
-from .factor import Factor
+from .factor import SHIFT_MAX, Factor, regularised
 
 # Price of a numerical refactorisation in solves with the same factor (PARDISO phase 22 over
 # phase 33 at one right-hand side, both on every thread; measured 19 at 256^2: benchmarks/bench_updates.py).
 FACTOR_SOLVES = 19.0
+# Diagonal shift of the factored matrix, over its mean diagonal: mechanisms of the small-
+# displacement model (a node between two collinear springs, hinged quadrilaterals left by
+# lattice.beta) make the stiffness singular though the load never reaches them; the shift makes
+# it definite for the Cholesky factor, at a residual of shift * |u| / (a |strain|) ~ 4e-12 n on
+# an n x n lattice, far below solver.tol (the residual check and PCG would repair it). Raised
+# x100 (to SHIFT_MAX) if the factorisation still meets a non-positive pivot.
+SHIFT_FIXED = 1e-12
 # Eigenvalues of an element block below this fraction of its largest are its rigid modes.
 RANK_TOL = 1e-12
 
@@ -138,6 +145,7 @@ class LinearSystem:
         self.fixed = constraints.fixed
         self.free_index = constraints.free_index
         self.factor: LowRankFactor | None = None
+        self.shift = SHIFT_FIXED
         self.factorisations = 0
         self.updates = 0  # rank-1 terms added to a factor
         self.rent = 0.0  # extra cost of the updates since the last factorisation, in solves
@@ -160,13 +168,21 @@ class LinearSystem:
 
     def refresh(self) -> LowRankFactor:
         """Factor the current stiffness: numerically only after the first time."""
-        matrix = self.current()  # definite as it is: a shift would be an error of the solution
         version = self.model.version
-        if self.factor is None:
-            base = Factor(matrix, version, fixed_pattern=True)
-        else:
-            base = self.factor.base
-            base.refactor(matrix, version)
+        while True:
+            matrix = regularised(self.current(), self.shift)
+            try:
+                if self.factor is None:
+                    base = Factor(matrix, version, fixed_pattern=True)
+                else:
+                    base = self.factor.base
+                    base.refactor(matrix, version)
+                break
+            except np.linalg.LinAlgError:  # a non-positive pivot: a mechanism the shift missed
+                if self.shift >= SHIFT_MAX:
+                    raise
+                self.shift = min(SHIFT_MAX, self.shift * 100.0)
+                self.factor = None  # analyse again
         self.factor = LowRankFactor(base, self._rhs)
         self.factorisations += 1
         self.rent = 0.0
