@@ -30,12 +30,13 @@ from .factor import SHIFT_MAX, Factor, regularised
 # Price of a numerical refactorisation in solves with the same factor (PARDISO phase 22 over
 # phase 33 at one right-hand side, both on every thread; measured 19 at 256^2: benchmarks/bench_updates.py).
 FACTOR_SOLVES = 19.0
-# Diagonal shift of the factored matrix, over its mean diagonal: mechanisms of the small-
-# displacement model (a node between two collinear springs, hinged quadrilaterals left by
-# lattice.beta) make the stiffness singular though the load never reaches them; the shift makes
-# it definite for the Cholesky factor, at a residual of shift * |u| / (a |strain|) ~ 4e-12 n on
-# an n x n lattice, far below solver.tol (the residual check and PCG would repair it). Raised
-# x100 (to SHIFT_MAX) if the factorisation still meets a non-positive pivot.
+# Diagonal shift of the factored matrix, over its mean diagonal, when it is needed: mechanisms
+# of the small-displacement model (a node between two collinear springs, hinged quadrilaterals
+# left by lattice.beta) make the stiffness singular though the load never reaches them, and the
+# Cholesky factor meets a zero pivot. The first factorisation is unshifted (exact); on a
+# non-positive pivot the shift starts at SHIFT_FIXED and grows x100 (to SHIFT_MAX). A shifted
+# factor solves K + shift I: the residual check then finds up to ~1e-7 after cracks (128^2) and
+# one PCG iteration on the same factor repairs it.
 SHIFT_FIXED = 1e-12
 # Eigenvalues of an element block below this fraction of its largest are its rigid modes.
 RANK_TOL = 1e-12
@@ -145,7 +146,7 @@ class LinearSystem:
         self.fixed = constraints.fixed
         self.free_index = constraints.free_index
         self.factor: LowRankFactor | None = None
-        self.shift = SHIFT_FIXED
+        self.shift = 0.0
         self.factorisations = 0
         self.updates = 0  # rank-1 terms added to a factor
         self.rent = 0.0  # extra cost of the updates since the last factorisation, in solves
@@ -181,7 +182,7 @@ class LinearSystem:
             except np.linalg.LinAlgError:  # a non-positive pivot: a mechanism the shift missed
                 if self.shift >= SHIFT_MAX:
                     raise
-                self.shift = min(SHIFT_MAX, self.shift * 100.0)
+                self.shift = min(SHIFT_MAX, self.shift * 100.0) if self.shift else SHIFT_FIXED
                 self.factor = None  # analyse again
         self.factor = LowRankFactor(base, self._rhs)
         self.factorisations += 1
