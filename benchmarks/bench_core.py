@@ -194,6 +194,36 @@ def lammps_cg(n, strain, ftol):
     return float(wall), int(float(steps)), float(fmax), float(fnorm)
 
 
+def whole_process(n, strain, tol, repeats):
+    """Both codes as a user runs them, each a new process from the command line to the file:
+    ``lem run`` of the scene (preconditioned NCG, exact energy) against the LAMMPS script of
+    :func:`lammps_cg` (its start-up and read_data included), same lattice and stop; medians."""
+    model, constraints, _ = cg_state(n, strain)
+    libdir = Path(sys.prefix) / "lib"
+    env = dict(os.environ, LD_LIBRARY_PATH=f"{libdir}:{os.environ.get('LD_LIBRARY_PATH', '')}",
+               OMP_NUM_THREADS="1")
+    with tempfile.TemporaryDirectory() as tmp:
+        scene = Path(tmp) / "scene.yaml"
+        scene.write_text(f"lattice: {{nx: {n}, ny: {n}}}\nelement: {{threshold: .inf}}\n"
+                         f"loading: {{max_strain: {strain}, steps: 1}}\n"
+                         f"solver: {{method: cg, tol: {tol}}}\n")
+        data = Path(tmp) / "lattice.data"
+        write_lammps_data(data, model, constraints)
+        script = Path(tmp) / "run.py"
+        script.write_text(LAMMPS_SCRIPT)
+        ours, theirs = [], []
+        for _ in range(repeats):
+            t = time.perf_counter()
+            subprocess.run([sys.executable, "-m", "lem.cli", "run", str(scene), "-o",
+                            str(Path(tmp) / "r.nc")], check=True, capture_output=True)
+            ours.append(time.perf_counter() - t)
+            t = time.perf_counter()
+            subprocess.run([sys.executable, str(script), str(data), repr(tol * strain), str(n),
+                            str(n)], capture_output=True, env=env, check=True)
+            theirs.append(time.perf_counter() - t)
+    return statistics.median(ours), statistics.median(theirs)
+
+
 def one_equilibrium(method, n, strain, tol, repeats):
     """Wall time (median) of one equilibrium from rest at ``strain``, everything included
     (matrix assembly and factorisation where the method uses them); returns (t, iterations)."""
@@ -305,6 +335,10 @@ def main():
                      f"reached {lfm:.2e} (2-norm {lfn:.2e})", f"{lt:.2f} s, {lsteps} iterations"))
         rows.append(("speed-up of lem NCG (preconditioned / plain) over LAMMPS",
                      f"{lt / t_pre:.0f}x / {lt / t_plain:.1f}x"))
+        ours, theirs = whole_process(cg_n, strain, tol, max(1, reps // 2))
+        rows.append((f"whole process, command line to result file: `lem run` ({cg_n}x{cg_n}, "
+                     "cg, same stop) / the LAMMPS script (start-up, read_data, minimize)",
+                     f"{ours:.2f} s / {theirs:.2f} s: lem **{theirs / ours:.1f}x** as fast"))
     except Exception as exc:  # LAMMPS not installed: say so in the table
         rows.append(("LAMMPS minimize cg", f"not run: {type(exc).__name__}: {exc}"[:120]))
     table = ["| measurement | result |", "|---|---|"] + [f"| {a} | {b} |" for a, b in rows]
