@@ -127,17 +127,13 @@ class LowRankFactor:
             return z
         return _combine(z, self.W, self.m, -self._solve_capacitance(self._ut(z)))
 
-    @property
-    def version(self) -> int:
-        return self.base.version
-
 
 class LinearSystem:
     """The small-displacement stiffness on a fixed free set and its factor, kept current
     through breaks by low-rank updates or numerical refactorisations (ski rental).
 
-    The driver reports every change of element weights (:meth:`update`); :meth:`solution`
-    is ``K^-1 b`` at unit load for the current state, to round-off.
+    Changes of the model's element weights (breaks) are picked up at the next
+    :meth:`solution`, which is ``K^-1 b`` at unit load for the current state, to round-off.
     """
 
     def __init__(self, model, constraints: Constraints):
