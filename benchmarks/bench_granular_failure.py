@@ -1,7 +1,7 @@
-"""The paper's scale to failure (issue 13): ``lem run scenes/granular_failure.yaml`` as a new
+"""The paper's scale to failure (issue 13): ``lem run benchmarks/granular_failure.yaml`` as a new
 process, timed, with its peak resident memory, and what the run reports.
 
-    python benchmarks/bench_granular_failure.py [--scene scenes/granular_failure.yaml]
+    python benchmarks/bench_granular_failure.py [--scene benchmarks/granular_failure.yaml]
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--scene", default=str(ROOT / "scenes" / "granular_failure.yaml"))
+    ap.add_argument("--scene", default=str(ROOT / "benchmarks" / "granular_failure.yaml"))
     args = ap.parse_args()
     import xarray as xr
 

@@ -59,7 +59,7 @@ def test_event_stress_strain_is_an_admissible_sawtooth(scene):
     f = run.model.forces(run.u_final)[:, 0]
     intact = run.model.intact
     assert np.all(f[intact] <= run.model.threshold[intact] * (1 + 1e-9))
-    # the stale factor keeps preconditioning across breaks: far fewer factorisations than events
+    # one factor updated break by break (solve/updates.py): far fewer factorisations than events
     assert run.factorisations <= int((run.broken_step >= 0).sum()) / 4
 
 

@@ -1,9 +1,10 @@
 """Sparse factorisation of the small-displacement stiffness and its cache (sec. 4).
 
 :class:`Factor` is a sparse Cholesky (MKL PARDISO where available, else SuperLU);
-:class:`StiffnessCache` keeps the stiffness of the model's current state and a factor that may
-be stale (made before the last break) but still preconditions well, refreshed by a fixed
-budget of iterations (the 'ski rental' policy).
+:class:`StiffnessCache` is the exact energy's preconditioner: the small-displacement stiffness
+of the model's current state and a factor that may be stale (made before the last break) but
+still preconditions well, refreshed by the nonlinear CG when it slows. The small-displacement
+methods keep one factor current instead (:mod:`lem.solve.updates`).
 """
 
 from __future__ import annotations
@@ -172,7 +173,6 @@ class Factor:
 # shift 1e-10 stalls, 1e-3 converges (docs/solvers.md).
 SHIFT_LINEAR = 1e-10
 SHIFT_MAX = 1e-3
-STALE_BUDGET = 30  # CG iterations a stale factor may cost before it is refreshed
 
 _PARDISO = []
 
@@ -245,7 +245,6 @@ class StiffnessCache:
         self.version = -1
         self.factor: Factor | None = None
         self.factorisations = 0
-        self.stale_cost = 0
         self.shift = SHIFT_LINEAR
 
     def current(self) -> sp.csr_matrix:
@@ -257,7 +256,6 @@ class StiffnessCache:
 
     def refresh(self) -> Factor:
         self.factor = Factor(regularised(self.current(), self.shift), self.model.version)
-        self.stale_cost = 0
         self.factorisations += 1
         return self.factor
 
@@ -265,16 +263,6 @@ class StiffnessCache:
     def stale(self) -> bool:
         """A factor exists but was made before the last change of the model."""
         return self.factor is not None and self.factor.version != self.model.version
-
-    def charge_stale(self, iterations: int) -> None:
-        """Refactor policy ('ski rental'): once the CG iterations a stale factor has cost exceed
-        what a new factorisation costs, drop it for a fresh one. The price of a factorisation is
-        a fixed STALE_BUDGET iterations (measured ratio of factor to solve time on 64^2-128^2
-        lattices), not a clock reading: the same scene must give the same result, bit for bit."""
-        if self.stale:
-            self.stale_cost += iterations
-            if self.stale_cost > STALE_BUDGET:
-                self.factor = None
 
     def preconditioner(self) -> Factor:
         if self.factor is None:
