@@ -44,8 +44,9 @@ def solve_linear(model, constraints: Constraints, u0: np.ndarray, system: Linear
     """Small-displacement equilibrium ``K_ff u_f = -K_fp u_p`` (``model.linear`` must be True):
     the system's direct solution at unit load, scaled; if the residual check finds that the
     updates drifted, PCG from it preconditioned by the same factor, then by a fresh one."""
-    if not np.array_equal(constraints.fixed, system.fixed):
-        raise ValueError("solve_linear: the constraints' free set is not the system's")
+    if not (np.array_equal(constraints.fixed, system.fixed)
+            and np.array_equal(constraints.template, system.template)):
+        raise ValueError("solve_linear: the constraints are not the system's (free set, template)")
     free = ~constraints.fixed
     weights = free_weights(model, free)
     x = constraints.scale * system.solution()
