@@ -178,16 +178,26 @@ def write_lammps_data(path, model, constraints):
             fh.write(f"{b + 1} 1 {i[b] + 1} {j[b] + 1}\n")
 
 
+def lammps_env():
+    """The LAMMPS subprocess's environment: the wheel's MPI beside it, one thread."""
+    libdir = Path(sys.prefix) / "lib"
+    return dict(os.environ, LD_LIBRARY_PATH=f"{libdir}:{os.environ.get('LD_LIBRARY_PATH', '')}",
+                OMP_NUM_THREADS="1")
+
+
+def lammps_files(tmp, model, constraints):
+    """The lattice's LAMMPS data file and the minimisation script, written into ``tmp``."""
+    data, script = tmp / "lattice.data", tmp / "run.py"
+    write_lammps_data(data, model, constraints)
+    script.write_text(LAMMPS_SCRIPT)
+    return data, script
+
+
 def lammps_cg(n, strain, ftol):
     model, constraints, _ = cg_state(n, strain)
-    libdir = Path(sys.prefix) / "lib"
-    env = dict(os.environ, LD_LIBRARY_PATH=f"{libdir}:{os.environ.get('LD_LIBRARY_PATH', '')}",
-               OMP_NUM_THREADS="1")
+    env = lammps_env()
     with tempfile.TemporaryDirectory() as tmp:
-        data = Path(tmp) / "lattice.data"
-        write_lammps_data(data, model, constraints)
-        script = Path(tmp) / "run.py"
-        script.write_text(LAMMPS_SCRIPT)
+        data, script = lammps_files(Path(tmp), model, constraints)
         out = subprocess.run([sys.executable, str(script), str(data), repr(ftol), str(n),
                               str(n)], capture_output=True, text=True, env=env, check=True)
     wall, steps, fmax, fnorm = out.stdout.split()
@@ -199,18 +209,13 @@ def whole_process(n, strain, tol, repeats):
     ``lem run`` of the scene (preconditioned NCG, exact energy) against the LAMMPS script of
     :func:`lammps_cg` (its start-up and read_data included), same lattice and stop; medians."""
     model, constraints, _ = cg_state(n, strain)
-    libdir = Path(sys.prefix) / "lib"
-    env = dict(os.environ, LD_LIBRARY_PATH=f"{libdir}:{os.environ.get('LD_LIBRARY_PATH', '')}",
-               OMP_NUM_THREADS="1")
+    env = lammps_env()
     with tempfile.TemporaryDirectory() as tmp:
         scene = Path(tmp) / "scene.yaml"
         scene.write_text(f"lattice: {{nx: {n}, ny: {n}}}\nelement: {{threshold: .inf}}\n"
                          f"loading: {{max_strain: {strain}, steps: 1}}\n"
                          f"solver: {{method: cg, tol: {tol}}}\n")
-        data = Path(tmp) / "lattice.data"
-        write_lammps_data(data, model, constraints)
-        script = Path(tmp) / "run.py"
-        script.write_text(LAMMPS_SCRIPT)
+        data, script = lammps_files(Path(tmp), model, constraints)
         ours, theirs = [], []
         for _ in range(repeats):
             t = time.perf_counter()

@@ -58,7 +58,8 @@ def test_residual_stiffness_error_scales_with_it():
     """A sample with 20 % of its elements broken (dangling nodes, loose pieces): against exact
     deletion (pieces re-pinned by stabilise, fresh factor) the stress and the intact elements'
     forces differ by O(residual): the error over the residual stays within a factor 1.5 from
-    1e-4 to 1e-8 (measured 52-53), and is below 1e-8 at the default 1e-10 (measured 9.5e-10)."""
+    1e-4 to 1e-8 and between 45 and 60 (measured 52-53), and is below 1e-8 at the default
+    1e-10 (measured 9.5e-10)."""
     model, grips, c0 = sample("spring", n=20)
     broken = np.random.default_rng(5).random(model.network.n_elements) < 0.2
     model.break_elements(np.flatnonzero(broken))
@@ -87,6 +88,7 @@ def test_residual_stiffness_error_scales_with_it():
     ratios = [errors[e] / e for e in (1e-4, 1e-6, 1e-8)]
     print("error / residual:", ratios, "at 1e-10:", errors[1e-10])
     assert max(ratios) / min(ratios) < 1.5
+    assert 45 < min(ratios) and max(ratios) < 60
     assert errors[1e-10] < 1e-8
 
 
@@ -122,3 +124,21 @@ def test_residual_check_repairs_a_drifting_factor():
     eq = solve_linear(model, c, model.zeros(), system, 1e-10, scale, 100)
     assert eq.converged and eq.iterations > 1
     assert eq.residual <= 1e-10
+
+
+def test_event_run_solves_once_per_event_on_updated_factors():
+    """A fracture run by events: every equilibrium is one direct solution (no PCG repair),
+    the breaks go in as low-rank terms, and far fewer factorisations than events are made;
+    the same run with the residual stiffness at 1e-6 breaks the same elements in the same
+    order (the residual is far below the thresholds' spacing)."""
+    from lem import simulate
+
+    keys = ["lattice.nx=24", "lattice.ny=24", "lattice.alpha=0.3", "solver.method=event"]
+    run = simulate(load_scene(None, keys))
+    events = int((run.broken_step >= 0).sum())
+    assert events > 20
+    assert max(run.history.iterations) == 1
+    assert run.updates >= events - run.factorisations
+    assert run.factorisations <= events / 10
+    other = simulate(load_scene(None, keys + ["solver.residual_stiffness=1e-6"]))
+    assert other.breaks.element == run.breaks.element

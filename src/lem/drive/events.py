@@ -9,8 +9,8 @@ Simunovic for fuse and spring networks). Under strain control the load never goe
 next event happens at ``max(eps, eps*)``, so an element that becomes critical below the current
 strain (an avalanche) breaks at the current strain.
 
-One event = one linear solve of the unit-strain problem, warm-started, with the factor of an
-earlier stiffness as preconditioner (``solve_linear``'s refresh policy). Each event is two rows
+One event = one solution of the unit-strain problem on the run's factor, kept current by a
+low-rank update per break (``lem.solve.updates``: one triangular solve). Each event is two rows
 at its strain: the stress just before the break (the critical element exactly at its threshold,
 where peaks lie), then the stress just after it.
 """

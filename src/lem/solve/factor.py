@@ -154,7 +154,7 @@ class Factor:
         x = np.empty_like(b, order="F")
         # Every thread, as in the factorisation: switching MKL to one thread for the solves
         # makes the next numerical refactorisation (phase 22) crash, and the solves are faster
-        # on two (14 against 22 ms at 256^2); KMP_BLOCKTIME=0 (_pardiso_library) stops the
+        # on two (14 against 22 ms at 256^2); KMP_BLOCKTIME=0 (lem/__init__.py) stops the
         # idle OpenMP threads spinning against the numpy work between solves.
         self._call(33, b, x, nrhs)
         return x
@@ -188,7 +188,6 @@ def _pardiso_library():
         import os
         import sys
 
-        os.environ.setdefault("KMP_BLOCKTIME", "0")  # before MKL's OpenMP starts
         if "PYPARDISO_MKL_RT" not in os.environ:
             found = sorted(glob.glob(os.path.join(sys.prefix, "lib", "libmkl_rt.so*")), key=len)
             if found:

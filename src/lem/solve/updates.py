@@ -28,7 +28,8 @@ from .constraints import Constraints
 from .factor import SHIFT_MAX, Factor, regularised
 
 # Price of a numerical refactorisation in solves with the same factor (PARDISO phase 22 over
-# phase 33 at one right-hand side, both on every thread; measured 19 at 256^2: benchmarks/bench_updates.py).
+# phase 33 at one right-hand side, both on every thread; measured 19 at 256^2:
+# python benchmarks/bench_updates.py).
 FACTOR_SOLVES = 19.0
 # Diagonal shift of the factored matrix, over its mean diagonal, when it is needed: mechanisms
 # of the small-displacement model (a node between two collinear springs, hinged quadrilaterals
@@ -67,6 +68,7 @@ class LowRankFactor:
         self.base = factor
         self.n = factor.n
         self.x0 = factor.solve(rhs0)
+        self._x0_ext = np.append(self.x0, 0.0)  # index n: a prescribed dof's zero entry
         self.m = 0
         self.W = np.empty((self.n, 0), order="F")
         self.rows = np.empty((0, 0), dtype=np.int64)
@@ -74,6 +76,7 @@ class LowRankFactor:
         self.mu = np.empty(0)
         self.c = np.empty(0)
         self.P = np.empty((0, 0))  # U^T W
+        self.ux0 = np.empty(0)  # U^T x0, grown with the columns
         self._capacitance = None
 
     def _ut(self, y: np.ndarray) -> np.ndarray:
@@ -87,9 +90,7 @@ class LowRankFactor:
         k = rows.shape[0]
         dense = np.zeros((self.n + 1, k), order="F")
         np.add.at(dense, (rows, np.arange(k)[:, None]), vals)
-        w_new = self.base.solve(np.asfortranarray(dense[:-1]))
-        if w_new.ndim == 1:
-            w_new = w_new[:, None]
+        w_new = self.base.solve(dense[:-1])  # (n, k)
         if self.W.shape[1] < self.m + k:  # grow by doubling, columns contiguous
             grown = np.empty((self.n, max(2 * self.W.shape[1], self.m + k, 8)), order="F")
             grown[:, :self.m] = self.W[:, :self.m]
@@ -100,6 +101,7 @@ class LowRankFactor:
         self.vals = vals.copy() if not old else np.concatenate([self.vals, vals])
         self.mu = np.concatenate([self.mu, mu])
         self.c = np.concatenate([self.c, c])
+        self.ux0 = np.concatenate([self.ux0, np.einsum("kq,kq->k", vals, self._x0_ext[rows])])
         self.m = old + k
         P = np.empty((self.m, self.m))
         P[:old, :old] = self.P
@@ -117,7 +119,7 @@ class LowRankFactor:
         """``K^-1 (b0 + U c)``: ``x0 + W (c - C^-1 (U^T x0 + P c))``, no solve."""
         if not self.m:
             return self.x0.copy()
-        y = self.c - self._solve_capacitance(self._ut(self.x0) + self.P @ self.c)
+        y = self.c - self._solve_capacitance(self.ux0 + self.P @ self.c)
         return _combine(self.x0, self.W, self.m, y)
 
     def solve(self, b: np.ndarray) -> np.ndarray:
