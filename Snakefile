@@ -39,7 +39,7 @@ localrules:
     plot_sweep,
     collect_speed,
     plot_speed,
-    stability_map,
+    plot_stability,
 
 
 rule all:

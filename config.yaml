@@ -1,10 +1,11 @@
 # lem workflow config: `snakemake --cores 2` runs every sweep below.
 # defaults: the scene every sweep starts from (keys and allowed values: `lem --help`).
-# sweeps: name -> lists nx (= ny), alpha, beta, seeds; vary: {section.key: [values]} for any
-# other scene key (each a dim of the dataset, e.g. vary: {element.threshold_spread: [0, 0.3]};
-# named without the section unless two sections share the name: matrix.fraction -> matrix_fraction);
-# figure: curves | cracks | beam | fuse | bursts | spring_vs_beam | granular | force_network |
-# granular_cracks | models | models_failure; and any scene keys to override
+# sweeps: name -> lists nx (= ny), seeds, alpha and beta (default [0.0]); vary: {section.key:
+# [values]} for any other scene key (each a dim of the dataset, e.g. vary:
+# {element.threshold_spread: [0, 0.3]}; named without the section unless two sections share the
+# name: matrix.fraction -> matrix_fraction); figure (lem.studies.figures): curves | cracks |
+# beam | fuse | bursts | spring_vs_beam | granular | force_network | granular_cracks | models |
+# models_failure; and any scene keys to override
 # for that sweep, in the scene's nested form (a sweep varying element.type gives each family
 # its own element keys). A point's lattice.seed is its seed value, and so is its packing.seed
 # unless the sweep sets one (each seed a new packing; its alphas share it). Validated against
@@ -19,30 +20,23 @@ defaults:
 sweeps:
   size:        # Fig. 3: E and sigma_Y versus N_x, regular lattice
     nx: [10, 20, 30, 40, 60, 80, 120, 160]
-    alpha: [0.0]
-    beta: [0.0]
     seeds: [1]   # the regular lattice has no randomness: one seed is the whole story
   disorder:    # Fig. 6: versus alpha at fixed N_x
     nx: [50]
     alpha: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5]
-    beta: [0.0]
     seeds: [1, 2, 3, 4, 5, 6, 7, 8]
   removal:     # Fig. 7: versus beta at fixed N_x
     nx: [50]
-    alpha: [0.0]
     beta: [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3]
     seeds: [1, 2, 3, 4, 5, 6, 7, 8]
   notch:       # Fig. 5: crack of a doubly notched sample, regular against irregular mesh
     nx: [80]
     alpha: [0.0, 0.3]
-    beta: [0.0]
     seeds: [1]
     figure: cracks
     lattice: {notch: [[0.0, 0.5, 0.2, 0.5], [0.8, 0.5, 1.0, 0.5]]}
   beam:        # sec. 3.2: beam lattice E and nu against C_r, eq. 10 and the corrected eq. 11
     nx: [30]
-    alpha: [0.0]
-    beta: [0.0]
     seeds: [1]
     vary: {element.theory: [euler-bernoulli, timoshenko], element.ratio: [0.1, 0.2, 0.3, 0.4, 0.5]}
     figure: beam
@@ -51,7 +45,6 @@ sweeps:
     solver: {method: linear}
   fuse:        # sec. 3: fuse network conductivity against beta, EMT, percolation threshold
     nx: [30]
-    alpha: [0.0]
     beta: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]
     seeds: [1, 2]
     figure: fuse
@@ -60,8 +53,6 @@ sweeps:
     failure: {rule: most-critical}
   bursts:      # fracture statistics: burst sizes of the random fuse network (Herrmann & Roux)
     nx: [40]
-    alpha: [0.0]
-    beta: [0.0]
     seeds: [1, 2, 3, 4, 5, 6]
     figure: bursts
     element: {type: fuse, threshold: 0.01, threshold_spread: 0.9}
@@ -69,8 +60,6 @@ sweeps:
     failure: {rule: most-critical}
   spring_vs_beam:   # sec. 3.2 (Topin 2008): do springs and beams converge with threshold disorder?
     nx: [30]
-    alpha: [0.0]
-    beta: [0.0]
     seeds: [1, 2]
     vary: {element.type: [spring, beam], element.threshold_spread: [0.0, 0.3, 0.6, 0.9]}
     figure: spring_vs_beam
@@ -83,7 +72,6 @@ sweeps:
   granular:    # sec. 5.3-6: E, sigma_Y and contact-force statistics against the matrix content
     nx: [60]
     alpha: [0.2]
-    beta: [0.0]
     seeds: [1, 2]
     # element.stiffness is the matrix's (and the interfaces'): k_p / k_m = 1 and 10
     vary: {matrix.fraction: [0.1, 0.3, 0.6, 1.0], element.stiffness: [1.0, 0.1]}
@@ -96,8 +84,6 @@ sweeps:
     solver: {method: linear}
   force_network:   # Figs. 10-11: normal force network and force densities in compression
     nx: [200]
-    alpha: [0.0]
-    beta: [0.0]
     seeds: [1, 2, 3]
     figure: force_network
     packing: {particles: 400}
@@ -109,7 +95,6 @@ sweeps:
   notch_granular:  # Fig. 8: notched sample with stiff inclusions, regular vs irregular mesh
     nx: [80]
     alpha: [0.0, 0.3]
-    beta: [0.0]
     seeds: [1, 2, 3, 4, 5, 6]
     vary: {packing.particles: [0, 40]}   # without particles (Fig. 5) and with them
     figure: granular_cracks
@@ -119,8 +104,6 @@ sweeps:
     phases: {particle: {stiffness: 10.0, threshold: 0.1}}
   models:          # sec. 6-7: the LEM against the beam-particle model and LAMMPS's DEM
     nx: [60]
-    alpha: [0.0]
-    beta: [0.0]
     seeds: [1, 2]
     # element.modulus is the binder's and the bonds' (particles 10): k_p / k_m = 10 and 1
     vary: {matrix.fraction: [0.05, 0.2, 0.5, 1.0], element.modulus: [1.0, 10.0],
@@ -133,8 +116,6 @@ sweeps:
     loading: {mode: compression, max_strain: 1.0e-4, steps: 1}
   models_failure:  # sec. 7: the beam-particle model's failure (eq. 30) against the LEM's
     nx: [80]
-    alpha: [0.0]
-    beta: [0.0]
     seeds: [1, 2, 3]
     vary: {model.type: [lattice, beam-particle]}
     figure: models_failure
@@ -154,7 +135,7 @@ sweeps:
 
 # Speed against accuracy (results/speed_accuracy.nc, figures/speed_accuracy.png): each case (a
 # method and its knobs) on each (nx, seed), timed (median of repeats after a warm-up, one job at
-# a time) and compared with the reference run of the same sample (lem.speed).
+# a time) and compared with the reference run of the same sample (lem.studies.speed).
 speed_accuracy:
   nx: [16, 32]
   seeds: [1, 2]
@@ -182,6 +163,6 @@ speed_accuracy:
     - {method: dynamic, steps: 400, tol: 1.0e-3}
     - {method: dynamic, steps: 400, tol: 1.0e-5}
 
-# Stability map (figures/stability_map.png): each failure mode of lem.stability, method x
+# Stability map (figures/stability_map.png): each failure mode of lem.studies.stability, method x
 # parameter -> right / noted / failed with status / wrong. false skips it.
 stability_map: true

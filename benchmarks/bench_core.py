@@ -1,4 +1,4 @@
-"""Core benchmarks (issues 2, 4): kernel throughput against memory bandwidth, the linear path on
+"""Core benchmarks: kernel throughput against memory bandwidth, the linear path on
 a ~1M-element lattice, NCG against LAMMPS ``minimize cg``, first-call compile time, and the cost
 of one equilibrium against N for every method with its fitted scaling exponent.
 

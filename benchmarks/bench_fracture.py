@@ -1,5 +1,5 @@
 """Complete fracture to failure of large lattices, per family and method, side by side in one
-run (issue 13 goals: 256x256 at alpha = 0.3 in <= 30 s, 512x512 in <= 5 min, event included),
+run (the goals: 256x256 at alpha = 0.3 in <= 30 s, 512x512 in <= 5 min, event included),
 and the cost against the lattice size with its fitted exponent.
 
     python benchmarks/bench_fracture.py [--sizes 256 512] [--families spring beam fuse]
@@ -65,7 +65,7 @@ def main():
                 m = measure(run)
                 rows.append(
                     f"| {n}x{n} | {family} | {run.network.n_elements:,} | "
-                    f"{run.model.n_dofs:,} | {method} | {wall:.1f} s | {m.failure_stress:.5f} | "
+                    f"{run.dofs * run.network.n_nodes:,} | {method} | {wall:.1f} s | {m.failure_stress:.5f} | "
                     f"{m.failure_strain:.5f} | {int((run.broken_step >= 0).sum())} | "
                     f"{run.factorisations} | {run.updates} | {run.status} |")
                 print(rows[-1], flush=True)

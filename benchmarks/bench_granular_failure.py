@@ -1,4 +1,4 @@
-"""The paper's scale to failure (issue 13): ``lem run benchmarks/granular_failure.yaml`` as a new
+"""The paper's scale to failure: ``lem run benchmarks/granular_failure.yaml`` as a new
 process, timed, with its peak resident memory, and what the run reports.
 
     python benchmarks/bench_granular_failure.py [--scene benchmarks/granular_failure.yaml]

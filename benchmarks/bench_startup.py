@@ -1,4 +1,4 @@
-"""Start-up of ``lem run`` (issue 13): the whole process on a tiny scene (8x8 springs) with
+"""Start-up of ``lem run``: the whole process on a tiny scene (8x8 springs) with
 a warm numba cache, median of ``--rounds``, and where it goes (imports, numba's first cached
 load, the run, the result).
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from lem import load_scene
 from lem.drive.grips import stabilise
-from lem.drive.run import build_sample
+from lem.drive.sample import build_sample
 from lem.solve.factor import Factor
 
 

@@ -21,10 +21,13 @@ def two_nodes(length=1.7, angle=0.0):
                    {"x": (one, one + 1), "y": (one, one + 1)})
 
 
-def beam(net, ratio, theory, linear=True, bending=0.0, threshold=None):
+def beam(net, ratio, theory, linear=True, bending=None, threshold=None):
     phi = shear_parameter(ratio, NU, theory)
     t = np.full(net.n_elements, np.inf if threshold is None else threshold)
-    return BeamModel(net, E_B, ratio, phi, t, linear, bending)
+    if bending is None:
+        return BeamModel(net, E_B, ratio, phi, t, linear)
+    return BeamModel(net, E_B, ratio, phi, t, linear, criterion="combined",
+                     bending_factor=bending)
 
 
 def cantilever(model, load):
@@ -235,7 +238,7 @@ def test_event_and_fine_steps_break_beams_alike(scene, criterion):
     sig_ev = np.nanmax(np.abs(ev.history.elastic_stress))
     sig_st = np.nanmax(np.abs(st.history.elastic_stress))
     assert sig_st == pytest.approx(sig_ev, rel=2e-3)  # within a step of 1e-5 at eps_Y ~ 1e-2
-    assert st.breaks.element[:10] == ev.breaks.element[:10]  # the same breaks, in order
+    assert np.array_equal(st.breaks.element[:10], ev.breaks.element[:10])  # same breaks, in order
 
 
 def frame_energy(model, d):

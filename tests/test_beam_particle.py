@@ -13,8 +13,8 @@ import pytest
 
 from lem import run_scene
 from lem.drive.grips import stabilise
-from lem.drive.run import build_sample
-from lem.elements import BeamModel, BeamParticleModel
+from lem.drive.sample import build_sample
+from lem.elements import BeamModel
 from lem.elements.beam import shear_parameter
 from lem.geometry.bonds import bond_network
 from lem.geometry.lattice import build_lattice
@@ -35,8 +35,8 @@ def pair(length=2.0, linear=True, rotation_threshold=0.01, threshold=1.0):
                       spec, 0.0, "given", 0.0)
     net = bond_network(packing, 0.05)
     phi = shear_parameter(RATIO, NU, "timoshenko")
-    return BeamParticleModel(net, E_B, RATIO, phi, np.full(1, threshold), rotation_threshold,
-                             linear)
+    return BeamModel(net, E_B, RATIO, phi, np.full(1, threshold), linear,
+                     criterion="beam-particle", rotation_threshold=rotation_threshold)
 
 
 def paper_forces(model, u, printed=False):
@@ -89,7 +89,7 @@ def test_printed_eq_29_sign_is_wrong():
     printed = paper_forces(model, u, printed=True)[2]
     assert -grad[0, 2] == pytest.approx(corrected)
     assert corrected * theta < 0 < printed * theta
-    assert corrected == pytest.approx(-model._c4_all[0] * theta)  # M_i = c4 psi_i
+    assert corrected == pytest.approx(-model.c4[0] * theta)  # M_i = c4 psi_i
 
 
 def test_rigid_rotation_breaks_nothing():
@@ -114,7 +114,7 @@ def test_eq_30_and_its_load_factor():
     model = pair(rotation_threshold=0.02, threshold=0.05)
     u = np.array([[0, 0, 0], [1e-3, 0, 4e-3]])
     f = model.forces(u)[0]
-    psi = model.chord_rotations(model.forces(u))[0]
+    psi = model.criterion.chord_rotations(model.forces(u))[0]
     assert psi == pytest.approx([0.0, 4e-3])
     p = (f[0] / 0.05) ** 2 + 4e-3 / 0.02
     assert model.failure_index(u)[0] == pytest.approx(p)
@@ -135,8 +135,8 @@ def test_triangular_packing_is_the_beam_lattice():
     assert bonds.n_elements == lat.n_elements
     phi = shear_parameter(RATIO, 0.2, "timoshenko")
     k_lat = BeamModel(lat, 1.0, RATIO, phi, np.full(lat.n_elements, INF), True).full_stiffness()
-    k_bond = BeamParticleModel(bonds, 1.0, RATIO, phi, np.full(bonds.n_elements, INF), INF,
-                               True).full_stiffness()
+    k_bond = BeamModel(bonds, 1.0, RATIO, phi, np.full(bonds.n_elements, INF), True,
+                       criterion="beam-particle", rotation_threshold=INF).full_stiffness()
     assert abs(k_lat - k_bond).max() < 1e-13 * abs(k_lat).max()
 
 

@@ -11,7 +11,7 @@ import xarray as xr
 
 from lem import run_scene
 from lem.cli import main
-from lem.result import write_atomic
+from lem.atomic import write_atomic
 
 SMALL = ["--set", "lattice.nx=10", "--set", "lattice.ny=10", "--set", "loading.steps=20",
          "--set", "loading.max_strain=0.03"]
@@ -137,19 +137,30 @@ def test_write_is_atomic(tmp_path, monkeypatch, scene):
 
 
 def test_json_schema_mirrors_the_scene_table():
-    """The workflow validates configs with this schema: same keys, defaults and bounds."""
+    """The workflow validates configs with this schema: same keys, defaults and bounds, one
+    definition per section ($defs) that the scene refers to."""
+    import jsonschema
+
     from lem.scene import SPEC, json_schema
 
     schema = json_schema()
-    assert schema["additionalProperties"] is False
+    defs = schema["$defs"]
+    assert defs["scene"]["additionalProperties"] is False
     for section, keys in SPEC.items():
-        props = schema["properties"][section]["properties"]
+        assert defs["scene"]["properties"][section] == {"$ref": f"#/$defs/scene_{section}"}
+        props = defs[f"scene_{section}"]["properties"]
         assert set(props) == set(keys)
         for name, key in keys.items():
             assert props[name]["default"] == key.default and props[name]["description"]
-    alpha = schema["properties"]["lattice"]["properties"]["alpha"]
+    alpha = defs["scene_lattice"]["properties"]["alpha"]
     assert alpha["minimum"] == 0 and alpha["maximum"] == 0.5
-    assert schema["properties"]["lattice"]["properties"]["beta"]["exclusiveMaximum"] == 1
+    assert defs["scene_lattice"]["properties"]["beta"]["exclusiveMaximum"] == 1
+    check = jsonschema.Draft202012Validator(schema)
+    assert check.is_valid({"lattice": {"alpha": 0.3, "notch": [[0, 0.5, 0.2, 0.5]]},
+                           "phases": {"particle": {"stiffness": 10.0}}})
+    for bad in ({"lattice": {"alpha": 0.7}}, {"lattice": {"notch": [0, 0.5, 2, 0.5]}},
+                {"phases": {"particle": {"stifness": 1}}}, {"mesh": {}}):
+        assert not check.is_valid(bad), bad
 
 
 @pytest.mark.parametrize("path", sorted((Path(__file__).parents[1] / "scenes").glob("*.yaml")),

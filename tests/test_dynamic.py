@@ -5,7 +5,7 @@ import pytest
 import scipy.sparse.linalg as spla
 
 from lem import run_scene, simulate
-from lem.drive.run import build_sample
+from lem.drive.sample import build_sample
 from lem.solve.dynamic import critical_time_step
 
 BASE = ["lattice.nx=24", "lattice.ny=20", "lattice.alpha=0.3", "element.threshold=.inf",

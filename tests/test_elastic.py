@@ -86,7 +86,8 @@ def test_poisson_fit_uses_only_nodes_that_carry_load(scene):
         run = simulate(scene("lattice.nx=30", "lattice.ny=30", f"lattice.beta={beta}",
                              "element.threshold=.inf", "loading.steps=2",
                              "loading.max_strain=0.002", "solver.method=linear"))
-        f = np.abs(run.model.forces(run.u_elastic)[:, 0])
+        # the forces at the last step: the first step's times two (linear, nothing breaks)
+        f = np.abs(run.forces[:, 0])
         loaded = np.flatnonzero(f > 1e-6 * f.max())
         i, j = run.network.node_i[loaded], run.network.node_j[loaded]
         carry = np.zeros(run.network.n_nodes, dtype=bool)

@@ -56,9 +56,9 @@ def test_event_stress_strain_is_an_admissible_sawtooth(scene):
     assert np.all(np.diff(strain) >= 0)  # strain control: the load never goes back
     assert all(h.converged)
     # at the end no intact element exceeds its threshold at the final strain
-    f = run.model.forces(run.u_final)[:, 0]
-    intact = run.model.intact
-    assert np.all(f[intact] <= run.model.threshold[intact] * (1 + 1e-9))
+    f = run.forces[:, 0]
+    intact = run.broken_step < 0
+    assert np.all(f[intact] <= run.threshold[intact] * (1 + 1e-9))
     # one factor updated break by break (solve/updates.py): far fewer factorisations than events
     assert run.factorisations <= int((run.broken_step >= 0).sum()) / 4
 

@@ -70,15 +70,15 @@ def test_most_critical_breaks_one_element_per_cycle(scene):
     assert run.history.n_broken[step - 1] == 0
     assert np.all(run.broken_step[run.broken_step >= 0] >= step)
     # no intact element is left above its threshold at the end of any step
-    f = run.model.forces(run.u_final)[:, 0]
-    assert np.all(f[run.model.intact] <= FC * (1 + 1e-12))
+    f = run.forces[:, 0]
+    assert np.all(f[run.broken_step < 0] <= FC * (1 + 1e-12))
 
 
 def test_rules_agree_on_the_peak_and_differ_in_order(scene):
     """Before the first break both rules see the same elastic path."""
     a, _ = hand_run(scene, "all-above", "linear")
     m, _ = hand_run(scene, "most-critical", "linear")
-    k = a.history.n_broken.index(next(n for n in a.history.n_broken if n > 0))
+    k = int(np.argmax(a.history.n_broken > 0))  # the first row with a break
     assert np.allclose(a.history.stress[:k], m.history.stress[:k], rtol=1e-12)
     assert a.history.cycles[k] == 1 and m.history.cycles[k] > 1
 

@@ -50,12 +50,13 @@ def test_event_and_fine_steps_burn_the_same_fuses(scene):
     assert ev.status.startswith("sample failed") and st.status.startswith("sample failed")
     peak_ev = np.nanmax(ev.history.elastic_stress)
     assert np.nanmax(st.history.elastic_stress) == pytest.approx(peak_ev, rel=2e-3)
-    assert ev.breaks.element[:20] == st.breaks.element[:20]
+    assert np.array_equal(ev.breaks.element[:20], st.breaks.element[:20])
     ds = run_scene(ev.scene)
     assert float(ds.failure_current) == pytest.approx(peak_ev, rel=1e-12)
     # a fuse burns in either direction: the final state holds no current over threshold
-    i = np.abs(ev.model.forces(ev.u_final)[:, 0])
-    assert np.all(i[ev.model.intact] <= ev.model.threshold[ev.model.intact] * (1 + 1e-9))
+    i = np.abs(ev.forces[:, 0])
+    intact = ev.broken_step < 0
+    assert np.all(i[intact] <= ev.threshold[intact] * (1 + 1e-9))
 
 
 def test_keys_of_another_family_are_refused(scene):

@@ -13,7 +13,8 @@ import xarray as xr
 
 from lem import run_scene
 from lem.cli import main
-from lem.drive.run import build_network, simulate
+from lem import simulate
+from lem.drive.sample import build_network
 from lem.geometry.packing import (PackingError, load_packing, pack, packing_spec, save_packing)
 from lem.geometry.phases import MATRIX, PARTICLE, PORE, surface_distances
 from lem.post.contacts import contact_forces, particle_balance
@@ -49,12 +50,9 @@ def compressed():
 def test_node_stresses_sum_to_grip_virial(compressed, family, method):
     """sum_i Omega_i sigma_i = sum_k x_k (x) F_k (post/stress.py), to round-off."""
     run = compressed[family, method]
-    model, u = run.model, run.u_final
-    sigma = node_stress(model, u)
-    lhs = np.tensordot(model.network.cell_area, sigma, axes=1)
-    grad = np.zeros_like(u)
-    model.energy_gradient(u, grad)
-    rhs = boundary_virial(model.network.positions, u, grad, model.linear)
+    sigma = node_stress(run.network, run.chords, run.end_forces)
+    lhs = np.tensordot(run.network.cell_area, sigma, axes=1)
+    rhs = boundary_virial(run.network.positions, run.u_final, run.gradient, run.linear)
     assert abs(rhs[1, 1]) > 0
     np.testing.assert_allclose(lhs, rhs, rtol=0, atol=1e-10 * abs(rhs[1, 1]))
 
@@ -63,8 +61,8 @@ def test_node_stresses_sum_to_grip_virial(compressed, family, method):
 @pytest.mark.parametrize("method", ["linear", "cg"])
 def test_particles_in_force_balance_from_their_contacts(compressed, family, method):
     run = compressed[family, method]
-    model, u, net = run.model, run.u_final, run.network
-    con = contact_forces(net, model.end_forces(u), node_stress(model, u))
+    net = run.network
+    con = contact_forces(net, run.end_forces, node_stress(net, run.chords, run.end_forces))
     n_p = net.particles["x"].size
     owner = net.node_labels["owner"]
     fixed = run.grips.constraints.fixed.reshape(net.n_nodes, -1).any(axis=1)
@@ -82,8 +80,8 @@ def test_section_forces_against_integrated_stress(compressed):
     """Eq. 25 integrated over the section (L n.sigma.n) against the section sum: the same
     forces up to the section's discretisation (measured: Pearson 0.989, median 6.5 %)."""
     run = compressed["spring", "linear"]
-    model, u = run.model, run.u_final
-    con = contact_forces(run.network, model.end_forces(u), node_stress(model, u))
+    con = contact_forces(run.network, run.end_forces,
+                         node_stress(run.network, run.chords, run.end_forces))
     wide = con.n_elements >= 3
     r = np.corrcoef(con.normal_force[wide], con.stress_normal_force[wide])[0, 1]
     rel = np.median(np.abs(con.stress_normal_force[wide] / con.normal_force[wide] - 1))
@@ -101,7 +99,7 @@ def test_interior_stress_of_homogeneous_sample_is_macroscopic(nx):
                              "loading": {"steps": 1, "max_strain": 1e-4},
                              "solver": {"method": "linear"}})
     run = simulate(scene)
-    sigma = node_stress(run.model, run.u_final)
+    sigma = node_stress(run.network, run.chords, run.end_forces)
     p = run.network.positions
     inner = ((p[:, 0] > 3) & (p[:, 0] < p[:, 0].max() - 3) & (p[:, 1] > 3)
              & (p[:, 1] < p[:, 1].max() - 3))
@@ -167,7 +165,7 @@ def test_phase_keys_set_the_elements_of_their_phase():
                              "particle_matrix": {"stiffness": 0.25}})
     run = simulate(scene)
     code = run.network.labels["phase"]
-    k, th = run.model.stiffness, run.model.threshold
+    k, th = run.properties["stiffness"], run.threshold
     assert np.all(k[code == 0] == 10.0) and np.all(k[code == 1] == 1.0)
     assert np.all(k[code == 2] == 0.25) and np.all(th[code == 3] == 0.5)
     assert np.all(np.isinf(th[code != 3]))
@@ -270,7 +268,7 @@ def test_phases_without_particles_are_noted():
                                     "phases": {"matrix": {"stiffness": 2.0}},
                                     "loading": {"steps": 2}}))
     assert any("phases.* unused" in note for note in run.notes)
-    assert np.all(run.model.stiffness == 1.0)
+    assert np.all(run.properties["stiffness"] == 1.0)
 
 
 def test_force_statistics_of_an_exponential():

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from lem import measure, run_scene, simulate
+from lem.drive.sample import build_sample
 
 
 def one_step(scene, method, strain, *more):
@@ -36,8 +37,9 @@ def test_both_solutions_are_equilibria_of_their_energy(scene):
         assert all(run.history.converged)
         assert run.history.residual[-1] <= 1e-10
         fixed = run.grips.constraints.fixed.reshape(-1, 2)
-        g = np.empty_like(run.u_final)
-        run.model.energy_gradient(run.u_final, g)
+        g = np.empty_like(run.u_final)  # the gradient of a model built afresh (nothing broke)
+        build_sample(run.scene, run.linear)[0].energy_gradient(run.u_final, g)
+        assert np.array_equal(g, run.gradient)
         scale = run.scene.element.stiffness * run.scene.lattice.spacing * 5e-3
         assert np.abs(g[~fixed]).max() <= 1e-10 * scale
         # equilibrium: the two grips carry equal and opposite loads

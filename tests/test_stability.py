@@ -1,5 +1,5 @@
 """Where methods fail: every cell of the stability map has the outcome expected of it, and a
-wrong answer, the outcome that must not exist, would show as a wrong cell (issue 4, 9)."""
+wrong answer, the outcome that must not exist, would show as a wrong cell."""
 
 import functools
 
@@ -57,7 +57,7 @@ def test_percolation_cells_are_the_physics():
 
 
 def test_event_that_broke_compressed_elements_is_a_wrong_cell(monkeypatch):
-    """The class of error of issue 9 (the event method ranked elements by their compressive
+    """A class of error once in the code (the event method ranked elements by their compressive
     force): emulated by flipping the sign of the small-displacement model's element forces, the
     map's compression mode must show it as wrong, not noted, at strain 0.025 (below buckling,
     where 'cannot buckle' explains nothing)."""
@@ -102,7 +102,7 @@ def test_floppy_mechanisms_buckle_at_any_tensile_strain():
     the Poisson contraction compresses has exact tangent stiffness ~ -|f|/l along it, negative
     at any strain. The intact lattice has none."""
     from lem.drive.grips import stabilise
-    from lem.drive.run import build_sample
+    from lem.drive.sample import build_sample
     from lem.solve.constraints import Constraints
     from lem.solve.curvature import negative_curvature
     from lem.solve.equilibrium import solve_linear

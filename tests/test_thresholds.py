@@ -58,7 +58,7 @@ def test_first_break_is_the_weakest_equally_loaded_element(scene):
                "failure.stop_stress_ratio=0")
     run = simulate(sc)
     inclined = run.network.labels["axis"] != 0  # axis 0 is horizontal
-    f_c = run.model.threshold
+    f_c = run.threshold
     weakest = np.flatnonzero(np.where(inclined, f_c, np.inf) == f_c[inclined].min())
     assert run.history.strain[1] * LY == pytest.approx(4 * f_c[inclined].min() / (np.sqrt(3) * K),
                                                        rel=1e-10)
@@ -77,7 +77,7 @@ def test_stiffness_spread_draws_each_family_property_on_its_own_stream(scene, fa
     """element.stiffness_spread: each element's k (E_b, g) times a factor uniform in
     [1 - w, 1 + w], on a stream independent of the thresholds'; the regular lattice's modulus
     then falls below the uniform one (a weakest-path effect)."""
-    from lem.drive.run import build_sample
+    from lem.drive.sample import build_sample
 
     args = [*BASE, f"element.type={family}", "element.threshold_spread=0.3"]
     plain, _ = build_sample(scene(*args), linear=True)

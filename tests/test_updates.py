@@ -10,7 +10,7 @@ import scipy.sparse.linalg as spla
 
 from lem import load_scene
 from lem.drive.grips import reaction, stabilise
-from lem.drive.run import build_sample
+from lem.drive.sample import build_sample
 from lem.solve.constraints import Constraints
 from lem.solve.equilibrium import solve_linear
 from lem.solve.updates import FACTOR_SOLVES, LinearSystem
@@ -141,4 +141,4 @@ def test_event_run_solves_once_per_event_on_updated_factors():
     assert run.updates >= events - run.factorisations
     assert run.factorisations <= events / 10
     other = simulate(load_scene(None, keys + ["solver.residual_stiffness=1e-6"]))
-    assert other.breaks.element == run.breaks.element
+    assert np.array_equal(other.breaks.element, run.breaks.element)

@@ -38,7 +38,7 @@ TINY = {
         "spring_vs_beam": {"nx": [8], "seeds": [1],
                            "vary": {"element.type": ["spring", "beam"],
                                     "element.threshold_spread": [0.0, 0.5]}},
-        # the granular sweeps (packings shared through rule pack)
+        # the granular sweeps (packings shared through rule pack_disks)
         "granular": {"nx": [30], "seeds": [1], "packing": {"particles": 12},
                      "vary": {"matrix.fraction": [0.3, 1.0], "element.stiffness": [1.0]}},
         "force_network": {"nx": [40], "seeds": [1], "packing": {"particles": 20}},
@@ -247,7 +247,7 @@ def test_a_code_change_reruns_what_the_code_produced(tiny_run, tmp_path):
                     env=env)
     text = out.stdout + out.stderr
     assert int(re.search(r"run_point\s+(\d+)", text).group(1)) == N_POINTS
-    assert int(re.search(r"speed_point\s+(\d+)", text).group(1)) == 7
+    assert int(re.search(r"run_speed_case\s+(\d+)", text).group(1)) == 7
 
 
 def test_a_failed_job_logs_its_traceback(tmp_path):

@@ -4,18 +4,35 @@ from __future__ import annotations
 
 import os
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 
-def write_atomic(ds, path: str | Path) -> None:
-    """Write an xarray Dataset to a temporary file beside ``path`` and rename it into place."""
+@contextmanager
+def atomic_path(path: str | Path):
+    """A temporary path beside ``path`` to write to; renamed into place when the block ends
+    (with the mode a new file gets under the umask, 0644 as a rule, not mkstemp's 0600),
+    removed if it raises."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     os.close(fd)
     try:
-        ds.to_netcdf(tmp, engine="netcdf4")
+        yield tmp
+        os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def write_atomic(ds, path: str | Path) -> None:
+    """Write an xarray Dataset to ``path`` atomically (netCDF4)."""
+    with atomic_path(path) as tmp:
+        ds.to_netcdf(tmp, engine="netcdf4")

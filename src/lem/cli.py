@@ -5,33 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .scene import SceneError, load_scene, spec_text
-
-RESULT_TEXT = """\
-result (netCDF, written atomically; read with xarray.open_dataset):
-  scalars   young_modulus, poisson_ratio, failure_stress, failure_strain
-  step      strain, stress, elastic_stress, n_broken, iterations, cycles, residual,
-            converged, step_wall_time   (step 0 = unloaded state)
-  node      x, y (reference), ux, uy (last step)
-  element   node_i, node_j, axis, broken_step (-1 if intact), threshold (drawn f_c)
-  attrs     scene (resolved, JSON), solver_method, solver_method_reason, status,
-            converged, factorisations, low_rank_updates, wall_time_s, L_x, L_y, n_nodes,
-            n_elements,
-            notes (warnings: strain steps too large, buckling, folded mesh, ...),
-            strain_step_overshoot, triangles, inverted_triangles, shortest_element,
-            short_elements, lem_version, lem_source_hash
-  stresses  stress_xx, stress_yy, stress_xy, cell_area along node (last step; springs, beams)
-  granular  (packing.particles > 0) node phase, particle; element element_phase; particle_x,
-            particle_y, particle_radius; phase_stress_* along solid_phase; along contact:
-            particle_i, particle_j, normal_force (tension positive), tangential_force,
-            normal_x, normal_y, contact_length, stress_normal_force (eq. 25 integrated),
-            elastic_normal_force (first step); weak_fraction_*, strong_decay_* (docs/granular.md)
-  failure_stress is the peak of the stress carried just before a break (every method);
-  poisson_ratio is fitted over the nodes that carry load.
-  A run whose solver did not converge keeps converged = 0 on the failing step, NaN
-  scalars and says why in 'status'; lem then exits with status 3.
-"""
-
+from .errors import SceneError
+from .result import contract_text
+from .scene import load_scene, spec_text
 
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
@@ -39,11 +15,12 @@ def _parser() -> argparse.ArgumentParser:
         description="Lattice element method: fracture of 2D lattices of fuses, springs or "
                     "beams, homogeneous or meshing the particles and matrix of a cemented "
                     "granular sample, under uniaxial load (Topin, Delenne & Radjai).",
-        epilog="scene keys (YAML; any key may be omitted):\n" + spec_text() + "\n\n" + RESULT_TEXT)
+        epilog="scene keys (YAML; any key may be omitted):\n" + spec_text() + "\n\n"
+        + contract_text())
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run one scene and write its netCDF result",
                        formatter_class=argparse.RawDescriptionHelpFormatter,
-                       epilog=RESULT_TEXT)
+                       epilog=contract_text())
     r.add_argument("scene", help="scene YAML file ('-' for all defaults)")
     r.add_argument("-o", "--output", required=True, help="netCDF result to write")
     r.add_argument("--set", dest="overrides", action="append", default=[],
@@ -57,6 +34,8 @@ def _parser() -> argparse.ArgumentParser:
     k.add_argument("-o", "--output", required=True, help="packing netCDF to write")
     k.add_argument("--set", dest="overrides", action="append", default=[],
                    metavar="SECTION.KEY=VALUE", help="override one scene key (repeatable)")
+    sub.add_parser("contract", help="print the result contract (every variable with its "
+                   "dims, units and the runs that have it) as markdown: docs/results.md")
     e = sub.add_parser("export", help="write a result as VTK files for ParaView")
     e.add_argument("result", help="netCDF result of lem run")
     e.add_argument("--vtu", required=True, metavar="DIR", help="directory of the .vtu files")
@@ -67,6 +46,11 @@ def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     if args.command == "export":
         return _export(args)
+    if args.command == "contract":
+        from .result import contract_document
+
+        sys.stdout.write(contract_document())
+        return 0
     try:
         scene = load_scene(None if args.scene == "-" else args.scene, args.overrides)
         if args.command == "pack":

@@ -1,42 +1,61 @@
 """Scenes: what one simulation is, validated once, as frozen dataclasses.
 
-One table (``SPEC``) holds every key with its type, default, allowed values and meaning. It drives
-validation, the defaults, ``lem --help`` and the JSON schema of the workflow, so they cannot
-drift apart. Any key may be omitted. A bad value raises :class:`SceneError` naming the key and
-what is allowed.
+One table (``SPEC``) holds every key with its type, default, allowed values and meaning: the
+generic sections here, the ``element`` section from the registered element families and their
+failure criteria (lem.elements, each family declaring its own keys). It drives validation, the
+defaults, ``lem --help`` and the JSON schema of the workflow, so they cannot drift apart. Any
+key may be omitted. A bad value raises :class:`SceneError` naming the key and what is allowed.
+``MODEL_TYPES`` is the one table of what each ``model.type`` is.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
 import yaml
 
+from .elements import COMMON_KEYS, CRITERIA, FAMILIES, criteria_of
+from .errors import SceneError
+from .geometry.phases import PHASES
+from .keys import Key, check, describe
 
-class SceneError(ValueError):
-    """An invalid scene: the message names the key and the allowed values."""
+__all__ = ["SPEC", "MODEL_TYPES", "Key", "Scene", "SceneError", "scene_from_dict", "load_scene",
+           "element_keys", "phase_keys", "json_schema", "spec_text", "apply_overrides",
+           "read_scene_file", "PHASES"]
 
 
 @dataclass(frozen=True)
-class Key:
-    kind: str  # "int", "float", "choice", "notch"
-    default: Any
+class ModelType:
+    """What one value of ``model.type`` is."""
+
     help: str
-    low: float | None = None  # inclusive lower bound
-    high: float | None = None  # inclusive upper bound
-    low_open: bool = False  # lower bound excluded
-    high_open: bool = False  # upper bound excluded
-    choices: tuple[str, ...] = ()
-    allow_inf: bool = False
-    unit: str = "1"  # netCDF units of the key's value (a sweep dim); "1": a number or a name
-    families: tuple[str, ...] = ()  # element types the key belongs to (empty: all)
-    per_phase: bool = False  # an element key each phase may set (phases.<phase>.<key>)
+    mesh: str  # "lattice": the lattice meshes particles and matrix; "bonds": the contact graph
+    phases: bool  # phases.* apply (a lattice meshing the phases)
+    method: str | None = None  # the one solver it runs on (drive/methods.py), else solver.method
+    exact: bool = False  # its forced solver is geometrically exact (can buckle)
+    fixed: tuple = ()  # (dotted key, value, allowed in words): keys it needs at one value
 
 
-SPEC: dict[str, dict[str, Key]] = {
+MODEL_TYPES = {
+    "lattice": ModelType("the LEM, a lattice meshing particles and matrix (sec. 2-6)",
+                         "lattice", True),
+    "beam-particle": ModelType("one beam between the centres of each bonded pair of particles "
+                               "of the packing (sec. 7; element.type beam)", "bonds", False),
+    "dem": ModelType("that network solved by LAMMPS bpm/rotational, the cohesive DEM reference "
+                     "(one elastic step; lem.reference.lammps_bpm)", "bonds", False,
+                     method="lammps", exact=True,
+                     fixed=(("loading.steps", 1, "1 (one elastic equilibrium)"),
+                            ("element.threshold", float("inf"),
+                             ".inf (LAMMPS bonds do not break here)"),
+                            ("loading.grips", "frictionless", "frictionless"),
+                            ("solver.method", "auto", "auto (LAMMPS solves it)"))),
+}
+
+SECTIONS: dict[str, dict[str, Key]] = {
     "lattice": {
         "nx": Key("int", 50, "nodes in even rows (odd rows hold nx-1), sec. 2", low=2),
         "ny": Key("int", 50, "number of rows, sec. 2", low=2),
@@ -50,60 +69,10 @@ SPEC: dict[str, dict[str, Key]] = {
         "notch": Key("notch", None, "null, one segment [x0, y0, x1, y1] or a list of them, in "
                      "fractions of the node span; elements crossing a segment are removed"),
     },
-    "element": {
-        "type": Key("choice", "spring", "element family: spring (sec. 3.1, 2 dofs per node), "
-                    "beam (sec. 3.2, 3 dofs: u_x, u_y, rotation) or fuse (sec. 3, 1 dof: the "
-                    "potential)", choices=("spring", "beam", "fuse")),
-        "stiffness": Key("float", 1.0, "spring stiffness k (force/length), eq. 4", low=0,
-                         low_open=True, unit="force / length", families=("spring",), per_phase=True),
-        "stiffness_scaling": Key("choice", "uniform", "uniform: every element has stiffness k; "
-                                 "inverse_length: k a / l0, an element of fixed section and "
-                                 "modulus (k = EA/l) on a disordered mesh",
-                                 choices=("uniform", "inverse_length"), families=("spring",)),
-        "modulus": Key("float", 1.0, "beam Young modulus E_b (force/length^2), eq. 7-9", low=0,
-                       low_open=True, unit="force / length^2", families=("beam",), per_phase=True),
-        "ratio": Key("float", 0.3, "beam section ratio C_r = b / l (square section b = C_r l, "
-                     "A = b^2, I = b^4 / 12), eq. 20", low=0, high=1, low_open=True,
-                     families=("beam",)),
-        "theory": Key("choice", "timoshenko", "beam theory: euler-bernoulli, or timoshenko "
-                      "(shear deformation, Cowper's k_c = (10 + 10 nu) / (12 + 11 nu)), eq. 18",
-                      choices=("euler-bernoulli", "timoshenko"), families=("beam",)),
-        "poisson": Key("float", 0.2, "beam material Poisson ratio nu_b (G = E_b / (2 (1 + "
-                       "nu_b)), Timoshenko only)", low=0, high=0.5, families=("beam",)),
-        "criterion": Key("choice", "axial", "beam failure: axial (N > F_c, as springs), "
-                         "combined (N / A + alpha_b max(|M_i|, |M_j|) / W > F_c / A, the tensile "
-                         "stress at the beam's end; Schlangen & Garboczi 1997) or beam-particle "
-                         "(eq. 30: (N+ / F_c)^2 + max(|psi_i|, |psi_j|) / psi_max >= 1)",
-                         choices=("axial", "combined", "beam-particle"), families=("beam",)),
-        "rotation_threshold": Key("float", float("inf"), "psi_max of the beam-particle "
-                                  "criterion (eq. 30): end rotation from the chord at failure",
-                                  low=0, low_open=True, allow_inf=True, unit="rad",
-                                  families=("beam",)),
-        "bending_factor": Key("float", 1.0, "alpha_b of the combined beam criterion (1: the "
-                              "outer-fibre stress of a beam in bending)", low=0,
-                              families=("beam",)),
-        "conductance": Key("float", 1.0, "fuse conductance g (current / potential)", low=0,
-                           low_open=True, unit="current / potential", families=("fuse",), per_phase=True),
-        "threshold": Key("float", 0.01, "rupture threshold: force f_c (spring, eq. 4), axial "
-                         "force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable",
-                         low=0, low_open=True, allow_inf=True, unit="force", per_phase=True),
-        "threshold_spread": Key("float", 0.0, "threshold disorder: each threshold uniform in "
-                                "[f_c (1 - w), f_c (1 + w)], w this value (0: none)", low=0,
-                                high=1, high_open=True, per_phase=True),
-        "weibull_modulus": Key("float", float("inf"), "threshold disorder: each threshold "
-                               "Weibull of shape m = this value and scale f_c (.inf: none); not "
-                               "with threshold_spread", low=0, low_open=True, allow_inf=True, per_phase=True),
-        "stiffness_spread": Key("float", 0.0, "stiffness disorder: each element's k, E_b or g "
-                                "times a factor uniform in [1 - w, 1 + w] (0: none)", low=0,
-                                high=1, high_open=True, per_phase=True),
-    },
     "model": {
-        "type": Key("choice", "lattice", "lattice: the LEM, a lattice meshing particles and "
-                    "matrix (sec. 2-6); beam-particle: one beam between the centres of each "
-                    "bonded pair of particles of the packing (sec. 7; element.type beam); dem: "
-                    "that network solved by LAMMPS bpm/rotational, the cohesive DEM reference "
-                    "(one elastic step; lem.reference.lammps_bpm)",
-                    choices=("lattice", "beam-particle", "dem")),
+        "type": Key("choice", "lattice", "; ".join(f"{name}: {m.help}"
+                                                    for name, m in MODEL_TYPES.items()),
+                    choices=tuple(MODEL_TYPES)),
         "bond_gap": Key("float", 0.05, "beam-particle: particles within this gap (a fraction "
                         "of the mean radius) of contact are bonded; also which touch a wall",
                         low=0),
@@ -132,7 +101,7 @@ SPEC: dict[str, dict[str, Key]] = {
         name: Key("phase", None, f"element keys of the {name.replace('_', '-')} "
                   f"{'phase' if name in ('particle', 'matrix') else 'interface'} (null or a "
                   "mapping of per-phase element keys; unset keys: the element section's)")
-        for name in ("particle", "matrix", "particle_matrix", "particle_particle")
+        for name in PHASES
     },
     "loading": {
         "mode": Key("choice", "tension", "uniaxial tension or compression, sec. 4.3",
@@ -186,6 +155,61 @@ SPEC: dict[str, dict[str, Key]] = {
 }
 
 
+def element_table(family: str | None = None) -> dict[str, Key]:
+    """The element section's keys: of one family (its own keys, its criteria's, every
+    family's), or of all of them (None: the union, each key naming the families it belongs
+    to), in the order ``type``, family keys, ``criterion``, criterion keys, common keys."""
+    names = list(FAMILIES) if family is None else [family]
+    table = {"type": Key("choice", "spring", "element family: " + ", ".join(
+        FAMILIES[f].help for f in FAMILIES), choices=tuple(FAMILIES))}
+    for f in names:
+        for name, key in FAMILIES[f].keys.items():
+            owners = table[name].families if name in table else ()
+            table[name] = _owned(key, owners + (f,))
+    choices = [c for c in CRITERIA if any(f in CRITERIA[c].families for f in names)]
+    default = FAMILIES[names[0]].default_criterion
+    table["criterion"] = Key("choice", default, "failure criterion: " + "; ".join(
+        CRITERIA[c].help for c in choices) + " (default: " + ", ".join(
+        f"{f} {FAMILIES[f].default_criterion}" for f in names) + ")", choices=tuple(choices))
+    for c in choices:
+        mine = tuple(f for f in names if f in CRITERIA[c].families)
+        for name, key in CRITERIA[c].keys.items():
+            owners = table[name].families if name in table else ()
+            table[name] = _owned(key, tuple(dict.fromkeys(owners + mine)))
+    for name, key in COMMON_KEYS.items():
+        table[name] = key if family is None else _unit(key, name, FAMILIES[family])
+    return table
+
+
+def _owned(key: Key, families: tuple) -> Key:
+    return Key(**{**asdict(key), "families": families})
+
+
+def _unit(key: Key, name: str, family) -> Key:
+    """A common key in the family's units (the threshold is a force or a current)."""
+    return Key(**{**asdict(key), "unit": family.threshold_units}) if name == "threshold" else key
+
+
+class _Spec(Mapping):
+    """The scene table: section -> key -> Key, the element section built from the registry
+    at each look-up (a family registered later is in it)."""
+
+    order = ("lattice", "element", "model", "packing", "matrix", "phases", "loading", "failure",
+             "solver")
+
+    def __getitem__(self, section):
+        return element_table() if section == "element" else SECTIONS[section]
+
+    def __iter__(self):
+        return iter(self.order)
+
+    def __len__(self):
+        return len(self.order)
+
+
+SPEC = _Spec()
+
+
 @dataclass(frozen=True)
 class LatticeScene:
     nx: int
@@ -199,21 +223,21 @@ class LatticeScene:
 
 @dataclass(frozen=True)
 class ElementScene:
+    """The element section: the family and the values of its keys (element_table(type));
+    each key reads as an attribute (``scene.element.threshold``)."""
+
     type: str
-    stiffness: float
-    stiffness_scaling: str
-    modulus: float
-    ratio: float
-    theory: str
-    poisson: float
-    criterion: str
-    bending_factor: float
-    rotation_threshold: float
-    conductance: float
-    threshold: float
-    threshold_spread: float
-    weibull_modulus: float
-    stiffness_spread: float
+    values: tuple  # ((key, value), ...) in table order
+
+    def __getattr__(self, name):
+        for key, value in object.__getattribute__(self, "values"):
+            if key == name:
+                return value
+        raise AttributeError(f"element.{name} is not a key of element.type "
+                             f"{object.__getattribute__(self, 'type')!r}")
+
+    def to_dict(self) -> dict:
+        return {"type": self.type, **dict(self.values)}
 
 
 @dataclass(frozen=True)
@@ -249,9 +273,6 @@ class PhasesScene:
     def given(self) -> dict:
         """phase -> {key: value} of the keys set."""
         return {name: dict(getattr(self, name)) for name in PHASES}
-
-
-PHASES = ("particle", "matrix", "particle_matrix", "particle_particle")
 
 
 @dataclass(frozen=True)
@@ -297,79 +318,48 @@ class Scene:
     def to_dict(self) -> dict:
         """Plain nested dict (lists, not tuples) that ``scene_from_dict`` reads back; the
         element section holds the keys of its own family only."""
-        d = asdict(self)
+        d = {name: asdict(getattr(self, name)) for name in SPEC if name != "element"}
         notch = d["lattice"]["notch"]
         d["lattice"]["notch"] = [list(s) for s in notch] if notch else None
-        keep = set(element_keys(self.element.type)) | {"type"}
-        d["element"] = {k: v for k, v in d["element"].items() if k in keep}
+        d["element"] = self.element.to_dict()
         d["phases"] = {k: dict(v) or None for k, v in self.phases.given().items()}
-        return d
+        return {name: d[name] for name in SPEC}
 
 
-_SECTIONS = {"lattice": LatticeScene, "element": ElementScene, "model": ModelScene,
-             "packing": PackingScene,
+_SECTIONS = {"lattice": LatticeScene, "model": ModelScene, "packing": PackingScene,
              "matrix": MatrixScene, "phases": PhasesScene, "loading": LoadingScene,
              "failure": FailureScene, "solver": SolverScene}
 
 
 def _describe(key: Key) -> str:
-    if key.kind == "choice":
-        return "one of " + ", ".join(repr(c) for c in key.choices)
     if key.kind == "notch":
         return "null, [x0, y0, x1, y1] or a list of such, each in [0, 1]"
     if key.kind == "phase":
         return "null or a mapping of " + ", ".join(phase_keys())
-    parts = ["an integer" if key.kind == "int" else "a number"]
-    if key.low is not None:
-        parts.append(f"{'>' if key.low_open else '>='} {key.low:g}")
-    if key.high is not None:
-        parts.append(f"{'<' if key.high_open else '<='} {key.high:g}")
-    if key.allow_inf:
-        parts.append("or .inf")
-    return " ".join(parts[:2]) + "".join(" and " + p for p in parts[2:])
+    return describe(key)
 
 
-def _check(name: str, key: Key, value: Any) -> Any:
-    allowed = _describe(key)
-    if key.kind == "choice":
-        if not isinstance(value, str) or value not in key.choices:
-            raise SceneError(f"scene key '{name}': got {value!r}; allowed: {allowed}")
-        return value
+def _check(name: str, key: Key, value: Any, family: str | None = None) -> Any:
     if key.kind == "notch":
-        return _check_notch(name, value, allowed)
+        return _check_notch(name, value, _describe(key))
     if key.kind == "phase":
         if value is None:
             return ()
         if not isinstance(value, dict):
-            raise SceneError(f"scene key '{name}': got {value!r}; allowed: {allowed}")
+            raise SceneError(f"scene key '{name}': got {value!r}; allowed: {_describe(key)}")
         unknown = sorted(set(value) - set(phase_keys()))
         if unknown:
             raise SceneError(f"unknown scene key '{name}.{unknown[0]}'; allowed: "
                              f"{', '.join(phase_keys())}")
-        return tuple((k, _check(f"{name}.{k}", SPEC["element"][k], value[k]))
-                     for k in sorted(value))
-    if key.kind == "float" and isinstance(value, str):
-        try:  # PyYAML reads 1e-4 (no dot) as a string: accept what is plainly a number
-            value = float(value)
-        except ValueError:
-            pass
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise SceneError(f"scene key '{name}': got {value!r} ({type(value).__name__}); "
-                         f"allowed: {allowed}")
-    if key.kind == "int":
-        if not isinstance(value, int):
-            raise SceneError(f"scene key '{name}': got {value!r}, not an integer; allowed: {allowed}")
-    else:
-        value = float(value)
-        if math.isnan(value) or (math.isinf(value) and not (key.allow_inf and value > 0)):
-            raise SceneError(f"scene key '{name}': got {value!r}; allowed: {allowed}")
-    if math.isinf(value):
-        return value
-    if key.low is not None and (value < key.low or (key.low_open and value == key.low)):
-        raise SceneError(f"scene key '{name}': {value!r} is out of range; allowed: {allowed}")
-    if key.high is not None and (value > key.high or (key.high_open and value == key.high)):
-        raise SceneError(f"scene key '{name}': {value!r} is out of range; allowed: {allowed}")
-    return value
+        table = element_table(family)
+        for k in sorted(value):
+            fam = element_table()[k].families
+            if k not in table:
+                raise SceneError(f"scene key '{name}.{k}' belongs to element.type "
+                                 f"{' or '.join(fam)}, not {family!r}; allowed: "
+                                 f"{', '.join(phase_keys(family))}")
+        return tuple((k, check(f"{name}.{k}", table[k], value[k])) for k in sorted(value))
+    return check(name, key, value)
 
 
 def _check_notch(name: str, value: Any, allowed: str):
@@ -389,63 +379,62 @@ def _check_notch(name: str, value: Any, allowed: str):
     return tuple(out)
 
 
+def _section(data: dict, section: str, keys) -> dict:
+    given = data.get(section) or {}
+    if not isinstance(given, dict):
+        raise SceneError(f"scene key '{section}' must be a mapping of {', '.join(keys)}")
+    unknown = sorted(set(given) - set(keys))
+    if unknown:
+        raise SceneError(f"unknown scene key '{section}.{unknown[0]}'; allowed: "
+                         f"{', '.join(keys)}")
+    return given
+
+
+def _element(data: dict) -> ElementScene:
+    given = _section(data, "element", element_table())
+    family = check("element.type", element_table()["type"], given.get("type", "spring"))
+    table = element_table(family)
+    for name in sorted(given):
+        if name not in table:
+            raise SceneError(f"scene key 'element.{name}' belongs to element.type "
+                             f"{' or '.join(element_table()[name].families)}, not {family!r}; "
+                             f"the keys of {family!r}: {', '.join(element_keys(family))}")
+    values = tuple((name, check(f"element.{name}", key, given.get(name, key.default)))
+                   for name, key in table.items() if name != "type")
+    return ElementScene(family, values)
+
+
 def scene_from_dict(data: dict | None) -> Scene:
     """Validate a nested mapping (any key may be missing) into a :class:`Scene`."""
     data = {} if data is None else data
     if not isinstance(data, dict):
-        raise SceneError(f"a scene must be a mapping of sections {sorted(SPEC)}; got "
+        raise SceneError(f"a scene must be a mapping of sections {list(SPEC)}; got "
                          f"{type(data).__name__}")
     unknown = sorted(set(data) - set(SPEC))
     if unknown:
         raise SceneError(f"unknown scene section '{unknown[0]}'; allowed: {', '.join(SPEC)}")
-    sections = {}
-    for section, keys in SPEC.items():
-        given = data.get(section) or {}
-        if not isinstance(given, dict):
-            raise SceneError(f"scene key '{section}' must be a mapping of {', '.join(keys)}")
-        unknown = sorted(set(given) - set(keys))
-        if unknown:
-            raise SceneError(f"unknown scene key '{section}.{unknown[0]}'; allowed: "
-                             f"{', '.join(keys)}")
-        values = {name: _check(f"{section}.{name}", key, given.get(name, key.default))
-                  for name, key in keys.items()}
+    element = _element(data)
+    sections = {"element": element}
+    for section, keys in SECTIONS.items():
+        given = _section(data, section, keys)
+        values = {name: _check(f"{section}.{name}", key, given.get(name, key.default),
+                               element.type) for name, key in keys.items()}
         sections[section] = _SECTIONS[section](**values)
-    element = sections["element"]
-    given = data.get("element") or {}
-    for name in sorted(given):
-        fam = SPEC["element"][name].families
-        if fam and element.type not in fam:
-            raise SceneError(f"scene key 'element.{name}' belongs to element.type "
-                             f"{' or '.join(fam)}, not {element.type!r}; the keys of "
-                             f"{element.type!r}: {', '.join(element_keys(element.type))}")
     _check_laws("element", dict(threshold_spread=element.threshold_spread,
                                 weibull_modulus=element.weibull_modulus))
-    model = sections["model"].type
-    if model != "lattice" and (element.type != "beam" or sections["packing"].particles == 0):
-        raise SceneError(f"scene key 'model.type': {model} needs element.type beam and "
-                         "packing.particles > 0 (the bonds join the packing's particles); got "
-                         f"element.type {element.type!r}, packing.particles "
+    model = MODEL_TYPES[sections["model"].type]
+    if model.mesh == "bonds" and (element.type != "beam" or sections["packing"].particles == 0):
+        raise SceneError(f"scene key 'model.type': {sections['model'].type} needs element.type "
+                         "beam and packing.particles > 0 (the bonds join the packing's "
+                         f"particles); got element.type {element.type!r}, packing.particles "
                          f"{sections['packing'].particles}")
-    if model == "dem":
-        loading = sections["loading"]
-        bad = [(k, v, want) for k, v, want in (
-            ("loading.steps", loading.steps, "1 (one elastic equilibrium)"),
-            ("element.threshold", element.threshold, ".inf (LAMMPS bonds do not break here)"),
-            ("loading.grips", loading.grips, "frictionless"),
-            ("solver.method", sections["solver"].method, "auto (LAMMPS solves it)"))
-            if v != {"loading.steps": 1, "element.threshold": math.inf,
-                     "loading.grips": "frictionless", "solver.method": "auto"}[k]]
-        if bad:
-            k, v, want = bad[0]
-            raise SceneError(f"scene key '{k}': {v!r} with model.type dem; allowed: {want}")
-    phases = sections["phases"].given()
-    for phase, keys in phases.items():
-        for name in keys:
-            fam = SPEC["element"][name].families
-            if fam and element.type not in fam:
-                raise SceneError(f"scene key 'phases.{phase}.{name}' belongs to element.type "
-                                 f"{' or '.join(fam)}, not {element.type!r}; allowed: "
-                                 f"{', '.join(phase_keys(element.type))}")
+    for dotted, want, allowed in model.fixed:
+        section, _, name = dotted.partition(".")
+        got = getattr(sections[section], name)
+        if got != want:
+            raise SceneError(f"scene key '{dotted}': {got!r} with model.type "
+                             f"{sections['model'].type}; allowed: {allowed}")
+    for phase, keys in sections["phases"].given().items():
         _check_laws(f"phases.{phase}", {**dict(threshold_spread=element.threshold_spread,
                                                weibull_modulus=element.weibull_modulus), **keys})
     return Scene(**sections)
@@ -460,14 +449,12 @@ def _check_laws(where: str, keys: dict) -> None:
 
 def phase_keys(family: str | None = None) -> list[str]:
     """The element keys a phase may set (all families, or one family's)."""
-    return [n for n, k in SPEC["element"].items() if k.per_phase and
-            (family is None or not k.families or family in k.families)]
+    return [n for n, k in element_table(family).items() if k.per_phase]
 
 
 def element_keys(family: str) -> list[str]:
     """The element keys that apply to one family."""
-    return [n for n, k in SPEC["element"].items() if n != "type" and
-            (not k.families or family in k.families)]
+    return [n for n in element_table(family) if n != "type"]
 
 
 def apply_overrides(data: dict, overrides: list[str]) -> dict:
@@ -516,38 +503,49 @@ def load_scene(path: str | Path | None, overrides: list[str] = ()) -> Scene:
     return scene_from_dict(apply_overrides(data, list(overrides)))
 
 
+def _key_schema(key: Key) -> dict:
+    if key.kind == "choice":
+        prop = {"type": "string", "enum": list(key.choices)}
+    elif key.kind == "phase":
+        prop = {"anyOf": [{"type": "null"}, {"$ref": "#/$defs/phase"}]}
+    elif key.kind == "notch":
+        prop = {"anyOf": [{"type": "null"}, {"$ref": "#/$defs/segment"},
+                          {"type": "array", "items": {"$ref": "#/$defs/segment"},
+                           "minItems": 1}]}
+    else:
+        prop = {"type": "integer" if key.kind == "int" else "number"}
+        if key.low is not None:
+            prop["exclusiveMinimum" if key.low_open else "minimum"] = key.low
+        if key.high is not None:
+            prop["exclusiveMaximum" if key.high_open else "maximum"] = key.high
+    prop["description"] = key.help
+    return prop
+
+
+def scene_defs() -> dict:
+    """The ``$defs`` of a scene's JSON schema: one per section (``scene_<section>``), the
+    scene itself (``scene``), a phase's keys and a notch segment. Other schemas (the
+    workflow's) refer to them with ``$ref``."""
+    defs = {}
+    for section, keys in SPEC.items():
+        props = {name: {**_key_schema(key), "default": key.default}
+                 for name, key in keys.items()}
+        defs[f"scene_{section}"] = {"type": "object", "properties": props,
+                                    "additionalProperties": False, "default": {}}
+    element = SPEC["element"]
+    defs["phase"] = {"type": "object", "additionalProperties": False,
+                     "properties": {k: _key_schema(element[k]) for k in phase_keys()}}
+    defs["segment"] = {"type": "array", "items": {"type": "number", "minimum": 0, "maximum": 1},
+                       "minItems": 4, "maxItems": 4}
+    defs["scene"] = {"type": "object", "additionalProperties": False,
+                     "properties": {s: {"$ref": f"#/$defs/scene_{s}"} for s in SPEC}}
+    return defs
+
+
 def json_schema() -> dict:
     """JSON schema of a scene (draft 2020-12), generated from ``SPEC``."""
-    sections = {}
-    for section, keys in SPEC.items():
-        props = {}
-        for name, key in keys.items():
-            if key.kind == "choice":
-                prop = {"type": "string", "enum": list(key.choices)}
-            elif key.kind == "phase":
-                element = sections["element"]["properties"]
-                prop = {"anyOf": [{"type": "null"}, {
-                    "type": "object", "additionalProperties": False,
-                    "properties": {k: {kk: vv for kk, vv in element[k].items()
-                                       if kk != "default"} for k in phase_keys()}}]}
-            elif key.kind == "notch":
-                seg = {"type": "array", "items": {"type": "number", "minimum": 0, "maximum": 1},
-                       "minItems": 4, "maxItems": 4}
-                prop = {"anyOf": [{"type": "null"}, seg, {"type": "array", "items": seg,
-                                                          "minItems": 1}]}
-            else:
-                prop = {"type": "integer" if key.kind == "int" else "number"}
-                if key.low is not None:
-                    prop["exclusiveMinimum" if key.low_open else "minimum"] = key.low
-                if key.high is not None:
-                    prop["exclusiveMaximum" if key.high_open else "maximum"] = key.high
-            prop["description"] = key.help
-            prop["default"] = key.default
-            props[name] = prop
-        sections[section] = {"type": "object", "properties": props, "additionalProperties": False,
-                             "default": {}}
-    return {"$schema": "https://json-schema.org/draft/2020-12/schema", "type": "object",
-            "properties": sections, "additionalProperties": False}
+    return {"$schema": "https://json-schema.org/draft/2020-12/schema", "$ref": "#/$defs/scene",
+            "$defs": scene_defs()}
 
 
 def spec_text() -> str:
@@ -557,5 +555,6 @@ def spec_text() -> str:
         lines.append(f"  {section}:")
         for name, key in keys.items():
             default = "null" if key.default is None else key.default
-            lines.append(f"    {name} (default {default}; {_describe(key)}): {key.help}")
+            owner = f" [{', '.join(key.families)}]" if key.families else ""
+            lines.append(f"    {name}{owner} (default {default}; {_describe(key)}): {key.help}")
     return "\n".join(lines)

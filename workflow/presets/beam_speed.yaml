@@ -1,4 +1,4 @@
-# Beams on the speed-against-accuracy chart, beside springs (issue 10). The beam reference
+# Beams on the speed-against-accuracy chart, beside springs. The beam reference
 # (geometrically exact co-rotational cg at fine steps) costs minutes per sample, more than
 # the default pipeline's 15-minute budget allows, so it is a preset:
 #   snakemake --cores 2 results/speed_accuracy.md --configfile workflow/presets/beam_speed.yaml

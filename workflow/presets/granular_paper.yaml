@@ -5,8 +5,6 @@
 sweeps:
   force_network_paper:
     nx: [640]          # ny = nx: 640 x 640 nodes, about 0.96 M elements after the pores
-    alpha: [0.0]
-    beta: [0.0]
     seeds: [1, 2]
     figure: force_network
     packing: {particles: 5000, size_ratio: 1.5, small_fraction: 0.5}

@@ -6,8 +6,6 @@
 sweeps:
   models_paper:
     nx: [640]
-    alpha: [0.0]
-    beta: [0.0]
     seeds: [1]
     vary: {matrix.fraction: [0.05, 0.5], model.type: [lattice, beam-particle]}
     figure: models

@@ -1,22 +1,43 @@
-# Helpers shared by the rules: sweep names, point paths, resolved scenes.
+# Helpers shared by the rules: sweep names, point paths, each point's scene (resolved once).
 
 import lem.geometry.packing
-import lem.result
+import lem.provenance
 import lem.studies.speed
 import lem.studies.sweep
 
 SWEEPS = list(config["sweeps"])
+DEFAULTS = config.get("defaults") or {}
 # The hash of the package's sources is a parameter of each job that runs lem, so editing the
 # package reruns what it produced; `--forcerun RULE` forces a rerun without an edit.
-SOURCE_HASH = lem.result.source_hash()
+SOURCE_HASH = lem.provenance.source_hash()
 
 
 for _name, _sweep in config["sweeps"].items():
     lem.studies.sweep.check_sweep(_name, _sweep)
 
-# path of each point of each sweep -> the point (lem.studies.sweep.points order)
-POINTS = {name: {lem.studies.sweep.point_path(name, sweep, p): p for p in lem.studies.sweep.points(sweep)}
-          for name, sweep in config["sweeps"].items()}
+# sweep -> path of each point -> the point (lem.studies.sweep.points order), and each point's
+# resolved scene, made once here (its dict is the job's parameter: a change in it reruns it)
+POINTS = {}
+SCENES = {}
+for _name, _sweep in config["sweeps"].items():
+    POINTS[_name] = {}
+    for _point in lem.studies.sweep.points(_sweep):
+        _path = lem.studies.sweep.point_path(_name, _sweep, _point)
+        POINTS[_name][_path] = _point
+        SCENES[_path] = lem.studies.sweep.point_scene(DEFAULTS, _sweep, _point)
+SCENE_DICTS = {path: scene.to_dict() for path, scene in SCENES.items()}
+
+
+def packing_file(scene):
+    """The packing file of a scene with particles: one per packing spec, shared by every point
+    on it (rule pack_disks)."""
+    spec = lem.geometry.packing.packing_spec(scene)
+    return f"results/packings/{lem.geometry.packing.packing_digest(spec)}.nc"
+
+
+# packing digest -> spec, over every point of every sweep (rule pack_disks)
+PACKINGS = {lem.geometry.packing.packing_digest(lem.geometry.packing.packing_spec(s)):
+            lem.geometry.packing.packing_spec(s) for s in SCENES.values() if s.packing.particles}
 
 
 wildcard_constraints:
@@ -32,58 +53,42 @@ def sweep_runs(wildcards):
     return list(POINTS[wildcards.sweep])
 
 
-def point_of(wildcards):
-    path = f"results/runs/{wildcards.sweep}/{wildcards.point}.nc"
-    return POINTS[wildcards.sweep][path]
+def _path(wildcards):
+    return f"results/runs/{wildcards.sweep}/{wildcards.point}.nc"
 
 
 def point_scene(wildcards):
-    """Resolved scene of one point (a plain dict): a change in it reruns the point."""
-    scene = lem.studies.sweep.point_scene(config.get("defaults") or {}, config["sweeps"][wildcards.sweep],
-                                  point_of(wildcards))
-    return scene.to_dict()
+    """Resolved scene of one point (a plain dict)."""
+    return SCENE_DICTS[_path(wildcards)]
 
 
 def point_packing(wildcards):
-    """The packing file a point needs (none without particles): one per packing spec, so every
-    point of a sweep on the same packing shares it (rule pack)."""
-    scene = lem.studies.sweep.point_scene(config.get("defaults") or {},
-                                          config["sweeps"][wildcards.sweep], point_of(wildcards))
-    if scene.packing.particles == 0:
-        return []
-    spec = lem.geometry.packing.packing_spec(scene)
-    return [f"results/packings/{lem.geometry.packing.packing_digest(spec)}.nc"]
-
-
-# packing digest -> spec, over every point of every sweep (rule pack)
-PACKINGS = {}
-for _name, _sweep in config["sweeps"].items():
-    for _point in lem.studies.sweep.points(_sweep):
-        _scene = lem.studies.sweep.point_scene(config.get("defaults") or {}, _sweep, _point)
-        if _scene.packing.particles:
-            _spec = lem.geometry.packing.packing_spec(_scene)
-            PACKINGS[lem.geometry.packing.packing_digest(_spec)] = _spec
+    """The packing file a point needs (none without particles)."""
+    scene = SCENES[_path(wildcards)]
+    return [packing_file(scene)] if scene.packing.particles else []
 
 
 def point_mem_mb(wildcards):
     """Measured peak RSS: ~210 MB for Python + numba + MKL, then 3-6 kB per node (1.30 GB at
     N_x = 580, 0.57 GB at 250, 0.37 GB at 160); 8 kB per node leaves a margin."""
-    nx = int(wildcards.nx) if hasattr(wildcards, "nx") else point_of(wildcards)[0]
+    nx = int(wildcards.nx) if hasattr(wildcards, "nx") else SCENES[_path(wildcards)].lattice.nx
     return 300 + int(8e-3 * nx * nx)
 
 
 def point_runtime(wildcards):
     """Minutes. Measured: 18.8 s for N_x = 250 with 1000 steps to failure, 5.3 s for 160 with
     200: ~3e-7 s per step and node; 5 min plus 20 times that."""
-    nx = point_of(wildcards)[0]
-    steps = point_scene(wildcards)["loading"]["steps"]
-    return 5 + int(1e-7 * steps * nx * nx)
+    scene = SCENES[_path(wildcards)]
+    return 5 + int(1e-7 * scene.loading.steps * scene.lattice.nx ** 2)
 
 
 # The speed_accuracy chart (speed.smk): cases, their run files and resolved scenes.
 
 SPEED = config.get("speed_accuracy")
 SPEED_CASES = lem.studies.speed.cases(SPEED) if SPEED else {}
+SPEED_SCENES = {(label, nx, seed): lem.studies.speed.case_scene(
+    DEFAULTS, SPEED, SPEED_CASES[label], nx, seed).to_dict()
+    for label, nx, seed in (lem.studies.speed.run_keys(SPEED) if SPEED else [])}
 
 
 wildcard_constraints:
@@ -99,6 +104,4 @@ def speed_runs(wildcards):
 
 
 def speed_scene(wildcards):
-    case = SPEED_CASES[wildcards.case]
-    return lem.studies.speed.case_scene(config.get("defaults") or {}, SPEED, case, int(wildcards.nx),
-                                int(wildcards.seed)).to_dict()
+    return SPEED_SCENES[(wildcards.case, int(wildcards.nx), int(wildcards.seed))]

@@ -1,5 +1,5 @@
 rule plot_sweep:
-    """Figure of a sweep: E and sigma_Y curves (Figs. 3, 6, 7) or crack patterns (Fig. 5)."""
+    """Figure of a sweep: its ``figure`` of lem.studies.figures (curves, cracks, ...)."""
     input:
         dataset="results/{sweep}.nc",
         runs=sweep_runs,

@@ -1,11 +1,11 @@
-rule pack:
+rule pack_disks:
     """One disk packing (lem.geometry.packing), shared by every point that uses it."""
     output:
         "results/packings/{digest}.nc",
     log:
-        "logs/pack/{digest}.log",
+        "logs/pack_disks/{digest}.log",
     benchmark:
-        "results/benchmarks/pack/{digest}.tsv"
+        "results/benchmarks/pack_disks/{digest}.tsv"
     params:
         spec=lambda w: PACKINGS[w.digest],
     threads: 1
@@ -15,7 +15,7 @@ rule pack:
     conda:
         "../envs/lem.yaml"
     script:
-        "../scripts/pack.py"
+        "../scripts/pack_disks.py"
 
 
 rule run_point:

@@ -1,15 +1,15 @@
-# Speed against accuracy (issue 4): every case of config["speed_accuracy"] on every (nx, seed),
+# Speed against accuracy: every case of config["speed_accuracy"] on every (nx, seed),
 # timed, then compared with the reference run of the same sample.
 
-rule speed_point:
+rule run_speed_case:
     """One case on one sample, timed. threads: 2 keeps any other job off the machine while it
     runs, so that the wall times are not a neighbour's."""
     output:
         "results/runs/speed_accuracy/{case}/nx~{nx}/seed~{seed}.nc",
     log:
-        "logs/speed_point/{case}/nx~{nx}/seed~{seed}.log",
+        "logs/run_speed_case/{case}/nx~{nx}/seed~{seed}.log",
     benchmark:
-        "results/benchmarks/speed_point/{case}/nx~{nx}/seed~{seed}.tsv"
+        "results/benchmarks/run_speed_case/{case}/nx~{nx}/seed~{seed}.tsv"
     params:
         scene=speed_scene,
         code=SOURCE_HASH,
@@ -21,7 +21,7 @@ rule speed_point:
     conda:
         "../envs/lem.yaml"
     script:
-        "../scripts/speed_point.py"
+        "../scripts/run_speed_case.py"
 
 
 rule collect_speed:

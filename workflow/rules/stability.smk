@@ -1,4 +1,4 @@
-# Stability map (issue 4): every failure mode of lem.studies.stability, one job each, then the map.
+# Stability map: every failure mode of lem.studies.stability, one job each, then the map.
 
 import lem.studies.stability
 
@@ -9,14 +9,14 @@ wildcard_constraints:
     mode="|".join(STABILITY_MODES),
 
 
-rule stability_mode:
+rule run_stability_mode:
     """All cells (method x parameter value) of one failure mode, classified."""
     output:
         "results/runs/stability/{mode}.nc",
     log:
-        "logs/stability_mode/{mode}.log",
+        "logs/run_stability_mode/{mode}.log",
     benchmark:
-        "results/benchmarks/stability_mode/{mode}.tsv"
+        "results/benchmarks/run_stability_mode/{mode}.tsv"
     params:
         code=SOURCE_HASH,
     threads: 1
@@ -26,10 +26,10 @@ rule stability_mode:
     conda:
         "../envs/lem.yaml"
     script:
-        "../scripts/stability_mode.py"
+        "../scripts/run_stability_mode.py"
 
 
-rule stability_map:
+rule plot_stability:
     """The map: one panel per mode, methods x values coloured by outcome."""
     input:
         expand("results/runs/stability/{mode}.nc", mode=STABILITY_MODES),
@@ -37,9 +37,9 @@ rule stability_map:
         png="results/figures/stability_map.png",
         pdf="results/figures/stability_map.pdf",
     log:
-        "logs/stability_map.log",
+        "logs/plot_stability.log",
     benchmark:
-        "results/benchmarks/stability_map.tsv"
+        "results/benchmarks/plot_stability.tsv"
     resources:
         mem_mb=1000,
         runtime=10,

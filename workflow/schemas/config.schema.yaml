@@ -4,2300 +4,637 @@ description: 'lem workflow config: a default scene and named sweeps'
 type: object
 properties:
   defaults:
-    $schema: https://json-schema.org/draft/2020-12/schema
-    type: object
-    properties:
-      lattice:
-        type: object
-        properties:
-          nx:
-            type: integer
-            minimum: 2
-            description: nodes in even rows (odd rows hold nx-1), sec. 2
-            default: 50
-          ny:
-            type: integer
-            minimum: 2
-            description: number of rows, sec. 2
-            default: 50
-          spacing:
-            type: number
-            exclusiveMinimum: 0
-            description: element rest length a of the regular lattice
-            default: 1.0
-          alpha:
-            type: number
-            minimum: 0
-            maximum: 0.5
-            description: 'geometric disorder: node moved uniformly in a square of
-              side 2 alpha a, sec. 5.2'
-            default: 0.0
-          beta:
-            type: number
-            minimum: 0
-            exclusiveMaximum: 1
-            description: fraction of elements removed at random, sec. 5.2
-            default: 0.0
-          seed:
-            type: integer
-            minimum: 0
-            description: integer seed of every random draw of the sample
-            default: 1
-          notch:
-            anyOf:
-            - type: 'null'
-            - &id001
-              type: array
-              items:
-                type: number
-                minimum: 0
-                maximum: 1
-              minItems: 4
-              maxItems: 4
-            - type: array
-              items: *id001
-              minItems: 1
-            description: null, one segment [x0, y0, x1, y1] or a list of them, in
-              fractions of the node span; elements crossing a segment are removed
-            default: null
-        additionalProperties: false
-        default: {}
-      element:
-        type: object
-        properties:
-          type:
-            type: string
-            enum:
-            - spring
-            - beam
-            - fuse
-            description: 'element family: spring (sec. 3.1, 2 dofs per node), beam
-              (sec. 3.2, 3 dofs: u_x, u_y, rotation) or fuse (sec. 3, 1 dof: the potential)'
-            default: spring
-          stiffness:
-            type: number
-            exclusiveMinimum: 0
-            description: spring stiffness k (force/length), eq. 4
-            default: 1.0
-          stiffness_scaling:
-            type: string
-            enum:
-            - uniform
-            - inverse_length
-            description: 'uniform: every element has stiffness k; inverse_length:
-              k a / l0, an element of fixed section and modulus (k = EA/l) on a disordered
-              mesh'
-            default: uniform
-          modulus:
-            type: number
-            exclusiveMinimum: 0
-            description: beam Young modulus E_b (force/length^2), eq. 7-9
-            default: 1.0
-          ratio:
-            type: number
-            exclusiveMinimum: 0
-            maximum: 1
-            description: beam section ratio C_r = b / l (square section b = C_r l,
-              A = b^2, I = b^4 / 12), eq. 20
-            default: 0.3
-          theory:
-            type: string
-            enum:
-            - euler-bernoulli
-            - timoshenko
-            description: 'beam theory: euler-bernoulli, or timoshenko (shear deformation,
-              Cowper''s k_c = (10 + 10 nu) / (12 + 11 nu)), eq. 18'
-            default: timoshenko
-          poisson:
-            type: number
-            minimum: 0
-            maximum: 0.5
-            description: beam material Poisson ratio nu_b (G = E_b / (2 (1 + nu_b)),
-              Timoshenko only)
-            default: 0.2
-          criterion:
-            type: string
-            enum:
-            - axial
-            - combined
-            - beam-particle
-            description: 'beam failure: axial (N > F_c, as springs), combined (N /
-              A + alpha_b max(|M_i|, |M_j|) / W > F_c / A, the tensile stress at the
-              beam''s end; Schlangen & Garboczi 1997) or beam-particle (eq. 30: (N+
-              / F_c)^2 + max(|psi_i|, |psi_j|) / psi_max >= 1)'
-            default: axial
-          rotation_threshold:
-            type: number
-            exclusiveMinimum: 0
-            description: 'psi_max of the beam-particle criterion (eq. 30): end rotation
-              from the chord at failure'
-            default: .inf
-          bending_factor:
-            type: number
-            minimum: 0
-            description: 'alpha_b of the combined beam criterion (1: the outer-fibre
-              stress of a beam in bending)'
-            default: 1.0
-          conductance:
-            type: number
-            exclusiveMinimum: 0
-            description: fuse conductance g (current / potential)
-            default: 1.0
-          threshold:
-            type: number
-            exclusiveMinimum: 0
-            description: 'rupture threshold: force f_c (spring, eq. 4), axial force
-              F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'
-            default: 0.01
-          threshold_spread:
-            type: number
-            minimum: 0
-            exclusiveMaximum: 1
-            description: 'threshold disorder: each threshold uniform in [f_c (1 -
-              w), f_c (1 + w)], w this value (0: none)'
-            default: 0.0
-          weibull_modulus:
-            type: number
-            exclusiveMinimum: 0
-            description: 'threshold disorder: each threshold Weibull of shape m =
-              this value and scale f_c (.inf: none); not with threshold_spread'
-            default: .inf
-          stiffness_spread:
-            type: number
-            minimum: 0
-            exclusiveMaximum: 1
-            description: 'stiffness disorder: each element''s k, E_b or g times a
-              factor uniform in [1 - w, 1 + w] (0: none)'
-            default: 0.0
-        additionalProperties: false
-        default: {}
-      model:
-        type: object
-        properties:
-          type:
-            type: string
-            enum:
-            - lattice
-            - beam-particle
-            - dem
-            description: 'lattice: the LEM, a lattice meshing particles and matrix
-              (sec. 2-6); beam-particle: one beam between the centres of each bonded
-              pair of particles of the packing (sec. 7; element.type beam); dem: that
-              network solved by LAMMPS bpm/rotational, the cohesive DEM reference
-              (one elastic step; lem.reference.lammps_bpm)'
-            default: lattice
-          bond_gap:
-            type: number
-            minimum: 0
-            description: 'beam-particle: particles within this gap (a fraction of
-              the mean radius) of contact are bonded; also which touch a wall'
-            default: 0.05
-        additionalProperties: false
-        default: {}
-      packing:
-        type: object
-        properties:
-          particles:
-            type: integer
-            minimum: 0
-            description: 'number of disks packed in the lattice''s box (sec. 5.3,
-              6); 0: no particles, the homogeneous lattice'
-            default: 0
-          size_ratio:
-            type: number
-            minimum: 1
-            description: large over small disk diameter (bidisperse), or largest over
-              smallest (uniform)
-            default: 1.5
-          small_fraction:
-            type: number
-            minimum: 0
-            maximum: 1
-            description: number fraction of small disks (bidisperse)
-            default: 0.5
-          distribution:
-            type: string
-            enum:
-            - bidisperse
-            - uniform
-            description: 'disk sizes: bidisperse (two diameters) or uniform (diameters
-              uniform between the two)'
-            default: bidisperse
-          fraction:
-            type: number
-            minimum: 0
-            exclusiveMaximum: 1
-            description: 'area fraction to pack to; 0: grow the disks until the packing
-              jams (about 0.82-0.84)'
-            default: 0.0
-          seed:
-            type: integer
-            minimum: 0
-            description: seed of the packing (radii, packer), independent of lattice.seed
-            default: 1
-        additionalProperties: false
-        default: {}
-      matrix:
-        type: object
-        properties:
-          fraction:
-            type: number
-            minimum: 0
-            maximum: 1
-            description: fraction of the pore space filled with binding matrix, bridges
-              at the contacts first (docs/granular.md); the rest are pores, where
-              no element exists
-            default: 0.2
-        additionalProperties: false
-        default: {}
-      phases:
-        type: object
-        properties:
-          particle:
-            anyOf:
-            - type: 'null'
-            - type: object
-              additionalProperties: false
-              properties:
-                stiffness:
-                  type: number
-                  exclusiveMinimum: 0
-                  description: spring stiffness k (force/length), eq. 4
-                modulus:
-                  type: number
-                  exclusiveMinimum: 0
-                  description: beam Young modulus E_b (force/length^2), eq. 7-9
-                conductance:
-                  type: number
-                  exclusiveMinimum: 0
-                  description: fuse conductance g (current / potential)
-                threshold:
-                  type: number
-                  exclusiveMinimum: 0
-                  description: 'rupture threshold: force f_c (spring, eq. 4), axial
-                    force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'
-                threshold_spread:
-                  type: number
-                  minimum: 0
-                  exclusiveMaximum: 1
-                  description: 'threshold disorder: each threshold uniform in [f_c
-                    (1 - w), f_c (1 + w)], w this value (0: none)'
-                weibull_modulus:
-                  type: number
-                  exclusiveMinimum: 0
-                  description: 'threshold disorder: each threshold Weibull of shape
-                    m = this value and scale f_c (.inf: none); not with threshold_spread'
-                stiffness_spread:
-                  type: number
-                  minimum: 0
-                  exclusiveMaximum: 1
-                  description: 'stiffness disorder: each element''s k, E_b or g times
-                    a factor uniform in [1 - w, 1 + w] (0: none)'
-            description: 'element keys of the particle phase (null or a mapping of
-              per-phase element keys; unset keys: the element section''s)'
-            default: null
-          matrix:
-            anyOf:
-            - type: 'null'
-            - type: object
-              additionalProperties: false
-              properties:
-                stiffness:
-                  type: number
-                  exclusiveMinimum: 0
-                  description: spring stiffness k (force/length), eq. 4
-                modulus:
-                  type: number
-                  exclusiveMinimum: 0
-                  description: beam Young modulus E_b (force/length^2), eq. 7-9
-                conductance:
-                  type: number
-                  exclusiveMinimum: 0
-                  description: fuse conductance g (current / potential)
-                threshold:
-                  type: number
-                  exclusiveMinimum: 0
-                  description: 'rupture threshold: force f_c (spring, eq. 4), axial
-                    force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'
-                threshold_spread:
-                  type: number
-                  minimum: 0
-                  exclusiveMaximum: 1
-                  description: 'threshold disorder: each threshold uniform in [f_c
-                    (1 - w), f_c (1 + w)], w this value (0: none)'
-                weibull_modulus:
-                  type: number
-                  exclusiveMinimum: 0
-                  description: 'threshold disorder: each threshold Weibull of shape
-                    m = this value and scale f_c (.inf: none); not with threshold_spread'
-                stiffness_spread:
-                  type: number
-                  minimum: 0
-                  exclusiveMaximum: 1
-                  description: 'stiffness disorder: each element''s k, E_b or g times
-                    a factor uniform in [1 - w, 1 + w] (0: none)'
-            description: 'element keys of the matrix phase (null or a mapping of per-phase
-              element keys; unset keys: the element section''s)'
-            default: null
-          particle_matrix:
-            anyOf:
-            - type: 'null'
-            - type: object
-              additionalProperties: false
-              properties:
-                stiffness:
-                  type: number
-                  exclusiveMinimum: 0
-                  description: spring stiffness k (force/length), eq. 4
-                modulus:
-                  type: number
-                  exclusiveMinimum: 0
-                  description: beam Young modulus E_b (force/length^2), eq. 7-9
-                conductance:
-                  type: number
-                  exclusiveMinimum: 0
-                  description: fuse conductance g (current / potential)
-                threshold:
-                  type: number
-                  exclusiveMinimum: 0
-                  description: 'rupture threshold: force f_c (spring, eq. 4), axial
-                    force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'
-                threshold_spread:
-                  type: number
-                  minimum: 0
-                  exclusiveMaximum: 1
-                  description: 'threshold disorder: each threshold uniform in [f_c
-                    (1 - w), f_c (1 + w)], w this value (0: none)'
-                weibull_modulus:
-                  type: number
-                  exclusiveMinimum: 0
-                  description: 'threshold disorder: each threshold Weibull of shape
-                    m = this value and scale f_c (.inf: none); not with threshold_spread'
-                stiffness_spread:
-                  type: number
-                  minimum: 0
-                  exclusiveMaximum: 1
-                  description: 'stiffness disorder: each element''s k, E_b or g times
-                    a factor uniform in [1 - w, 1 + w] (0: none)'
-            description: 'element keys of the particle-matrix interface (null or a
-              mapping of per-phase element keys; unset keys: the element section''s)'
-            default: null
-          particle_particle:
-            anyOf:
-            - type: 'null'
-            - type: object
-              additionalProperties: false
-              properties:
-                stiffness:
-                  type: number
-                  exclusiveMinimum: 0
-                  description: spring stiffness k (force/length), eq. 4
-                modulus:
-                  type: number
-                  exclusiveMinimum: 0
-                  description: beam Young modulus E_b (force/length^2), eq. 7-9
-                conductance:
-                  type: number
-                  exclusiveMinimum: 0
-                  description: fuse conductance g (current / potential)
-                threshold:
-                  type: number
-                  exclusiveMinimum: 0
-                  description: 'rupture threshold: force f_c (spring, eq. 4), axial
-                    force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'
-                threshold_spread:
-                  type: number
-                  minimum: 0
-                  exclusiveMaximum: 1
-                  description: 'threshold disorder: each threshold uniform in [f_c
-                    (1 - w), f_c (1 + w)], w this value (0: none)'
-                weibull_modulus:
-                  type: number
-                  exclusiveMinimum: 0
-                  description: 'threshold disorder: each threshold Weibull of shape
-                    m = this value and scale f_c (.inf: none); not with threshold_spread'
-                stiffness_spread:
-                  type: number
-                  minimum: 0
-                  exclusiveMaximum: 1
-                  description: 'stiffness disorder: each element''s k, E_b or g times
-                    a factor uniform in [1 - w, 1 + w] (0: none)'
-            description: 'element keys of the particle-particle interface (null or
-              a mapping of per-phase element keys; unset keys: the element section''s)'
-            default: null
-        additionalProperties: false
-        default: {}
-      loading:
-        type: object
-        properties:
-          mode:
-            type: string
-            enum:
-            - tension
-            - compression
-            description: uniaxial tension or compression, sec. 4.3
-            default: tension
-          axis:
-            type: string
-            enum:
-            - x
-            - y
-            description: loading direction
-            default: y
-          grips:
-            type: string
-            enum:
-            - frictionless
-            - clamped
-            description: 'frictionless: grip nodes slide freely across the load, one
-              node pinned; clamped: grip nodes fixed across the load'
-            default: frictionless
-          max_strain:
-            type: number
-            exclusiveMinimum: 0
-            maximum: 0.5
-            description: imposed strain at the last step
-            default: 0.02
-          steps: &id004
-            type: integer
-            minimum: 1
-            description: number of equal strain steps
-        additionalProperties: false
-        default: {}
-      failure:
-        type: object
-        properties:
-          rule:
-            type: string
-            enum:
-            - all-above
-            - most-critical
-            description: 'all-above: break every element over its threshold; most-critical:
-              break only the one with the largest f/f_c; either way with relaxation
-              cycles until none exceeds it, sec. 4.3'
-            default: all-above
-          max_cycles:
-            type: integer
-            minimum: 1
-            description: relaxation cycles allowed in one strain step
-            default: 100000
-          stop_stress_ratio:
-            type: number
-            minimum: 0
-            exclusiveMaximum: 1
-            description: 'stop once elements broke and the stress fell below this
-              fraction of its peak (0: run every step)'
-            default: 0.01
-        additionalProperties: false
-        default: {}
-      solver:
-        type: object
-        properties:
-          method:
-            type: string
-            enum:
-            - auto
-            - cg
-            - linear
-            - event
-            - dynamic
-            description: 'cg: geometrically exact energy minimisation by nonlinear
-              conjugate gradient (sec. 4.1); linear: small-displacement sparse solve;
-              event: exact event-driven failure of linear springs (one break per event
-              at its exact strain; loading.steps unused, failure.max_cycles caps the
-              events); dynamic: damped explicit dynamics to rest (FIRE) on the exact
-              energy; auto: chosen for the scene, reason in the result'
-            default: auto
-          tol: &id005
-            type: number
-            exclusiveMinimum: 0
-            exclusiveMaximum: 1
-            description: 'equilibrium tolerance: largest free-dof force over the typical
-              element force k a |strain|'
-          accuracy:
-            type: number
-            exclusiveMinimum: 0
-            exclusiveMaximum: 1
-            description: 'auto: relative error in E and sigma_Y the method may add
-              (model and solver error); auto picks the cheapest method expected within
-              it (docs/solvers.md). tol is the equilibrium residual'
-            default: 0.01
-          max_iter:
-            type: integer
-            minimum: 1
-            description: iterations allowed to one equilibrium
-            default: 20000
-          residual_stiffness:
-            type: number
-            exclusiveMinimum: 0
-            maximum: 0.001
-            description: 'linear, event: stiffness a broken element keeps, relative
-              to its own, so that one factor serves the whole run (error of this order
-              against deleting it; docs/solvers.md)'
-            default: 1.0e-10
-          preconditioner:
-            type: string
-            enum:
-            - stiffness
-            - none
-            description: 'cg preconditioner: stiffness (factorised small-displacement
-              stiffness) or none (plain NCG)'
-            default: stiffness
-          time_step: &id006
-            type: number
-            exclusiveMinimum: 0
-            description: 'dynamic: initial time step in units of the critical step
-              2/omega_max (unit nodal masses)'
-          damping: &id007
-            type: number
-            exclusiveMinimum: 0
-            exclusiveMaximum: 1
-            description: 'dynamic: FIRE velocity mixing alpha_start'
-        additionalProperties: false
-        default: {}
-    additionalProperties: false
+    $ref: '#/$defs/scene'
     description: the scene every sweep starts from
     default: {}
   sweeps:
     type: object
     description: name -> sweep
-    additionalProperties:
-      type: object
-      properties:
-        nx:
-          type: array
-          items:
-            type: integer
-            minimum: 2
-          minItems: 1
-          uniqueItems: true
-          description: sample sizes N_x (= N_y)
-        alpha:
-          type: array
-          items:
-            type: number
-            minimum: 0
-            maximum: 0.5
-          minItems: 1
-          uniqueItems: true
-          description: geometric disorder values
-        beta:
-          type: array
-          items:
-            type: number
-            minimum: 0
-            exclusiveMaximum: 1
-          minItems: 1
-          uniqueItems: true
-          description: removed fractions
-        seeds:
-          type: array
-          items:
-            type: integer
-            minimum: 0
-          minItems: 1
-          uniqueItems: true
-          description: random seeds (lattice.seed) per point
-        figure:
-          type: string
-          enum:
-          - curves
-          - cracks
-          - beam
-          - fuse
-          - bursts
-          - spring_vs_beam
-          - granular
-          - force_network
-          - granular_cracks
-          - models
-          - models_failure
-          default: curves
-          description: 'curves: E and sigma_Y with spread over seeds; cracks: the
-            lattice with its broken elements, one panel per point'
-        vary:
-          type: object
-          properties:
-            lattice.spacing:
-              type: array
-              items:
-                type: number
-                exclusiveMinimum: 0
-                description: element rest length a of the regular lattice
-              minItems: 1
-              uniqueItems: true
-              description: 'values of lattice.spacing: the dataset''s dim ''spacing'''
-            element.type:
-              type: array
-              items:
-                type: string
-                enum:
-                - spring
-                - beam
-                - fuse
-                description: 'element family: spring (sec. 3.1, 2 dofs per node),
-                  beam (sec. 3.2, 3 dofs: u_x, u_y, rotation) or fuse (sec. 3, 1 dof:
-                  the potential)'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of element.type: the dataset''s dim ''type'''
-            element.stiffness:
-              type: array
-              items:
-                type: number
-                exclusiveMinimum: 0
-                description: spring stiffness k (force/length), eq. 4
-              minItems: 1
-              uniqueItems: true
-              description: 'values of element.stiffness: the dataset''s dim ''stiffness'''
-            element.stiffness_scaling:
-              type: array
-              items:
-                type: string
-                enum:
-                - uniform
-                - inverse_length
-                description: 'uniform: every element has stiffness k; inverse_length:
-                  k a / l0, an element of fixed section and modulus (k = EA/l) on
-                  a disordered mesh'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of element.stiffness_scaling: the dataset''s dim
-                ''stiffness_scaling'''
-            element.modulus:
-              type: array
-              items:
-                type: number
-                exclusiveMinimum: 0
-                description: beam Young modulus E_b (force/length^2), eq. 7-9
-              minItems: 1
-              uniqueItems: true
-              description: 'values of element.modulus: the dataset''s dim ''modulus'''
-            element.ratio:
-              type: array
-              items:
-                type: number
-                exclusiveMinimum: 0
-                maximum: 1
-                description: beam section ratio C_r = b / l (square section b = C_r
-                  l, A = b^2, I = b^4 / 12), eq. 20
-              minItems: 1
-              uniqueItems: true
-              description: 'values of element.ratio: the dataset''s dim ''ratio'''
-            element.theory:
-              type: array
-              items:
-                type: string
-                enum:
-                - euler-bernoulli
-                - timoshenko
-                description: 'beam theory: euler-bernoulli, or timoshenko (shear deformation,
-                  Cowper''s k_c = (10 + 10 nu) / (12 + 11 nu)), eq. 18'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of element.theory: the dataset''s dim ''theory'''
-            element.poisson:
-              type: array
-              items:
-                type: number
-                minimum: 0
-                maximum: 0.5
-                description: beam material Poisson ratio nu_b (G = E_b / (2 (1 + nu_b)),
-                  Timoshenko only)
-              minItems: 1
-              uniqueItems: true
-              description: 'values of element.poisson: the dataset''s dim ''poisson'''
-            element.criterion:
-              type: array
-              items:
-                type: string
-                enum:
-                - axial
-                - combined
-                - beam-particle
-                description: 'beam failure: axial (N > F_c, as springs), combined
-                  (N / A + alpha_b max(|M_i|, |M_j|) / W > F_c / A, the tensile stress
-                  at the beam''s end; Schlangen & Garboczi 1997) or beam-particle
-                  (eq. 30: (N+ / F_c)^2 + max(|psi_i|, |psi_j|) / psi_max >= 1)'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of element.criterion: the dataset''s dim ''criterion'''
-            element.rotation_threshold:
-              type: array
-              items:
-                type: number
-                exclusiveMinimum: 0
-                description: 'psi_max of the beam-particle criterion (eq. 30): end
-                  rotation from the chord at failure'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of element.rotation_threshold: the dataset''s dim
-                ''rotation_threshold'''
-            element.bending_factor:
-              type: array
-              items:
-                type: number
-                minimum: 0
-                description: 'alpha_b of the combined beam criterion (1: the outer-fibre
-                  stress of a beam in bending)'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of element.bending_factor: the dataset''s dim ''bending_factor'''
-            element.conductance:
-              type: array
-              items:
-                type: number
-                exclusiveMinimum: 0
-                description: fuse conductance g (current / potential)
-              minItems: 1
-              uniqueItems: true
-              description: 'values of element.conductance: the dataset''s dim ''conductance'''
-            element.threshold:
-              type: array
-              items:
-                type: number
-                exclusiveMinimum: 0
-                description: 'rupture threshold: force f_c (spring, eq. 4), axial
-                  force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of element.threshold: the dataset''s dim ''threshold'''
-            element.threshold_spread:
-              type: array
-              items:
-                type: number
-                minimum: 0
-                exclusiveMaximum: 1
-                description: 'threshold disorder: each threshold uniform in [f_c (1
-                  - w), f_c (1 + w)], w this value (0: none)'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of element.threshold_spread: the dataset''s dim
-                ''threshold_spread'''
-            element.weibull_modulus:
-              type: array
-              items:
-                type: number
-                exclusiveMinimum: 0
-                description: 'threshold disorder: each threshold Weibull of shape
-                  m = this value and scale f_c (.inf: none); not with threshold_spread'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of element.weibull_modulus: the dataset''s dim
-                ''weibull_modulus'''
-            element.stiffness_spread:
-              type: array
-              items:
-                type: number
-                minimum: 0
-                exclusiveMaximum: 1
-                description: 'stiffness disorder: each element''s k, E_b or g times
-                  a factor uniform in [1 - w, 1 + w] (0: none)'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of element.stiffness_spread: the dataset''s dim
-                ''stiffness_spread'''
-            model.type:
-              type: array
-              items:
-                type: string
-                enum:
-                - lattice
-                - beam-particle
-                - dem
-                description: 'lattice: the LEM, a lattice meshing particles and matrix
-                  (sec. 2-6); beam-particle: one beam between the centres of each
-                  bonded pair of particles of the packing (sec. 7; element.type beam);
-                  dem: that network solved by LAMMPS bpm/rotational, the cohesive
-                  DEM reference (one elastic step; lem.reference.lammps_bpm)'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of model.type: the dataset''s dim ''type'''
-            model.bond_gap:
-              type: array
-              items:
-                type: number
-                minimum: 0
-                description: 'beam-particle: particles within this gap (a fraction
-                  of the mean radius) of contact are bonded; also which touch a wall'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of model.bond_gap: the dataset''s dim ''bond_gap'''
-            packing.particles:
-              type: array
-              items:
-                type: integer
-                minimum: 0
-                description: 'number of disks packed in the lattice''s box (sec. 5.3,
-                  6); 0: no particles, the homogeneous lattice'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of packing.particles: the dataset''s dim ''particles'''
-            packing.size_ratio:
-              type: array
-              items:
-                type: number
-                minimum: 1
-                description: large over small disk diameter (bidisperse), or largest
-                  over smallest (uniform)
-              minItems: 1
-              uniqueItems: true
-              description: 'values of packing.size_ratio: the dataset''s dim ''size_ratio'''
-            packing.small_fraction:
-              type: array
-              items:
-                type: number
-                minimum: 0
-                maximum: 1
-                description: number fraction of small disks (bidisperse)
-              minItems: 1
-              uniqueItems: true
-              description: 'values of packing.small_fraction: the dataset''s dim ''small_fraction'''
-            packing.distribution:
-              type: array
-              items:
-                type: string
-                enum:
-                - bidisperse
-                - uniform
-                description: 'disk sizes: bidisperse (two diameters) or uniform (diameters
-                  uniform between the two)'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of packing.distribution: the dataset''s dim ''distribution'''
-            packing.fraction:
-              type: array
-              items:
-                type: number
-                minimum: 0
-                exclusiveMaximum: 1
-                description: 'area fraction to pack to; 0: grow the disks until the
-                  packing jams (about 0.82-0.84)'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of packing.fraction: the dataset''s dim ''fraction'''
-            packing.seed:
-              type: array
-              items:
-                type: integer
-                minimum: 0
-                description: seed of the packing (radii, packer), independent of lattice.seed
-              minItems: 1
-              uniqueItems: true
-              description: 'values of packing.seed: the dataset''s dim ''seed'''
-            matrix.fraction:
-              type: array
-              items:
-                type: number
-                minimum: 0
-                maximum: 1
-                description: fraction of the pore space filled with binding matrix,
-                  bridges at the contacts first (docs/granular.md); the rest are pores,
-                  where no element exists
-              minItems: 1
-              uniqueItems: true
-              description: 'values of matrix.fraction: the dataset''s dim ''fraction'''
-            loading.mode:
-              type: array
-              items:
-                type: string
-                enum:
-                - tension
-                - compression
-                description: uniaxial tension or compression, sec. 4.3
-              minItems: 1
-              uniqueItems: true
-              description: 'values of loading.mode: the dataset''s dim ''mode'''
-            loading.axis:
-              type: array
-              items:
-                type: string
-                enum:
-                - x
-                - y
-                description: loading direction
-              minItems: 1
-              uniqueItems: true
-              description: 'values of loading.axis: the dataset''s dim ''axis'''
-            loading.grips:
-              type: array
-              items:
-                type: string
-                enum:
-                - frictionless
-                - clamped
-                description: 'frictionless: grip nodes slide freely across the load,
-                  one node pinned; clamped: grip nodes fixed across the load'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of loading.grips: the dataset''s dim ''grips'''
-            loading.max_strain:
-              type: array
-              items:
-                type: number
-                exclusiveMinimum: 0
-                maximum: 0.5
-                description: imposed strain at the last step
-              minItems: 1
-              uniqueItems: true
-              description: 'values of loading.max_strain: the dataset''s dim ''max_strain'''
-            loading.steps:
-              type: array
-              items:
-                type: integer
-                minimum: 1
-                description: number of equal strain steps
-              minItems: 1
-              uniqueItems: true
-              description: 'values of loading.steps: the dataset''s dim ''steps'''
-            failure.rule:
-              type: array
-              items:
-                type: string
-                enum:
-                - all-above
-                - most-critical
-                description: 'all-above: break every element over its threshold; most-critical:
-                  break only the one with the largest f/f_c; either way with relaxation
-                  cycles until none exceeds it, sec. 4.3'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of failure.rule: the dataset''s dim ''rule'''
-            failure.max_cycles:
-              type: array
-              items:
-                type: integer
-                minimum: 1
-                description: relaxation cycles allowed in one strain step
-              minItems: 1
-              uniqueItems: true
-              description: 'values of failure.max_cycles: the dataset''s dim ''max_cycles'''
-            failure.stop_stress_ratio:
-              type: array
-              items:
-                type: number
-                minimum: 0
-                exclusiveMaximum: 1
-                description: 'stop once elements broke and the stress fell below this
-                  fraction of its peak (0: run every step)'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of failure.stop_stress_ratio: the dataset''s dim
-                ''stop_stress_ratio'''
-            solver.method:
-              type: array
-              items:
-                type: string
-                enum:
-                - auto
-                - cg
-                - linear
-                - event
-                - dynamic
-                description: 'cg: geometrically exact energy minimisation by nonlinear
-                  conjugate gradient (sec. 4.1); linear: small-displacement sparse
-                  solve; event: exact event-driven failure of linear springs (one
-                  break per event at its exact strain; loading.steps unused, failure.max_cycles
-                  caps the events); dynamic: damped explicit dynamics to rest (FIRE)
-                  on the exact energy; auto: chosen for the scene, reason in the result'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of solver.method: the dataset''s dim ''method'''
-            solver.tol:
-              type: array
-              items:
-                type: number
-                exclusiveMinimum: 0
-                exclusiveMaximum: 1
-                description: 'equilibrium tolerance: largest free-dof force over the
-                  typical element force k a |strain|'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of solver.tol: the dataset''s dim ''tol'''
-            solver.accuracy:
-              type: array
-              items:
-                type: number
-                exclusiveMinimum: 0
-                exclusiveMaximum: 1
-                description: 'auto: relative error in E and sigma_Y the method may
-                  add (model and solver error); auto picks the cheapest method expected
-                  within it (docs/solvers.md). tol is the equilibrium residual'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of solver.accuracy: the dataset''s dim ''accuracy'''
-            solver.max_iter:
-              type: array
-              items:
-                type: integer
-                minimum: 1
-                description: iterations allowed to one equilibrium
-              minItems: 1
-              uniqueItems: true
-              description: 'values of solver.max_iter: the dataset''s dim ''max_iter'''
-            solver.residual_stiffness:
-              type: array
-              items:
-                type: number
-                exclusiveMinimum: 0
-                maximum: 0.001
-                description: 'linear, event: stiffness a broken element keeps, relative
-                  to its own, so that one factor serves the whole run (error of this
-                  order against deleting it; docs/solvers.md)'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of solver.residual_stiffness: the dataset''s dim
-                ''residual_stiffness'''
-            solver.preconditioner:
-              type: array
-              items:
-                type: string
-                enum:
-                - stiffness
-                - none
-                description: 'cg preconditioner: stiffness (factorised small-displacement
-                  stiffness) or none (plain NCG)'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of solver.preconditioner: the dataset''s dim ''preconditioner'''
-            solver.time_step:
-              type: array
-              items:
-                type: number
-                exclusiveMinimum: 0
-                description: 'dynamic: initial time step in units of the critical
-                  step 2/omega_max (unit nodal masses)'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of solver.time_step: the dataset''s dim ''time_step'''
-            solver.damping:
-              type: array
-              items:
-                type: number
-                exclusiveMinimum: 0
-                exclusiveMaximum: 1
-                description: 'dynamic: FIRE velocity mixing alpha_start'
-              minItems: 1
-              uniqueItems: true
-              description: 'values of solver.damping: the dataset''s dim ''damping'''
-          additionalProperties: false
-          default: {}
-          description: other scene keys to sweep (dotted) -> values; each becomes
-            a dim of the dataset, named like the key
-        lattice:
-          type: object
-          properties:
-            nx:
-              type: integer
-              minimum: 2
-              description: nodes in even rows (odd rows hold nx-1), sec. 2
-              default: 50
-            ny:
-              type: integer
-              minimum: 2
-              description: number of rows, sec. 2
-              default: 50
-            spacing:
-              type: number
-              exclusiveMinimum: 0
-              description: element rest length a of the regular lattice
-              default: 1.0
-            alpha:
-              type: number
-              minimum: 0
-              maximum: 0.5
-              description: 'geometric disorder: node moved uniformly in a square of
-                side 2 alpha a, sec. 5.2'
-              default: 0.0
-            beta:
-              type: number
-              minimum: 0
-              exclusiveMaximum: 1
-              description: fraction of elements removed at random, sec. 5.2
-              default: 0.0
-            seed:
-              type: integer
-              minimum: 0
-              description: integer seed of every random draw of the sample
-              default: 1
-            notch:
-              anyOf:
-              - type: 'null'
-              - &id002
-                type: array
-                items:
-                  type: number
-                  minimum: 0
-                  maximum: 1
-                minItems: 4
-                maxItems: 4
-              - type: array
-                items: *id002
-                minItems: 1
-              description: null, one segment [x0, y0, x1, y1] or a list of them, in
-                fractions of the node span; elements crossing a segment are removed
-              default: null
-          additionalProperties: false
-          default: {}
-          description: overrides of the scene's lattice keys
-        element:
-          type: object
-          properties:
-            type:
-              type: string
-              enum:
-              - spring
-              - beam
-              - fuse
-              description: 'element family: spring (sec. 3.1, 2 dofs per node), beam
-                (sec. 3.2, 3 dofs: u_x, u_y, rotation) or fuse (sec. 3, 1 dof: the
-                potential)'
-              default: spring
-            stiffness:
-              type: number
-              exclusiveMinimum: 0
-              description: spring stiffness k (force/length), eq. 4
-              default: 1.0
-            stiffness_scaling:
-              type: string
-              enum:
-              - uniform
-              - inverse_length
-              description: 'uniform: every element has stiffness k; inverse_length:
-                k a / l0, an element of fixed section and modulus (k = EA/l) on a
-                disordered mesh'
-              default: uniform
-            modulus:
-              type: number
-              exclusiveMinimum: 0
-              description: beam Young modulus E_b (force/length^2), eq. 7-9
-              default: 1.0
-            ratio:
-              type: number
-              exclusiveMinimum: 0
-              maximum: 1
-              description: beam section ratio C_r = b / l (square section b = C_r
-                l, A = b^2, I = b^4 / 12), eq. 20
-              default: 0.3
-            theory:
-              type: string
-              enum:
-              - euler-bernoulli
-              - timoshenko
-              description: 'beam theory: euler-bernoulli, or timoshenko (shear deformation,
-                Cowper''s k_c = (10 + 10 nu) / (12 + 11 nu)), eq. 18'
-              default: timoshenko
-            poisson:
-              type: number
-              minimum: 0
-              maximum: 0.5
-              description: beam material Poisson ratio nu_b (G = E_b / (2 (1 + nu_b)),
-                Timoshenko only)
-              default: 0.2
-            criterion:
-              type: string
-              enum:
-              - axial
-              - combined
-              - beam-particle
-              description: 'beam failure: axial (N > F_c, as springs), combined (N
-                / A + alpha_b max(|M_i|, |M_j|) / W > F_c / A, the tensile stress
-                at the beam''s end; Schlangen & Garboczi 1997) or beam-particle (eq.
-                30: (N+ / F_c)^2 + max(|psi_i|, |psi_j|) / psi_max >= 1)'
-              default: axial
-            rotation_threshold:
-              type: number
-              exclusiveMinimum: 0
-              description: 'psi_max of the beam-particle criterion (eq. 30): end rotation
-                from the chord at failure'
-              default: .inf
-            bending_factor:
-              type: number
-              minimum: 0
-              description: 'alpha_b of the combined beam criterion (1: the outer-fibre
-                stress of a beam in bending)'
-              default: 1.0
-            conductance:
-              type: number
-              exclusiveMinimum: 0
-              description: fuse conductance g (current / potential)
-              default: 1.0
-            threshold:
-              type: number
-              exclusiveMinimum: 0
-              description: 'rupture threshold: force f_c (spring, eq. 4), axial force
-                F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'
-              default: 0.01
-            threshold_spread:
-              type: number
-              minimum: 0
-              exclusiveMaximum: 1
-              description: 'threshold disorder: each threshold uniform in [f_c (1
-                - w), f_c (1 + w)], w this value (0: none)'
-              default: 0.0
-            weibull_modulus:
-              type: number
-              exclusiveMinimum: 0
-              description: 'threshold disorder: each threshold Weibull of shape m
-                = this value and scale f_c (.inf: none); not with threshold_spread'
-              default: .inf
-            stiffness_spread:
-              type: number
-              minimum: 0
-              exclusiveMaximum: 1
-              description: 'stiffness disorder: each element''s k, E_b or g times
-                a factor uniform in [1 - w, 1 + w] (0: none)'
-              default: 0.0
-          additionalProperties: false
-          default: {}
-          description: overrides of the scene's element keys
-        model:
-          type: object
-          properties:
-            type:
-              type: string
-              enum:
-              - lattice
-              - beam-particle
-              - dem
-              description: 'lattice: the LEM, a lattice meshing particles and matrix
-                (sec. 2-6); beam-particle: one beam between the centres of each bonded
-                pair of particles of the packing (sec. 7; element.type beam); dem:
-                that network solved by LAMMPS bpm/rotational, the cohesive DEM reference
-                (one elastic step; lem.reference.lammps_bpm)'
-              default: lattice
-            bond_gap:
-              type: number
-              minimum: 0
-              description: 'beam-particle: particles within this gap (a fraction of
-                the mean radius) of contact are bonded; also which touch a wall'
-              default: 0.05
-          additionalProperties: false
-          default: {}
-          description: overrides of the scene's model keys
-        packing:
-          type: object
-          properties:
-            particles:
-              type: integer
-              minimum: 0
-              description: 'number of disks packed in the lattice''s box (sec. 5.3,
-                6); 0: no particles, the homogeneous lattice'
-              default: 0
-            size_ratio:
-              type: number
-              minimum: 1
-              description: large over small disk diameter (bidisperse), or largest
-                over smallest (uniform)
-              default: 1.5
-            small_fraction:
-              type: number
-              minimum: 0
-              maximum: 1
-              description: number fraction of small disks (bidisperse)
-              default: 0.5
-            distribution:
-              type: string
-              enum:
-              - bidisperse
-              - uniform
-              description: 'disk sizes: bidisperse (two diameters) or uniform (diameters
-                uniform between the two)'
-              default: bidisperse
-            fraction:
-              type: number
-              minimum: 0
-              exclusiveMaximum: 1
-              description: 'area fraction to pack to; 0: grow the disks until the
-                packing jams (about 0.82-0.84)'
-              default: 0.0
-            seed:
-              type: integer
-              minimum: 0
-              description: seed of the packing (radii, packer), independent of lattice.seed
-              default: 1
-          additionalProperties: false
-          default: {}
-          description: overrides of the scene's packing keys
-        matrix:
-          type: object
-          properties:
-            fraction:
-              type: number
-              minimum: 0
-              maximum: 1
-              description: fraction of the pore space filled with binding matrix,
-                bridges at the contacts first (docs/granular.md); the rest are pores,
-                where no element exists
-              default: 0.2
-          additionalProperties: false
-          default: {}
-          description: overrides of the scene's matrix keys
-        phases:
-          type: object
-          properties:
-            particle:
-              anyOf:
-              - type: 'null'
-              - type: object
-                additionalProperties: false
-                properties:
-                  stiffness:
-                    type: number
-                    exclusiveMinimum: 0
-                    description: spring stiffness k (force/length), eq. 4
-                  modulus:
-                    type: number
-                    exclusiveMinimum: 0
-                    description: beam Young modulus E_b (force/length^2), eq. 7-9
-                  conductance:
-                    type: number
-                    exclusiveMinimum: 0
-                    description: fuse conductance g (current / potential)
-                  threshold:
-                    type: number
-                    exclusiveMinimum: 0
-                    description: 'rupture threshold: force f_c (spring, eq. 4), axial
-                      force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'
-                  threshold_spread:
-                    type: number
-                    minimum: 0
-                    exclusiveMaximum: 1
-                    description: 'threshold disorder: each threshold uniform in [f_c
-                      (1 - w), f_c (1 + w)], w this value (0: none)'
-                  weibull_modulus:
-                    type: number
-                    exclusiveMinimum: 0
-                    description: 'threshold disorder: each threshold Weibull of shape
-                      m = this value and scale f_c (.inf: none); not with threshold_spread'
-                  stiffness_spread:
-                    type: number
-                    minimum: 0
-                    exclusiveMaximum: 1
-                    description: 'stiffness disorder: each element''s k, E_b or g
-                      times a factor uniform in [1 - w, 1 + w] (0: none)'
-              description: 'element keys of the particle phase (null or a mapping
-                of per-phase element keys; unset keys: the element section''s)'
-              default: null
-            matrix:
-              anyOf:
-              - type: 'null'
-              - type: object
-                additionalProperties: false
-                properties:
-                  stiffness:
-                    type: number
-                    exclusiveMinimum: 0
-                    description: spring stiffness k (force/length), eq. 4
-                  modulus:
-                    type: number
-                    exclusiveMinimum: 0
-                    description: beam Young modulus E_b (force/length^2), eq. 7-9
-                  conductance:
-                    type: number
-                    exclusiveMinimum: 0
-                    description: fuse conductance g (current / potential)
-                  threshold:
-                    type: number
-                    exclusiveMinimum: 0
-                    description: 'rupture threshold: force f_c (spring, eq. 4), axial
-                      force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'
-                  threshold_spread:
-                    type: number
-                    minimum: 0
-                    exclusiveMaximum: 1
-                    description: 'threshold disorder: each threshold uniform in [f_c
-                      (1 - w), f_c (1 + w)], w this value (0: none)'
-                  weibull_modulus:
-                    type: number
-                    exclusiveMinimum: 0
-                    description: 'threshold disorder: each threshold Weibull of shape
-                      m = this value and scale f_c (.inf: none); not with threshold_spread'
-                  stiffness_spread:
-                    type: number
-                    minimum: 0
-                    exclusiveMaximum: 1
-                    description: 'stiffness disorder: each element''s k, E_b or g
-                      times a factor uniform in [1 - w, 1 + w] (0: none)'
-              description: 'element keys of the matrix phase (null or a mapping of
-                per-phase element keys; unset keys: the element section''s)'
-              default: null
-            particle_matrix:
-              anyOf:
-              - type: 'null'
-              - type: object
-                additionalProperties: false
-                properties:
-                  stiffness:
-                    type: number
-                    exclusiveMinimum: 0
-                    description: spring stiffness k (force/length), eq. 4
-                  modulus:
-                    type: number
-                    exclusiveMinimum: 0
-                    description: beam Young modulus E_b (force/length^2), eq. 7-9
-                  conductance:
-                    type: number
-                    exclusiveMinimum: 0
-                    description: fuse conductance g (current / potential)
-                  threshold:
-                    type: number
-                    exclusiveMinimum: 0
-                    description: 'rupture threshold: force f_c (spring, eq. 4), axial
-                      force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'
-                  threshold_spread:
-                    type: number
-                    minimum: 0
-                    exclusiveMaximum: 1
-                    description: 'threshold disorder: each threshold uniform in [f_c
-                      (1 - w), f_c (1 + w)], w this value (0: none)'
-                  weibull_modulus:
-                    type: number
-                    exclusiveMinimum: 0
-                    description: 'threshold disorder: each threshold Weibull of shape
-                      m = this value and scale f_c (.inf: none); not with threshold_spread'
-                  stiffness_spread:
-                    type: number
-                    minimum: 0
-                    exclusiveMaximum: 1
-                    description: 'stiffness disorder: each element''s k, E_b or g
-                      times a factor uniform in [1 - w, 1 + w] (0: none)'
-              description: 'element keys of the particle-matrix interface (null or
-                a mapping of per-phase element keys; unset keys: the element section''s)'
-              default: null
-            particle_particle:
-              anyOf:
-              - type: 'null'
-              - type: object
-                additionalProperties: false
-                properties:
-                  stiffness:
-                    type: number
-                    exclusiveMinimum: 0
-                    description: spring stiffness k (force/length), eq. 4
-                  modulus:
-                    type: number
-                    exclusiveMinimum: 0
-                    description: beam Young modulus E_b (force/length^2), eq. 7-9
-                  conductance:
-                    type: number
-                    exclusiveMinimum: 0
-                    description: fuse conductance g (current / potential)
-                  threshold:
-                    type: number
-                    exclusiveMinimum: 0
-                    description: 'rupture threshold: force f_c (spring, eq. 4), axial
-                      force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'
-                  threshold_spread:
-                    type: number
-                    minimum: 0
-                    exclusiveMaximum: 1
-                    description: 'threshold disorder: each threshold uniform in [f_c
-                      (1 - w), f_c (1 + w)], w this value (0: none)'
-                  weibull_modulus:
-                    type: number
-                    exclusiveMinimum: 0
-                    description: 'threshold disorder: each threshold Weibull of shape
-                      m = this value and scale f_c (.inf: none); not with threshold_spread'
-                  stiffness_spread:
-                    type: number
-                    minimum: 0
-                    exclusiveMaximum: 1
-                    description: 'stiffness disorder: each element''s k, E_b or g
-                      times a factor uniform in [1 - w, 1 + w] (0: none)'
-              description: 'element keys of the particle-particle interface (null
-                or a mapping of per-phase element keys; unset keys: the element section''s)'
-              default: null
-          additionalProperties: false
-          default: {}
-          description: overrides of the scene's phases keys
-        loading:
-          type: object
-          properties:
-            mode:
-              type: string
-              enum:
-              - tension
-              - compression
-              description: uniaxial tension or compression, sec. 4.3
-              default: tension
-            axis:
-              type: string
-              enum:
-              - x
-              - y
-              description: loading direction
-              default: y
-            grips:
-              type: string
-              enum:
-              - frictionless
-              - clamped
-              description: 'frictionless: grip nodes slide freely across the load,
-                one node pinned; clamped: grip nodes fixed across the load'
-              default: frictionless
-            max_strain:
-              type: number
-              exclusiveMinimum: 0
-              maximum: 0.5
-              description: imposed strain at the last step
-              default: 0.02
-            steps:
-              type: integer
-              minimum: 1
-              description: number of equal strain steps
-              default: 100
-          additionalProperties: false
-          default: {}
-          description: overrides of the scene's loading keys
-        failure:
-          type: object
-          properties:
-            rule:
-              type: string
-              enum:
-              - all-above
-              - most-critical
-              description: 'all-above: break every element over its threshold; most-critical:
-                break only the one with the largest f/f_c; either way with relaxation
-                cycles until none exceeds it, sec. 4.3'
-              default: all-above
-            max_cycles:
-              type: integer
-              minimum: 1
-              description: relaxation cycles allowed in one strain step
-              default: 100000
-            stop_stress_ratio:
-              type: number
-              minimum: 0
-              exclusiveMaximum: 1
-              description: 'stop once elements broke and the stress fell below this
-                fraction of its peak (0: run every step)'
-              default: 0.01
-          additionalProperties: false
-          default: {}
-          description: overrides of the scene's failure keys
-        solver:
-          type: object
-          properties:
-            method:
-              type: string
-              enum:
-              - auto
-              - cg
-              - linear
-              - event
-              - dynamic
-              description: 'cg: geometrically exact energy minimisation by nonlinear
-                conjugate gradient (sec. 4.1); linear: small-displacement sparse solve;
-                event: exact event-driven failure of linear springs (one break per
-                event at its exact strain; loading.steps unused, failure.max_cycles
-                caps the events); dynamic: damped explicit dynamics to rest (FIRE)
-                on the exact energy; auto: chosen for the scene, reason in the result'
-              default: auto
-            tol:
-              type: number
-              exclusiveMinimum: 0
-              exclusiveMaximum: 1
-              description: 'equilibrium tolerance: largest free-dof force over the
-                typical element force k a |strain|'
-              default: 1.0e-08
-            accuracy:
-              type: number
-              exclusiveMinimum: 0
-              exclusiveMaximum: 1
-              description: 'auto: relative error in E and sigma_Y the method may add
-                (model and solver error); auto picks the cheapest method expected
-                within it (docs/solvers.md). tol is the equilibrium residual'
-              default: 0.01
-            max_iter:
-              type: integer
-              minimum: 1
-              description: iterations allowed to one equilibrium
-              default: 20000
-            residual_stiffness:
-              type: number
-              exclusiveMinimum: 0
-              maximum: 0.001
-              description: 'linear, event: stiffness a broken element keeps, relative
-                to its own, so that one factor serves the whole run (error of this
-                order against deleting it; docs/solvers.md)'
-              default: 1.0e-10
-            preconditioner:
-              type: string
-              enum:
-              - stiffness
-              - none
-              description: 'cg preconditioner: stiffness (factorised small-displacement
-                stiffness) or none (plain NCG)'
-              default: stiffness
-            time_step:
-              type: number
-              exclusiveMinimum: 0
-              description: 'dynamic: initial time step in units of the critical step
-                2/omega_max (unit nodal masses)'
-              default: 0.5
-            damping:
-              type: number
-              exclusiveMinimum: 0
-              exclusiveMaximum: 1
-              description: 'dynamic: FIRE velocity mixing alpha_start'
-              default: 0.1
-          additionalProperties: false
-          default: {}
-          description: overrides of the scene's solver keys
-      required:
-      - nx
-      - alpha
-      - beta
-      - seeds
-      additionalProperties: false
+    additionalProperties: {$ref: '#/$defs/sweep'}
     propertyNames:
       pattern: ^[A-Za-z0-9_-]+$
       not:
-        enum:
-        - speed_accuracy
-        - stability_map
-        - stability
+        enum: [speed_accuracy, stability_map, stability]
   speed_accuracy:
-    type:
-    - object
-    - 'null'
+    type: [object, 'null']
     additionalProperties: false
-    description: 'null: no chart; else the speed against accuracy chart: each case
-      on each (nx, seed), timed and compared with the reference run (lem.studies.speed)'
-    required:
-    - nx
-    - seeds
-    - reference
-    - cases
+    description: 'null: no chart; else the speed against accuracy chart: each case on each (nx, seed),
+      timed and compared with the reference run (lem.studies.speed)'
+    required: [nx, seeds, reference, cases]
     properties:
       nx:
         type: array
-        items:
-          type: integer
-          minimum: 4
+        items: {type: integer, minimum: 4}
         minItems: 1
         uniqueItems: true
         description: sample sizes N_x (= N_y)
       seeds:
         type: array
-        items:
-          type: integer
-          minimum: 0
+        items: {type: integer, minimum: 0}
         minItems: 1
         uniqueItems: true
         description: lattice seeds
-      scene:
-        type: object
-        properties:
-          lattice:
-            type: object
-            properties:
-              nx:
-                type: integer
-                minimum: 2
-                description: nodes in even rows (odd rows hold nx-1), sec. 2
-                default: 50
-              ny:
-                type: integer
-                minimum: 2
-                description: number of rows, sec. 2
-                default: 50
-              spacing:
-                type: number
-                exclusiveMinimum: 0
-                description: element rest length a of the regular lattice
-                default: 1.0
-              alpha:
-                type: number
-                minimum: 0
-                maximum: 0.5
-                description: 'geometric disorder: node moved uniformly in a square
-                  of side 2 alpha a, sec. 5.2'
-                default: 0.0
-              beta:
-                type: number
-                minimum: 0
-                exclusiveMaximum: 1
-                description: fraction of elements removed at random, sec. 5.2
-                default: 0.0
-              seed:
-                type: integer
-                minimum: 0
-                description: integer seed of every random draw of the sample
-                default: 1
-              notch:
-                anyOf:
-                - type: 'null'
-                - &id003
-                  type: array
-                  items:
-                    type: number
-                    minimum: 0
-                    maximum: 1
-                  minItems: 4
-                  maxItems: 4
-                - type: array
-                  items: *id003
-                  minItems: 1
-                description: null, one segment [x0, y0, x1, y1] or a list of them,
-                  in fractions of the node span; elements crossing a segment are removed
-                default: null
-            additionalProperties: false
-            default: {}
-          element:
-            type: object
-            properties:
-              type:
-                type: string
-                enum:
-                - spring
-                - beam
-                - fuse
-                description: 'element family: spring (sec. 3.1, 2 dofs per node),
-                  beam (sec. 3.2, 3 dofs: u_x, u_y, rotation) or fuse (sec. 3, 1 dof:
-                  the potential)'
-                default: spring
-              stiffness:
-                type: number
-                exclusiveMinimum: 0
-                description: spring stiffness k (force/length), eq. 4
-                default: 1.0
-              stiffness_scaling:
-                type: string
-                enum:
-                - uniform
-                - inverse_length
-                description: 'uniform: every element has stiffness k; inverse_length:
-                  k a / l0, an element of fixed section and modulus (k = EA/l) on
-                  a disordered mesh'
-                default: uniform
-              modulus:
-                type: number
-                exclusiveMinimum: 0
-                description: beam Young modulus E_b (force/length^2), eq. 7-9
-                default: 1.0
-              ratio:
-                type: number
-                exclusiveMinimum: 0
-                maximum: 1
-                description: beam section ratio C_r = b / l (square section b = C_r
-                  l, A = b^2, I = b^4 / 12), eq. 20
-                default: 0.3
-              theory:
-                type: string
-                enum:
-                - euler-bernoulli
-                - timoshenko
-                description: 'beam theory: euler-bernoulli, or timoshenko (shear deformation,
-                  Cowper''s k_c = (10 + 10 nu) / (12 + 11 nu)), eq. 18'
-                default: timoshenko
-              poisson:
-                type: number
-                minimum: 0
-                maximum: 0.5
-                description: beam material Poisson ratio nu_b (G = E_b / (2 (1 + nu_b)),
-                  Timoshenko only)
-                default: 0.2
-              criterion:
-                type: string
-                enum:
-                - axial
-                - combined
-                - beam-particle
-                description: 'beam failure: axial (N > F_c, as springs), combined
-                  (N / A + alpha_b max(|M_i|, |M_j|) / W > F_c / A, the tensile stress
-                  at the beam''s end; Schlangen & Garboczi 1997) or beam-particle
-                  (eq. 30: (N+ / F_c)^2 + max(|psi_i|, |psi_j|) / psi_max >= 1)'
-                default: axial
-              rotation_threshold:
-                type: number
-                exclusiveMinimum: 0
-                description: 'psi_max of the beam-particle criterion (eq. 30): end
-                  rotation from the chord at failure'
-                default: .inf
-              bending_factor:
-                type: number
-                minimum: 0
-                description: 'alpha_b of the combined beam criterion (1: the outer-fibre
-                  stress of a beam in bending)'
-                default: 1.0
-              conductance:
-                type: number
-                exclusiveMinimum: 0
-                description: fuse conductance g (current / potential)
-                default: 1.0
-              threshold:
-                type: number
-                exclusiveMinimum: 0
-                description: 'rupture threshold: force f_c (spring, eq. 4), axial
-                  force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'
-                default: 0.01
-              threshold_spread:
-                type: number
-                minimum: 0
-                exclusiveMaximum: 1
-                description: 'threshold disorder: each threshold uniform in [f_c (1
-                  - w), f_c (1 + w)], w this value (0: none)'
-                default: 0.0
-              weibull_modulus:
-                type: number
-                exclusiveMinimum: 0
-                description: 'threshold disorder: each threshold Weibull of shape
-                  m = this value and scale f_c (.inf: none); not with threshold_spread'
-                default: .inf
-              stiffness_spread:
-                type: number
-                minimum: 0
-                exclusiveMaximum: 1
-                description: 'stiffness disorder: each element''s k, E_b or g times
-                  a factor uniform in [1 - w, 1 + w] (0: none)'
-                default: 0.0
-            additionalProperties: false
-            default: {}
-          model:
-            type: object
-            properties:
-              type:
-                type: string
-                enum:
-                - lattice
-                - beam-particle
-                - dem
-                description: 'lattice: the LEM, a lattice meshing particles and matrix
-                  (sec. 2-6); beam-particle: one beam between the centres of each
-                  bonded pair of particles of the packing (sec. 7; element.type beam);
-                  dem: that network solved by LAMMPS bpm/rotational, the cohesive
-                  DEM reference (one elastic step; lem.reference.lammps_bpm)'
-                default: lattice
-              bond_gap:
-                type: number
-                minimum: 0
-                description: 'beam-particle: particles within this gap (a fraction
-                  of the mean radius) of contact are bonded; also which touch a wall'
-                default: 0.05
-            additionalProperties: false
-            default: {}
-          packing:
-            type: object
-            properties:
-              particles:
-                type: integer
-                minimum: 0
-                description: 'number of disks packed in the lattice''s box (sec. 5.3,
-                  6); 0: no particles, the homogeneous lattice'
-                default: 0
-              size_ratio:
-                type: number
-                minimum: 1
-                description: large over small disk diameter (bidisperse), or largest
-                  over smallest (uniform)
-                default: 1.5
-              small_fraction:
-                type: number
-                minimum: 0
-                maximum: 1
-                description: number fraction of small disks (bidisperse)
-                default: 0.5
-              distribution:
-                type: string
-                enum:
-                - bidisperse
-                - uniform
-                description: 'disk sizes: bidisperse (two diameters) or uniform (diameters
-                  uniform between the two)'
-                default: bidisperse
-              fraction:
-                type: number
-                minimum: 0
-                exclusiveMaximum: 1
-                description: 'area fraction to pack to; 0: grow the disks until the
-                  packing jams (about 0.82-0.84)'
-                default: 0.0
-              seed:
-                type: integer
-                minimum: 0
-                description: seed of the packing (radii, packer), independent of lattice.seed
-                default: 1
-            additionalProperties: false
-            default: {}
-          matrix:
-            type: object
-            properties:
-              fraction:
-                type: number
-                minimum: 0
-                maximum: 1
-                description: fraction of the pore space filled with binding matrix,
-                  bridges at the contacts first (docs/granular.md); the rest are pores,
-                  where no element exists
-                default: 0.2
-            additionalProperties: false
-            default: {}
-          phases:
-            type: object
-            properties:
-              particle:
-                anyOf:
-                - type: 'null'
-                - type: object
-                  additionalProperties: false
-                  properties:
-                    stiffness:
-                      type: number
-                      exclusiveMinimum: 0
-                      description: spring stiffness k (force/length), eq. 4
-                    modulus:
-                      type: number
-                      exclusiveMinimum: 0
-                      description: beam Young modulus E_b (force/length^2), eq. 7-9
-                    conductance:
-                      type: number
-                      exclusiveMinimum: 0
-                      description: fuse conductance g (current / potential)
-                    threshold:
-                      type: number
-                      exclusiveMinimum: 0
-                      description: 'rupture threshold: force f_c (spring, eq. 4),
-                        axial force F_c = sigma_c A (beam) or current i_c (fuse);
-                        .inf = unbreakable'
-                    threshold_spread:
-                      type: number
-                      minimum: 0
-                      exclusiveMaximum: 1
-                      description: 'threshold disorder: each threshold uniform in
-                        [f_c (1 - w), f_c (1 + w)], w this value (0: none)'
-                    weibull_modulus:
-                      type: number
-                      exclusiveMinimum: 0
-                      description: 'threshold disorder: each threshold Weibull of
-                        shape m = this value and scale f_c (.inf: none); not with
-                        threshold_spread'
-                    stiffness_spread:
-                      type: number
-                      minimum: 0
-                      exclusiveMaximum: 1
-                      description: 'stiffness disorder: each element''s k, E_b or
-                        g times a factor uniform in [1 - w, 1 + w] (0: none)'
-                description: 'element keys of the particle phase (null or a mapping
-                  of per-phase element keys; unset keys: the element section''s)'
-                default: null
-              matrix:
-                anyOf:
-                - type: 'null'
-                - type: object
-                  additionalProperties: false
-                  properties:
-                    stiffness:
-                      type: number
-                      exclusiveMinimum: 0
-                      description: spring stiffness k (force/length), eq. 4
-                    modulus:
-                      type: number
-                      exclusiveMinimum: 0
-                      description: beam Young modulus E_b (force/length^2), eq. 7-9
-                    conductance:
-                      type: number
-                      exclusiveMinimum: 0
-                      description: fuse conductance g (current / potential)
-                    threshold:
-                      type: number
-                      exclusiveMinimum: 0
-                      description: 'rupture threshold: force f_c (spring, eq. 4),
-                        axial force F_c = sigma_c A (beam) or current i_c (fuse);
-                        .inf = unbreakable'
-                    threshold_spread:
-                      type: number
-                      minimum: 0
-                      exclusiveMaximum: 1
-                      description: 'threshold disorder: each threshold uniform in
-                        [f_c (1 - w), f_c (1 + w)], w this value (0: none)'
-                    weibull_modulus:
-                      type: number
-                      exclusiveMinimum: 0
-                      description: 'threshold disorder: each threshold Weibull of
-                        shape m = this value and scale f_c (.inf: none); not with
-                        threshold_spread'
-                    stiffness_spread:
-                      type: number
-                      minimum: 0
-                      exclusiveMaximum: 1
-                      description: 'stiffness disorder: each element''s k, E_b or
-                        g times a factor uniform in [1 - w, 1 + w] (0: none)'
-                description: 'element keys of the matrix phase (null or a mapping
-                  of per-phase element keys; unset keys: the element section''s)'
-                default: null
-              particle_matrix:
-                anyOf:
-                - type: 'null'
-                - type: object
-                  additionalProperties: false
-                  properties:
-                    stiffness:
-                      type: number
-                      exclusiveMinimum: 0
-                      description: spring stiffness k (force/length), eq. 4
-                    modulus:
-                      type: number
-                      exclusiveMinimum: 0
-                      description: beam Young modulus E_b (force/length^2), eq. 7-9
-                    conductance:
-                      type: number
-                      exclusiveMinimum: 0
-                      description: fuse conductance g (current / potential)
-                    threshold:
-                      type: number
-                      exclusiveMinimum: 0
-                      description: 'rupture threshold: force f_c (spring, eq. 4),
-                        axial force F_c = sigma_c A (beam) or current i_c (fuse);
-                        .inf = unbreakable'
-                    threshold_spread:
-                      type: number
-                      minimum: 0
-                      exclusiveMaximum: 1
-                      description: 'threshold disorder: each threshold uniform in
-                        [f_c (1 - w), f_c (1 + w)], w this value (0: none)'
-                    weibull_modulus:
-                      type: number
-                      exclusiveMinimum: 0
-                      description: 'threshold disorder: each threshold Weibull of
-                        shape m = this value and scale f_c (.inf: none); not with
-                        threshold_spread'
-                    stiffness_spread:
-                      type: number
-                      minimum: 0
-                      exclusiveMaximum: 1
-                      description: 'stiffness disorder: each element''s k, E_b or
-                        g times a factor uniform in [1 - w, 1 + w] (0: none)'
-                description: 'element keys of the particle-matrix interface (null
-                  or a mapping of per-phase element keys; unset keys: the element
-                  section''s)'
-                default: null
-              particle_particle:
-                anyOf:
-                - type: 'null'
-                - type: object
-                  additionalProperties: false
-                  properties:
-                    stiffness:
-                      type: number
-                      exclusiveMinimum: 0
-                      description: spring stiffness k (force/length), eq. 4
-                    modulus:
-                      type: number
-                      exclusiveMinimum: 0
-                      description: beam Young modulus E_b (force/length^2), eq. 7-9
-                    conductance:
-                      type: number
-                      exclusiveMinimum: 0
-                      description: fuse conductance g (current / potential)
-                    threshold:
-                      type: number
-                      exclusiveMinimum: 0
-                      description: 'rupture threshold: force f_c (spring, eq. 4),
-                        axial force F_c = sigma_c A (beam) or current i_c (fuse);
-                        .inf = unbreakable'
-                    threshold_spread:
-                      type: number
-                      minimum: 0
-                      exclusiveMaximum: 1
-                      description: 'threshold disorder: each threshold uniform in
-                        [f_c (1 - w), f_c (1 + w)], w this value (0: none)'
-                    weibull_modulus:
-                      type: number
-                      exclusiveMinimum: 0
-                      description: 'threshold disorder: each threshold Weibull of
-                        shape m = this value and scale f_c (.inf: none); not with
-                        threshold_spread'
-                    stiffness_spread:
-                      type: number
-                      minimum: 0
-                      exclusiveMaximum: 1
-                      description: 'stiffness disorder: each element''s k, E_b or
-                        g times a factor uniform in [1 - w, 1 + w] (0: none)'
-                description: 'element keys of the particle-particle interface (null
-                  or a mapping of per-phase element keys; unset keys: the element
-                  section''s)'
-                default: null
-            additionalProperties: false
-            default: {}
-          loading:
-            type: object
-            properties:
-              mode:
-                type: string
-                enum:
-                - tension
-                - compression
-                description: uniaxial tension or compression, sec. 4.3
-                default: tension
-              axis:
-                type: string
-                enum:
-                - x
-                - y
-                description: loading direction
-                default: y
-              grips:
-                type: string
-                enum:
-                - frictionless
-                - clamped
-                description: 'frictionless: grip nodes slide freely across the load,
-                  one node pinned; clamped: grip nodes fixed across the load'
-                default: frictionless
-              max_strain:
-                type: number
-                exclusiveMinimum: 0
-                maximum: 0.5
-                description: imposed strain at the last step
-                default: 0.02
-              steps:
-                type: integer
-                minimum: 1
-                description: number of equal strain steps
-            additionalProperties: false
-            default: {}
-          failure:
-            type: object
-            properties:
-              rule:
-                type: string
-                enum:
-                - all-above
-                - most-critical
-                description: 'all-above: break every element over its threshold; most-critical:
-                  break only the one with the largest f/f_c; either way with relaxation
-                  cycles until none exceeds it, sec. 4.3'
-                default: all-above
-              max_cycles:
-                type: integer
-                minimum: 1
-                description: relaxation cycles allowed in one strain step
-                default: 100000
-              stop_stress_ratio:
-                type: number
-                minimum: 0
-                exclusiveMaximum: 1
-                description: 'stop once elements broke and the stress fell below this
-                  fraction of its peak (0: run every step)'
-                default: 0.01
-            additionalProperties: false
-            default: {}
-          solver:
-            type: object
-            properties:
-              method:
-                type: string
-                enum:
-                - auto
-                - cg
-                - linear
-                - event
-                - dynamic
-                description: 'cg: geometrically exact energy minimisation by nonlinear
-                  conjugate gradient (sec. 4.1); linear: small-displacement sparse
-                  solve; event: exact event-driven failure of linear springs (one
-                  break per event at its exact strain; loading.steps unused, failure.max_cycles
-                  caps the events); dynamic: damped explicit dynamics to rest (FIRE)
-                  on the exact energy; auto: chosen for the scene, reason in the result'
-                default: auto
-              tol:
-                type: number
-                exclusiveMinimum: 0
-                exclusiveMaximum: 1
-                description: 'equilibrium tolerance: largest free-dof force over the
-                  typical element force k a |strain|'
-              accuracy:
-                type: number
-                exclusiveMinimum: 0
-                exclusiveMaximum: 1
-                description: 'auto: relative error in E and sigma_Y the method may
-                  add (model and solver error); auto picks the cheapest method expected
-                  within it (docs/solvers.md). tol is the equilibrium residual'
-                default: 0.01
-              max_iter:
-                type: integer
-                minimum: 1
-                description: iterations allowed to one equilibrium
-                default: 20000
-              residual_stiffness:
-                type: number
-                exclusiveMinimum: 0
-                maximum: 0.001
-                description: 'linear, event: stiffness a broken element keeps, relative
-                  to its own, so that one factor serves the whole run (error of this
-                  order against deleting it; docs/solvers.md)'
-                default: 1.0e-10
-              preconditioner:
-                type: string
-                enum:
-                - stiffness
-                - none
-                description: 'cg preconditioner: stiffness (factorised small-displacement
-                  stiffness) or none (plain NCG)'
-                default: stiffness
-              time_step:
-                type: number
-                exclusiveMinimum: 0
-                description: 'dynamic: initial time step in units of the critical
-                  step 2/omega_max (unit nodal masses)'
-              damping:
-                type: number
-                exclusiveMinimum: 0
-                exclusiveMaximum: 1
-                description: 'dynamic: FIRE velocity mixing alpha_start'
-            additionalProperties: false
-            default: {}
-        additionalProperties: false
-        description: overrides of the defaults
-      reference:
-        type: object
-        required: &id008
-        - method
-        additionalProperties: false
-        properties: &id009
-          method:
-            type: string
-            enum:
-            - cg
-            - linear
-            - event
-            - dynamic
-            description: 'cg: geometrically exact energy minimisation by nonlinear
-              conjugate gradient (sec. 4.1); linear: small-displacement sparse solve;
-              event: exact event-driven failure of linear springs (one break per event
-              at its exact strain; loading.steps unused, failure.max_cycles caps the
-              events); dynamic: damped explicit dynamics to rest (FIRE) on the exact
-              energy; auto: chosen for the scene, reason in the result'
-          steps: *id004
-          tol: *id005
-          time_step: *id006
-          damping: *id007
-          type:
-            type: string
-            enum:
-            - spring
-            - beam
-            - fuse
-            description: 'element family: spring (sec. 3.1, 2 dofs per node), beam
-              (sec. 3.2, 3 dofs: u_x, u_y, rotation) or fuse (sec. 3, 1 dof: the potential)'
-        description: the converged reference run
+      scene: {$ref: '#/$defs/scene', description: overrides of the defaults}
+      reference: {$ref: '#/$defs/speed_case', description: the converged reference run}
       cases:
         type: array
-        items:
-          type: object
-          required: *id008
-          additionalProperties: false
-          properties: *id009
+        items: {$ref: '#/$defs/speed_case'}
         minItems: 1
         description: method and knobs of each case
-  stability_map:
-    type: boolean
-    default: true
-    description: 'run the stability map (lem.studies.stability): each failure mode,
-      method x parameter -> outcome'
-required:
-- sweeps
+  stability_map: {type: boolean, default: true, description: 'run the stability map (lem.studies.stability):
+      each failure mode, method x parameter -> outcome'}
+required: [sweeps]
 additionalProperties: false
+$defs:
+  scene_lattice:
+    type: object
+    properties:
+      nx: {type: integer, minimum: 2, description: 'nodes in even rows (odd rows hold nx-1), sec. 2',
+        default: 50}
+      ny: {type: integer, minimum: 2, description: 'number of rows, sec. 2', default: 50}
+      spacing: {type: number, exclusiveMinimum: 0, description: element rest length a of the regular lattice,
+        default: 1.0}
+      alpha: {type: number, minimum: 0, maximum: 0.5, description: 'geometric disorder: node moved uniformly
+          in a square of side 2 alpha a, sec. 5.2', default: 0.0}
+      beta: {type: number, minimum: 0, exclusiveMaximum: 1, description: 'fraction of elements removed
+          at random, sec. 5.2', default: 0.0}
+      seed: {type: integer, minimum: 0, description: integer seed of every random draw of the sample,
+        default: 1}
+      notch:
+        anyOf:
+        - {type: 'null'}
+        - {$ref: '#/$defs/segment'}
+        - type: array
+          items: {$ref: '#/$defs/segment'}
+          minItems: 1
+        description: null, one segment [x0, y0, x1, y1] or a list of them, in fractions of the node span;
+          elements crossing a segment are removed
+        default: null
+    additionalProperties: false
+    default: {}
+  scene_element:
+    type: object
+    properties:
+      type:
+        type: string
+        enum: [spring, beam, fuse]
+        description: 'element family: spring (sec. 3.1, 2 dofs per node), beam (sec. 3.2, 3 dofs: u_x,
+          u_y, rotation), fuse (sec. 3, 1 dof: the potential)'
+        default: spring
+      stiffness: {type: number, exclusiveMinimum: 0, description: 'spring stiffness k (force/length),
+          eq. 4', default: 1.0}
+      stiffness_scaling:
+        type: string
+        enum: [uniform, inverse_length]
+        description: 'uniform: every element has stiffness k; inverse_length: k a / l0, an element of
+          fixed section and modulus (k = EA/l) on a disordered mesh'
+        default: uniform
+      modulus: {type: number, exclusiveMinimum: 0, description: 'beam Young modulus E_b (force/length^2),
+          eq. 7-9', default: 1.0}
+      ratio: {type: number, exclusiveMinimum: 0, maximum: 1, description: 'beam section ratio C_r = b
+          / l (square section b = C_r l, A = b^2, I = b^4 / 12), eq. 20', default: 0.3}
+      theory:
+        type: string
+        enum: [euler-bernoulli, timoshenko]
+        description: 'beam theory: euler-bernoulli, or timoshenko (shear deformation, Cowper''s k_c =
+          (10 + 10 nu) / (12 + 11 nu)), eq. 18'
+        default: timoshenko
+      poisson: {type: number, minimum: 0, maximum: 0.5, description: 'beam material Poisson ratio nu_b
+          (G = E_b / (2 (1 + nu_b)), Timoshenko only)', default: 0.2}
+      conductance: {type: number, exclusiveMinimum: 0, description: fuse conductance g (current / potential),
+        default: 1.0}
+      criterion:
+        type: string
+        enum: [axial, absolute, combined, beam-particle]
+        description: 'failure criterion: axial: radial force over the threshold, tension only (eq. 4;
+          beams N > F_c); absolute: |current| over the threshold, either direction (fuses); combined:
+          N / A + alpha_b max(|M_i|, |M_j|) / W > F_c / A, the tensile stress at the beam''s end (Schlangen
+          & Garboczi 1997); beam-particle: eq. 30, (N+ / F_c)^2 + max(|psi_i|, |psi_j|) / psi_max >= 1
+          (default: spring axial, beam axial, fuse absolute)'
+        default: axial
+      bending_factor: {type: number, minimum: 0, description: 'alpha_b of the combined beam criterion
+          (1: the outer-fibre stress of a beam in bending)', default: 1.0}
+      rotation_threshold: {type: number, exclusiveMinimum: 0, description: 'psi_max of the beam-particle
+          criterion (eq. 30): end rotation from the chord at failure', default: .inf}
+      threshold: {type: number, exclusiveMinimum: 0, description: 'rupture threshold: force f_c (spring,
+          eq. 4), axial force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable', default: 0.01}
+      threshold_spread: {type: number, minimum: 0, exclusiveMaximum: 1, description: 'threshold disorder:
+          each threshold uniform in [f_c (1 - w), f_c (1 + w)], w this value (0: none)', default: 0.0}
+      weibull_modulus: {type: number, exclusiveMinimum: 0, description: 'threshold disorder: each threshold
+          Weibull of shape m = this value and scale f_c (.inf: none); not with threshold_spread', default: .inf}
+      stiffness_spread: {type: number, minimum: 0, exclusiveMaximum: 1, description: 'stiffness disorder:
+          each element''s k, E_b or g times a factor uniform in [1 - w, 1 + w] (0: none)', default: 0.0}
+    additionalProperties: false
+    default: {}
+  scene_model:
+    type: object
+    properties:
+      type:
+        type: string
+        enum: [lattice, beam-particle, dem]
+        description: 'lattice: the LEM, a lattice meshing particles and matrix (sec. 2-6); beam-particle:
+          one beam between the centres of each bonded pair of particles of the packing (sec. 7; element.type
+          beam); dem: that network solved by LAMMPS bpm/rotational, the cohesive DEM reference (one elastic
+          step; lem.reference.lammps_bpm)'
+        default: lattice
+      bond_gap: {type: number, minimum: 0, description: 'beam-particle: particles within this gap (a fraction
+          of the mean radius) of contact are bonded; also which touch a wall', default: 0.05}
+    additionalProperties: false
+    default: {}
+  scene_packing:
+    type: object
+    properties:
+      particles: {type: integer, minimum: 0, description: 'number of disks packed in the lattice''s box
+          (sec. 5.3, 6); 0: no particles, the homogeneous lattice', default: 0}
+      size_ratio: {type: number, minimum: 1, description: 'large over small disk diameter (bidisperse),
+          or largest over smallest (uniform)', default: 1.5}
+      small_fraction: {type: number, minimum: 0, maximum: 1, description: number fraction of small disks
+          (bidisperse), default: 0.5}
+      distribution:
+        type: string
+        enum: [bidisperse, uniform]
+        description: 'disk sizes: bidisperse (two diameters) or uniform (diameters uniform between the
+          two)'
+        default: bidisperse
+      fraction: {type: number, minimum: 0, exclusiveMaximum: 1, description: 'area fraction to pack to;
+          0: grow the disks until the packing jams (about 0.82-0.84)', default: 0.0}
+      seed: {type: integer, minimum: 0, description: 'seed of the packing (radii, packer), independent
+          of lattice.seed', default: 1}
+    additionalProperties: false
+    default: {}
+  scene_matrix:
+    type: object
+    properties:
+      fraction: {type: number, minimum: 0, maximum: 1, description: 'fraction of the pore space filled
+          with binding matrix, bridges at the contacts first (docs/granular.md); the rest are pores, where
+          no element exists', default: 0.2}
+    additionalProperties: false
+    default: {}
+  scene_phases:
+    type: object
+    properties:
+      particle:
+        anyOf:
+        - {type: 'null'}
+        - {$ref: '#/$defs/phase'}
+        description: 'element keys of the particle phase (null or a mapping of per-phase element keys;
+          unset keys: the element section''s)'
+        default: null
+      matrix:
+        anyOf:
+        - {type: 'null'}
+        - {$ref: '#/$defs/phase'}
+        description: 'element keys of the matrix phase (null or a mapping of per-phase element keys; unset
+          keys: the element section''s)'
+        default: null
+      particle_matrix:
+        anyOf:
+        - {type: 'null'}
+        - {$ref: '#/$defs/phase'}
+        description: 'element keys of the particle-matrix interface (null or a mapping of per-phase element
+          keys; unset keys: the element section''s)'
+        default: null
+      particle_particle:
+        anyOf:
+        - {type: 'null'}
+        - {$ref: '#/$defs/phase'}
+        description: 'element keys of the particle-particle interface (null or a mapping of per-phase
+          element keys; unset keys: the element section''s)'
+        default: null
+    additionalProperties: false
+    default: {}
+  scene_loading:
+    type: object
+    properties:
+      mode:
+        type: string
+        enum: [tension, compression]
+        description: uniaxial tension or compression, sec. 4.3
+        default: tension
+      axis:
+        type: string
+        enum: [x, y]
+        description: loading direction
+        default: y
+      grips:
+        type: string
+        enum: [frictionless, clamped]
+        description: 'frictionless: grip nodes slide freely across the load, one node pinned; clamped:
+          grip nodes fixed across the load'
+        default: frictionless
+      max_strain: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: imposed strain at the
+          last step, default: 0.02}
+      steps: {type: integer, minimum: 1, description: number of equal strain steps, default: 100}
+    additionalProperties: false
+    default: {}
+  scene_failure:
+    type: object
+    properties:
+      rule:
+        type: string
+        enum: [all-above, most-critical]
+        description: 'all-above: break every element over its threshold; most-critical: break only the
+          one with the largest f/f_c; either way with relaxation cycles until none exceeds it, sec. 4.3'
+        default: all-above
+      max_cycles: {type: integer, minimum: 1, description: relaxation cycles allowed in one strain step,
+        default: 100000}
+      stop_stress_ratio: {type: number, minimum: 0, exclusiveMaximum: 1, description: 'stop once elements
+          broke and the stress fell below this fraction of its peak (0: run every step)', default: 0.01}
+    additionalProperties: false
+    default: {}
+  scene_solver:
+    type: object
+    properties:
+      method:
+        type: string
+        enum: [auto, cg, linear, event, dynamic]
+        description: 'cg: geometrically exact energy minimisation by nonlinear conjugate gradient (sec.
+          4.1); linear: small-displacement sparse solve; event: exact event-driven failure of linear springs
+          (one break per event at its exact strain; loading.steps unused, failure.max_cycles caps the
+          events); dynamic: damped explicit dynamics to rest (FIRE) on the exact energy; auto: chosen
+          for the scene, reason in the result'
+        default: auto
+      tol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: 'equilibrium tolerance:
+          largest free-dof force over the typical element force k a |strain|', default: 1.0e-08}
+      accuracy: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: 'auto: relative
+          error in E and sigma_Y the method may add (model and solver error); auto picks the cheapest
+          method expected within it (docs/solvers.md). tol is the equilibrium residual', default: 0.01}
+      max_iter: {type: integer, minimum: 1, description: iterations allowed to one equilibrium, default: 20000}
+      residual_stiffness: {type: number, exclusiveMinimum: 0, maximum: 0.001, description: 'linear, event:
+          stiffness a broken element keeps, relative to its own, so that one factor serves the whole run
+          (error of this order against deleting it; docs/solvers.md)', default: 1.0e-10}
+      preconditioner:
+        type: string
+        enum: [stiffness, none]
+        description: 'cg preconditioner: stiffness (factorised small-displacement stiffness) or none (plain
+          NCG)'
+        default: stiffness
+      time_step: {type: number, exclusiveMinimum: 0, description: 'dynamic: initial time step in units
+          of the critical step 2/omega_max (unit nodal masses)', default: 0.5}
+      damping: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: 'dynamic: FIRE velocity
+          mixing alpha_start', default: 0.1}
+    additionalProperties: false
+    default: {}
+  phase:
+    type: object
+    additionalProperties: false
+    properties:
+      stiffness: {type: number, exclusiveMinimum: 0, description: 'spring stiffness k (force/length),
+          eq. 4'}
+      modulus: {type: number, exclusiveMinimum: 0, description: 'beam Young modulus E_b (force/length^2),
+          eq. 7-9'}
+      conductance: {type: number, exclusiveMinimum: 0, description: fuse conductance g (current / potential)}
+      threshold: {type: number, exclusiveMinimum: 0, description: 'rupture threshold: force f_c (spring,
+          eq. 4), axial force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'}
+      threshold_spread: {type: number, minimum: 0, exclusiveMaximum: 1, description: 'threshold disorder:
+          each threshold uniform in [f_c (1 - w), f_c (1 + w)], w this value (0: none)'}
+      weibull_modulus: {type: number, exclusiveMinimum: 0, description: 'threshold disorder: each threshold
+          Weibull of shape m = this value and scale f_c (.inf: none); not with threshold_spread'}
+      stiffness_spread: {type: number, minimum: 0, exclusiveMaximum: 1, description: 'stiffness disorder:
+          each element''s k, E_b or g times a factor uniform in [1 - w, 1 + w] (0: none)'}
+  segment:
+    type: array
+    items: {type: number, minimum: 0, maximum: 1}
+    minItems: 4
+    maxItems: 4
+  scene:
+    type: object
+    additionalProperties: false
+    properties:
+      lattice: {$ref: '#/$defs/scene_lattice'}
+      element: {$ref: '#/$defs/scene_element'}
+      model: {$ref: '#/$defs/scene_model'}
+      packing: {$ref: '#/$defs/scene_packing'}
+      matrix: {$ref: '#/$defs/scene_matrix'}
+      phases: {$ref: '#/$defs/scene_phases'}
+      loading: {$ref: '#/$defs/scene_loading'}
+      failure: {$ref: '#/$defs/scene_failure'}
+      solver: {$ref: '#/$defs/scene_solver'}
+  vary:
+    type: object
+    properties:
+      lattice.spacing:
+        type: array
+        items: {$ref: '#/$defs/scene_lattice/properties/spacing'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of lattice.spacing: the dataset''s dim ''spacing'''
+      element.type:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/type'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.type: the dataset''s dim ''type'''
+      element.stiffness:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/stiffness'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.stiffness: the dataset''s dim ''stiffness'''
+      element.stiffness_scaling:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/stiffness_scaling'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.stiffness_scaling: the dataset''s dim ''stiffness_scaling'''
+      element.modulus:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/modulus'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.modulus: the dataset''s dim ''modulus'''
+      element.ratio:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/ratio'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.ratio: the dataset''s dim ''ratio'''
+      element.theory:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/theory'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.theory: the dataset''s dim ''theory'''
+      element.poisson:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/poisson'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.poisson: the dataset''s dim ''poisson'''
+      element.conductance:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/conductance'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.conductance: the dataset''s dim ''conductance'''
+      element.criterion:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/criterion'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.criterion: the dataset''s dim ''criterion'''
+      element.bending_factor:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/bending_factor'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.bending_factor: the dataset''s dim ''bending_factor'''
+      element.rotation_threshold:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/rotation_threshold'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.rotation_threshold: the dataset''s dim ''rotation_threshold'''
+      element.threshold:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/threshold'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.threshold: the dataset''s dim ''threshold'''
+      element.threshold_spread:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/threshold_spread'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.threshold_spread: the dataset''s dim ''threshold_spread'''
+      element.weibull_modulus:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/weibull_modulus'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.weibull_modulus: the dataset''s dim ''weibull_modulus'''
+      element.stiffness_spread:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/stiffness_spread'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.stiffness_spread: the dataset''s dim ''stiffness_spread'''
+      model.type:
+        type: array
+        items: {$ref: '#/$defs/scene_model/properties/type'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of model.type: the dataset''s dim ''model_type'''
+      model.bond_gap:
+        type: array
+        items: {$ref: '#/$defs/scene_model/properties/bond_gap'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of model.bond_gap: the dataset''s dim ''bond_gap'''
+      packing.particles:
+        type: array
+        items: {$ref: '#/$defs/scene_packing/properties/particles'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of packing.particles: the dataset''s dim ''particles'''
+      packing.size_ratio:
+        type: array
+        items: {$ref: '#/$defs/scene_packing/properties/size_ratio'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of packing.size_ratio: the dataset''s dim ''size_ratio'''
+      packing.small_fraction:
+        type: array
+        items: {$ref: '#/$defs/scene_packing/properties/small_fraction'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of packing.small_fraction: the dataset''s dim ''small_fraction'''
+      packing.distribution:
+        type: array
+        items: {$ref: '#/$defs/scene_packing/properties/distribution'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of packing.distribution: the dataset''s dim ''distribution'''
+      packing.fraction:
+        type: array
+        items: {$ref: '#/$defs/scene_packing/properties/fraction'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of packing.fraction: the dataset''s dim ''fraction'''
+      packing.seed:
+        type: array
+        items: {$ref: '#/$defs/scene_packing/properties/seed'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of packing.seed: the dataset''s dim ''packing_seed'''
+      matrix.fraction:
+        type: array
+        items: {$ref: '#/$defs/scene_matrix/properties/fraction'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of matrix.fraction: the dataset''s dim ''matrix_fraction'''
+      loading.mode:
+        type: array
+        items: {$ref: '#/$defs/scene_loading/properties/mode'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of loading.mode: the dataset''s dim ''mode'''
+      loading.axis:
+        type: array
+        items: {$ref: '#/$defs/scene_loading/properties/axis'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of loading.axis: the dataset''s dim ''axis'''
+      loading.grips:
+        type: array
+        items: {$ref: '#/$defs/scene_loading/properties/grips'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of loading.grips: the dataset''s dim ''grips'''
+      loading.max_strain:
+        type: array
+        items: {$ref: '#/$defs/scene_loading/properties/max_strain'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of loading.max_strain: the dataset''s dim ''max_strain'''
+      loading.steps:
+        type: array
+        items: {$ref: '#/$defs/scene_loading/properties/steps'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of loading.steps: the dataset''s dim ''steps'''
+      failure.rule:
+        type: array
+        items: {$ref: '#/$defs/scene_failure/properties/rule'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of failure.rule: the dataset''s dim ''rule'''
+      failure.max_cycles:
+        type: array
+        items: {$ref: '#/$defs/scene_failure/properties/max_cycles'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of failure.max_cycles: the dataset''s dim ''max_cycles'''
+      failure.stop_stress_ratio:
+        type: array
+        items: {$ref: '#/$defs/scene_failure/properties/stop_stress_ratio'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of failure.stop_stress_ratio: the dataset''s dim ''stop_stress_ratio'''
+      solver.method:
+        type: array
+        items: {$ref: '#/$defs/scene_solver/properties/method'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of solver.method: the dataset''s dim ''method'''
+      solver.tol:
+        type: array
+        items: {$ref: '#/$defs/scene_solver/properties/tol'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of solver.tol: the dataset''s dim ''tol'''
+      solver.accuracy:
+        type: array
+        items: {$ref: '#/$defs/scene_solver/properties/accuracy'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of solver.accuracy: the dataset''s dim ''accuracy'''
+      solver.max_iter:
+        type: array
+        items: {$ref: '#/$defs/scene_solver/properties/max_iter'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of solver.max_iter: the dataset''s dim ''max_iter'''
+      solver.residual_stiffness:
+        type: array
+        items: {$ref: '#/$defs/scene_solver/properties/residual_stiffness'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of solver.residual_stiffness: the dataset''s dim ''residual_stiffness'''
+      solver.preconditioner:
+        type: array
+        items: {$ref: '#/$defs/scene_solver/properties/preconditioner'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of solver.preconditioner: the dataset''s dim ''preconditioner'''
+      solver.time_step:
+        type: array
+        items: {$ref: '#/$defs/scene_solver/properties/time_step'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of solver.time_step: the dataset''s dim ''time_step'''
+      solver.damping:
+        type: array
+        items: {$ref: '#/$defs/scene_solver/properties/damping'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of solver.damping: the dataset''s dim ''damping'''
+    additionalProperties: false
+    default: {}
+    description: other scene keys to sweep (dotted) -> values; each becomes a dim of the dataset, named
+      like the key
+  sweep:
+    type: object
+    properties:
+      nx:
+        type: array
+        items: {type: integer, minimum: 2}
+        minItems: 1
+        uniqueItems: true
+        description: sample sizes N_x (= N_y)
+      alpha:
+        type: array
+        items: {$ref: '#/$defs/scene_lattice/properties/alpha'}
+        minItems: 1
+        uniqueItems: true
+        default: [0.0]
+        description: geometric disorder values
+      beta:
+        type: array
+        items: {$ref: '#/$defs/scene_lattice/properties/beta'}
+        minItems: 1
+        uniqueItems: true
+        default: [0.0]
+        description: removed fractions
+      seeds:
+        type: array
+        items: {type: integer, minimum: 0}
+        minItems: 1
+        uniqueItems: true
+        description: random seeds (lattice.seed) per point
+      figure:
+        type: string
+        enum: [curves, cracks, beam, fuse, bursts, spring_vs_beam, granular, force_network, granular_cracks,
+          models, models_failure]
+        default: curves
+        description: 'curves: E and sigma_Y (fuses: conductivity, failure current) against the first varied
+          dim, mean, std and min-max over seeds, with the theory lines (Figs. 3, 6, 7); cracks: the lattice
+          of each point with its broken elements (Fig. 5); beam: beam lattice E and nu against C_r with
+          eq. 10 and the corrected eq. 11; fuse: fuse network conductivity against beta with effective-medium
+          theory and the percolation threshold; bursts: the burst-size distribution of every point and
+          its fitted exponent; spring_vs_beam: E and sigma_Y of spring and beam lattices against a varied
+          key; granular: E, sigma_Y and the contact-force statistics against the matrix fraction (sec.
+          5.3-6); force_network: the normal force network and the force densities (Figs. 10-11); granular_cracks:
+          cracks on two meshes with and without particles, their distance over seeds (Fig. 8); models:
+          the LEM against the beam-particle model and the LAMMPS DEM (sec. 6-7); models_failure: the LEM''s
+          crack and peak against the beam-particle model''s (sec. 7)'
+      vary: {$ref: '#/$defs/vary'}
+      lattice: {$ref: '#/$defs/scene_lattice', description: overrides of the scene's lattice keys}
+      element: {$ref: '#/$defs/scene_element', description: overrides of the scene's element keys}
+      model: {$ref: '#/$defs/scene_model', description: overrides of the scene's model keys}
+      packing: {$ref: '#/$defs/scene_packing', description: overrides of the scene's packing keys}
+      matrix: {$ref: '#/$defs/scene_matrix', description: overrides of the scene's matrix keys}
+      phases: {$ref: '#/$defs/scene_phases', description: overrides of the scene's phases keys}
+      loading: {$ref: '#/$defs/scene_loading', description: overrides of the scene's loading keys}
+      failure: {$ref: '#/$defs/scene_failure', description: overrides of the scene's failure keys}
+      solver: {$ref: '#/$defs/scene_solver', description: overrides of the scene's solver keys}
+    required: [nx, seeds]
+    additionalProperties: false
+  speed_case:
+    type: object
+    required: [method]
+    additionalProperties: false
+    properties:
+      method:
+        type: string
+        enum: [cg, linear, event, dynamic]
+        description: 'cg: geometrically exact energy minimisation by nonlinear conjugate gradient (sec.
+          4.1); linear: small-displacement sparse solve; event: exact event-driven failure of linear springs
+          (one break per event at its exact strain; loading.steps unused, failure.max_cycles caps the
+          events); dynamic: damped explicit dynamics to rest (FIRE) on the exact energy; auto: chosen
+          for the scene, reason in the result'
+      steps: {$ref: '#/$defs/scene_loading/properties/steps'}
+      tol: {$ref: '#/$defs/scene_solver/properties/tol'}
+      time_step: {$ref: '#/$defs/scene_solver/properties/time_step'}
+      damping: {$ref: '#/$defs/scene_solver/properties/damping'}
+      type: {$ref: '#/$defs/scene_element/properties/type'}

@@ -6,7 +6,8 @@ Params: ``section`` (config["speed_accuracy"]).
 """
 
 from lem.joblog import job_log
-from lem.result import load_runs, write_atomic
+from lem.atomic import write_atomic
+from lem.studies.runs import load_runs
 from lem.studies.speed import collect_speed, front_table, run_keys
 
 

@@ -5,7 +5,8 @@ Inputs: the run files of every point, in ``lem.studies.sweep.points`` order. Out
 """
 
 from lem.joblog import job_log
-from lem.result import load_runs, write_atomic
+from lem.atomic import write_atomic
+from lem.studies.runs import load_runs
 from lem.studies.sweep import collect, points
 
 

@@ -1,31 +1,23 @@
-"""Plot a sweep.
+"""Plot a sweep (lem.studies.figures: the sweep's ``figure``).
 
-Inputs: ``dataset`` (results/{sweep}.nc), ``runs`` (the point files, for crack figures).
-Outputs: ``png``, ``pdf``. Params: ``figure``: cracks (Fig. 5) or a key of lem.studies.plotting.PLOTS.
+Inputs: ``dataset`` (results/{sweep}.nc), ``runs`` (the point files, read for the figures that
+draw them). Outputs: ``png``, ``pdf``. Params: ``figure``, a key of lem.studies.figures.FIGURES.
 """
 
 import xarray as xr
 
 from lem.joblog import job_log
-from lem.studies.granular_plots import DATASET_PLOTS, DATASET_RUN_PLOTS, RUN_PLOTS
-from lem.studies.plotting import PLOTS, plot_cracks
+from lem.studies.figures import FIGURES, draw
+from lem.studies.runs import load_runs
 
 
 def main(smk):
     figure = smk.params.figure
-    title = f"sweep '{smk.wildcards.sweep}'"
-    if figure in ("cracks", *RUN_PLOTS, *DATASET_RUN_PLOTS):
-        runs = [xr.open_dataset(path).load() for path in smk.input.runs]
-    if figure == "cracks":
-        plot_cracks(runs, smk.output.png, smk.output.pdf, f"{title}: broken elements in red")
-    elif figure in RUN_PLOTS:
-        RUN_PLOTS[figure](runs, smk.output.png, smk.output.pdf, title)
-    elif figure in DATASET_RUN_PLOTS:
-        DATASET_RUN_PLOTS[figure](xr.open_dataset(smk.input.dataset), runs, smk.output.png,
-                                  smk.output.pdf, f"{title}: broken elements in red")
-    else:
-        {**PLOTS, **DATASET_PLOTS}[figure](xr.open_dataset(smk.input.dataset),
-                                           smk.output.png, smk.output.pdf)
+    runs = list(load_runs(smk.input.runs, smk.input.runs).values()) if FIGURES[figure].runs \
+        else []
+    with xr.open_dataset(smk.input.dataset) as ds:
+        draw(figure, ds.load(), runs, smk.output.png, smk.output.pdf,
+             f"sweep '{smk.wildcards.sweep}'")
     print("ok")
 
 

@@ -3,44 +3,40 @@
 
 from __future__ import annotations
 
-from ..scene import Scene
+from ..elements import FAMILIES
+from ..scene import MODEL_TYPES, Scene
 
 # The small-displacement model's error in sigma_Y grows with the strain at the peak, on average
 # GEOMETRIC_ERROR * eps_peak (always an underestimate), and the peak strain is on average
 # PEAK_STRAIN * f_c / (k a): the means over 8 samples (16^2, alpha = 0.3, seeds 11-18; event
 # against the exact model at strain steps of 1e-5), 1.10 +- 0.10 and 0.879 +- 0.005 (SE). Single
 # samples scatter (0.83 to 1.74 there). tests/test_auto.py re-measures both and fails when they
-# move (docs/solvers.md). Measured on springs; beams use the same model with k = E_b A / l
-# (their axial stiffness), which the docs state as unmeasured.
+# move (docs/solvers.md). Measured on springs; other families use the same model with their
+# axial stiffness (beams: k = E_b A / l), which the docs state as unmeasured.
 GEOMETRIC_ERROR = 1.1
 PEAK_STRAIN = 0.88
 
 
-def axial_stiffness(scene: Scene) -> float:
-    """``k a`` of the scene's elements: spring k, beam E_b C_r^2 a (eq. 20-21)."""
-    el = scene.element
-    if el.type == "beam":
-        return el.modulus * el.ratio ** 2 * scene.lattice.spacing
-    return el.stiffness
-
-
 def expected_linear_error(scene: Scene) -> float:
-    """Relative error in sigma_Y the small-displacement model is expected to make."""
-    if scene.element.type == "fuse":
-        return 0.0  # Kirchhoff's laws are linear: there is no other model
-    peak = PEAK_STRAIN * scene.element.threshold / (axial_stiffness(scene)
-                                                    * scene.lattice.spacing)
+    """Relative error in sigma_Y the small-displacement model is expected to make (0 for a
+    linear family: there is no other model)."""
+    a = scene.lattice.spacing
+    k = FAMILIES[scene.element.type].scene_stiffness(scene.element, a)
+    if k is None:
+        return 0.0
+    peak = PEAK_STRAIN * scene.element.threshold / (k * a)
     return GEOMETRIC_ERROR * min(scene.loading.max_strain, peak)
 
 
 def choose_method(scene: Scene) -> tuple[str, str]:
     """The solver for ``method: auto`` and why."""
-    if scene.model.type == "dem":
-        return "lammps", ("model.type dem: the beam-particle network relaxed to rest by LAMMPS "
-                          "bpm/rotational (lem.reference.lammps_bpm)")
+    model = MODEL_TYPES[scene.model.type]
+    if model.method:
+        return model.method, f"model.type {scene.model.type}: {model.help}"
     if scene.solver.method != "auto":
         return scene.solver.method, "requested in the scene"
-    if scene.loading.mode == "compression" and scene.element.type != "fuse":
+    linear_family = FAMILIES[scene.element.type].scene_stiffness(scene.element, 1.0) is None
+    if scene.loading.mode == "compression" and not linear_family:
         return "cg", ("auto: compression; only the geometrically exact model (eq. 15) can "
                       "buckle, so cg")
     err = expected_linear_error(scene)
@@ -48,8 +44,8 @@ def choose_method(scene: Scene) -> tuple[str, str]:
         return "cg", (f"auto: the small-displacement model's expected sigma_Y error "
                       f"{err:.2g} (peak strain of f_c / (k a)) exceeds solver.accuracy "
                       f"{scene.solver.accuracy:g}: geometrically exact cg")
-    within = ("fuses are linear (Kirchhoff's laws): no model error" if scene.element.type ==
-              "fuse" else f"the small-displacement model's expected sigma_Y error {err:.2g} is "
+    within = (f"{scene.element.type} elements are linear: no model error" if linear_family
+              else f"the small-displacement model's expected sigma_Y error {err:.2g} is "
               f"within solver.accuracy {scene.solver.accuracy:g}")
     if scene.failure.rule == "most-critical":
         return "event", (f"auto: {within}; most-critical rule with linear elements: "

@@ -1,137 +1,25 @@
 """The pieces every load path shares (sec. 4.3): one equilibrium, the failure rule, breaking
-and re-stabilising, recording a row, the stop test. The strain-stepping loop (stepping.py) and
-the event-driven loop (events.py) are written with these and nothing else."""
+and re-stabilising, recording a row, the notes, the stop test, and the frozen record at the end.
+The strain-stepping loop (stepping.py) and the event-driven loop (events.py) are written with
+these and nothing else."""
 
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..elements.base import ElementModel
-from ..geometry.network import Network
 from ..scene import Scene
 from ..solve.constraints import Constraints, Equilibrium
-from ..solve.dynamic import solve_dynamic
-from ..solve.equilibrium import solve_cg, solve_linear
 from ..solve.factor import StiffnessCache
-from ..solve.updates import LinearSystem
 from .grips import Grips, reaction, stabilise
+from .methods import METHODS
+from .record import Breaks, History, RunRecord
 
 # the exact energy's forces carry a round-off of ~eps k a per element, a residual floor of
 # ~ROUNDOFF_FLOOR / |strain| that no iteration goes below (derivations.md)
 ROUNDOFF_FLOOR = 64 * np.finfo(float).eps
-
-
-@dataclass
-class History:
-    """What one load path recorded, row by row (row 0 is the unloaded state)."""
-
-    strain: list = field(default_factory=lambda: [0.0])
-    stress: list = field(default_factory=lambda: [0.0])
-    elastic_stress: list = field(default_factory=lambda: [0.0])  # before the row's breaks
-    energy: list = field(default_factory=lambda: [0.0])  # elastic energy after the row
-    n_broken: list = field(default_factory=lambda: [0])
-    iterations: list = field(default_factory=lambda: [0])
-    cycles: list = field(default_factory=lambda: [0])
-    residual: list = field(default_factory=lambda: [0.0])
-    converged: list = field(default_factory=lambda: [True])
-    wall_time: list = field(default_factory=lambda: [0.0])
-
-
-@dataclass
-class Breaks:
-    """Every break in order: the element, the macroscopic stress of the state it broke from
-    (the load of a load-controlled test, for bursts) and the elastic energy released at fixed
-    grips (shared equally by the elements broken together)."""
-
-    element: list = field(default_factory=list)
-    stress: list = field(default_factory=list)
-    energy_released: list = field(default_factory=list)
-    pending: tuple = ()  # (first index, count, energy before) awaiting the next equilibrium
-
-
-@dataclass
-class Run:
-    """A finished simulation: the sample, its history and final state."""
-
-    scene: Scene
-    network: Network
-    model: ElementModel
-    grips: Grips
-    history: History
-    breaks: Breaks
-    broken_step: np.ndarray  # (M,) int, -1 where intact
-    u_final: np.ndarray
-    u_elastic: np.ndarray  # equilibrium of the first step, before any break there
-    elastic_carrying: np.ndarray  # (N,) bool: nodes carrying load in u_elastic (measure.py)
-    method: str
-    method_reason: str
-    status: str
-    factorisations: int
-    wall_time: float
-    notes: list = field(default_factory=list)  # warnings a user must read (result attrs)
-    step_overshoot: float = 0.0  # largest failure index - 1 at a step's first failure check
-    elastic_end_forces: np.ndarray | None = None  # (M, 2) ElementModel.end_forces at u_elastic
-    updates: int = 0  # rank-1 terms added to factors instead of refactorising (solve/updates.py)
-
-
-def _linear(driver, constraints, u, tol, force_scale):
-    return solve_linear(driver.model, constraints, u, driver.cache, tol, force_scale,
-                        driver.scene.solver.max_iter)
-
-
-def _cg(driver, constraints, u, tol, force_scale):
-    precondition = driver.scene.solver.preconditioner == "stiffness"
-    return solve_cg(driver.model, constraints, u, driver.cache if precondition else None, tol,
-                    force_scale, driver.scene.solver.max_iter)
-
-
-def _dynamic(driver, constraints, u, tol, force_scale):
-    s = driver.scene.solver
-    return solve_dynamic(driver.model, constraints, u, driver.cache, tol, force_scale,
-                         s.max_iter, s.time_step, s.damping, driver.model.network.spacing)
-
-
-def _lammps(driver, constraints, u, tol, force_scale):
-    """The cohesive DEM reference: LAMMPS's damped dynamics to rest (lem.reference.lammps_bpm).
-    Converged means LAMMPS's own residual met ``tol``; the gradient is our element's at
-    LAMMPS's state (the grip reaction of the same bonds). Damped dynamics creeps below
-    ``TOL_FLOOR`` (1e-7: 3e5 steps on 30 disks, 1e-8: 2e6): solver.tol is raised to it."""
-    from ..reference.lammps_bpm import TOL_FLOOR, run_bpm, unavailable
-    from ..scene import SceneError
-
-    reason = unavailable()
-    if reason:
-        raise SceneError(f"scene key 'model.type': dem needs LAMMPS: {reason}")
-    ref = run_bpm(driver.model, constraints, tol=max(tol, TOL_FLOOR))
-    grad = np.empty_like(ref.u)
-    energy = driver.model.energy_gradient(ref.u, grad)
-    msg = (f"LAMMPS: {ref.steps} steps, residual {ref.residual:.2g}, {ref.bad_rows} bad "
-           "bond/local rows" if ref.converged else
-           f"LAMMPS did not come to rest in {ref.steps} steps (residual {ref.residual:.2g})")
-    return Equilibrium(ref.u, grad, energy, ref.steps, ref.residual, ref.converged, msg)
-
-
-@dataclass(frozen=True)
-class Method:
-    """A solver.method: which energy (small-displacement or exact), which equilibrium solver,
-    which load path (``steps``: strain steps with relaxation cycles; ``events``: one break per
-    event at its exact load)."""
-
-    linear: bool
-    solve: object
-    path: str
-
-
-METHODS = {
-    "linear": Method(True, _linear, "steps"),
-    "event": Method(True, _linear, "events"),
-    "cg": Method(False, _cg, "steps"),
-    "dynamic": Method(False, _dynamic, "steps"),
-    "lammps": Method(True, _lammps, "steps"),  # model.type dem only (drive/auto.py)
-}
 
 
 class Driver:
@@ -142,16 +30,16 @@ class Driver:
         self.model = model
         self.grips = grips
         self.method = METHODS[method]
+        self.solver = self.method.solver(scene.solver)
         self.progress = progress
         self.constraints = stabilise(model, grips, model.zeros(), 0.0)
         # small-displacement methods: broken elements keep a residual stiffness, the free set
         # is fixed and one factor is updated (solve/updates.py); the exact energy re-pins
         # what breaks leave loose and preconditions with a refreshed factor
-        self.fixed_pattern = self.method.linear
-        self.cache = (LinearSystem if self.fixed_pattern else StiffnessCache)(model,
-                                                                              self.constraints)
+        self.fixed_pattern = self.solver.fixed_pattern
+        self.system = self.solver.system(model, self.constraints)
         self.factorisations = 0
-        self.unit_scale = model.unit_force()
+        self.unit_force = model.unit_force()
         self.history = History()
         self.breaks = Breaks()
         self.broken_step = np.full(model.network.n_elements, -1, dtype=np.int64)
@@ -159,26 +47,31 @@ class Driver:
         self.elastic_end_forces = None
         self.carrying = np.zeros(model.n_nodes, dtype=bool)
         self.status = "completed"
-        self.notes: list[str] = []
+        self.notes: list[str] = []  # what a user must read: only through note()
         self.peak = 0.0
         self.n_broken = 0
         self._floor_noted = False
+
+    def note(self, text: str) -> None:
+        """Add a note for the user (each text once): the one way notes enter a run."""
+        if text not in self.notes:
+            self.notes.append(text)
 
     # ---- equilibrium -----------------------------------------------------------------------
     def equilibrium(self, constraints: Constraints, u: np.ndarray,
                     force_scale: float) -> Equilibrium:
         tol = self.scene.solver.tol
         if not self.model.linear:
-            floor = ROUNDOFF_FLOOR * self.unit_scale / force_scale
+            floor = ROUNDOFF_FLOOR * self.unit_force / force_scale
             if floor > tol:
                 tol = floor
                 if not self._floor_noted:
                     self._floor_noted = True
-                    self.notes.append(
+                    self.note(
                         f"solver.tol {self.scene.solver.tol:g} is below the round-off floor of "
                         f"the exact energy at strain {constraints.scale:.3g} ({floor:.2g} = 64 "
                         "eps / |strain|): such equilibria converged to the floor")
-        return self.method.solve(self, constraints, u, tol, force_scale)
+        return self.solver(self.model, self.system, constraints, u, tol, force_scale)
 
     def stress(self, eq: Equilibrium) -> float:
         """Grip reaction over the width (eq. 2): stress, or current density for fuses."""
@@ -226,8 +119,8 @@ class Driver:
             return
         new = stabilise(self.model, self.grips, u, scale)
         if not np.array_equal(new.fixed, self.constraints.fixed):
-            self.factorisations += self.cache.factorisations
-            self.cache = StiffnessCache(self.model, new)
+            self.factorisations += self.system.factorisations
+            self.system = StiffnessCache(self.model, new)
         self.constraints = new
 
     def settled(self, energy: float) -> None:
@@ -263,12 +156,28 @@ class Driver:
             return True
         return False
 
-    def finish(self, u: np.ndarray, method: str, reason: str, t_start: float,
-               overshoot: float = 0.0) -> Run:
-        if self.u_elastic is None:
-            self.u_elastic = np.full_like(u, np.nan)
-        return Run(self.scene, self.model.network, self.model, self.grips, self.history,
-                   self.breaks, self.broken_step, u, self.u_elastic, self.carrying, method,
-                   reason, self.status, self.factorisations + self.cache.factorisations,
-                   time.perf_counter() - t_start, self.notes, overshoot, self.elastic_end_forces,
-                   getattr(self.cache, "updates", 0))
+    def finish(self, u: np.ndarray, gradient: np.ndarray, method: str, reason: str,
+               t_start: float, overshoot: float = 0.0) -> RunRecord:
+        """Freeze the run: the history, the final and first states and what the elements carry
+        in them (computed here, once: post-processing reads the record only)."""
+        wall_time = time.perf_counter() - t_start
+        model = self.model
+        u_elastic = np.full_like(u, np.nan) if self.u_elastic is None else self.u_elastic
+        forces = model.forces(u)
+        mechanical = model.length_dofs >= 2
+        return RunRecord(
+            scene=self.scene, network=model.network, grips=self.grips, family=model.family,
+            dofs=model.dofs, length_dofs=model.length_dofs, linear=model.linear,
+            quantities=dict(model.quantities), node_variables=model.node_variables,
+            force_variables=model.force_variables, threshold_units=model.threshold_units,
+            threshold=model.threshold,
+            properties={model.property_key: model.property_values},
+            section_width=model.section_width(), history=self.history.frozen(),
+            breaks=self.breaks.frozen(), broken_step=self.broken_step, u_final=u,
+            gradient=gradient, forces=forces, chords=model.chords(u) if mechanical else None,
+            end_forces=model.end_forces(u, forces) if mechanical else None,
+            u_elastic=u_elastic, elastic_carrying=self.carrying,
+            elastic_end_forces=self.elastic_end_forces, method=method, method_reason=reason,
+            status=self.status, notes=tuple(self.notes),
+            factorisations=self.factorisations + self.system.factorisations,
+            updates=self.system.updates, wall_time=wall_time, step_overshoot=overshoot)

@@ -25,8 +25,9 @@ from ..solve.constraints import Constraints
 from .driver import Driver
 
 
-def run_events(driver: Driver, sign: float) -> tuple[np.ndarray, float]:
-    """Fill the driver's history event by event; returns (final u, 0: no overshoot)."""
+def run_events(driver: Driver, sign: float) -> tuple[np.ndarray, np.ndarray, float]:
+    """Fill the driver's history event by event; returns the final u, the energy gradient
+    there and 0 (no overshoot)."""
     scene, model = driver.scene, driver.model
     eps_max = scene.loading.max_strain
     h = driver.history
@@ -37,7 +38,7 @@ def run_events(driver: Driver, sign: float) -> tuple[np.ndarray, float]:
         t0 = time.perf_counter()
         c = driver.constraints
         unit = Constraints(c.fixed, c.template, sign)
-        eq = driver.equilibrium(unit, u1, driver.unit_scale)
+        eq = driver.equilibrium(unit, u1, driver.unit_force)
         u1 = eq.u
         if not eq.converged:
             driver.status = f"not converged after event {events}: {eq.message}"
@@ -88,4 +89,4 @@ def run_events(driver: Driver, sign: float) -> tuple[np.ndarray, float]:
                       time.perf_counter())
         if driver.progress is not None:
             driver.progress(events, scene.failure.max_cycles)
-    return u1 * eps, 0.0
+    return u1 * eps, eq.grad * eps, 0.0

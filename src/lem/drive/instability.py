@@ -12,11 +12,12 @@ INSTABILITY_TOL = 1e-9  # eigenvalues below -1e-9 mean(diag) count as negative c
 ESCAPES = 4  # perturb-and-reminimise attempts before an unstable equilibrium is reported
 
 
-def escape_instability(model, constraints, eq, cache, force_scale, equilibrium, spacing):
+def escape_instability(model, constraints, eq, system, force_scale, equilibrium, spacing):
     """Leave an unstable equilibrium (a saddle of eq. 15: the symmetric state of a column past
     its buckling load, which a minimiser started on the symmetry never leaves).
 
-    The tangent stiffness's inertia tells whether ``eq`` is a minimum. If not, the state moves
+    ``system`` gives the preconditioner of the lowest-mode search (the solver's factor of the
+    small-displacement stiffness). The tangent stiffness's inertia tells whether ``eq`` is a minimum. If not, the state moves
     along the lowest mode, by up to a/10 per displacement, in the direction of lower energy,
     and is re-minimised; repeated up to ESCAPES times. Returns (equilibrium, escapes); an
     equilibrium still unstable comes back unconverged with the reason."""
@@ -30,7 +31,7 @@ def escape_instability(model, constraints, eq, cache, force_scale, equilibrium, 
         if escapes == ESCAPES:
             break
         mode = np.zeros(model.n_dofs)
-        mode[free] = lowest_mode(tangent, cache.preconditioner())
+        mode[free] = lowest_mode(tangent, system.preconditioner())
         mode = mode.reshape(eq.u.shape)
         mode = mode * (0.1 * spacing / np.abs(mode[:, :model.length_dofs]).max())
         grad = np.empty_like(eq.u)

@@ -1,6 +1,6 @@
-"""The driver of one scene (sec. 4.3): YAML scene -> network -> elements -> grips -> load path
-(strain steps or events) -> Run. Each piece lives in its own module; this one only joins them
-and adds the notes a run can measure on itself."""
+"""The driver of one scene (sec. 4.3): scene -> sample (network, elements, grips) -> load path
+(strain steps or events) -> the frozen RunRecord. Each piece lives in its own module; this one
+only joins them and adds the notes a run can measure on itself."""
 
 from __future__ import annotations
 
@@ -8,19 +8,18 @@ import time
 
 import numpy as np
 
-from ..elements import build_model
-from ..geometry.bonds import bond_network
-from ..geometry.lattice import build_lattice
-from ..geometry.packing import Packing, PackingError, pack, packing_spec
-from ..geometry.phases import mesh_phases
-from ..scene import Scene
+from ..elements import FAMILIES
+from ..geometry.packing import Packing
+from ..scene import MODEL_TYPES, Scene
 from .auto import choose_method
-from .driver import METHODS, Driver, Run
+from .driver import Driver
 from .events import run_events
-from .grips import make_grips
+from .methods import METHODS
+from .record import History, RunRecord
+from .sample import build_sample
 from .stepping import NOTE_THRESHOLD, run_steps
 
-PATHS = {"steps": run_steps, "events": run_events}
+LOAD_PATHS = {"steps": run_steps, "events": run_events}
 
 
 def load_sign(scene: Scene) -> float:
@@ -28,68 +27,46 @@ def load_sign(scene: Scene) -> float:
     return 1.0 if scene.loading.mode == "tension" else -1.0
 
 
-def build_network(scene: Scene, packing: Packing | None = None):
-    """The scene's network: the lattice (sec. 2, 5.2) and, with particles, its phases (sec.
-    5.3) on the scene's packing (``packing``, e.g. read from the workflow's packing file, or
-    packed here)."""
-    s = scene.lattice
-    if scene.packing.particles:
-        spec = packing_spec(scene)
-        if packing is None:
-            packing = pack(spec)
-        elif packing.spec != spec:
-            raise PackingError("the packing given was made for other keys: "
-                               f"{packing.spec} against the scene's {spec}")
-        if scene.model.type != "lattice":  # sec. 7: the lattice only sizes the box
-            return bond_network(packing, scene.model.bond_gap, s.notch)
-    network = build_lattice(s.nx, s.ny, s.spacing, s.alpha, s.beta, s.notch, s.seed)
-    if scene.packing.particles == 0:
-        return network
-    return mesh_phases(network, packing, scene.matrix.fraction)
-
-
-def build_sample(scene: Scene, linear: bool, packing: Packing | None = None):
-    """The scene's model (on its generated network) and grips."""
-    network = build_network(scene, packing)
-    phases = {} if scene.model.type != "lattice" else scene.phases.given()
-    model = build_model(scene.element, network, scene.lattice.seed, linear, phases)
-    if linear:  # the exact energy deletes broken elements (drive/driver.py)
-        model.residual = scene.solver.residual_stiffness
-    return model, make_grips(model, scene.loading.axis, scene.loading.grips)
-
-
-def simulate(scene: Scene, progress=None, packing: Packing | None = None) -> Run:
+def simulate(scene: Scene, progress=None, packing: Packing | None = None) -> RunRecord:
     """Run the load path of a scene: steps or events, equilibria, failure rule (sec. 4.3)."""
     start = time.perf_counter()
     method, reason = choose_method(scene)
-    model, grips = build_sample(scene, METHODS[method].linear, packing)
+    model, grips = build_sample(scene, METHODS[method].small_displacement, packing)
     driver = Driver(scene, model, grips, method, progress)
-    driver.notes.extend(model.network.notes)
-    if ((scene.packing.particles == 0 or scene.model.type != "lattice")
-            and any(scene.phases.given().values())):
-        driver.notes.append("phases.* unused: without particles, or in the beam-particle model "
-                            "(every bond is a particle-particle contact), every element takes "
-                            "the element section's keys")
-    if (model.linear and scene.loading.mode == "compression" and model.family != "fuse"
-            and scene.model.type != "dem"):  # LAMMPS's bonds are geometrically exact
-        driver.notes.append("the small-displacement model cannot buckle: under compression its "
-                            "stresses hold only below the buckling strain of the sample; "
-                            "solver.method: cg follows the buckled branch (docs/solvers.md)")
-    u, overshoot = PATHS[METHODS[method].path](driver, load_sign(scene))
-    run = driver.finish(u, method, reason, start, overshoot)
-    run.notes.extend(self_check_notes(run))
-    return run
+    for note in (*model.network.notes, *sample_notes(scene, model.linear)):
+        driver.note(note)
+    u, gradient, overshoot = LOAD_PATHS[METHODS[method].load_path](driver, load_sign(scene))
+    for note in self_check_notes(driver.history, model.linear, method, overshoot,
+                                 scene.loading.steps):
+        driver.note(note)
+    return driver.finish(u, gradient, method, reason, start, overshoot)
 
 
-def self_check_notes(run: Run) -> list[str]:
+def sample_notes(scene: Scene, linear: bool) -> list[str]:
+    """What the scene asks for that the model will not do as the user may think."""
+    notes = []
+    model = MODEL_TYPES[scene.model.type]
+    if (scene.packing.particles == 0 or not model.phases) and any(scene.phases.given().values()):
+        notes.append("phases.* unused: without particles, or in the beam-particle model "
+                     "(every bond is a particle-particle contact), every element takes "
+                     "the element section's keys")
+    can_buckle = FAMILIES[scene.element.type].scene_stiffness(scene.element, 1.0) is not None
+    if linear and scene.loading.mode == "compression" and can_buckle and not model.exact:
+        notes.append("the small-displacement model cannot buckle: under compression its "
+                     "stresses hold only below the buckling strain of the sample; "
+                     "solver.method: cg follows the buckled branch (docs/solvers.md)")
+    return notes
+
+
+def self_check_notes(hist: History, linear: bool, method: str, overshoot: float,
+                     steps: int) -> list[str]:
     """Errors above 1 % a run measures on itself: the strain-step overshoot (index - 1 <= the
     step's strain increment over the break strain, linear elements) and the curvature of the
     exact model's stress-strain line at the first step."""
     notes = []
-    hist = run.history
     secant = hist.elastic_stress[1:3]
-    if (not run.model.linear and len(secant) == 2 and hist.n_broken[1] == 0 and secant[0]
-            and run.method != "event"):
+    if (not linear and len(secant) == 2 and hist.n_broken[1] == 0 and secant[0]
+            and method != "event"):
         # E is the secant at the first step; the second step's secant shows how far the
         # exact model has already curved away from the initial slope (measure.py)
         s1, s2 = secant[0] / hist.strain[1], secant[1] / hist.strain[2]
@@ -98,13 +75,11 @@ def self_check_notes(run: Run) -> list[str]:
                          f"is already nonlinear: the next step's secant differs by "
                          f"{s2 / s1 - 1:+.2%}; a smaller first step (more loading.steps) "
                          "brings E closer to the initial slope")
-    over = run.step_overshoot
-    if over > NOTE_THRESHOLD:
-        steps = run.scene.loading.steps
-        enough = int(np.ceil(steps * over / NOTE_THRESHOLD))
+    if overshoot > NOTE_THRESHOLD:
+        enough = int(np.ceil(steps * overshoot / NOTE_THRESHOLD))
         notes.append(
-            f"strain steps too large: elements were found at up to {1 + over:.4g} times "
+            f"strain steps too large: elements were found at up to {1 + overshoot:.4g} times "
             f"their threshold, so failure strains and sigma_Y carry errors up to about "
-            f"{over:.2%}; use loading.steps >= {enough} or solver.method: event (exact, "
+            f"{overshoot:.2%}; use loading.steps >= {enough} or solver.method: event (exact, "
             "most-critical rule)")
     return notes

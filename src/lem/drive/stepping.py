@@ -14,9 +14,9 @@ from .driver import Driver
 NOTE_THRESHOLD = 0.01
 
 
-def run_steps(driver: Driver, sign: float) -> tuple[np.ndarray, float]:
-    """Fill the driver's history step by step; returns (final u, largest overshoot of the
-    failure index at a step's first check)."""
+def run_steps(driver: Driver, sign: float) -> tuple[np.ndarray, np.ndarray, float]:
+    """Fill the driver's history step by step; returns the final u, the energy gradient there
+    and the largest overshoot of the failure index at a step's first check."""
     scene, model = driver.scene, driver.model
     steps = scene.loading.steps
     u = model.zeros()
@@ -34,17 +34,17 @@ def run_steps(driver: Driver, sign: float) -> tuple[np.ndarray, float]:
             u = u * (strain / prev)  # the linear response to the same stiffness scales with load
         c = driver.constraints
         constraints = Constraints(c.fixed, c.template, strain)
-        force_scale = driver.unit_scale * abs(strain)
+        force_scale = driver.unit_force * abs(strain)
         its, cycles, ok, elastic = 0, 0, True, None
         while True:
             eq = driver.equilibrium(constraints, u, force_scale)
             if eq.converged and check_stability:
-                eq, escapes = escape_instability(model, constraints, eq, driver.cache,
+                eq, escapes = escape_instability(model, constraints, eq, driver.system,
                                                  force_scale, driver.equilibrium,
                                                  model.network.spacing)
                 if escapes and not buckled:
                     buckled = True
-                    driver.notes.append(
+                    driver.note(
                         f"buckling: the equilibrium at strain {strain:.6g} (step {step}) was "
                         "unstable (negative tangent stiffness); it left along its lowest mode "
                         "to the buckled branch")
@@ -82,4 +82,4 @@ def run_steps(driver: Driver, sign: float) -> tuple[np.ndarray, float]:
         driver.peak = max(driver.peak, abs(stress))
         if driver.stop(stress, f"step {step}"):
             break
-    return u, overshoot
+    return u, eq.grad, overshoot

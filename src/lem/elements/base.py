@@ -1,39 +1,107 @@
-"""What every element family offers the solvers and the driver (sec. 3, 4).
+"""The interface every element family offers the driver, the solvers and the result (sec. 3, 4).
 
 A model holds one family's elements on a network: per-element property arrays, rupture
 thresholds, which elements are intact, and which are dormant (left out of the solves because
 they hang from a node no other element holds; :func:`lem.drive.grips.stabilise`). Displacements
 and gradients are ``(N, dofs)`` arrays: 1 dof per node for fuses (the potential), 2 for springs
 (u_x, u_y), 3 for beams (u_x, u_y, rotation). Breaking an element or making it dormant bumps
-``version``, so cached matrices and factors know they are stale.
+``version``, so cached matrices and factors know they are stale. Failure is a criterion object
+(:mod:`lem.elements.criteria`) chosen by ``element.criterion``, not a subclass.
 
-A family subclass supplies the kernels (energy and gradient, element forces, the stiffness
-blocks), its failure index (>= 1 means broken) and its rigid modes; everything else is here.
+A family is one module: a subclass of :class:`ElementModel` that declares what it is (the class
+attributes below: its scene keys, its quantities and their units, its criteria's default) and
+implements the abstract methods (the kernels); one line in ``lem.elements.FAMILIES`` makes it a
+value of ``element.type``.
 """
 
 from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from typing import ClassVar
 
 import numpy as np
 import scipy.sparse as sp
 
 from ..geometry.network import Network
+from ..keys import Key
 from .assembly import free_matrix
+from .registry import CRITERIA, criteria_of
+
+FORCE_PER_LENGTH = "force / length (2D stress, unit thickness)"
+
+# The quantities of a family by role (lem.result names its variables from them): name, units,
+# long_name. Springs and beams are mechanical, fuses electrical (sec. 3; Herrmann & Roux).
+MECHANICAL = {
+    "modulus": ("young_modulus", FORCE_PER_LENGTH,
+                "Young modulus (initial slope of stress vs strain)"),
+    "strength": ("failure_stress", FORCE_PER_LENGTH,
+                 "failure stress sigma_Y (peak stress; negative in compression)"),
+    "peak_load": ("failure_strain", "1", "strain at the peak stress"),
+    "load": ("strain", "1", "imposed strain (grip displacement / L, eq. 2)"),
+    "response": ("stress", FORCE_PER_LENGTH,
+                 "stress (grip reaction / width, eq. 2) after the row's failures"),
+    "elastic": ("elastic_stress", FORCE_PER_LENGTH,
+                "stress at the row's first equilibrium, before its failures"),
+    "energy": ("energy", "force length", "elastic energy stored after the row (eq. 17)"),
+}
+ELECTRICAL = {
+    "modulus": ("conductivity", "current / potential",
+                "conductivity (current density over field, initial slope)"),
+    "strength": ("failure_current", "current / length",
+                 "failure current (peak current per unit width)"),
+    "peak_load": ("failure_field", "potential / length", "field at the peak current"),
+    "load": ("field", "potential / length", "imposed field (potential drop / L, eq. 2)"),
+    "response": ("current", "current / length",
+                 "current per unit width through the grips after the row's failures"),
+    "elastic": ("elastic_current", "current / length",
+                "current per unit width at the row's first equilibrium, before failures"),
+    "energy": ("energy", "power", "elastic energy stored after the row (eq. 17)"),
+}
+ROLES = tuple(MECHANICAL)
+
+# The element keys of every family: threshold and the disorder of thresholds and of the
+# family's property (its ``property_key``).
+COMMON_KEYS = {
+    "threshold": Key("float", 0.01, "rupture threshold: force f_c (spring, eq. 4), axial "
+                     "force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable",
+                     low=0, low_open=True, allow_inf=True, unit="force", per_phase=True),
+    "threshold_spread": Key("float", 0.0, "threshold disorder: each threshold uniform in "
+                            "[f_c (1 - w), f_c (1 + w)], w this value (0: none)", low=0,
+                            high=1, high_open=True, per_phase=True),
+    "weibull_modulus": Key("float", float("inf"), "threshold disorder: each threshold "
+                           "Weibull of shape m = this value and scale f_c (.inf: none); not "
+                           "with threshold_spread", low=0, low_open=True, allow_inf=True,
+                           per_phase=True),
+    "stiffness_spread": Key("float", 0.0, "stiffness disorder: each element's k, E_b or g "
+                            "times a factor uniform in [1 - w, 1 + w] (0: none)", low=0,
+                            high=1, high_open=True, per_phase=True),
+}
 
 
-class ElementModel:
-    family = ""
-    dofs = 0
-    length_dofs = 0  # the leading dof columns that are displacements (lengths)
+class ElementModel(ABC):
+    """One element family on a network: its state, matrices and what the driver reads."""
+
+    # ---- what a family declares ----------------------------------------------------------
+    family: ClassVar[str]  # the value of element.type
+    help: ClassVar[str]  # one line for element.type's help
+    dofs: ClassVar[int]  # dofs per node
+    length_dofs: ClassVar[int]  # the leading dof columns that are displacements (lengths)
+    keys: ClassVar[dict[str, Key]]  # the family's own element keys (besides COMMON_KEYS)
+    property_key: ClassVar[str]  # its per-element modulus-like key (k, E_b, g): phases set it
+    threshold_units: ClassVar[str]  # units of element.threshold
+    default_criterion: ClassVar[str]  # element.criterion when unset (lem.elements.criteria)
+    quantities: ClassVar[dict]  # role -> (name, units, long_name): MECHANICAL or ELECTRICAL
     # (name, units, long_name) of each dof column and of each column of forces()
-    node_variables: tuple = ()
-    force_variables: tuple = ()
+    node_variables: ClassVar[tuple]
+    force_variables: ClassVar[tuple]
 
-    # stiffness a broken element keeps, relative to its own (solver.residual_stiffness): with
-    # it the stiffness keeps its structure and stays definite through the whole fracture, so
-    # the small-displacement solves update one factor (lem.solve.updates); 0 removes it
-    residual = 0.0
-
-    def __init__(self, network: Network, threshold: np.ndarray, linear: bool):
+    def __init__(self, network: Network, threshold: np.ndarray, linear: bool,
+                 residual: float = 0.0, criterion: str | None = None, **criterion_keys):
+        """``residual``: the stiffness a broken element keeps, relative to its own
+        (solver.residual_stiffness: with it the stiffness keeps its structure and stays
+        definite through the whole fracture, so the small-displacement solves update one
+        factor, lem.solve.updates; 0 removes it). ``criterion``: a name of
+        lem.elements.CRITERIA (the family's default if None) with its keys."""
         self.network = network
         self.positions = np.ascontiguousarray(network.positions)
         self.node_i = np.ascontiguousarray(network.node_i, dtype=np.int64)
@@ -42,12 +110,77 @@ class ElementModel:
             raise ValueError("threshold must hold one value per element")
         self.threshold = threshold
         self.linear = bool(linear)
+        self.residual = float(residual)
         self.intact = np.ones(network.n_elements, dtype=bool)
         self.dormant = np.zeros(network.n_elements, dtype=bool)
         self.version = 0
-        self._pattern = network.pattern
-        self._size = self.dofs * self.dofs * int(self._pattern.node_ptr[-1])  # full matrix nnz
+        self.pattern = network.pattern  # where assemble() scatters (lem.elements.assembly)
+        self._size = self.dofs * self.dofs * int(self.pattern.node_ptr[-1])  # full matrix nnz
         self._update()
+        name = criterion or self.default_criterion
+        if name not in CRITERIA or self.family not in CRITERIA[name].families:
+            raise ValueError(f"criterion {name!r} is not one of {self.family}'s: "
+                             f"{', '.join(criteria_of(self.family))}")
+        self.criterion = CRITERIA[name](self, **criterion_keys)
+
+    @classmethod
+    def from_scene(cls, element, network: Network, threshold: np.ndarray, value: np.ndarray,
+                   linear: bool, residual: float) -> "ElementModel":
+        """The model of a scene's ``element`` section (an object with the family's keys as
+        attributes) on ``network``, with the per-element ``threshold`` and property ``value``
+        already drawn (lem.drive.sample), and the criterion it names with its keys."""
+        criterion = {k: getattr(element, k) for k in CRITERIA[element.criterion].keys}
+        return cls(network, threshold=threshold, linear=linear, residual=residual,
+                   criterion=element.criterion,
+                   **cls.scene_arguments(element, network, value), **criterion)
+
+    @classmethod
+    @abstractmethod
+    def scene_arguments(cls, element, network: Network, value: np.ndarray) -> dict:
+        """The family's own constructor arguments from its scene keys and the drawn values of
+        its ``property_key``."""
+
+    @classmethod
+    @abstractmethod
+    def scene_stiffness(cls, element, spacing: float) -> float | None:
+        """The axial stiffness k (force per unit extension) of an element of the scene's keys
+        at the lattice spacing: what auto's estimate of the small-displacement model's error
+        reads (lem.drive.auto); None for a linear family, which has no other model."""
+
+    # ---- kernels ---------------------------------------------------------------------------
+    @abstractmethod
+    def _update(self) -> None:
+        """Recompute the kernels' per-element arrays after a change of ``weights``."""
+
+    @abstractmethod
+    def energy_gradient(self, u: np.ndarray, grad: np.ndarray) -> float:
+        """Total energy (eq. 17) at ``u`` (N, dofs) and its gradient into ``grad`` (N, dofs):
+        forces on nodes (force units; moments for rotations)."""
+
+    @abstractmethod
+    def line_derivatives(self, u: np.ndarray, direction: np.ndarray,
+                         t: float) -> tuple[float, float]:
+        """First and second derivative of ``phi(t) = U(u + t direction)`` (the NCG line
+        search)."""
+
+    @abstractmethod
+    def forces(self, u: np.ndarray) -> np.ndarray:
+        """``(M, len(force_variables))``: each element's forces at ``u`` (0 where left out),
+        in the units of ``force_variables``; column 0 is the radial force (current)."""
+
+    @abstractmethod
+    def element_stiffness(self, elements: np.ndarray) -> np.ndarray:
+        """``(k, 2 dofs, 2 dofs)``: the small-displacement stiffness of each given element at
+        full strength, on its local dofs ``[node_i dofs, node_j dofs]`` in global axes."""
+
+    @abstractmethod
+    def assemble(self, data: np.ndarray) -> None:
+        """Add the small-displacement stiffness of the current weights into ``data``, the full
+        CSR of the network's pattern (lem.elements.assembly.scatter)."""
+
+    @abstractmethod
+    def assemble_tangent(self, u: np.ndarray, data: np.ndarray) -> None:
+        """Add the Hessian of the model's energy at ``u`` into ``data`` (as :meth:`assemble`)."""
 
     # ---- state -----------------------------------------------------------------------------
     @property
@@ -84,56 +217,42 @@ class ElementModel:
         self.version += 1
         self._update()
 
-    def _update(self) -> None:
-        """Recompute the kernels' per-element arrays after a change of the active set."""
-        raise NotImplementedError
-
     # ---- matrices --------------------------------------------------------------------------
     def stiffness_matrix(self, free_index: np.ndarray, prescribed: np.ndarray):
         """Small-displacement stiffness on the free dofs (CSR) and ``-K_fp u_p``."""
         data = np.zeros(self._size)
-        self._assemble(data)
-        return free_matrix(self._pattern, self.dofs, data, free_index, prescribed)
-
-    def element_stiffness(self, elements: np.ndarray) -> np.ndarray:
-        """``(k, 2 dofs, 2 dofs)``: the small-displacement stiffness of each given element at full
-        strength, on its local dofs ``[node_i dofs, node_j dofs]`` in global axes."""
-        raise NotImplementedError
+        self.assemble(data)
+        return free_matrix(self.pattern, self.dofs, data, free_index, prescribed)
 
     def tangent_matrix(self, u: np.ndarray, free_index: np.ndarray) -> sp.csr_matrix:
         """Hessian of the model's energy at ``u`` on the free dofs."""
         data = np.zeros(self._size)
-        self._assemble_tangent(u, data)
-        return free_matrix(self._pattern, self.dofs, data, free_index, np.zeros(self.n_dofs))[0]
+        self.assemble_tangent(u, data)
+        return free_matrix(self.pattern, self.dofs, data, free_index, np.zeros(self.n_dofs))[0]
 
     def full_stiffness(self) -> sp.csr_matrix:
         """Small-displacement stiffness on every dof (tests, rigid-mode checks)."""
         data = np.zeros(self._size)
-        self._assemble(data)
-        indptr, indices = self._pattern.dof_csr(self.dofs)
+        self.assemble(data)
+        indptr, indices = self.pattern.dof_csr(self.dofs)
         n = self.n_dofs
         return sp.csr_matrix((data, indices, indptr), shape=(n, n))
 
-    # ---- what the driver reads -------------------------------------------------------------
+    # ---- failure ---------------------------------------------------------------------------
     def failure_index(self, u: np.ndarray) -> np.ndarray:
         """Per element: >= 1 means it breaks (0 for elements already broken)."""
-        index = self._index(u)
+        index = self.criterion.index(self.forces(u))
         index[~self.intact] = 0.0
         return index
 
-    def _index(self, u: np.ndarray) -> np.ndarray:
-        """The family's failure criterion, every element."""
-        raise NotImplementedError
-
     def load_factors(self, u_unit: np.ndarray) -> np.ndarray:
         """Per element, the load factor ``lambda > 0`` at which ``failure_index`` reaches 1 when
-        the state is ``lambda u_unit`` (inf if never). Every criterion here is positively
-        homogeneous of degree 1 in the load, so ``lambda = 1 / index(u_unit)``; a criterion
-        that is not (eq.-30 type, quadratic) overrides this."""
-        index = self.failure_index(u_unit)
-        with np.errstate(divide="ignore"):
-            return np.where(index > 0, 1.0 / index, np.inf)
+        the state is ``lambda u_unit`` (inf if never, and for broken elements)."""
+        lam = self.criterion.load_factors(self.forces(u_unit))
+        lam[~self.intact] = np.inf
+        return lam
 
+    # ---- what the driver and the record read -----------------------------------------------
     def load_measure(self, u: np.ndarray) -> np.ndarray:
         """A per-element magnitude of what it carries (force units), for carrying_nodes: the
         first force column (radial force, current) unless the family says otherwise."""
@@ -156,14 +275,15 @@ class ElementModel:
             r += u[self.node_j, :2] - u[self.node_i, :2]
         return r
 
-    def end_forces(self, u: np.ndarray) -> np.ndarray:
+    def end_forces(self, u: np.ndarray, forces: np.ndarray | None = None) -> np.ndarray:
         """Force (M, 2) each element exerts on its node i (node j gets the opposite): the
         radial force along the chord plus, for beams, the shear force across it (sec. 3);
         0 for dormant elements, the residual stiffness's force for broken ones (so that every
-        node balances). Mechanical families only."""
+        node balances). ``forces``: :meth:`forces` at ``u`` if already known. Mechanical
+        families only."""
         if self.length_dofs < 2:
             raise ValueError(f"{self.family} elements carry no forces (no displacements)")
-        f = self.forces(u)
+        f = self.forces(u) if forces is None else forces
         r = self.chords(u)
         t = r / np.linalg.norm(r, axis=1)[:, None]
         out = f[:, :1] * t
@@ -171,7 +291,22 @@ class ElementModel:
             out += f[:, 1:2] * np.column_stack([t[:, 1], -t[:, 0]])
         return out
 
-    axial: np.ndarray  # per element, force per unit extension (k, E_b A / l, g): set by the family
+    def section_width(self) -> np.ndarray | None:
+        """Per element, the width of its section (a beam's b), where the family has one: the
+        contact length of a bond in the beam-particle model (post/contacts.py)."""
+        return None
+
+    @property
+    @abstractmethod
+    def axial(self) -> np.ndarray:
+        """Per element, force per unit extension (k, E_b A / l, g) at full strength."""
+
+    @property
+    def property_values(self) -> np.ndarray:
+        """Per element, the value of the family's ``property_key`` it was built with (drawn per
+        element and per phase, lem.drive.sample): ``axial`` where the property is the force per
+        unit extension itself (springs' k, fuses' g); beams return E_b."""
+        return self.axial
 
     def unit_force(self) -> float:
         """Typical element force at unit strain (``k a``): the residual's yardstick."""

@@ -28,8 +28,9 @@ import math
 import numpy as np
 from numba import njit
 
+from ..keys import Key
 from .assembly import scatter
-from .base import ElementModel
+from .base import MECHANICAL, ElementModel
 
 
 def cowper(poisson: float) -> float:
@@ -206,8 +207,24 @@ class BeamModel(ElementModel):
     """Elastic-brittle beams of modulus E_b and section ratio C_r (eq. 20)."""
 
     family = "beam"
+    help = "beam (sec. 3.2, 3 dofs: u_x, u_y, rotation)"
     dofs = 3
     length_dofs = 2
+    keys = {
+        "modulus": Key("float", 1.0, "beam Young modulus E_b (force/length^2), eq. 7-9", low=0,
+                       low_open=True, unit="force / length^2", per_phase=True),
+        "ratio": Key("float", 0.3, "beam section ratio C_r = b / l (square section b = C_r l, "
+                     "A = b^2, I = b^4 / 12), eq. 20", low=0, high=1, low_open=True),
+        "theory": Key("choice", "timoshenko", "beam theory: euler-bernoulli, or timoshenko "
+                      "(shear deformation, Cowper's k_c = (10 + 10 nu) / (12 + 11 nu)), eq. 18",
+                      choices=("euler-bernoulli", "timoshenko")),
+        "poisson": Key("float", 0.2, "beam material Poisson ratio nu_b (G = E_b / (2 (1 + "
+                       "nu_b)), Timoshenko only)", low=0, high=0.5),
+    }
+    property_key = "modulus"
+    threshold_units = "force"
+    default_criterion = "axial"
+    quantities = MECHANICAL
     node_variables = (("ux", "length", "x displacement at the last step"),
                       ("uy", "length", "y displacement at the last step"),
                       ("rotation", "rad", "node rotation at the last step (counter-clockwise)"))
@@ -218,28 +235,49 @@ class BeamModel(ElementModel):
         ("moment_j", "force length", "moment dU/dphi_j the node_j end carries (ccw positive)"))
 
     def __init__(self, network, modulus: np.ndarray, ratio: float, shear: float,
-                 threshold: np.ndarray, linear: bool, bending_factor: float = 0.0):
-        """``shear`` is Phi; ``bending_factor`` alpha_b of the combined criterion (0: axial)."""
+                 threshold: np.ndarray, linear: bool, residual: float = 0.0,
+                 criterion: str | None = None, **criterion_keys):
+        """``shear`` is Phi (shear_parameter)."""
         length = network.lengths
         b = ratio * length
         area = b * b
         inertia = b ** 4 / 12.0
         self.modulus = np.asarray(modulus, dtype=float) * np.ones(length.size)
-        self.axial_stiffness = self.axial = self.modulus * area / length
+        self.axial_stiffness = self.modulus * area / length
         bend = self.modulus * inertia / (length * (1.0 + shear))
-        self._c4_all = bend * (4.0 + shear)
-        self._c2_all = bend * (2.0 - shear)
+        # full-strength bending blocks M = [[c4, c2], [c2, c4]] psi (module docstring)
+        self.c4 = bend * (4.0 + shear)
+        self.c2 = bend * (2.0 - shear)
         self.ratio = ratio
         self.shear = shear
-        # combined criterion: sigma A = N + alpha_b A max|M| / W, W = b^3 / 6 (so A / W = 6 / b)
-        self.bending_weight = bending_factor * 6.0 / b
-        super().__init__(network, threshold, linear)
+        super().__init__(network, threshold, linear, residual, criterion, **criterion_keys)
+
+    @classmethod
+    def scene_arguments(cls, element, network, value):
+        return {"modulus": value, "ratio": element.ratio,
+                "shear": shear_parameter(element.ratio, element.poisson, element.theory)}
+
+    @classmethod
+    def scene_stiffness(cls, element, spacing):
+        """``E_b A / l = E_b C_r^2 a`` at ``l = a`` (eq. 20-21)."""
+        return element.modulus * element.ratio ** 2 * spacing
+
+    @property
+    def property_values(self):
+        return self.modulus
+
+    @property
+    def axial(self):
+        return self.axial_stiffness
+
+    def section_width(self):
+        return self.ratio * self.network.lengths
 
     def _update(self):
         w = self.weights
         self._ka = w * self.axial_stiffness
-        self._c4 = w * self._c4_all
-        self._c2 = w * self._c2_all
+        self._c4 = w * self.c4
+        self._c2 = w * self.c2
 
     def element_stiffness(self, elements):
         """The closed form of :func:`assemble`: ``k_a de de^T + c4 (dpi dpi^T + dpj dpj^T)
@@ -257,8 +295,8 @@ class BeamModel(ElementModel):
             return a[:, :, None] * b[:, None, :]
 
         ka = self.axial_stiffness[elements, None, None]
-        c4 = self._c4_all[elements, None, None]
-        c2 = self._c2_all[elements, None, None]
+        c4 = self.c4[elements, None, None]
+        c2 = self.c2[elements, None, None]
         return (ka * outer(de, de) + c4 * (outer(dpi, dpi) + outer(dpj, dpj))
                 + c2 * (outer(dpi, dpj) + outer(dpj, dpi)))
 
@@ -286,24 +324,17 @@ class BeamModel(ElementModel):
                        self.linear, out)
         return out
 
-    def _assemble(self, data):
-        p = self._pattern
+    def assemble(self, data):
+        p = self.pattern
         assemble(self.positions, np.zeros((self.n_nodes, 3)), self.node_i, self.node_j,
                  self._ka, self._c4, self._c2, True, False, self.network.spacing, p.node_ptr,
                  p.slot_ii, p.slot_ij, p.slot_ji, p.slot_jj, data)
 
-    def _assemble_tangent(self, u, data):
-        p = self._pattern
+    def assemble_tangent(self, u, data):
+        p = self.pattern
         assemble(self.positions, u, self.node_i, self.node_j, self._ka, self._c4, self._c2,
                  self.linear, True, self.network.spacing, p.node_ptr, p.slot_ii, p.slot_ij,
                  p.slot_ji, p.slot_jj, data)
-
-    def _index(self, u):
-        """Axial: ``N / F_c``. Combined (Schlangen & Garboczi): the largest tensile stress at
-        an end, ``N / A + alpha_b max(|M_i|, |M_j|) / W``, over ``F_c / A``."""
-        f = self.forces(u)
-        bending = self.bending_weight * np.maximum(np.abs(f[:, 2]), np.abs(f[:, 3]))
-        return (f[:, 0] + bending) / self.threshold
 
     def load_measure(self, u):
         f = self.forces(u)

@@ -13,8 +13,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..keys import Key
 from .assembly import scatter
-from .base import ElementModel
+from .base import ELECTRICAL, ElementModel
 
 
 @njit(cache=True)
@@ -70,17 +71,40 @@ class FuseModel(ElementModel):
     """Fuses of conductance g and burn-out current i_c."""
 
     family = "fuse"
+    help = "fuse (sec. 3, 1 dof: the potential)"
     dofs = 1
     length_dofs = 0
+    keys = {"conductance": Key("float", 1.0, "fuse conductance g (current / potential)", low=0,
+                               low_open=True, unit="current / potential", per_phase=True)}
+    property_key = "conductance"
+    threshold_units = "current"
+    default_criterion = "absolute"
+    quantities = ELECTRICAL
     node_variables = (("potential", "potential", "node potential at the last step"),)
     force_variables = (("element_current", "current", "current from node_i to node_j at the "
                         "last step"),)
 
-    def __init__(self, network, conductance: np.ndarray, threshold: np.ndarray):
+    def __init__(self, network, conductance: np.ndarray, threshold: np.ndarray,
+                 linear: bool = True, residual: float = 0.0, criterion: str | None = None,
+                 **criterion_keys):
+        """Kirchhoff's laws are linear: ``linear`` is always True (the exact energy is the
+        small-displacement one)."""
         if conductance.shape != (network.n_elements,):
             raise ValueError("conductance must hold one value per element")
-        self.conductance = self.axial = np.asarray(conductance, dtype=float)
-        super().__init__(network, threshold, linear=True)
+        self.conductance = np.asarray(conductance, dtype=float)
+        super().__init__(network, threshold, True, residual, criterion, **criterion_keys)
+
+    @classmethod
+    def scene_arguments(cls, element, network, value):
+        return {"conductance": value}
+
+    @classmethod
+    def scene_stiffness(cls, element, spacing):
+        return None  # Kirchhoff's laws are linear: there is no other model
+
+    @property
+    def axial(self):
+        return self.conductance
 
     def _update(self):
         self._g = self.weights * self.conductance
@@ -100,16 +124,13 @@ class FuseModel(ElementModel):
         drop = u[self.node_i, 0] - u[self.node_j, 0]
         return (self._g * drop)[:, None]
 
-    def _assemble(self, data):
-        p = self._pattern
+    def assemble(self, data):
+        p = self.pattern
         assemble(self.node_i, self.node_j, self._g, p.node_ptr, p.slot_ii, p.slot_ij, p.slot_ji,
                  p.slot_jj, data)
 
-    def _assemble_tangent(self, u, data):
-        self._assemble(data)
-
-    def _index(self, u):
-        return np.abs(self.forces(u)[:, 0]) / self.threshold
+    def assemble_tangent(self, u, data):
+        self.assemble(data)
 
     def rigid_modes(self, positions):
         return np.ones((1, positions.shape[0], 1))

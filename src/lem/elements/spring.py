@@ -12,8 +12,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..keys import Key
 from .assembly import scatter
-from .base import ElementModel
+from .base import MECHANICAL, ElementModel
 
 
 @njit(cache=True)
@@ -160,19 +161,47 @@ class SpringModel(ElementModel):
     """Elastic-brittle springs of stiffness k and rupture force f_c (eq. 4)."""
 
     family = "spring"
+    help = "spring (sec. 3.1, 2 dofs per node)"
     dofs = 2
     length_dofs = 2
+    keys = {
+        "stiffness": Key("float", 1.0, "spring stiffness k (force/length), eq. 4", low=0,
+                         low_open=True, unit="force / length", per_phase=True),
+        "stiffness_scaling": Key("choice", "uniform", "uniform: every element has stiffness "
+                                 "k; inverse_length: k a / l0, an element of fixed section and "
+                                 "modulus (k = EA/l) on a disordered mesh",
+                                 choices=("uniform", "inverse_length")),
+    }
+    property_key = "stiffness"
+    threshold_units = "force"
+    default_criterion = "axial"
+    quantities = MECHANICAL
     node_variables = (("ux", "length", "x displacement at the last step"),
                       ("uy", "length", "y displacement at the last step"))
     force_variables = (("force", "force", "radial force at the last step (tension positive, "
                         "eq. 4)"),)
 
-    def __init__(self, network, stiffness: np.ndarray, threshold: np.ndarray, linear: bool):
+    def __init__(self, network, stiffness: np.ndarray, threshold: np.ndarray, linear: bool,
+                 residual: float = 0.0, criterion: str | None = None, **criterion_keys):
         if stiffness.shape != (network.n_elements,):
             raise ValueError("stiffness must hold one value per element")
-        self.stiffness = self.axial = np.asarray(stiffness, dtype=float)
+        self.stiffness = np.asarray(stiffness, dtype=float)
         self.reference = network.vectors  # (X, Y, l0) per element
-        super().__init__(network, threshold, linear)
+        super().__init__(network, threshold, linear, residual, criterion, **criterion_keys)
+
+    @classmethod
+    def scene_arguments(cls, element, network, value):
+        if element.stiffness_scaling == "inverse_length":
+            value = value * network.spacing / network.lengths
+        return {"stiffness": value}
+
+    @classmethod
+    def scene_stiffness(cls, element, spacing):
+        return element.stiffness
+
+    @property
+    def axial(self):
+        return self.stiffness
 
     def _update(self):
         self._k = self.weights * self.stiffness
@@ -198,16 +227,12 @@ class SpringModel(ElementModel):
         element_forces(self.reference, u, self.node_i, self.node_j, self._k, self.linear, out)
         return out[:, None]
 
-    def _assemble(self, data):
-        p = self._pattern
+    def assemble(self, data):
+        p = self.pattern
         assemble(self.reference, self.positions, self.node_i, self.node_j, self._k, False,
                  p.node_ptr, p.slot_ii, p.slot_ij, p.slot_ji, p.slot_jj, data)
 
-    def _assemble_tangent(self, u, data):
-        p = self._pattern
+    def assemble_tangent(self, u, data):
+        p = self.pattern
         assemble(self.reference, u, self.node_i, self.node_j, self._k, not self.linear,
                  p.node_ptr, p.slot_ii, p.slot_ij, p.slot_ji, p.slot_jj, data)
-
-    def _index(self, u):
-        """``f / f_c``: springs break in tension only (eq. 4)."""
-        return self.forces(u)[:, 0] / self.threshold

@@ -12,11 +12,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..scene import PHASES
 from .lattice import segments_cross
 from .network import Network
 from .packing import Packing
-from .phases import PARTICLE
+from .phases import PARTICLE, PHASES
 
 
 def bonded_pairs(packing: Packing, gap: float) -> tuple[np.ndarray, np.ndarray]:

@@ -22,12 +22,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ..scene import Scene, SceneError
+from ..errors import SceneError
 from ..streams import stream
 from .lattice import SQRT3_2
 
 JAMMED_FRACTION = 0.84  # bidisperse disks jam near 0.84 (O'Hern et al. 2003): size pre-check
-MIN_DIAMETER = 2.0  # smallest disk diameter, in lattice spacings (issue contract)
+MIN_DIAMETER = 2.0  # smallest disk diameter, in lattice spacings (fewer nodes mesh no disk)
 
 
 class PackingError(SceneError):
@@ -48,7 +48,7 @@ class Packing:
         return self.radii.size
 
 
-def packing_spec(scene: Scene) -> dict:
+def packing_spec(scene) -> dict:
     """The keys a packing depends on: the scene's packing section and its box, the lattice's
     node box (``(nx - 1) a`` by ``(ny - 1) sqrt(3)/2 a``) with a margin of one spacing a on each
     side (origin at ``(-a, -a)``); alpha, beta and the lattice seed play no part."""

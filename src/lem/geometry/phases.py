@@ -22,11 +22,11 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..scene import PHASES
 from .network import Network, signed_areas
 from .packing import Packing
 
-# node phase codes; element phase codes are indices into PHASES
+# element phase codes are indices into PHASES (the phases.* sections of a scene); node phases
+PHASES = ("particle", "matrix", "particle_matrix", "particle_particle")
 NODE_PHASES = ("pore", "particle", "matrix")
 PORE, PARTICLE, MATRIX = range(3)
 NEIGHBOURS = 12  # nearest centres searched per node: enough for size ratios up to ~4

@@ -61,11 +61,13 @@ def section_elements(network):
     return cross, p, q, oi[cross] == p
 
 
-def contact_forces(network, end_force: np.ndarray, stress: np.ndarray | None) -> Contacts:
+def contact_forces(network, end_force: np.ndarray, stress: np.ndarray | None,
+                   section_width: np.ndarray | None = None) -> Contacts:
     """The contacts of a granular network from the elements' end forces (force on node i,
     ElementModel.end_forces, 0 where broken) and the node stresses (post/stress.py; None on a
-    network without cells, the beam-particle model's: no section length, no eq. 25). The
-    contact list depends on the network only, so the states of one run share it."""
+    network without cells, the beam-particle model's: no eq. 25, and the contact's length is
+    its one element's ``section_width``, the bond's b, where given). The contact list depends
+    on the network only, so the states of one run share it."""
     n_p = network.particles["x"].size
     cross, p, q, i_on_p = section_elements(network)
     pair, inverse = np.unique(p * n_p + q, return_inverse=True)
@@ -82,8 +84,11 @@ def contact_forces(network, end_force: np.ndarray, stress: np.ndarray | None) ->
     count = np.bincount(inverse, minlength=k).astype(float)
     if stress is None:
         nan = np.full(k, np.nan)
+        length = nan
+        if section_width is not None:  # one element per contact: the bond's own width
+            length = np.bincount(inverse, weights=section_width[cross], minlength=k) / count
         return Contacts(pi, pj, force, normal, -np.einsum("ka,ka->k", force, normal),
-                        np.einsum("ka,ka->k", force, tangent), nan, nan, nan,
+                        np.einsum("ka,ka->k", force, tangent), length, nan, nan,
                         count.astype(np.int64))
     area = 0.5 * (network.cell_area[network.node_i[cross]]
                   + network.cell_area[network.node_j[cross]])

@@ -1,7 +1,7 @@
-"""Macroscopic measurements of a run (issue contract; paper sec. 5).
+"""Macroscopic measurements of a run (paper sec. 5).
 
 Stress is the grip reaction over the width, strain the grip displacement over the length, both
-from eq. 2 (see loading.py). The Young modulus is the initial slope, taken as the secant of the
+from eq. 2 (lem.drive.grips). The Young modulus is the initial slope, taken as the secant of the
 first step's elastic equilibrium (before any break in that step): its geometric nonlinearity is
 of the order of that strain. The Poisson ratio comes from the homogeneous strain fitted by least
 squares to the same displacement field, over the nodes that carry load (a dangling node or a
@@ -17,7 +17,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
 
 
 @dataclass(frozen=True)
@@ -44,7 +43,7 @@ def crack_overlap(broken_a: np.ndarray, broken_b: np.ndarray) -> float:
 
 
 def measure(run) -> Measures:
-    """The measures of a finished :class:`lem.drive.driver.Run`."""
+    """The measures of a finished run (a :class:`lem.drive.record.RunRecord`)."""
     hist = run.history
     strain = np.asarray(hist.strain)
     ok = np.asarray(hist.converged)
@@ -55,7 +54,7 @@ def measure(run) -> Measures:
     young = elastic[1] / strain[1]
     carrying = run.elastic_carrying
     poisson = nan
-    if run.model.length_dofs and carrying.sum() >= 3:  # fuses have no Poisson ratio
+    if run.length_dofs and carrying.sum() >= 3:  # fuses have no Poisson ratio
         eps = fitted_strain(run.network.positions[carrying], run.u_elastic[carrying][:, :2])
         a = run.grips.load_axis
         poisson = -eps[1 - a, 1 - a] / eps[a, a] if eps[a, a] != 0 else nan

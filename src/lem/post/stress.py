@@ -15,24 +15,21 @@ from __future__ import annotations
 import numpy as np
 
 
-def element_virials(model, u: np.ndarray) -> np.ndarray:
-    """``r (x) f`` of every element, (M, 2, 2): ``[a, b] = r_a f_b``."""
-    r = model.chords(u)
-    f = model.end_forces(u)
-    return r[:, :, None] * f[:, None, :]
+def element_virials(chords: np.ndarray, end_forces: np.ndarray) -> np.ndarray:
+    """``r (x) f`` of every element, (M, 2, 2): ``[a, b] = r_a f_b``, from the element vectors
+    and the forces on their node i (a run's ``chords`` and ``end_forces``)."""
+    return chords[:, :, None] * end_forces[:, None, :]
 
 
-def node_stress(model, u: np.ndarray) -> np.ndarray:
+def node_stress(network, chords: np.ndarray, end_forces: np.ndarray) -> np.ndarray:
     """Stress tensor of every node, (N, 2, 2) (0 at nodes without elements)."""
-    net = model.network
-    if net.cell_area is None:
-        raise ValueError("node stresses need the network's cell areas (the lattice has them)")
-    virial = element_virials(model, u).reshape(-1, 4)
-    total = np.zeros((net.n_nodes, 4))
+    virial = element_virials(chords, end_forces).reshape(-1, 4)
+    n = network.n_nodes
+    total = np.zeros((n, 4))
     for c in range(4):
-        total[:, c] = (np.bincount(net.node_i, weights=virial[:, c], minlength=net.n_nodes)
-                       + np.bincount(net.node_j, weights=virial[:, c], minlength=net.n_nodes))
-    return (total / (2.0 * net.cell_area[:, None])).reshape(-1, 2, 2)
+        total[:, c] = (np.bincount(network.node_i, weights=virial[:, c], minlength=n)
+                       + np.bincount(network.node_j, weights=virial[:, c], minlength=n))
+    return (total / (2.0 * network.cell_area[:, None])).reshape(-1, 2, 2)
 
 
 def boundary_virial(positions: np.ndarray, u: np.ndarray, gradient: np.ndarray,

@@ -75,7 +75,7 @@ class BPMResult:
 def bond_coefficients(model) -> np.ndarray:
     """(M, 3): k_r, k_s, k_b of every bond, from the model's frame-element stiffnesses."""
     length = model.network.lengths
-    c4, c2 = model._c4_all, model._c2_all
+    c4, c2 = model.c4, model.c2
     return np.column_stack([model.axial_stiffness, 2.0 * (c4 + c2) / length ** 2,
                             0.5 * (c4 - c2)])
 
@@ -120,8 +120,8 @@ def run_bpm(model, constraints, tol: float = 1e-6, chunk: int = 20000,
         k_node = np.bincount(net.node_i, coef[:, 0] + coef[:, 1], n) + np.bincount(
             net.node_j, coef[:, 0] + coef[:, 1], n)
         r = net.particles["radius"]
-        k_rot = np.bincount(net.node_i, model._c4_all, n) + np.bincount(net.node_j,
-                                                                         model._c4_all, n)
+        k_rot = np.bincount(net.node_i, model.c4, n) + np.bincount(net.node_j,
+                                                                         model.c4, n)
         inertia = 0.5 * r ** 2
         dt = 0.1 * min(1.0 / np.sqrt(k_node.max()), np.sqrt((inertia / np.maximum(
             k_rot, 1e-300)).min()))

@@ -6,7 +6,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .factor import Factor, _pardiso_library
+from .factor import Factor, pardiso_library
 
 
 def negative_curvature(matrix: sp.csr_matrix, tol: float) -> int:
@@ -17,7 +17,7 @@ def negative_curvature(matrix: sp.csr_matrix, tol: float) -> int:
     diag = matrix.diagonal()
     shift = tol * float(np.abs(diag).mean())
     shifted = (matrix + sp.identity(matrix.shape[0], format="csr") * shift).tocsr()
-    if _pardiso_library() is not None:
+    if pardiso_library() is not None:
         return Factor(shifted, -1, indefinite=True).negative_eigenvalues
     low = spla.eigsh(shifted, k=1, which="SA", return_eigenvectors=False)[0]
     return int(low < 0)

@@ -6,7 +6,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .constraints import Constraints, Equilibrium
-from .equilibrium import _residual, free_weights
+from .equilibrium import free_weights, residual_norm
 from .factor import StiffnessCache
 
 
@@ -51,7 +51,7 @@ def solve_dynamic(model, constraints: Constraints, u0: np.ndarray, cache: Stiffn
     e_start = max(energy, 1e-300)
     force = np.where(free_nodes, -grad, 0.0)
     v = np.zeros_like(u)
-    res = _residual(force.reshape(-1)[free], weights, force_scale)
+    res = residual_norm(force.reshape(-1)[free], weights, force_scale)
     for it in range(1, max_iter + 1):
         if res <= tol:
             return Equilibrium(u, grad, energy, it - 1, res, True, "converged")
@@ -77,7 +77,7 @@ def solve_dynamic(model, constraints: Constraints, u0: np.ndarray, cache: Stiffn
         u += dt * v
         energy = model.energy_gradient(u, grad)
         force = np.where(free_nodes, -grad, 0.0)
-        res = _residual(force.reshape(-1)[free], weights, force_scale)
+        res = residual_norm(force.reshape(-1)[free], weights, force_scale)
         if not np.isfinite(energy) or energy > 1e12 * e_start:
             return Equilibrium(u, grad, energy, it, res, False,
                                f"diverged: energy grew {energy / e_start:.3g}-fold "

@@ -24,7 +24,7 @@ from .factor import SHIFT_MAX, StiffnessCache
 from .updates import LinearSystem
 
 
-def _residual(grad_free: np.ndarray, weights, force_scale: float) -> float:
+def residual_norm(grad_free: np.ndarray, weights, force_scale: float) -> float:
     """Largest free-dof force (moments over a length: ``weights``, None for all ones) over
     ``force_scale``."""
     if not grad_free.size:
@@ -58,7 +58,7 @@ def solve_linear(model, constraints: Constraints, u0: np.ndarray, system: Linear
         u = u.reshape(u0.shape)
         grad = np.empty_like(u)
         energy = model.energy_gradient(u, grad)
-        res = _residual(grad.reshape(-1)[free], weights, force_scale)
+        res = residual_norm(grad.reshape(-1)[free], weights, force_scale)
         if res <= tol or attempt == 2:
             break
         if attempt == 1:
@@ -114,7 +114,7 @@ def solve_cg(model, constraints: Constraints, u0: np.ndarray, cache: StiffnessCa
     grad = np.empty_like(u)
     energy = model.energy_gradient(u, grad)
     g = np.where(free_nodes, grad, 0.0)
-    res = _residual(g.reshape(-1)[free], weights, force_scale)
+    res = residual_norm(g.reshape(-1)[free], weights, force_scale)
     if res <= tol:
         return Equilibrium(u, grad, energy, 0, res, True, "converged")
 
@@ -147,7 +147,7 @@ def solve_cg(model, constraints: Constraints, u0: np.ndarray, cache: StiffnessCa
         u += t * d
         energy_new = model.energy_gradient(u, grad)
         g = np.where(free_nodes, grad, 0.0)
-        res = _residual(g.reshape(-1)[free], weights, force_scale)
+        res = residual_norm(g.reshape(-1)[free], weights, force_scale)
         if res <= tol:
             return Equilibrium(u, grad, energy_new, it, res, True, "converged")
         if not np.isfinite(res):

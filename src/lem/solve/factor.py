@@ -72,7 +72,7 @@ class Factor:
         self.n = matrix.shape[0]
         self.fixed_pattern = fixed_pattern
         self._mtype = -2 if indefinite else 2  # PARDISO: real symmetric indefinite / SPD
-        self._pardiso = _pardiso_library()
+        self._pardiso = pardiso_library()
         if self._pardiso is not None and self.n > 0:
             self._init_pardiso(upper_triangle(matrix, drop=not fixed_pattern))
         else:
@@ -177,7 +177,7 @@ SHIFT_MAX = 1e-3
 _PARDISO = []
 
 
-def _pardiso_library():
+def pardiso_library():
     """MKL's ``pardiso`` entry point through pypardiso's loader, or None.
 
     pypardiso looks for ``mkl_rt`` by a recursive glob of the whole environment (0.9 s, paid by
@@ -244,6 +244,7 @@ class StiffnessCache:
         self.version = -1
         self.factor: Factor | None = None
         self.factorisations = 0
+        self.updates = 0  # it refactors; it never updates (lem.solve.updates does)
         self.shift = SHIFT_LINEAR
 
     def current(self) -> sp.csr_matrix:

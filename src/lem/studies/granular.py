@@ -1,15 +1,19 @@
 """Granular studies (sec. 5.3, 6): what a sweep measures on runs with particles: the force
-densities of each point (Fig. 11) and the distance between the cracks of two meshes (Fig. 8).
-Reads run results (the netCDF contract of lem.result); the figures are in granular_plots.py."""
+densities of each point (Fig. 11), the distance between the cracks of two meshes (Fig. 8), the
+LEM against the pair-wise models (sec. 6-7). Reads run results (the netCDF contract of
+lem.result); the figures are in granular_plots.py, the registry of both in figures.py.
+
+A sweep's extra variables come from a hook ``(dims, shape, coords, runs, point) ->
+(variables, coords)``: ``point`` maps each index of the sweep's grid to its point (the key of
+``runs``), ``variables`` are ``name -> (dims, values, attrs)``."""
 
 from __future__ import annotations
 
 import json
 
 import numpy as np
-from scipy.spatial import cKDTree
 
-from ..post.forces import PDF_EDGES, SIGNS, normalised
+from ..post.forces import PDF_EDGES, SIGNS, force_density, normalised
 
 # the run scalars a sweep collects when its runs hold contacts (lem.result)
 GRANULAR_SCALARS = tuple(f"{q}_{s}" for s in SIGNS
@@ -24,7 +28,6 @@ def crack_midpoints(run) -> np.ndarray:
     return 0.5 * np.column_stack([x[i] + x[j], y[i] + y[j]])
 
 
-
 def crack_distance(run_a, run_b) -> float:
     """Mean distance between two cracks, in lattice spacings: each broken element's midpoint to
     the nearest broken midpoint of the other run, averaged both ways (0 for the same crack;
@@ -32,50 +35,46 @@ def crack_distance(run_a, run_b) -> float:
     a, b = crack_midpoints(run_a), crack_midpoints(run_b)
     if not len(a) or not len(b):
         return float("nan")
+    from scipy.spatial import cKDTree  # here: 0.2 s of every start-up otherwise
+
     spacing = json.loads(run_a.attrs["scene"])["lattice"]["spacing"]
     d_ab = cKDTree(b).query(a)[0].mean()
     d_ba = cKDTree(a).query(b)[0].mean()
     return float(0.5 * (d_ab + d_ba) / spacing)
 
 
+def force_densities(dims, shape, coords, runs, point):
+    """Per point, the density of |f_n| / <|f_n|> of each sign at the first step (Fig. 11)."""
+    dens = np.full(shape + (len(SIGNS), PDF_EDGES.size - 1), np.nan)
+    for ix in np.ndindex(shape):
+        f = runs[point[ix]].elastic_normal_force.values
+        for s, sign in enumerate(SIGNS):
+            if normalised(f, sign).size:
+                dens[ix][s] = force_density(f, sign)
+    variables = {"force_density": (dims + ("sign", "force_bin"), dens, {
+        "units": "1", "long_name": "probability density of |f_n| / <|f_n|> per sign, first "
+        "step (Fig. 11)"})}
+    return variables, {
+        "sign": ("sign", list(SIGNS), {"units": "1", "long_name": "sign of the normal force"}),
+        "force_bin": ("force_bin", 0.5 * (PDF_EDGES[1:] + PDF_EDGES[:-1]),
+                      {"units": "1", "long_name": "bin centre of |f_n| / <|f_n|>"})}
 
-def granular_variables(dims, shape, coords, runs, figure) -> dict:
-    """Extra variables of a sweep whose runs hold contacts: per point the force densities of
-    each sign (Fig. 11), and for Fig. 8 the crack distance between the first and the last
-    alpha of each other point."""
-    out = {}
-    index_points = list(np.ndindex(shape))
-    point = {ix: tuple(coords[d][i].item() for d, i in zip(dims, ix)) for ix in index_points}
-    first = runs[point[index_points[0]]]
-    if "elastic_normal_force" in first:
-        dens = np.full(shape + (len(SIGNS), PDF_EDGES.size - 1), np.nan)
-        for ix in index_points:
-            f = runs[point[ix]].elastic_normal_force.values
-            for s, sign in enumerate(SIGNS):
-                x = normalised(f, sign)
-                if x.size:
-                    counts, _ = np.histogram(x, bins=PDF_EDGES)
-                    dens[ix][s] = counts / (x.size * np.diff(PDF_EDGES))
-        out["force_density"] = (dims + ("sign", "force_bin"), dens,
-                                {"units": "1", "long_name": "probability density of |f_n| / "
-                                 "<|f_n|> per sign, first step (Fig. 11)"})
-    if figure == "granular_cracks" and "alpha" in dims and len(coords["alpha"]) > 1:
-        a = dims.index("alpha")
-        rest = tuple(d for d in dims if d != "alpha")
-        dist = np.full(tuple(s for k, s in enumerate(shape) if k != a), np.nan)
-        for ix in np.ndindex(dist.shape):
-            lo = ix[:a] + (0,) + ix[a:]
-            hi = ix[:a] + (shape[a] - 1,) + ix[a:]
-            dist[ix] = crack_distance(runs[point[lo]], runs[point[hi]])
-        out["crack_distance"] = (rest, dist, {
-            "units": "spacing", "long_name": f"mean distance between the cracks at alpha = "
-            f"{coords['alpha'][0]:g} and {coords['alpha'][-1]:g} (Fig. 8)"})
-    if figure == "models" and "model_type" in dims:
-        out.update(model_comparison(dims, shape, coords, runs, point))
-    if figure == "models_failure" and "model_type" in dims:
-        out.update(failure_comparison(dims, shape, coords, runs, point))
-    return out
 
+def crack_distances(dims, shape, coords, runs, point):
+    """Fig. 8: per point of the other dims, the distance between the cracks at the first and
+    the last alpha."""
+    if "alpha" not in dims or len(coords["alpha"]) < 2:
+        return {}, {}
+    a = dims.index("alpha")
+    rest = tuple(d for d in dims if d != "alpha")
+    dist = np.full(tuple(s for k, s in enumerate(shape) if k != a), np.nan)
+    for ix in np.ndindex(dist.shape):
+        lo = ix[:a] + (0,) + ix[a:]
+        hi = ix[:a] + (shape[a] - 1,) + ix[a:]
+        dist[ix] = crack_distance(runs[point[lo]], runs[point[hi]])
+    return {"crack_distance": (rest, dist, {
+        "units": "spacing", "long_name": f"mean distance between the cracks at alpha = "
+        f"{coords['alpha'][0]:g} and {coords['alpha'][-1]:g} (Fig. 8)"})}, {}
 
 
 COMPARED = ("beam-particle", "dem")  # the pair-wise models, each against the LEM (lattice)
@@ -106,15 +105,17 @@ def ks_distance(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.abs(fa - fb).max())
 
 
-def model_comparison(dims, shape, coords, runs, point) -> dict:
+def model_comparison(dims, shape, coords, runs, point):
     """The LEM against the pair-wise models on the same packing (sec. 6-7), per point of the
     other dims: Pearson correlation of the normal forces matched by particle pair, the KS
     distance of the compressive force distributions, the common pairs; and DEM against the
     beam-particle model (the cross-check of the two pair-wise models)."""
+    if "model_type" not in dims:
+        return {}, {}
     k = dims.index("model_type")
     kinds = [str(v) for v in coords["model_type"]]
     if "lattice" not in kinds:
-        return {}
+        return {}, {}
     rest = tuple(d for d in dims if d != "model_type")
     rest_shape = tuple(n for i, n in enumerate(shape) if i != k)
     r = np.full(rest_shape + (len(COMPARED),), np.nan)
@@ -138,6 +139,8 @@ def model_comparison(dims, shape, coords, runs, point) -> dict:
             cross[ix] = pearson(pair_forces(run_of("beam-particle")),
                                 pair_forces(run_of("dem")))[0]
     dims_c = rest + ("compared_model",)
+    compared = {"compared_model": ("compared_model", list(COMPARED), {
+        "units": "1", "long_name": "pair-wise model compared with the LEM (model.type)"})}
     return {
         "pearson": (dims_c, r, {"units": "1", "long_name": "Pearson correlation of the normal "
                                 "forces matched by particle pair, against the LEM (first step)"}),
@@ -147,18 +150,20 @@ def model_comparison(dims, shape, coords, runs, point) -> dict:
         "pearson_dem_vs_beam_particle": (rest, cross, {
             "units": "1", "long_name": "Pearson correlation of the normal forces of LAMMPS's "
             "DEM against the beam-particle model (the same bonds)"}),
-    }
+    }, compared
 
 
-def failure_comparison(dims, shape, coords, runs, point) -> dict:
+def failure_comparison(dims, shape, coords, runs, point):
     """The beam-particle model's failure against the LEM's on the same notched sample (sec. 7):
     per point of the other dims, the distance between the two cracks (broken bonds' midpoints,
     between the two centres, against broken elements' midpoints) and the ratios of the peak
     stress and of the strain at the peak (beam-particle over LEM)."""
+    if "model_type" not in dims:
+        return {}, {}
     k = dims.index("model_type")
     kinds = [str(v) for v in coords["model_type"]]
     if not {"lattice", "beam-particle"} <= set(kinds):
-        return {}
+        return {}, {}
     rest = tuple(d for d in dims if d != "model_type")
     rest_shape = tuple(n for i, n in enumerate(shape) if i != k)
     dist, stress, strain = (np.full(rest_shape, np.nan) for _ in range(3))
@@ -175,4 +180,4 @@ def failure_comparison(dims, shape, coords, runs, point) -> dict:
                                  "beam-particle over LEM"}),
         "failure_strain_ratio": (rest, strain, {"units": "1", "long_name": "strain at the "
                                  "peak, beam-particle over LEM"}),
-    }
+    }, {}

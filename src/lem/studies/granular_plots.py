@@ -14,14 +14,7 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import LineCollection, PatchCollection  # noqa: E402
 
 from ..post.forces import PDF_EDGES, normalised  # noqa: E402
-from .plotting import _finish, _spread, draw_lattice  # noqa: E402
-
-
-def _save(fig, suptitle, path_png, path_pdf):
-    fig.suptitle(suptitle)
-    fig.savefig(path_png, dpi=150)
-    fig.savefig(path_pdf)
-    plt.close(fig)
+from .plotting import draw_lattice, draw_spread, finish_sweep_figure, save_figure  # noqa: E402
 
 
 def _particles(ax, run, color="0.85"):
@@ -75,7 +68,7 @@ def draw_force_density(ax, forces, sign):
     ax.legend(fontsize=7)
 
 
-def plot_force_network(runs, path_png, path_pdf, suptitle):
+def plot_force_network(ds, runs, path_png, path_pdf, title):
     """Fig. 10 (the first run's network) and Fig. 11 (densities pooled over the runs)."""
     fig, axes = plt.subplots(1, 3, figsize=(16, 5.2), constrained_layout=True,
                              gridspec_kw={"width_ratios": [1.4, 1, 1]})
@@ -86,7 +79,7 @@ def plot_force_network(runs, path_png, path_pdf, suptitle):
     for ax, sign, tag in ((axes[1], "compression", "(b)"), (axes[2], "tension", "(c)")):
         draw_force_density(ax, forces, sign)
         ax.set_title(f"{tag} {ax.get_title()}", fontsize=9)
-    _save(fig, suptitle, path_png, path_pdf)
+    save_figure(fig, path_png, path_pdf, title)
 
 
 def draw_crack_over_phases(ax, run, title):
@@ -103,10 +96,11 @@ def draw_crack_over_phases(ax, run, title):
     ax.set_title(title, fontsize=9)
 
 
-def plot_granular_cracks(ds, runs, path_png, path_pdf, suptitle):
+def plot_granular_cracks(ds, runs, path_png, path_pdf, title):
     """Fig. 8: the crack of a notched sample on the regular and the irregular mesh, with and
     without particles (first seed), and the distance between the two meshes' cracks over
     seeds (``crack_distance`` of the dataset)."""
+    suptitle = f"{title}: broken elements in red"
     first = {}
     for run in runs:
         scene = json.loads(run.attrs["scene"])
@@ -121,10 +115,7 @@ def plot_granular_cracks(ds, runs, path_png, path_pdf, suptitle):
     if "crack_distance" not in ds:
         ax.text(0.5, 0.5, "one alpha: no second mesh to compare", ha="center",
                 transform=ax.transAxes)
-        fig.suptitle(suptitle)
-        fig.savefig(path_png, dpi=150)
-        fig.savefig(path_pdf)
-        plt.close(fig)
+        save_figure(fig, path_png, path_pdf, suptitle)
         return
     d = ds.crack_distance
     labels = [f"{int(p)} particles" for p in d.particles.values]
@@ -135,10 +126,10 @@ def plot_granular_cracks(ds, runs, path_png, path_pdf, suptitle):
     ax.set_xticks(range(len(labels)), labels)
     ax.set_ylabel("crack distance, regular vs irregular mesh [a]")
     ax.set_title("mean distance between the two cracks", fontsize=9)
-    _save(fig, suptitle, path_png, path_pdf)
+    save_figure(fig, path_png, path_pdf, suptitle)
 
 
-def plot_granular(ds, path_png, path_pdf):
+def plot_granular(ds, runs, path_png, path_pdf, title):
     """The granular sweep: E, sigma_Y, weak fraction and strong decay (compression) against
     the matrix fraction, one curve per matrix stiffness (particle over matrix contrast)."""
     dim = "matrix_fraction"
@@ -155,20 +146,20 @@ def plot_granular(ds, path_png, path_pdf):
         for k in stiff:
             v = sub[name] if k is None else sub[name].sel(stiffness=k)
             label = None if k is None else f"$k_p / k_m$ = {k_p / k:g}"
-            _spread(ax, sub[dim].values, v.where(np.isfinite(v)), label=label)
+            draw_spread(ax, sub[dim].values, v.where(np.isfinite(v)), label=label)
         ax.set_xlabel("matrix fraction of the pore space")
         ax.set_ylabel(f"{name} [{ds[name].attrs.get('units', '1').split(' (')[0]}]")
         ax.legend(fontsize=7)
     axes[2].axhline(0.6, color="0.5", ls=":", lw=1, label="paper: about 60 %")
     axes[2].legend(fontsize=7)
-    _finish(fig, ds, other, sub, path_png, path_pdf)
+    finish_sweep_figure(fig, ds, other, sub, path_png, path_pdf)
 
 
 MODEL_STYLE = {"lattice": ("k", "LEM (lattice)"), "beam-particle": ("tab:blue", "beam-particle"),
                "dem": ("tab:orange", "DEM (LAMMPS)")}
 
 
-def plot_models(ds, runs, path_png, path_pdf, suptitle):
+def plot_models(ds, runs, path_png, path_pdf, title):
     """The LEM against the pair-wise models on one packing (sec. 6-7, Figs. 10-11): the three
     force networks (first matrix fraction, first seed), the compressive force densities, the
     correlation with the LEM against the matrix fraction, and cost against accuracy."""
@@ -222,7 +213,7 @@ def plot_models(ds, runs, path_png, path_pdf, suptitle):
     ax.set_ylabel("1 - Pearson against the LEM (LEM drawn at 1e-3)")
     ax.legend(fontsize=7)
     ax.set_title("(f) cost against agreement", fontsize=9)
-    _save(fig, suptitle, path_png, path_pdf)
+    save_figure(fig, path_png, path_pdf, title)
 
 
 def draw_broken_bonds(ax, run, title):
@@ -231,7 +222,7 @@ def draw_broken_bonds(ax, run, title):
     draw_lattice(ax, run, title)
 
 
-def plot_models_failure(ds, runs, path_png, path_pdf, suptitle):
+def plot_models_failure(ds, runs, path_png, path_pdf, title):
     """The LEM's crack and the beam-particle model's on the same notched packing (first seed),
     and per seed the crack distance and the peak stress and strain ratios."""
     first = {}
@@ -256,11 +247,4 @@ def plot_models_failure(ds, runs, path_png, path_pdf, suptitle):
         ax.set_xlabel("seed (packing)")
         ax.legend(fontsize=7)
     ax.set_title("the two models' failure, per packing", fontsize=9)
-    _save(fig, suptitle, path_png, path_pdf)
-
-
-# figures drawn from the run files (plot_sweep.py passes them) and from the dataset
-RUN_PLOTS = {"force_network": plot_force_network}
-DATASET_RUN_PLOTS = {"granular_cracks": plot_granular_cracks, "models": plot_models,
-                     "models_failure": plot_models_failure}
-DATASET_PLOTS = {"granular": plot_granular}
+    save_figure(fig, path_png, path_pdf, f"{title}: broken elements in red")

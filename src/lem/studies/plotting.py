@@ -35,7 +35,7 @@ def varied_dim(ds) -> str:
     return "nx"
 
 
-def _spread(ax, x, v, label=None, **kw):
+def draw_spread(ax, x, v, label=None, **kw):
     """Mean +- 1 std over seeds, and the min-max band."""
     mean, std = v.mean("seed").values, v.std("seed").values
     ax.fill_between(x, v.min("seed").values, v.max("seed").values, alpha=0.2,
@@ -51,16 +51,23 @@ def _labels(ax, ds, dim, v, name):
                   f"[{v.attrs.get('units', '').split(' (')[0]}]")
 
 
-def _finish(fig, ds, other, sub, path_png, path_pdf):
-    fixed = ", ".join(f"{d} = {sub[d].item():g}" if sub[d].dtype.kind in "iuf"
-                      else f"{d} = {sub[d].item()}" for d in other)
-    fig.suptitle(f"sweep '{ds.attrs['sweep']}' ({fixed})")
+def save_figure(fig, path_png, path_pdf, suptitle=None, **kw):
+    """Title (if given), write PNG and PDF, close: the end of every figure."""
+    if suptitle is not None:
+        fig.suptitle(suptitle, **kw)
     fig.savefig(path_png, dpi=150)
     fig.savefig(path_pdf)
     plt.close(fig)
 
 
-def plot_curves(ds, path_png, path_pdf):
+def finish_sweep_figure(fig, ds, other, sub, path_png, path_pdf):
+    """Save a sweep's figure, titled with the values of the dims it does not show."""
+    fixed = ", ".join(f"{d} = {sub[d].item():g}" if sub[d].dtype.kind in "iuf"
+                      else f"{d} = {sub[d].item()}" for d in other)
+    save_figure(fig, path_png, path_pdf, f"sweep '{ds.attrs['sweep']}' ({fixed})")
+
+
+def plot_curves(ds, runs, path_png, path_pdf, title):
     """E and sigma_Y (fuses: conductivity and failure current) against the varied parameter:
     mean and spread (min-max and +-1 std) over seeds, with the theory lines that exist."""
     dim = varied_dim(ds)
@@ -74,7 +81,7 @@ def plot_curves(ds, path_png, path_pdf):
     for ax, name, title in ((axes[0], MODULUS[kind], "(a) modulus"),
                             (axes[1], STRENGTH[kind], "(b) strength")):
         v = sub[name].where(sub.converged == 1)
-        _spread(ax, x, v)
+        draw_spread(ax, x, v)
         _labels(ax, ds, dim, v, name)
         ax.set_title(title)
     ax = axes[0]
@@ -93,10 +100,10 @@ def plot_curves(ds, path_png, path_pdf):
                 label=r"effective medium $E_0(1-3\beta)$")
     for a in axes:
         a.legend(fontsize=8)
-    _finish(fig, ds, other, sub, path_png, path_pdf)
+    finish_sweep_figure(fig, ds, other, sub, path_png, path_pdf)
 
 
-def plot_beam(ds, path_png, path_pdf):
+def plot_beam(ds, runs, path_png, path_pdf, title):
     """Beam lattice E and nu against C_r (dim ``ratio``), one curve per beam theory when the
     sweep varies it, with eq. 10 and the corrected eq. 11 (Timoshenko: 12 I / (A l^2) over
     1 + Phi)."""
@@ -114,7 +121,7 @@ def plot_beam(ds, path_png, path_pdf):
         for ax, name, line in ((axes[0], "young_modulus", E_th),
                                (axes[1], "poisson_ratio", nu_th)):
             v = one[name].where(one.converged == 1)
-            _spread(ax, x, v, label=f"{theory}, lattice", color=color)
+            draw_spread(ax, x, v, label=f"{theory}, lattice", color=color)
             ax.plot(xs, line, "-", lw=1, color=color, label=f"{theory}, eq. 10-11 (corrected)")
             _labels(ax, ds, dim, v, name)
     axes[1].axhline(1 / 3, color="0.5", ls=":", lw=1, label="springs: 1/3")
@@ -122,10 +129,10 @@ def plot_beam(ds, path_png, path_pdf):
     axes[1].set_title(r"(b) Poisson ratio: $(1-r)/(3+r)$; the printed eq. 11 ($-1$) is $< 0$")
     for a in axes:
         a.legend(fontsize=7)
-    _finish(fig, ds, other, sub, path_png, path_pdf)
+    finish_sweep_figure(fig, ds, other, sub, path_png, path_pdf)
 
 
-def plot_fuse(ds, path_png, path_pdf):
+def plot_fuse(ds, runs, path_png, path_pdf, title):
     """Fuse network conductivity over sqrt(3) g against beta, with effective-medium theory and
     the bond-percolation threshold."""
     dim = "beta"
@@ -136,7 +143,7 @@ def plot_fuse(ds, path_png, path_pdf):
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
     v = sub.conductivity.where(sub.converged == 1) / (np.sqrt(3) * g)
     v.attrs = {"long_name": r"conductivity / $\sqrt{3}g$", "units": "1"}
-    _spread(axes[0], x, v)
+    draw_spread(axes[0], x, v)
     xs = np.linspace(0, x.max(), 100)
     axes[0].plot(xs, fuse_emt(xs), "k-", lw=1, label=r"EMT $1 - 3\beta/2$")
     axes[0].axvline(1 - BOND_PERCOLATION, color="r", ls="--", lw=1,
@@ -144,12 +151,12 @@ def plot_fuse(ds, path_png, path_pdf):
     _labels(axes[0], ds, dim, v, "conductivity")
     axes[0].set_title("(a) conductivity")
     s = sub.failure_current.where(sub.converged == 1)
-    _spread(axes[1], x, s)
+    draw_spread(axes[1], x, s)
     _labels(axes[1], ds, dim, s, "failure_current")
     axes[1].set_title("(b) failure current")
     for a in axes:
         a.legend(fontsize=8)
-    _finish(fig, ds, other, sub, path_png, path_pdf)
+    finish_sweep_figure(fig, ds, other, sub, path_png, path_pdf)
 
 
 def burst_sizes_of(ds) -> np.ndarray:
@@ -158,7 +165,7 @@ def burst_sizes_of(ds) -> np.ndarray:
     return np.repeat(ds.burst_size.values, counts.values.astype(np.int64))
 
 
-def plot_bursts(ds, path_png, path_pdf):
+def plot_bursts(ds, runs, path_png, path_pdf, title):
     """Burst-size distribution over every point of the sweep, log-binned, with the maximum-
     likelihood exponent and the reference slopes."""
     sizes = burst_sizes_of(ds)
@@ -181,12 +188,10 @@ def plot_bursts(ds, path_png, path_pdf):
     ax.set_ylabel("D(s) [1 / element]")
     ax.legend(fontsize=8)
     ax.set_title(f"sweep '{ds.attrs['sweep']}': bursts at one imposed load")
-    fig.savefig(path_png, dpi=150)
-    fig.savefig(path_pdf)
-    plt.close(fig)
+    save_figure(fig, path_png, path_pdf)
 
 
-def plot_spring_vs_beam(ds, path_png, path_pdf):
+def plot_spring_vs_beam(ds, runs, path_png, path_pdf, title):
     """sigma_Y and E of spring and beam lattices against the varied key (threshold disorder),
     and the beam/spring ratio of each."""
     # the x axis: the first dim with several values, else the last (a varied key of one value)
@@ -200,7 +205,7 @@ def plot_spring_vs_beam(ds, path_png, path_pdf):
         fam = sub.sel(type=family)
         for ax, name in ((axes[0], "young_modulus"), (axes[1], "failure_stress")):
             v = fam[name].where(fam.converged == 1)
-            _spread(ax, x, v, label=family, color=color)
+            draw_spread(ax, x, v, label=family, color=color)
             _labels(ax, ds, dim, v, name)
     ratio = {n: (sub[n].sel(type="beam") / sub[n].sel(type="spring")).mean("seed")
              for n in ("young_modulus", "failure_stress")}
@@ -212,11 +217,7 @@ def plot_spring_vs_beam(ds, path_png, path_pdf):
     for a, t in zip(axes, ("(a) Young modulus", "(b) failure stress", "(c) beam / spring")):
         a.set_title(t)
         a.legend(fontsize=8)
-    _finish(fig, ds, other, sub, path_png, path_pdf)
-
-
-PLOTS = {"curves": plot_curves, "beam": plot_beam, "fuse": plot_fuse, "bursts": plot_bursts,
-         "spring_vs_beam": plot_spring_vs_beam}
+    finish_sweep_figure(fig, ds, other, sub, path_png, path_pdf)
 
 
 def draw_lattice(ax, run, title):
@@ -241,16 +242,14 @@ def crack_label(run) -> str:
             f"seed {lat['seed']}: {int((run.broken_step >= 0).sum())} broken")
 
 
-def plot_cracks(runs, path_png, path_pdf, suptitle):
+def plot_cracks(ds, runs, path_png, path_pdf, title):
+    """Fig. 5: the lattice of each point, its broken elements in red."""
     labels = [crack_label(run) for run in runs]
     n = len(runs)
     fig, axes = plt.subplots(1, n, figsize=(5 * n, 5), constrained_layout=True, squeeze=False)
     for ax, run, label in zip(axes[0], runs, labels):
         draw_lattice(ax, run, label)
-    fig.suptitle(suptitle)
-    fig.savefig(path_png, dpi=150)
-    fig.savefig(path_pdf)
-    plt.close(fig)
+    save_figure(fig, path_png, path_pdf, f"{title}: broken elements in red")
 
 
 METHOD_COLORS = {"event": "tab:green", "linear": "tab:blue", "cg": "tab:orange",
@@ -309,12 +308,10 @@ def plot_speed_accuracy(ds, path_png, path_pdf):
         ax.set_title(titles[err], fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
     axes[0].legend(fontsize=7, ncol=2)
-    fig.suptitle(f"speed against accuracy (median over {ds.sizes['seed']} seeds; errors "
+    save_figure(fig, path_png, path_pdf,
+                f"speed against accuracy (median over {ds.sizes['seed']} seeds; errors "
                  f"< {ERROR_FLOOR:g} drawn at {ERROR_FLOOR:g}); reference: "
                  f"{ds.attrs['reference']}", fontsize=10)
-    fig.savefig(path_png, dpi=150)
-    fig.savefig(path_pdf)
-    plt.close(fig)
 
 
 OUTCOME_COLORS = {"right": "#4daf4a", "noted": "#ffbf00", "failed": "#377eb8",
@@ -347,6 +344,4 @@ def plot_stability_map(modes, path_png, path_pdf):
                      f"rtol {ds.attrs['tolerance']:g}", fontsize=9)
     fig.legend(handles=[Patch(color=OUTCOME_COLORS[o], label=o) for o in OUTCOMES],
                loc="outside lower center", ncol=len(OUTCOMES), fontsize=8)
-    fig.savefig(path_png, dpi=150)
-    fig.savefig(path_pdf)
-    plt.close(fig)
+    save_figure(fig, path_png, path_pdf)

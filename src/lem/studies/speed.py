@@ -1,4 +1,4 @@
-"""Speed against accuracy: every method on one chart (issue 4).
+"""Speed against accuracy: every method on one chart.
 
 The workflow's ``speed_accuracy`` section names sizes, seeds, a base scene, a reference and a
 list of cases (a method and its knobs: ``steps``, ``tol``, ``time_step``, ``damping``). Each case
@@ -19,11 +19,10 @@ import statistics
 import time
 
 import numpy as np
-import xarray as xr
 
 from ..post.measure import crack_overlap
 from ..scene import scene_from_dict
-from .sweep import _merge, family_keys
+from .sweep import family_keys, merge_nested
 
 # case key -> scene section; ``type`` puts another element family on the chart, each family
 # compared with its own reference (the reference's knobs with that type)
@@ -71,7 +70,7 @@ def run_keys(section: dict) -> list[tuple[str, int, int]]:
 
 
 def case_scene(defaults: dict, section: dict, case: dict, nx: int, seed: int):
-    data = _merge(defaults or {}, section.get("scene") or {})
+    data = merge_nested(defaults or {}, section.get("scene") or {})
     data.setdefault("lattice", {}).update(nx=int(nx), ny=int(nx), seed=int(seed))
     data.setdefault("solver", {})["method"] = case["method"]
     for key in KNOBS:
@@ -100,7 +99,7 @@ def timed_run(scene, budget_s: float = 3.0, repeats: int = 3):
     return ds, statistics.median(times), times
 
 
-def collect_speed(section: dict, runs: dict) -> xr.Dataset:
+def collect_speed(section: dict, runs: dict):
     """Dataset with dims (case, nx, seed). ``runs`` maps (label, nx, seed) -> run Dataset (the
     lem.result contract, with ``wall_time_median_s`` in its attrs); the reference's label is
     ``reference``."""
@@ -149,6 +148,8 @@ def collect_speed(section: dict, runs: dict) -> xr.Dataset:
                                      "sigma_Y of the case's reference"),
         "reference_wall_time": ("s", "wall time of the case's reference"),
     }
+    import xarray as xr
+
     out = xr.Dataset(coords={"case": labels, "nx": np.asarray(nxs, dtype=np.int64),
                              "seed": np.asarray(seeds, dtype=np.int64)})
     for n in names:
@@ -165,7 +166,7 @@ def collect_speed(section: dict, runs: dict) -> xr.Dataset:
                      {"units": "1", "long_name": "element.type of the case"})
     out["nx"].attrs = {"units": "1", "long_name": "nodes per row N_x (= N_y)"}
     out["seed"].attrs = {"units": "1", "long_name": "random seed of the sample"}
-    out.attrs = {"title": "lem speed against accuracy (issue 4)",
+    out.attrs = {"title": "lem speed against accuracy",
                  "speed_accuracy_config": json.dumps(section),
                  "reference": json.dumps(section["reference"])}
     return out
@@ -174,9 +175,11 @@ def collect_speed(section: dict, runs: dict) -> xr.Dataset:
 ERRORS = ("young_modulus_error", "failure_stress_error", "crack_mismatch")
 
 
-def summary(ds: xr.Dataset, nx: int) -> xr.Dataset:
+def summary(ds, nx: int):
     """Median over seeds at one size: wall time and the three errors (crack as 1 - overlap).
     A case with an unconverged seed gets an infinite error: it did not deliver."""
+    import xarray as xr
+
     sub = ds.sel(nx=nx)
     bad = (sub.converged == 0).any("seed")
     out = xr.Dataset({
@@ -192,11 +195,11 @@ def summary(ds: xr.Dataset, nx: int) -> xr.Dataset:
     return out
 
 
-def families(ds: xr.Dataset) -> list[str]:
+def families(ds) -> list[str]:
     return sorted(set(ds.family.values)) if "family" in ds else ["spring"]
 
 
-def pareto_front(ds: xr.Dataset, nx: int, error: str, family: str = "spring") -> list[str]:
+def pareto_front(ds, nx: int, error: str, family: str = "spring") -> list[str]:
     """Cases of one element family that no other case of it beats in both wall time and
     ``error`` (at size nx), fastest first: each family has its own reference."""
     s = summary(ds, nx)
@@ -207,7 +210,7 @@ def pareto_front(ds: xr.Dataset, nx: int, error: str, family: str = "spring") ->
     return [str(s.case.values[i]) for i in sorted(front, key=lambda i: t[i])]
 
 
-def front_table(ds: xr.Dataset) -> str:
+def front_table(ds) -> str:
     """Markdown: the Pareto front of each error at the largest size, per family."""
     nx = int(ds.nx.max())
     s = summary(ds, nx)

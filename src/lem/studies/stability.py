@@ -1,4 +1,4 @@
-"""Stability map: where each method fails, and how (issue 4).
+"""Stability map: where each method fails, and how.
 
 Each failure mode is a small scene family with one parameter pushed towards where methods
 break; each (mode, value, method) cell runs and is classified against the right answer of that
@@ -18,7 +18,6 @@ cell (a reference run with the method that is exact there):
 from __future__ import annotations
 
 import numpy as np
-import xarray as xr
 
 from ..scene import load_scene
 
@@ -83,7 +82,7 @@ MODES = {
 EXACT = ("cg", "dynamic")  # methods on the geometrically exact energy (eq. 15)
 
 
-def _value(ds: xr.Dataset, quantity: str) -> float:
+def _value(ds, quantity: str) -> float:
     return float(ds[quantity])
 
 
@@ -94,7 +93,7 @@ def explained(notes: str, reference_notes: str, explains: dict) -> bool:
                for phrase, cause in explains.items())
 
 
-def classify(ds: xr.Dataset, reference: float, quantity: str, tol: float,
+def classify(ds, reference: float, quantity: str, tol: float,
              explains: dict, reference_notes: str = "") -> str:
     if not ds.attrs["converged"]:
         return "failed" if ds.attrs["status"].startswith("not converged") else "wrong"
@@ -108,7 +107,7 @@ def classify(ds: xr.Dataset, reference: float, quantity: str, tol: float,
         else "wrong"
 
 
-def run_mode(mode: str, values=None) -> xr.Dataset:
+def run_mode(mode: str, values=None):
     """Every cell of one mode (or of the given subset of its values): outcome, value,
     reference, status and notes."""
     from .. import run_scene
@@ -146,6 +145,8 @@ def run_mode(mode: str, values=None) -> xr.Dataset:
             notes[a, b] = ds.attrs["notes"]
             wall[a, b] = ds.attrs["wall_time_s"]
     dims = ("solver", "value")
+    import xarray as xr
+
     out = xr.Dataset(coords={"solver": list(methods), "value": np.asarray(values, float)})
     out["outcome"] = (dims, outcome.astype(str), {
         "units": "1", "long_name": " | ".join(OUTCOMES) + " (lem.studies.stability)"})

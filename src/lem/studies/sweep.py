@@ -19,11 +19,10 @@ import itertools
 import json
 
 import numpy as np
-import xarray as xr
 
-from ..post.forces import PDF_EDGES, SIGNS
-from ..scene import SPEC, Scene, element_keys, json_schema, scene_from_dict
-from .granular import COMPARED, GRANULAR_SCALARS, granular_variables
+from ..scene import SPEC, Scene, element_keys, element_table, scene_defs, scene_from_dict
+from .figures import FIGURES, figures_text
+from .granular import GRANULAR_SCALARS, force_densities
 
 # scene keys a sweep sets through its own lists (or cannot vary: a notch is not a scalar)
 NOT_VARIED = ("lattice.nx", "lattice.ny", "lattice.alpha", "lattice.beta", "lattice.seed",
@@ -32,69 +31,71 @@ NOT_VARIED = ("lattice.nx", "lattice.ny", "lattice.alpha", "lattice.beta", "latt
 # Sweep names whose files would collide with other outputs: results/runs/speed_accuracy/...,
 # results/figures/stability_map.png, results/runs/stability/{mode}.nc
 RESERVED_NAMES = ("speed_accuracy", "stability_map", "stability")
-# curves: E and sigma_Y against the varied dim; cracks: broken elements per point (Fig. 5);
-# beam: E and nu against C_r with eq. 10-11; fuse: conductivity against beta with EMT and the
-# percolation threshold; bursts: burst-size distribution and exponent; spring_vs_beam: both
-# families against a varied key (lem.studies.plotting)
-# granular: E, sigma_Y and the force statistics against the matrix fraction; force_network:
-# Figs. 10-11 from the runs; granular_cracks: Fig. 8, cracks on two meshes with and without
-# particles; models: the LEM against the beam-particle model and the LAMMPS DEM (sec. 6-7);
-# models_failure: the LEM's crack and peak against the beam-particle model's (sec. 7)
-# (lem.studies.granular_plots)
-FIGURES = ("curves", "cracks", "beam", "fuse", "bursts", "spring_vs_beam", "granular",
-           "force_network", "granular_cracks", "models", "models_failure")
+# a sweep's lists that may be left out (a regular lattice, nothing removed)
+LIST_DEFAULTS = {"alpha": [0.0], "beta": [0.0]}
 
-# the scalars collected from each run, by kind of element (lem.result.QUANTITIES)
+# the scalars collected from each run, by kind of element (lem.elements.base quantities)
 SCALARS = {"mechanical": ("young_modulus", "failure_stress", "poisson_ratio", "failure_strain"),
            "electrical": ("conductivity", "failure_current", "failure_field")}
 
 
+def sweep_list(sweep: dict, name: str) -> list:
+    """One of a sweep's lists (nx, alpha, beta, seeds), with its default where it has one."""
+    return sweep.get(name, LIST_DEFAULTS.get(name))
+
+
+def _ref(section: str, name: str | None = None) -> dict:
+    return {"$ref": f"#/$defs/scene_{section}" + (f"/properties/{name}" if name else "")}
+
+
 def config_schema() -> dict:
-    """JSON schema of the workflow config, built on the scene schema."""
-    scene = json_schema()
+    """JSON schema of the workflow config, built on the scene's ``$defs``."""
+    defs = scene_defs()
     sweep_props = {
         "nx": {"type": "array", "items": {"type": "integer", "minimum": 2}, "minItems": 1,
                "uniqueItems": True, "description": "sample sizes N_x (= N_y)"},
-        "alpha": {"type": "array", "items": {"type": "number", "minimum": 0, "maximum": 0.5},
-                  "minItems": 1, "uniqueItems": True, "description": "geometric disorder values"},
-        "beta": {"type": "array", "items": {"type": "number", "minimum": 0,
-                                            "exclusiveMaximum": 1},
-                 "minItems": 1, "uniqueItems": True, "description": "removed fractions"},
+        "alpha": {"type": "array", "items": _ref("lattice", "alpha"), "minItems": 1,
+                  "uniqueItems": True, "default": LIST_DEFAULTS["alpha"],
+                  "description": "geometric disorder values"},
+        "beta": {"type": "array", "items": _ref("lattice", "beta"), "minItems": 1,
+                 "uniqueItems": True, "default": LIST_DEFAULTS["beta"],
+                 "description": "removed fractions"},
         "seeds": {"type": "array", "items": {"type": "integer", "minimum": 0}, "minItems": 1,
                   "uniqueItems": True, "description": "random seeds (lattice.seed) per point"},
         "figure": {"type": "string", "enum": list(FIGURES), "default": "curves",
-                   "description": "curves: E and sigma_Y with spread over seeds; cracks: the "
-                                  "lattice with its broken elements, one panel per point"},
+                   "description": figures_text()},
+        "vary": {"$ref": "#/$defs/vary"},
     }
-    sweep_props["vary"] = vary_schema(scene)
-    sweep_props.update(copy.deepcopy(scene["properties"]))
     for section in SPEC:
-        sweep_props[section]["description"] = f"overrides of the scene's {section} keys"
+        sweep_props[section] = {**_ref(section),
+                                "description": f"overrides of the scene's {section} keys"}
+    defs["vary"] = vary_schema()
+    defs["sweep"] = {"type": "object", "properties": sweep_props, "required": ["nx", "seeds"],
+                     "additionalProperties": False}
+    defs["speed_case"] = speed_case_schema()
     return {
         "$schema": "https://json-schema.org/draft/2020-12/schema",
         "description": "lem workflow config: a default scene and named sweeps",
         "type": "object",
         "properties": {
-            "defaults": {**scene, "description": "the scene every sweep starts from",
-                         "default": {}},
+            "defaults": {"$ref": "#/$defs/scene",
+                         "description": "the scene every sweep starts from", "default": {}},
             "sweeps": {"type": "object", "description": "name -> sweep",
-                       "additionalProperties": {
-                           "type": "object", "properties": sweep_props,
-                           "required": ["nx", "alpha", "beta", "seeds"],
-                           "additionalProperties": False},
+                       "additionalProperties": {"$ref": "#/$defs/sweep"},
                        "propertyNames": {"pattern": "^[A-Za-z0-9_-]+$",
                                          "not": {"enum": list(RESERVED_NAMES)}}},
-            "speed_accuracy": speed_schema(scene),
+            "speed_accuracy": speed_schema(),
             "stability_map": {"type": "boolean", "default": True,
                               "description": "run the stability map (lem.studies.stability): each "
                                              "failure mode, method x parameter -> outcome"},
         },
         "required": ["sweeps"],
         "additionalProperties": False,
+        "$defs": defs,
     }
 
 
-def vary_schema(scene: dict) -> dict:
+def vary_schema() -> dict:
     """Schema of a sweep's ``vary``: every scene key but NOT_VARIED, each a list of values of
     that key's own type and range."""
     props = {}
@@ -103,44 +104,45 @@ def vary_schema(scene: dict) -> dict:
             dotted = f"{section}.{name}"
             if dotted in NOT_VARIED:
                 continue
-            item = copy.deepcopy(scene["properties"][section]["properties"][name])
-            item.pop("default", None)
-            props[dotted] = {"type": "array", "items": item, "minItems": 1, "uniqueItems": True,
-                             "description": f"values of {dotted}: the dataset's dim '{name}'"}
+            props[dotted] = {"type": "array", "items": _ref(section, name), "minItems": 1,
+                             "uniqueItems": True,
+                             "description": f"values of {dotted}: the dataset's dim "
+                                            f"'{dim_name(dotted)}'"}
     return {"type": "object", "properties": props, "additionalProperties": False,
             "default": {}, "description": "other scene keys to sweep (dotted) -> values; each "
                                           "becomes a dim of the dataset, named like the key"}
 
 
-def speed_schema(scene: dict) -> dict:
+def speed_case_schema() -> dict:
+    """One case of the speed chart: a method (not auto) and its knobs."""
+    methods = [m for m in SPEC["solver"]["method"].choices if m != "auto"]
+    return {"type": "object", "required": ["method"], "additionalProperties": False,
+            "properties": {"method": {"type": "string", "enum": methods,
+                                      "description": SPEC["solver"]["method"].help},
+                           "steps": _ref("loading", "steps"), "tol": _ref("solver", "tol"),
+                           "time_step": _ref("solver", "time_step"),
+                           "damping": _ref("solver", "damping"),
+                           "type": _ref("element", "type")}}
+
+
+def speed_schema() -> dict:
     """Schema of the ``speed_accuracy`` section (lem.studies.speed): sizes, seeds, a base scene,
     the reference and the cases, each a method with its knobs."""
-    solver = scene["properties"]["solver"]["properties"]
-    loading = scene["properties"]["loading"]["properties"]
-    element = scene["properties"]["element"]["properties"]
-    case = {"type": "object", "required": ["method"], "additionalProperties": False,
-            "properties": {"method": {**solver["method"],
-                                      "enum": [m for m in solver["method"]["enum"]
-                                               if m != "auto"]},
-                           "steps": loading["steps"], "tol": solver["tol"],
-                           "time_step": solver["time_step"], "damping": solver["damping"],
-                           "type": copy.deepcopy(element["type"])}}
-    for p in case["properties"].values():
-        p.pop("default", None)
     return {
         "type": ["object", "null"], "additionalProperties": False,
         "description": "null: no chart; else the speed against accuracy chart: each case on "
-                       "each (nx, seed), timed and compared with the reference run (lem.studies.speed)",
+                       "each (nx, seed), timed and compared with the reference run "
+                       "(lem.studies.speed)",
         "required": ["nx", "seeds", "reference", "cases"],
         "properties": {
             "nx": {"type": "array", "items": {"type": "integer", "minimum": 4}, "minItems": 1,
                    "uniqueItems": True, "description": "sample sizes N_x (= N_y)"},
             "seeds": {"type": "array", "items": {"type": "integer", "minimum": 0},
                       "minItems": 1, "uniqueItems": True, "description": "lattice seeds"},
-            "scene": {**{k: v for k, v in copy.deepcopy(scene).items() if k != "$schema"},
-                      "description": "overrides of the defaults"},
-            "reference": {**case, "description": "the converged reference run"},
-            "cases": {"type": "array", "items": case, "minItems": 1,
+            "scene": {"$ref": "#/$defs/scene", "description": "overrides of the defaults"},
+            "reference": {"$ref": "#/$defs/speed_case",
+                          "description": "the converged reference run"},
+            "cases": {"type": "array", "items": {"$ref": "#/$defs/speed_case"}, "minItems": 1,
                       "description": "method and knobs of each case"},
         },
     }
@@ -151,23 +153,36 @@ def coerce_numbers(obj, schema: dict | None = None):
     Snakemake's ``--config`` hands nested values over as strings
     (``defaults={'element': {'threshold': 0.02}}``); a string key stays a string, so a wrong
     value still meets the schema's error naming the key."""
-    return _coerce(obj, config_schema() if schema is None else schema)
+    root = config_schema() if schema is None else schema
+    return _coerce(obj, root, root)
 
 
-def _coerce(obj, schema: dict):
+def _resolve(schema: dict, root: dict) -> dict:
+    while "$ref" in schema:
+        target = root
+        for part in schema["$ref"].removeprefix("#/").split("/"):
+            target = target[part]
+        schema = target
+    return schema
+
+
+def _coerce(obj, schema: dict, root: dict):
+    schema = _resolve(schema, root)
     if "anyOf" in schema:  # the first alternative the coerced value satisfies (notch)
         import jsonschema
 
-        tries = [_coerce(obj, alt) for alt in schema["anyOf"]]
-        return next((t for t, alt in zip(tries, schema["anyOf"])
-                     if jsonschema.Draft202012Validator(alt).is_valid(t)), obj)
+        alternatives = [_resolve(alt, root) for alt in schema["anyOf"]]
+        tries = [_coerce(obj, alt, root) for alt in alternatives]
+        return next((t for t, alt in zip(tries, alternatives)
+                     if jsonschema.Draft202012Validator({**alt, "$defs": root.get("$defs", {})})
+                     .is_valid(t)), obj)
     if isinstance(obj, dict):
         props = schema.get("properties", {})
         extra = schema.get("additionalProperties")
         extra = extra if isinstance(extra, dict) else {}
-        return {k: _coerce(v, props.get(k, extra)) for k, v in obj.items()}
+        return {k: _coerce(v, props.get(k, extra), root) for k, v in obj.items()}
     if isinstance(obj, list):
-        return [_coerce(v, schema.get("items", {})) for v in obj]
+        return [_coerce(v, schema.get("items", {}), root) for v in obj]
     if isinstance(obj, str):
         types = schema.get("type", ())
         types = (types,) if isinstance(types, str) else types
@@ -190,11 +205,11 @@ def dim_name(key: str) -> str:
     return field if first == section else f"{section}_{field}"
 
 
-def _merge(base: dict, over: dict) -> dict:
+def merge_nested(base: dict, over: dict) -> dict:
     out = copy.deepcopy(base)
     for key, value in over.items():
         if isinstance(value, dict) and isinstance(out.get(key), dict):
-            out[key] = _merge(out[key], value)
+            out[key] = merge_nested(out[key], value)
         else:
             out[key] = copy.deepcopy(value)
     return out
@@ -222,7 +237,7 @@ def check_sweep(name: str, sweep: dict) -> None:
 def point_scene(defaults: dict, sweep: dict, point: tuple) -> Scene:
     """The scene of one point: a tuple (nx, alpha, beta, varied values..., seed), as
     ``points`` gives it."""
-    data = _merge(defaults or {}, sweep_overrides(sweep))
+    data = merge_nested(defaults or {}, sweep_overrides(sweep))
     nx, alpha, beta, *varied, seed = point
     lattice = data.setdefault("lattice", {})
     lattice.update(nx=int(nx), ny=int(nx), alpha=float(alpha), beta=float(beta), seed=int(seed))
@@ -249,8 +264,8 @@ def family_keys(data: dict) -> dict:
 def points(sweep: dict):
     """Every point (nx, alpha, beta, varied values..., seed) of a sweep, in a fixed order."""
     varied = list((sweep.get("vary") or {}).values())
-    return list(itertools.product(sweep["nx"], sweep["alpha"], sweep["beta"], *varied,
-                                  sweep["seeds"]))
+    return list(itertools.product(*(sweep_list(sweep, n) for n in ("nx", "alpha", "beta")),
+                                  *varied, sweep_list(sweep, "seeds")))
 
 
 def _text(value, kind: str) -> str:
@@ -268,18 +283,22 @@ def point_path(name: str, sweep: dict, point: tuple) -> str:
     return "/".join(["results", "runs", name, *parts, f"seed~{seed}.nc"])
 
 
-def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
+def collect(name: str, sweep: dict, defaults: dict, runs: dict):
     """One Dataset of the sweep: dims nx, alpha, beta, the varied keys, seed. ``runs`` maps
-    each point to the Dataset of its run (the netCDF contract of lem.result)."""
-    coords = {"nx": np.asarray(sweep["nx"], dtype=np.int64),
-              "alpha": np.asarray(sweep["alpha"], dtype=float),
-              "beta": np.asarray(sweep["beta"], dtype=float)}
+    each point to the Dataset of its run (the netCDF contract of lem.result); the sweep's
+    figure may collect more (lem.studies.figures)."""
+    import xarray as xr
+
+    example = point_scene(defaults, sweep, points(sweep)[0])
+    coords = {d: np.asarray(sweep_list(sweep, d), dtype=t)
+              for d, t in (("nx", np.int64), ("alpha", float), ("beta", float))}
     coord_attrs = {"nx": ("1", "nodes per row N_x (= N_y)"),
                    "alpha": ("1", "geometric disorder alpha"),
                    "beta": ("1", "fraction of elements removed beta")}
     for key, values in (sweep.get("vary") or {}).items():
         section, _, field = key.partition(".")
-        spec = SPEC[section][field]
+        spec = (element_table(example.element.type).get(field) if section == "element"
+                else None) or SPEC[section][field]
         kind = {"int": np.int64, "float": float}.get(spec.kind, str)
         coords[dim_name(key)] = np.asarray(values, dtype=kind)
         coord_attrs[dim_name(key)] = (spec.unit, f"{key}: {spec.help}")
@@ -287,18 +306,16 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
     coord_attrs["seed"] = ("1", "random seed of the sample")
     shape = tuple(len(v) for v in coords.values())
     dim_names = tuple(coords)
-    first = runs[tuple(coords[d][0].item() for d in dim_names)]
+    point = {ix: tuple(coords[d][i].item() for d, i in zip(dim_names, ix))
+             for ix in np.ndindex(shape)}
+    first = runs[point[(0,) * len(shape)]]
     kind = "electrical" if "conductivity" in first else "mechanical"
     scalars = SCALARS[kind] + (GRANULAR_SCALARS if "weak_fraction_compression" in first else ())
     names = list(scalars) + ["wall_time", "iterations", "converged", "n_broken", "dofs"]
     arrays = {n: np.full(shape, np.nan) for n in names}
     attrs = {}
-    bursts = {}
     for index in np.ndindex(shape):
-        point = tuple(coords[d][i].item() for d, i in zip(dim_names, index))
-        ds = runs[point]
-        if sweep.get("figure") == "bursts":
-            bursts[index] = np.bincount(ds["burst_size"].values.astype(np.int64))
+        ds = runs[point[index]]
         for n in scalars:
             arrays[n][index] = float(ds[n])
             attrs.setdefault(n, dict(ds[n].attrs))
@@ -310,27 +327,15 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
     out = xr.Dataset(coords=coords)
     for n in scalars:
         out[n] = (dim_names, arrays[n], attrs[n])
-    extra = granular_variables(dim_names, shape, coords, runs, sweep.get("figure"))
-    if extra:
-        out = out.assign_coords(sign=list(SIGNS), force_bin=0.5 * (PDF_EDGES[1:] + PDF_EDGES[:-1]))
-        out["sign"].attrs = {"units": "1", "long_name": "sign of the normal force"}
-        out["force_bin"].attrs = {"units": "1", "long_name": "bin centre of |f_n| / <|f_n|>"}
-        if "pearson" in extra:
-            out = out.assign_coords(compared_model=list(COMPARED))
-            out["compared_model"].attrs = {"units": "1", "long_name": "pair-wise model "
-                                           "compared with the LEM (model.type)"}
-        for n, v in extra.items():
+    hooks = [force_densities] if "elastic_normal_force" in first else []
+    figure = FIGURES[sweep.get("figure", "curves")]
+    hooks += [figure.collect] if figure.collect else []
+    for hook in hooks:
+        variables, extra_coords = hook(dim_names, shape, coords, runs, point)
+        for c, (dim, values, c_attrs) in extra_coords.items():
+            out = out.assign_coords({c: (dim, values, c_attrs)})
+        for n, v in variables.items():
             out[n] = v
-    if bursts:
-        top = max(b.size for b in bursts.values())
-        hist = np.zeros(shape + (top,), dtype=np.int64)
-        for index, b in bursts.items():
-            hist[index][:b.size] = b
-        out = out.assign_coords(burst_size=np.arange(top))
-        out["burst_size"].attrs = {"units": "1", "long_name": "burst size s (elements)"}
-        out["burst_count"] = (dim_names + ("burst_size",), hist,
-                              {"units": "1", "long_name": "number of bursts of size s "
-                                                          "(post/bursts.py)"})
     out["wall_time"] = (dim_names, arrays["wall_time"],
                         {"units": "s", "long_name": "wall time of the run"})
     out["iterations"] = (dim_names, arrays["iterations"].astype(np.int64),
@@ -348,8 +353,7 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict) -> xr.Dataset:
                  "sweep": name,
                  "sweep_config": json.dumps(sweep),
                  "defaults": json.dumps(defaults),
-                 "scene_example": json.dumps(point_scene(defaults, sweep, points(sweep)[0])
-                                             .to_dict())}
+                 "scene_example": json.dumps(example.to_dict())}
     return out
 
 
@@ -358,7 +362,8 @@ def schema_yaml() -> str:
     import yaml
 
     return ("# Generated by: python -m lem.studies.sweep --schema (do not edit; a test checks it)\n"
-            + yaml.safe_dump(config_schema(), sort_keys=False))
+            + yaml.safe_dump(config_schema(), sort_keys=False, width=100,
+                             default_flow_style=None))
 
 
 if __name__ == "__main__":

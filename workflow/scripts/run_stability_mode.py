@@ -1,8 +1,8 @@
 """Run every cell of one stability mode (lem.studies.stability.run_mode) and write it atomically.
 Output: results/runs/stability/{mode}.nc. Log: the outcomes."""
 
+from lem.atomic import write_atomic
 from lem.joblog import job_log
-from lem.result import write_atomic
 from lem.studies.stability import run_mode
 
 

@@ -1,0 +1,109 @@
+"""The solver methods (``solver.method``, sec. 4): which energy, which equilibrium solver, which
+load path. Each equilibrium solver is made from the scene's solver options once, and is called
+with the model, its system (the factor the method keeps: lem.solve) and the constraints."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import SceneError
+from ..solve.constraints import Constraints, Equilibrium
+from ..solve.dynamic import solve_dynamic
+from ..solve.equilibrium import solve_cg, solve_linear
+from ..solve.factor import StiffnessCache
+from ..solve.updates import LinearSystem
+
+
+class LinearSolve:
+    """The small-displacement solve on one factor kept current through breaks
+    (lem.solve.updates): broken elements keep the residual stiffness, the free set is fixed."""
+
+    fixed_pattern = True
+
+    def __init__(self, options):
+        self.max_iter = options.max_iter
+
+    def system(self, model, constraints: Constraints) -> LinearSystem:
+        return LinearSystem(model, constraints)
+
+    def __call__(self, model, system, constraints, u, tol, force_scale) -> Equilibrium:
+        return solve_linear(model, constraints, u, system, tol, force_scale, self.max_iter)
+
+
+class NCGSolve:
+    """Nonlinear CG on the exact energy, preconditioned by a refreshed factor of the
+    small-displacement stiffness (or plain, as in the paper)."""
+
+    fixed_pattern = False
+
+    def __init__(self, options):
+        self.max_iter = options.max_iter
+        self.precondition = options.preconditioner == "stiffness"
+
+    def system(self, model, constraints: Constraints) -> StiffnessCache:
+        return StiffnessCache(model, constraints)
+
+    def __call__(self, model, system, constraints, u, tol, force_scale) -> Equilibrium:
+        return solve_cg(model, constraints, u, system if self.precondition else None, tol,
+                        force_scale, self.max_iter)
+
+
+class FIRESolve:
+    """Damped explicit dynamics to rest (FIRE) on the exact energy."""
+
+    fixed_pattern = False
+
+    def __init__(self, options):
+        self.max_iter = options.max_iter
+        self.time_step = options.time_step
+        self.damping = options.damping
+
+    def system(self, model, constraints: Constraints) -> StiffnessCache:
+        return StiffnessCache(model, constraints)
+
+    def __call__(self, model, system, constraints, u, tol, force_scale) -> Equilibrium:
+        return solve_dynamic(model, constraints, u, system, tol, force_scale, self.max_iter,
+                             self.time_step, self.damping, model.network.spacing)
+
+
+class LammpsSolve(LinearSolve):
+    """The cohesive DEM reference: LAMMPS's damped dynamics to rest (lem.reference.lammps_bpm).
+    Converged means LAMMPS's own residual met ``tol``; the gradient is our element's at
+    LAMMPS's state (the grip reaction of the same bonds). Damped dynamics creeps below
+    ``TOL_FLOOR`` (1e-7: 3e5 steps on 30 disks, 1e-8: 2e6): solver.tol is raised to it."""
+
+    def __call__(self, model, system, constraints, u, tol, force_scale) -> Equilibrium:
+        from ..reference.lammps_bpm import TOL_FLOOR, run_bpm, unavailable
+
+        reason = unavailable()
+        if reason:
+            raise SceneError(f"scene key 'model.type': dem needs LAMMPS: {reason}")
+        ref = run_bpm(model, constraints, tol=max(tol, TOL_FLOOR))
+        grad = np.empty_like(ref.u)
+        energy = model.energy_gradient(ref.u, grad)
+        msg = (f"LAMMPS: {ref.steps} steps, residual {ref.residual:.2g}, {ref.bad_rows} bad "
+               "bond/local rows" if ref.converged else
+               f"LAMMPS did not come to rest in {ref.steps} steps (residual {ref.residual:.2g})")
+        return Equilibrium(ref.u, grad, energy, ref.steps, ref.residual, ref.converged, msg)
+
+
+@dataclass(frozen=True)
+class Method:
+    """A solver.method: the energy (small-displacement or geometrically exact), the
+    equilibrium solver, and the load path (``steps``: strain steps with relaxation cycles,
+    drive/stepping.py; ``events``: one break per event at its exact load, drive/events.py)."""
+
+    small_displacement: bool
+    solver: type
+    load_path: str
+
+
+METHODS = {
+    "linear": Method(True, LinearSolve, "steps"),
+    "event": Method(True, LinearSolve, "events"),
+    "cg": Method(False, NCGSolve, "steps"),
+    "dynamic": Method(False, FIRESolve, "steps"),
+    "lammps": Method(True, LammpsSolve, "steps"),  # model.type dem only (scene.MODEL_TYPES)
+}

@@ -1,0 +1,131 @@
+"""What a finished simulation hands on: a frozen record of plain arrays.
+
+The driver (driver.py) records a load path row by row (:class:`History`, :class:`Breaks`) and,
+when it finishes, freezes what post-processing needs into a :class:`RunRecord`: the sample's
+geometry, the family's declarations, the history, the states and the element forces at them.
+Post-processing (lem.post) reads only this record; it never re-enters a model or a kernel.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..geometry.network import Network
+from ..scene import Scene
+from .grips import Grips
+
+
+@dataclass
+class History:
+    """What one load path records, row by row (row 0 is the unloaded state)."""
+
+    strain: list = field(default_factory=lambda: [0.0])
+    stress: list = field(default_factory=lambda: [0.0])
+    elastic_stress: list = field(default_factory=lambda: [0.0])  # before the row's breaks
+    energy: list = field(default_factory=lambda: [0.0])  # elastic energy after the row
+    n_broken: list = field(default_factory=lambda: [0])
+    iterations: list = field(default_factory=lambda: [0])
+    cycles: list = field(default_factory=lambda: [0])
+    residual: list = field(default_factory=lambda: [0.0])
+    converged: list = field(default_factory=lambda: [True])
+    wall_time: list = field(default_factory=lambda: [0.0])
+
+    def frozen(self) -> "Rows":
+        return Rows(np.asarray(self.strain, dtype=float), np.asarray(self.stress, dtype=float),
+                    np.asarray(self.elastic_stress, dtype=float),
+                    np.asarray(self.energy, dtype=float),
+                    np.asarray(self.n_broken, dtype=np.int64),
+                    np.asarray(self.iterations, dtype=np.int64),
+                    np.asarray(self.cycles, dtype=np.int64),
+                    np.asarray(self.residual, dtype=float), np.asarray(self.converged, dtype=bool),
+                    np.asarray(self.wall_time, dtype=float))
+
+
+@dataclass(frozen=True)
+class Rows:
+    """The history of a finished run, one array per column (the step dim of the result)."""
+
+    strain: np.ndarray  # imposed strain (field for fuses), signed
+    stress: np.ndarray  # response after the row's breaks
+    elastic_stress: np.ndarray  # response at the row's first equilibrium
+    energy: np.ndarray
+    n_broken: np.ndarray
+    iterations: np.ndarray
+    cycles: np.ndarray
+    residual: np.ndarray
+    converged: np.ndarray  # bool
+    wall_time: np.ndarray  # s
+
+
+@dataclass
+class Breaks:
+    """Every break in order: the element, the macroscopic stress of the state it broke from
+    (the load of a load-controlled test, for bursts) and the elastic energy released at fixed
+    grips (shared equally by the elements broken together)."""
+
+    element: list = field(default_factory=list)
+    stress: list = field(default_factory=list)
+    energy_released: list = field(default_factory=list)
+    pending: tuple = ()  # (first index, count, energy before) awaiting the next equilibrium
+
+    def frozen(self) -> "BreakLog":
+        return BreakLog(np.asarray(self.element, dtype=np.int64),
+                        np.asarray(self.stress, dtype=float),
+                        np.asarray(self.energy_released, dtype=float))
+
+
+@dataclass(frozen=True)
+class BreakLog:
+    element: np.ndarray  # (B,) in order of breaking
+    stress: np.ndarray  # macroscopic stress of the state it broke from
+    energy_released: np.ndarray
+
+
+@dataclass(frozen=True)
+class RunRecord:
+    """A finished simulation (``lem.simulate``): plain data, nothing live."""
+
+    scene: Scene
+    network: Network  # the sample's geometry (frozen): nodes, elements, labels, cells
+    grips: Grips
+    # what the family declared (lem.elements.base.ElementModel)
+    family: str
+    dofs: int
+    length_dofs: int
+    linear: bool  # the small-displacement model
+    quantities: dict  # role -> (name, units, long_name)
+    node_variables: tuple
+    force_variables: tuple
+    threshold_units: str
+    # the elements
+    threshold: np.ndarray  # (M,) drawn rupture thresholds
+    properties: dict  # the family's property_key -> (M,) drawn values (k, E_b or g)
+    section_width: np.ndarray | None  # (M,) a beam's b; None for families without a section
+    # the load path
+    history: Rows
+    breaks: BreakLog
+    broken_step: np.ndarray  # (M,) int, -1 where intact
+    # the states and what the elements carry in them
+    u_final: np.ndarray  # (N, dofs) at the last row
+    gradient: np.ndarray  # (N, dofs) energy gradient at u_final: forces the supports exert
+    forces: np.ndarray  # (M, len(force_variables)) at u_final
+    chords: np.ndarray | None  # (M, 2) element vectors the forces act along, at u_final
+    end_forces: np.ndarray | None  # (M, 2) force of each element on its node i, at u_final
+    u_elastic: np.ndarray  # first equilibrium, before any break there (E, nu)
+    elastic_carrying: np.ndarray  # (N,) bool: nodes carrying load in u_elastic
+    elastic_end_forces: np.ndarray | None  # (M, 2) at u_elastic (granular networks)
+    # how it ran
+    method: str
+    method_reason: str
+    status: str
+    notes: tuple  # what a user must read (result attrs)
+    factorisations: int
+    updates: int  # rank-1 terms added to factors instead of refactorising (solve/updates.py)
+    wall_time: float  # s, the simulation (not the post-processing)
+    step_overshoot: float  # largest failure index - 1 at a step's first failure check
+
+    @property
+    def converged(self) -> bool:
+        return bool(self.history.converged.all())

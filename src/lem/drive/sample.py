@@ -1,0 +1,107 @@
+"""A scene's sample: its network (sec. 2, 5.2, 5.3, 7), its elements with their per-element
+draws (sec. 3, 5.3) and its grips. The one place a scene becomes a model."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..elements import FAMILIES, ElementModel
+from ..geometry.bonds import bond_network
+from ..geometry.lattice import build_lattice
+from ..geometry.network import Network
+from ..geometry.packing import Packing, PackingError, pack, packing_spec
+from ..geometry.phases import PHASES, mesh_phases
+from ..scene import MODEL_TYPES, Scene, phase_keys
+from ..streams import stream
+from .grips import Grips, make_grips
+
+
+def scene_packing(scene: Scene, packing: Packing | None = None) -> Packing | None:
+    """The scene's packing: ``packing`` (e.g. read from the workflow's packing file) checked
+    against the scene's keys, or packed here; None without particles."""
+    if not scene.packing.particles:
+        return None
+    spec = packing_spec(scene)
+    if packing is None:
+        return pack(spec)
+    if packing.spec != spec:
+        raise PackingError("the packing given was made for other keys: "
+                           f"{packing.spec} against the scene's {spec}")
+    return packing
+
+
+def lattice_network(scene: Scene, packing: Packing | None) -> Network:
+    """The lattice (sec. 2, 5.2) and, with particles, its phases on the packing (sec. 5.3)."""
+    s = scene.lattice
+    network = build_lattice(s.nx, s.ny, s.spacing, s.alpha, s.beta, s.notch, s.seed)
+    return network if packing is None else mesh_phases(network, packing, scene.matrix.fraction)
+
+
+def bonds_network(scene: Scene, packing: Packing | None) -> Network:
+    """The packing's contact graph (sec. 7); the lattice keys only size its box."""
+    return bond_network(packing, scene.model.bond_gap, scene.lattice.notch)
+
+
+# the mesh of each model type (scene.MODEL_TYPES)
+MESHES = {"lattice": lattice_network, "bonds": bonds_network}
+
+
+def build_network(scene: Scene, packing: Packing | None = None) -> Network:
+    """The scene's network, on its packing (``packing`` or packed here)."""
+    return MESHES[MODEL_TYPES[scene.model.type].mesh](scene, scene_packing(scene, packing))
+
+
+def draw_per_element(network: Network, value: float, spread: float, weibull_modulus: float,
+                     rng: np.random.Generator) -> np.ndarray:
+    """``value`` everywhere, or uniform in ``[v (1 - w), v (1 + w)]``, or Weibull of shape
+    ``m`` and scale ``v``. One draw per key of the generator (every element it could have
+    made), so that alpha, beta and notches never change which value an element gets."""
+    if spread > 0:
+        full = value * (1.0 + spread * rng.uniform(-1.0, 1.0, size=network.n_keys))
+    elif np.isfinite(weibull_modulus):
+        full = value * rng.weibull(weibull_modulus, size=network.n_keys)
+    else:
+        return np.full(network.n_elements, value)
+    return full[network.key]
+
+
+def phase_properties(element, phases: dict, network: Network, seed: int):
+    """Per element: rupture threshold and the family's property (k, E_b or g), each element
+    with the keys of its phase (sec. 5.3: ``phases.<phase>`` over the element section). The
+    draws of every phase use the same variates (one stream per quantity), so phases given one
+    set of keys reproduce the homogeneous sample exactly."""
+    n = network.n_elements
+    code = network.labels.get("phase")
+    groups = [(np.ones(n, dtype=bool), {})] if code is None else [
+        (code == c, phases.get(name) or {}) for c, name in enumerate(PHASES)]
+    name = FAMILIES[element.type].property_key
+    threshold, value = np.empty(n), np.empty(n)
+    for mask, given in groups:
+        keys = {k: given.get(k, getattr(element, k)) for k in phase_keys(element.type)}
+        th = draw_per_element(network, keys["threshold"], keys["threshold_spread"],
+                              keys["weibull_modulus"], stream(seed, "threshold"))
+        spread = draw_per_element(network, 1.0, keys["stiffness_spread"], np.inf,
+                                  stream(seed, "stiffness"))
+        threshold[mask] = th[mask]
+        value[mask] = keys[name] * spread[mask]
+    return threshold, value
+
+
+def build_model(scene: Scene, network: Network, linear: bool) -> ElementModel:
+    """The model of the scene's ``element`` (and ``phases``, on a network labelled by phase)
+    on ``network``; thresholds and properties drawn on their own streams of lattice.seed
+    (independent of alpha and beta). The small-displacement model keeps
+    solver.residual_stiffness of a broken element (one factor serves the run,
+    lem.solve.updates); the exact energy deletes it."""
+    phases = scene.phases.given() if MODEL_TYPES[scene.model.type].phases else {}
+    threshold, value = phase_properties(scene.element, phases, network, scene.lattice.seed)
+    residual = scene.solver.residual_stiffness if linear else 0.0
+    return FAMILIES[scene.element.type].from_scene(scene.element, network, threshold, value,
+                                                   linear, residual)
+
+
+def build_sample(scene: Scene, linear: bool,
+                 packing: Packing | None = None) -> tuple[ElementModel, Grips]:
+    """The scene's model (on its generated network) and grips."""
+    model = build_model(scene, build_network(scene, packing), linear)
+    return model, make_grips(model, scene.loading.axis, scene.loading.grips)

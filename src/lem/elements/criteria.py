@@ -1,0 +1,90 @@
+"""Failure criteria (sec. 4.3): when an element breaks, from its forces.
+
+A criterion is chosen per family by ``element.criterion`` (lem.elements.CRITERIA; each lists the
+families it applies to). It is built on a model (which holds the thresholds and whatever the
+criterion reads of the elements' sections) with its own scene keys, and maps the elements'
+forces (``ElementModel.forces``, (M, k)) to
+
+* the failure index (>= 1: the element breaks), and
+* the load factor: for the state ``lambda u`` of a linear model, whose forces are
+  ``lambda f``, the smallest ``lambda > 0`` at which the index reaches 1 (inf if never): what
+  the event method breaks by (lem.drive.events).
+
+A criterion positively homogeneous of degree 1 in the forces has ``lambda = 1 / index``;
+one that is not (eq. 30 is quadratic) overrides :meth:`Criterion.load_factors`.
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+import numpy as np
+
+from ..keys import Key
+
+
+class Criterion:
+    """The failure law of one model's elements."""
+
+    name: ClassVar[str]  # the value of element.criterion
+    help: ClassVar[str]  # one line for element.criterion's help
+    families: ClassVar[tuple[str, ...]]  # the element types it applies to
+    keys: ClassVar[dict[str, Key]] = {}  # its own element keys (read by __init__)
+
+    def __init__(self, model, **keys):
+        self.threshold = model.threshold
+
+    def index(self, forces: np.ndarray) -> np.ndarray:
+        """(M,) failure index from the elements' forces (M, k)."""
+        raise NotImplementedError
+
+    def load_factors(self, forces: np.ndarray) -> np.ndarray:
+        """(M,) load factor of the forces ``forces`` at unit load (degree 1: 1 / index)."""
+        index = self.index(forces)
+        with np.errstate(divide="ignore"):
+            return np.where(index > 0, 1.0 / index, np.inf)
+
+
+class Axial(Criterion):
+    """``f / f_c``: the radial (axial) force over its threshold; elements break in tension
+    only (eq. 4; a beam's N > F_c)."""
+
+    name = "axial"
+    help = "axial: radial force over the threshold, tension only (eq. 4; beams N > F_c)"
+    families = ("spring", "beam")
+
+    def index(self, forces):
+        return forces[:, 0] / self.threshold
+
+
+class Absolute(Criterion):
+    """``|i| / i_c``: a fuse burns out when its current exceeds the threshold in either
+    direction (Herrmann & Roux)."""
+
+    name = "absolute"
+    help = "absolute: |current| over the threshold, either direction (fuses)"
+    families = ("fuse",)
+
+    def index(self, forces):
+        return np.abs(forces[:, 0]) / self.threshold
+
+
+class Combined(Criterion):
+    """The largest tensile stress at a beam's end over the tensile strength (Schlangen &
+    Garboczi 1997): ``(N / A + alpha_b max(|M_i|, |M_j|) / W) / (F_c / A)`` with the square
+    section's ``W = b^3 / 6``, i.e. ``(N + alpha_b (6 / b) max|M|) / F_c``."""
+
+    name = "combined"
+    help = ("combined: N / A + alpha_b max(|M_i|, |M_j|) / W > F_c / A, the tensile stress at "
+            "the beam's end (Schlangen & Garboczi 1997)")
+    families = ("beam",)
+    keys = {"bending_factor": Key("float", 1.0, "alpha_b of the combined beam criterion (1: "
+                                  "the outer-fibre stress of a beam in bending)", low=0)}
+
+    def __init__(self, model, bending_factor: float = 1.0):
+        super().__init__(model)
+        self.bending_weight = bending_factor * 6.0 / model.section_width()
+
+    def index(self, forces):
+        bending = self.bending_weight * np.maximum(np.abs(forces[:, 2]), np.abs(forces[:, 3]))
+        return (forces[:, 0] + bending) / self.threshold

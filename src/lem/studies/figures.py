@@ -1,0 +1,81 @@
+"""The figures a sweep draws (a sweep's ``figure:``), in one registry.
+
+Each entry says what the figure shows (the schema's description and the config's comment are
+made from it), which function draws it (``module:function``, called as
+``function(dataset, runs, png, pdf, title)``; imported when drawn, so that reading the
+registry costs no matplotlib), whether it reads the run files, and which extra variables the
+sweep's dataset collects for it (a hook of lem.studies.granular's form)."""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from .granular import crack_distances, failure_comparison, model_comparison
+
+
+def burst_histogram(dims, shape, coords, runs, point):
+    """Per point, the number of bursts of each size (post/bursts.py), along ``burst_size``."""
+    counts = {ix: np.bincount(runs[point[ix]]["burst_size"].values.astype(np.int64))
+              for ix in np.ndindex(shape)}
+    top = max(b.size for b in counts.values())
+    hist = np.zeros(shape + (top,), dtype=np.int64)
+    for ix, b in counts.items():
+        hist[ix][:b.size] = b
+    return ({"burst_count": (dims + ("burst_size",), hist, {
+                "units": "1", "long_name": "number of bursts of size s (post/bursts.py)"})},
+            {"burst_size": ("burst_size", np.arange(top),
+                            {"units": "1", "long_name": "burst size s (elements)"})})
+
+
+@dataclass(frozen=True)
+class Figure:
+    help: str
+    plot: str  # "module:function"
+    runs: bool = False  # it reads the run files (cracks, force networks), not only the dataset
+    collect: Callable | None = None  # extra variables of the sweep's dataset
+
+
+PLOTTING = "lem.studies.plotting"
+GRANULAR = "lem.studies.granular_plots"
+FIGURES = {
+    "curves": Figure("E and sigma_Y (fuses: conductivity, failure current) against the first "
+                     "varied dim, mean, std and min-max over seeds, with the theory lines "
+                     "(Figs. 3, 6, 7)", f"{PLOTTING}:plot_curves"),
+    "cracks": Figure("the lattice of each point with its broken elements (Fig. 5)",
+                     f"{PLOTTING}:plot_cracks", runs=True),
+    "beam": Figure("beam lattice E and nu against C_r with eq. 10 and the corrected eq. 11",
+                   f"{PLOTTING}:plot_beam"),
+    "fuse": Figure("fuse network conductivity against beta with effective-medium theory and "
+                   "the percolation threshold", f"{PLOTTING}:plot_fuse"),
+    "bursts": Figure("the burst-size distribution of every point and its fitted exponent",
+                     f"{PLOTTING}:plot_bursts", collect=burst_histogram),
+    "spring_vs_beam": Figure("E and sigma_Y of spring and beam lattices against a varied key",
+                             f"{PLOTTING}:plot_spring_vs_beam"),
+    "granular": Figure("E, sigma_Y and the contact-force statistics against the matrix "
+                       "fraction (sec. 5.3-6)", f"{GRANULAR}:plot_granular"),
+    "force_network": Figure("the normal force network and the force densities (Figs. 10-11)",
+                            f"{GRANULAR}:plot_force_network", runs=True),
+    "granular_cracks": Figure("cracks on two meshes with and without particles, their "
+                              "distance over seeds (Fig. 8)", f"{GRANULAR}:plot_granular_cracks",
+                              runs=True, collect=crack_distances),
+    "models": Figure("the LEM against the beam-particle model and the LAMMPS DEM (sec. 6-7)",
+                     f"{GRANULAR}:plot_models", runs=True, collect=model_comparison),
+    "models_failure": Figure("the LEM's crack and peak against the beam-particle model's "
+                             "(sec. 7)", f"{GRANULAR}:plot_models_failure", runs=True,
+                             collect=failure_comparison),
+}
+
+
+def draw(figure: str, dataset, runs, png: str, pdf: str, title: str) -> None:
+    """Draw one registered figure."""
+    module, _, name = FIGURES[figure].plot.partition(":")
+    getattr(importlib.import_module(module), name)(dataset, runs, png, pdf, title)
+
+
+def figures_text() -> str:
+    """``name: what it shows`` of every figure, for the schema and the config's comment."""
+    return "; ".join(f"{name}: {f.help}" for name, f in FIGURES.items())

@@ -1,0 +1,293 @@
+"""The code is as easy to extend as the physics: a new element family and a new failure
+criterion, each written here, outside the package, against the declared interfaces
+(lem.elements.base.ElementModel, lem.elements.criteria.Criterion) and made known by one
+registry line; then the result contract, which names every quantity a run can hold."""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import lem
+from lem.elements import FAMILIES, ElementModel, register_criterion, register_family
+from lem.elements.assembly import scatter
+from lem.elements.criteria import Criterion
+from lem.keys import Key
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+class Thermal(ElementModel):
+    """Heat conduction on the lattice: one temperature per node, an element carries the flux
+    ``q = k (T_i - T_j)`` and burns out above a threshold flux. Written in plain numpy."""
+
+    family = "thermal"
+    help = "thermal (a test's toy family: 1 dof, the temperature)"
+    dofs = 1
+    length_dofs = 0
+    keys = {"thermal_conductance": Key("float", 2.0, "element conductance k (flux / "
+                                       "temperature)", low=0, low_open=True,
+                                       unit="flux / temperature", per_phase=True)}
+    property_key = "thermal_conductance"
+    threshold_units = "flux"
+    default_criterion = "absolute-flux"
+    quantities = {
+        "modulus": ("thermal_conductivity", "flux / temperature", "effective conductivity"),
+        "strength": ("failure_flux", "flux / length", "peak flux per unit width"),
+        "peak_load": ("failure_gradient", "temperature / length", "gradient at the peak"),
+        "load": ("temperature_gradient", "temperature / length", "imposed gradient"),
+        "response": ("flux", "flux / length", "flux per unit width after the row"),
+        "elastic": ("elastic_flux", "flux / length", "flux at the row's first equilibrium"),
+        "energy": ("energy", "flux temperature", "half the dissipation"),
+    }
+    node_variables = (("temperature", "temperature", "node temperature"),)
+    force_variables = (("element_flux", "flux", "flux from node_i to node_j"),)
+
+    def __init__(self, network, conductance, threshold, linear=True, residual=0.0,
+                 criterion=None):
+        self.conductance = np.asarray(conductance, dtype=float)
+        super().__init__(network, threshold, True, residual, criterion)
+
+    @classmethod
+    def scene_arguments(cls, element, network, value):
+        return {"conductance": value}
+
+    @classmethod
+    def scene_stiffness(cls, element, spacing):
+        return None  # linear: no other model
+
+    @property
+    def axial(self):
+        return self.conductance
+
+
+    def _update(self):
+        self._k = self.weights * self.conductance
+
+    def energy_gradient(self, u, grad):
+        drop = u[self.node_j, 0] - u[self.node_i, 0]
+        grad[:] = 0.0
+        np.add.at(grad[:, 0], self.node_j, self._k * drop)
+        np.add.at(grad[:, 0], self.node_i, -self._k * drop)
+        return float(0.5 * np.sum(self._k * drop * drop))
+
+    def line_derivatives(self, u, direction, t):
+        p = direction[self.node_j, 0] - direction[self.node_i, 0]
+        drop = u[self.node_j, 0] - u[self.node_i, 0] + t * p
+        return float(np.sum(self._k * drop * p)), float(np.sum(self._k * p * p))
+
+    def forces(self, u):
+        return (self._k * (u[self.node_i, 0] - u[self.node_j, 0]))[:, None]
+
+    def element_stiffness(self, elements):
+        return self.conductance[elements, None, None] * np.array([[1.0, -1.0], [-1.0, 1.0]])
+
+    def assemble(self, data):
+        p = self.pattern
+        for e in range(self.node_i.size):
+            block = self._k[e] * np.array([[1.0, -1.0], [-1.0, 1.0]])
+            scatter(data, p.node_ptr, 1, self.node_i[e], self.node_j[e], p.slot_ii[e],
+                    p.slot_ij[e], p.slot_ji[e], p.slot_jj[e], block)
+
+    def assemble_tangent(self, u, data):
+        self.assemble(data)
+
+    def rigid_modes(self, positions):
+        return np.ones((1, positions.shape[0], 1))
+
+
+class AbsoluteFlux(Criterion):
+    """|q| / q_c, either direction."""
+
+    name = "absolute-flux"
+    help = "absolute-flux: |flux| over the threshold (the toy thermal family)"
+    families = ("thermal",)
+
+    def index(self, forces):
+        return np.abs(forces[:, 0]) / self.threshold
+
+
+class Squared(Criterion):
+    """``(f+ / f_c)^2``: breaks exactly where the axial criterion does, but is of degree 2 in
+    the load, so its load factor is its own (``1 / sqrt(index)``), not ``1 / index``."""
+
+    name = "squared"
+    help = "squared: (f+ / f_c)^2 (a test's toy criterion)"
+    families = ("spring",)
+    keys = {"squared_scale": Key("float", 1.0, "a factor on the toy criterion's threshold",
+                                 low=0, low_open=True)}
+
+    def __init__(self, model, squared_scale=1.0):
+        super().__init__(model)
+        self.scale = squared_scale
+
+    def index(self, forces):
+        return (np.maximum(forces[:, 0], 0.0) / (self.scale * self.threshold)) ** 2
+
+    def load_factors(self, forces):
+        index = self.index(forces)
+        with np.errstate(divide="ignore"):
+            return np.where(index > 0, 1.0 / np.sqrt(index), np.inf)
+
+
+@pytest.fixture
+def toys():
+    """The two registry lines (and their undoing: the registries are the package's)."""
+    from lem.elements import CRITERIA
+
+    register_family(Thermal)
+    register_criterion(AbsoluteFlux)
+    register_criterion(Squared)
+    yield
+    FAMILIES.pop("thermal")
+    CRITERIA.pop("absolute-flux")
+    CRITERIA.pop("squared")
+
+
+def test_a_new_family_is_one_class_and_one_registry_line(toys):
+    """The toy family runs every way a built-in one does: the scene knows its keys (and
+    refuses another family's), auto picks its method, the solvers and the event method run
+    it, and the result names its quantities with its units. Physics: the regular lattice's
+    conductivity is sqrt(3) k exactly, as for fuses."""
+    scene = lem.scene_from_dict({"lattice": {"nx": 10, "ny": 10},
+                                 "element": {"type": "thermal", "threshold": 0.01,
+                                             "threshold_spread": 0.5},
+                                 "loading": {"max_strain": 0.05},
+                                 "failure": {"rule": "most-critical"}})
+    assert scene.element.thermal_conductance == 2.0
+    assert scene.element.criterion == "absolute-flux"
+    ds = lem.run_scene(scene)
+    assert ds.attrs["solver_method"] == "event" and ds.attrs["converged"] == 1
+    assert float(ds.thermal_conductivity) == pytest.approx(np.sqrt(3) * 2.0, rel=1e-12)
+    assert ds.temperature_gradient.attrs["units"] == "temperature / length"
+    assert ds.threshold.attrs["units"] == "flux" and ds.element_flux.dims == ("element",)
+    assert ds.broken_step.max() > 0 and "young_modulus" not in ds and "stress_xx" not in ds
+    # a fine-stepped run of the same sample burns the same elements first
+    stepped = lem.run_scene(dataclasses.replace(scene, solver=dataclasses.replace(
+        scene.solver, method="linear"), loading=dataclasses.replace(scene.loading,
+                                                                    steps=4000)))
+    first = ds.break_element.values[:10]
+    assert np.array_equal(stepped.break_element.values[:10], first)
+    with pytest.raises(lem.SceneError, match="element.stiffness.*spring"):
+        lem.scene_from_dict({"element": {"type": "thermal", "stiffness": 1.0}})
+    assert "thermal_conductance" in lem.scene.spec_text()
+
+
+def test_a_new_criterion_is_one_class_and_one_registry_line(toys):
+    """The toy criterion breaks where the axial one does, but is quadratic in the load: the
+    event method uses its own load factors, and both break the same elements at the same
+    strains; its key is a spring key now, and refused with another criterion's family."""
+    base = {"lattice": {"nx": 12, "ny": 12, "alpha": 0.3}, "loading": {"max_strain": 0.03},
+            "failure": {"rule": "most-critical"}, "solver": {"method": "event"}}
+    axial = lem.run_scene(lem.scene_from_dict(base))
+    squared = lem.run_scene(lem.scene_from_dict({**base, "element": {"criterion": "squared"}}))
+    assert np.array_equal(axial.break_element.values, squared.break_element.values)
+    np.testing.assert_allclose(squared.strain.values, axial.strain.values, rtol=1e-12)
+    halved = lem.run_scene(lem.scene_from_dict({**base, "element": {"criterion": "squared",
+                                                                    "squared_scale": 0.5}}))
+    assert float(halved.failure_stress) < 0.6 * float(axial.failure_stress)
+    with pytest.raises(lem.SceneError, match="element.criterion"):
+        lem.scene_from_dict({"element": {"type": "beam", "criterion": "squared"}})
+
+
+def test_the_registry_refuses_an_incomplete_family():
+    class Half(ElementModel):
+        family = "half"
+
+    with pytest.raises(TypeError, match="does not implement"):
+        register_family(Half)
+    assert "half" not in FAMILIES
+
+
+RUNS = {
+    "spring": {"lattice": {"nx": 10, "ny": 10}, "loading": {"steps": 20, "max_strain": 0.03}},
+    "beam": {"lattice": {"nx": 8, "ny": 8}, "element": {"type": "beam", "threshold": 0.001},
+             "loading": {"steps": 20, "max_strain": 0.03}},
+    "fuse": {"lattice": {"nx": 8, "ny": 8}, "element": {"type": "fuse"},
+             "loading": {"max_strain": 0.05}},
+    "granular": {"lattice": {"nx": 24, "ny": 24}, "packing": {"particles": 8},
+                 "phases": {"particle": {"stiffness": 10.0}}, "loading": {"steps": 5}},
+    "beam-particle": {"lattice": {"nx": 24, "ny": 24}, "packing": {"particles": 8},
+                      "model": {"type": "beam-particle"},
+                      "element": {"type": "beam", "threshold": float("inf")},
+                      "loading": {"steps": 1, "max_strain": 1e-4}},
+}
+
+
+@pytest.fixture(scope="module")
+def records():
+    return {name: lem.simulate(lem.scene_from_dict(data)) for name, data in RUNS.items()}
+
+
+@pytest.mark.parametrize("name", list(RUNS))
+def test_a_result_holds_exactly_the_rows_of_the_contract_that_apply(records, name):
+    """Every variable of a result has a row of lem.result.CONTRACT (or of its family), with
+    its units and long name; a row is in the result if and only if its group applies to the
+    run (lem.post.quantities.APPLIES); every attribute is a contract attribute."""
+    from lem.post.quantities import APPLIES
+    from lem.result import (ATTRIBUTES, BOND_ATTRIBUTES, GRANULAR_LATTICE_ATTRIBUTES,
+                            contract)
+
+    record = records[name]
+    ds = lem.to_dataset(record)
+    table = contract(record)
+    expected = {n for n, row in table.items() if APPLIES[row.has](record)}
+    assert set(ds.variables) == expected
+    for n, var in ds.variables.items():
+        assert var.attrs["units"] == table[n].units and var.attrs["long_name"], n
+        assert var.dims == table[n].dims, n
+    known = {a.name for a in ATTRIBUTES} | set(GRANULAR_LATTICE_ATTRIBUTES) | set(
+        BOND_ATTRIBUTES)
+    assert set(ds.attrs) <= known, set(ds.attrs) - known
+
+
+def test_the_record_is_plain_data(records):
+    """Post-processing reads a frozen record of arrays: no model or kernel in it, and a copy
+    of its arrays gives the same result."""
+    record = records["granular"]
+    for f in dataclasses.fields(record):
+        value = getattr(record, f.name)
+        assert not isinstance(value, ElementModel), f.name
+        assert type(value).__module__.split(".")[0] in ("numpy", "builtins", "lem"), f.name
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        record.status = "changed"
+    copied = dataclasses.replace(record, **{f.name: getattr(record, f.name).copy() for f in
+                                            dataclasses.fields(record)
+                                            if isinstance(getattr(record, f.name), np.ndarray)})
+    a, b = lem.to_dataset(record), lem.to_dataset(copied)
+    for n in a.data_vars:
+        assert np.array_equal(a[n].values, b[n].values, equal_nan=True), n
+
+
+def test_help_readme_and_docs_are_the_contract():
+    """lem --help, the README's result table and docs/results.md are generated from the
+    contract table (`lem contract` writes docs/results.md)."""
+    from lem.cli import _parser
+    from lem.result import contract_markdown, contract_rows, contract_text
+
+    helptext = _parser().format_help()
+    assert contract_text() in helptext
+    for name, *_ in contract_rows():
+        assert name in helptext
+    docs = (ROOT / "docs" / "results.md").read_text()
+    assert contract_markdown() in docs
+    readme = (ROOT / "README.md").read_text()
+    block = re.search(r"<!-- contract -->\n(.*?)<!-- /contract -->", readme, re.S).group(1)
+    assert block == contract_markdown()
+
+
+def test_config_comment_names_the_registered_figures():
+    """One figure registry: the schema's enum and the config's comment list its entries."""
+    from lem.studies.figures import FIGURES
+    from lem.studies.sweep import config_schema
+
+    schema = config_schema()
+    assert schema["$defs"]["sweep"]["properties"]["figure"]["enum"] == list(FIGURES)
+    comment = " ".join(line.lstrip("# ") for line in (ROOT / "config.yaml").read_text()
+                       .splitlines() if line.startswith("#"))
+    listed = re.search(r"figure \(lem.studies.figures\): ([a-z_ |]+?);", comment).group(1)
+    assert [f.strip() for f in listed.split("|")] == list(FIGURES)
