@@ -40,6 +40,9 @@ localrules:
     collect_speed,
     plot_speed,
     plot_stability,
+    link_point,
+    link_speed_case,
+    link_stability_mode,
 
 
 rule all:

@@ -7,7 +7,9 @@ and the cost against the lattice size with its fitted exponent.
 
 Every row is one `simulate` of the whole scene (lattice, model, every equilibrium, failure
 rule, to the stop criterion), wall time in this process after a warm-up run that loads the
-numba cache; solver.tol 1e-8 (residual over k a |strain|), residual_stiffness 1e-10.
+numba cache; solver.tol 1e-8 (residual over k a |strain|), residual_stiffness 1e-10. Peak RSS
+is the process's high-water mark after the row (``ru_maxrss``): with sizes ascending, the
+largest run's own peak.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from __future__ import annotations
 import argparse
 import os
 import platform
+import resource
 import time
 from pathlib import Path
 
@@ -47,8 +50,8 @@ def main():
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
     header = ("| lattice | family | elements | dofs | method | wall time | sigma_Y | "
-              "failure strain | broken | factorisations | low-rank terms | status |")
-    rows = [header, "|" + "---|" * 12]
+              "failure strain | broken | factorisations | low-rank terms | peak RSS | status |")
+    rows = [header, "|" + "---|" * 13]
     times = {}
     for family in args.families:
         for method in args.methods:
@@ -63,11 +66,12 @@ def main():
                 wall = time.perf_counter() - t
                 times.setdefault((family, method), []).append((n, wall))
                 m = measure(run)
+                rss_gb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6  # KiB on Linux
                 rows.append(
                     f"| {n}x{n} | {family} | {run.network.n_elements:,} | "
                     f"{run.dofs * run.network.n_nodes:,} | {method} | {wall:.1f} s | {m.failure_stress:.5f} | "
                     f"{m.failure_strain:.5f} | {int((run.broken_step >= 0).sum())} | "
-                    f"{run.factorisations} | {run.updates} | {run.status} |")
+                    f"{run.factorisations} | {run.updates} | {rss_gb:.2f} GB | {run.status} |")
                 print(rows[-1], flush=True)
     fits = []
     for (family, method), pts in times.items():
@@ -84,7 +88,8 @@ def main():
     if args.out:
         Path(args.out).write_text(
             f"`python benchmarks/bench_fracture.py --sizes {' '.join(map(str, args.sizes))} "
-            f"--families {' '.join(args.families)}`, "
+            f"--families {' '.join(args.families)} --methods "
+            + " ".join(f"'{m}'" for m in args.methods) + "`, "
             f"{platform.machine()}, {os.cpu_count()} cores, Python "
             f"{platform.python_version()}; alpha = 0.3, seed 1, tension along y, spring f_c = "
             "0.01 k a, beam F_c = 0.001 E_b a^2 (axial criterion), fuse i_c = 0.01; "

@@ -1,8 +1,13 @@
-"""Start-up of ``lem run``: the whole process on a tiny scene (8x8 springs) with
-a warm numba cache, median of ``--rounds``, and where it goes (imports, numba's first cached
-load, the run, the result).
+"""Start-up of ``lem run``: the whole process on a tiny scene (8x8 springs, one step) with a
+warm numba cache, against the floor of any numba process on this machine, step by step:
 
-    python benchmarks/bench_startup.py [--rounds 5]
+    python benchmarks/bench_startup.py [--rounds 7]
+
+Each row is a whole process (``python -c ...``), median of ``--rounds``: the interpreter alone,
+with numpy, with numba, with numba and one cached kernel called once (numba builds its typing
+and target registries at the first dispatch, whatever the kernel: the floor of a process that
+runs numba code), then lem's imports, a simulate, and ``lem run`` itself (which writes its
+file with netCDF4, without xarray).
 """
 
 from __future__ import annotations
@@ -13,54 +18,53 @@ import statistics
 import subprocess
 import sys
 import tempfile
-import textwrap
 import time
 from pathlib import Path
 
-PROBE = textwrap.dedent("""
-    import time
-    t0 = time.perf_counter()
-    import lem.cli
-    from lem import load_scene, run_scene, write_atomic
-    t1 = time.perf_counter()
-    from lem.drive.run import simulate
-    scene = load_scene(None, ["lattice.nx=8", "lattice.ny=8"])
-    run = simulate(scene)
-    t2 = time.perf_counter()
-    ds = run_scene(scene)
-    t3 = time.perf_counter()
-    write_atomic(ds, OUT)
-    t4 = time.perf_counter()
-    print(t1 - t0, t2 - t1, t3 - t2, t4 - t3)
-""")
+KERNEL = "from numba import njit\n@njit(cache=True)\ndef f(x):\n    return x + 1\n"
+STEPS = {
+    "python -c pass": "pass",
+    "import numpy": "import numpy",
+    "import numpy, numba": "import numpy, numba",
+    "numba + one cached kernel's first call (the floor)": "import kernel\nkernel.f(1)",
+    "import scipy.sparse (the matrices)": "import scipy.sparse",
+    "import lem": "import lem",
+    "import lem, one simulate of 8x8": ("import lem\nlem.simulate(lem.load_scene(None, "
+                                        "['lattice.nx=8', 'lattice.ny=8', "
+                                        "'loading.steps=1']))"),
+    "import xarray (not in `lem run`)": "import xarray",
+}
+
+
+def whole(cmd, rounds, cwd) -> float:
+    env = dict(os.environ, PYTHONPATH=str(cwd))
+    subprocess.run(cmd, check=True, capture_output=True, cwd=cwd, env=env)  # warm caches
+    walls = []
+    for _ in range(rounds):
+        t = time.perf_counter()
+        subprocess.run(cmd, check=True, capture_output=True, cwd=cwd, env=env)
+        walls.append(time.perf_counter() - t)
+    return statistics.median(walls)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--rounds", type=int, default=5)
+    ap.add_argument("--rounds", type=int, default=7)
     args = ap.parse_args()
+    rows = []
     with tempfile.TemporaryDirectory() as tmp:
+        (Path(tmp) / "kernel.py").write_text(KERNEL)  # a file: numba caches by source file
+        for label, code in STEPS.items():
+            rows.append((label, whole([sys.executable, "-c", code], args.rounds, tmp)))
         scene = Path(tmp) / "tiny.yaml"
-        scene.write_text("lattice: {nx: 8, ny: 8}\n")
-        out = Path(tmp) / "r.nc"
-        cmd = [sys.executable, "-m", "lem.cli", "run", str(scene), "-o", str(out)]
-        subprocess.run(cmd, check=True, capture_output=True)  # warm the numba cache
-        walls = []
-        for _ in range(args.rounds):
-            t = time.perf_counter()
-            subprocess.run(cmd, check=True, capture_output=True)
-            walls.append(time.perf_counter() - t)
-        parts = []
-        for _ in range(args.rounds):
-            r = subprocess.run([sys.executable, "-c", PROBE.replace("OUT", repr(str(out)))],
-                               check=True, capture_output=True, text=True)
-            parts.append([float(v) for v in r.stdout.split()])
-    med = [statistics.median(p[k] for p in parts) for k in range(4)]
-    print(f"| `lem run` of an 8x8 spring scene, whole process, warm numba cache "
-          f"({os.cpu_count()} cores, median of {args.rounds}) | {statistics.median(walls):.2f} s |")
-    print(f"| of which: imports {med[0]:.2f} s, first simulate (numba's first cached load "
-          f"~0.45 s) {med[1]:.2f} s, a second run with its result {med[2]:.2f} s, netCDF write "
-          f"{med[3]:.2f} s | |")
+        scene.write_text("lattice: {nx: 8, ny: 8}\nloading: {steps: 1}\n")
+        cmd = [sys.executable, "-m", "lem.cli", "run", str(scene), "-o", str(Path(tmp) / "r.nc")]
+        rows.append(("`lem run` of the 8x8 scene, writing its result", whole(cmd, args.rounds,
+                                                                              tmp)))
+    print(f"Whole processes, {os.cpu_count()} cores, numba cache warm, median of {args.rounds}:"
+          "\n\n| process | wall time |\n|---|---|")
+    for label, t in rows:
+        print(f"| {label} | {t:.3f} s |")
 
 
 if __name__ == "__main__":

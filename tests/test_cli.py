@@ -163,7 +163,11 @@ def test_json_schema_mirrors_the_scene_table():
         assert not check.is_valid(bad), bad
 
 
-@pytest.mark.parametrize("path", sorted((Path(__file__).parents[1] / "scenes").glob("*.yaml")),
+SCENES = sorted((Path(__file__).parents[1] / "scenes").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", [pytest.param(p, marks=pytest.mark.slow)
+                                  if p.name.endswith("_paper.yaml") else p for p in SCENES],
                          ids=lambda p: p.name)
 def test_shipped_scenes_run_clean(path, tmp_path):
     """A newcomer's first runs: every shipped scene runs to its end without a warning or a

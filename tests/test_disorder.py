@@ -16,7 +16,6 @@ import pytest
 
 from lem import run_scene
 
-pytestmark = pytest.mark.slow
 SEEDS = range(6)
 
 

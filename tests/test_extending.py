@@ -65,7 +65,7 @@ class Thermal(ElementModel):
         return self.conductance
 
 
-    def _update(self):
+    def _update(self, elements=None):
         self._k = self.weights * self.conductance
 
     def energy_gradient(self, u, grad):

@@ -127,3 +127,24 @@ def test_no_triangle_can_fold_below_the_derived_alpha():
     bound = (3 - np.sqrt(3)) / 4
     assert smallest_area(bound * (1 - 1e-6)) > 0 > smallest_area(bound * (1 + 1e-6))
     assert abs(smallest_area(bound)) < 1e-12
+
+
+def test_no_triangle_folds_below_the_bound_and_the_bound_is_tight():
+    """docs/derivations.md: a corner and the opposite side moving towards each other by the
+    most alpha allows fold the triangle at alpha = (3 - sqrt(3)) / 4, not before; random
+    disorder just below it folds nothing."""
+    from lem.geometry.lattice import FOLD_FREE_ALPHA
+    from lem.geometry.network import signed_areas
+
+    a = 1.0
+    corners = np.array([[0.0, 0.0], [a, 0.0], [a / 2, np.sqrt(3) / 2 * a]])  # counter-clockwise
+    for alpha, sign in ((FOLD_FREE_ALPHA - 1e-6, 1), (FOLD_FREE_ALPHA + 1e-6, -1)):
+        moved = corners + alpha * a * np.array([[1.0, 1.0], [-1.0, -1.0], [-1.0, -1.0]])
+        assert np.sign(signed_areas(moved, np.array([[0, 1, 2]]))[0]) == sign
+    for seed in range(1, 6):
+        net = build_lattice(30, 30, 1.0, FOLD_FREE_ALPHA - 1e-3, 0.0, (), seed)
+        assert signed_areas(net.positions, net.triangles).min() > 0
+        assert net.attrs["inverted_triangles"] == 0
+    folded = build_lattice(30, 30, 1.0, 0.5, 0.0, (), 1)
+    assert folded.attrs["inverted_triangles"] == int(
+        (signed_areas(folded.positions, folded.triangles) <= 0).sum()) > 0

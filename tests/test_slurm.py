@@ -17,6 +17,8 @@ import yaml
 
 from slurm_cluster import OneNodeCluster, ensure_installed
 
+pytestmark = pytest.mark.slow
+
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = {
     "defaults": {"loading": {"steps": 40, "max_strain": 0.03}},

@@ -36,6 +36,7 @@ def mode_map(mode):
     return run_mode(mode, EXPECTED[mode][0])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("mode", list(EXPECTED))
 def test_every_cell_has_its_expected_outcome(mode):
     ds = mode_map(mode)

@@ -63,6 +63,20 @@ N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 3 + 2  # sweep points
 N_RUNS = N_POINTS + 7  # then the speed cases and the two references (spring, beam)
 
 
+def merged_sweeps(config: dict) -> dict:
+    """The sweeps Snakemake sees: --configfile merges onto config.yaml (mappings merge)."""
+    from lem.studies.sweep import merge_nested
+
+    base = yaml.safe_load((ROOT / "config.yaml").read_text())
+    return merge_nested(base, config)["sweeps"]
+
+
+def n_chunks(config: dict) -> int:
+    from lem.studies.sweep import chunks
+
+    return sum(len(chunks(sweep)) for sweep in merged_sweeps(config).values())
+
+
 def snakemake(workdir, *args, check=True, **kw):
     cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(workdir),
            *args]
@@ -90,7 +104,7 @@ def test_every_rule_has_a_log_and_a_benchmark():
         for block in re.split(r"^rule ", path.read_text(), flags=re.M)[1:]:
             name = block.split(":", 1)[0].strip()
             rules[name] = block
-    assert len(rules) == 9
+    assert len(rules) == 12
     for name, block in rules.items():
         assert re.search(r"^\s+log:", block, re.M), name
         assert re.search(r"^\s+benchmark:", block, re.M), name
@@ -246,8 +260,10 @@ def test_a_code_change_reruns_what_the_code_produced(tiny_run, tmp_path):
     out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(tiny_run / "tiny.yaml"),
                     env=env)
     text = out.stdout + out.stderr
-    assert int(re.search(r"run_point\s+(\d+)", text).group(1)) == N_POINTS
-    assert int(re.search(r"run_speed_case\s+(\d+)", text).group(1)) == 7
+    assert int(re.search(r"run_chunk\s+(\d+)", text).group(1)) == n_chunks(TINY)
+    assert int(re.search(r"link_point\s+(\d+)", text).group(1)) == N_POINTS
+    assert int(re.search(r"run_speed_chart\s+(\d+)", text).group(1)) == 1
+    assert int(re.search(r"link_speed_case\s+(\d+)", text).group(1)) == 7
 
 
 def test_a_failed_job_logs_its_traceback(tmp_path):
@@ -287,20 +303,44 @@ def test_nothing_left_to_do_after_a_complete_run(tiny_run):
 
 
 def test_config_override_adds_only_the_new_points(tiny_run):
-    """A new value in a sweep is a config edit: one new point, that sweep re-collected."""
+    """A new value in a sweep is a config edit: one new chunk (the points of the new network),
+    its one point linked, that sweep re-collected."""
     data = yaml.safe_load((tiny_run / "tiny.yaml").read_text())
     data["sweeps"]["size"]["nx"].append(24)
     more = write_config(tiny_run, data, "more.yaml")
     out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(more))
     text = out.stdout + out.stderr
-    assert int(re.search(r"run_point\s+(\d+)", text).group(1)) == 1
+    assert int(re.search(r"run_chunk\s+(\d+)", text).group(1)) == 1
+    assert int(re.search(r"link_point\s+(\d+)", text).group(1)) == 1
     assert int(re.search(r"collect_sweep\s+(\d+)", text).group(1)) == 1
     # --config overrides a scalar as Snakemake users expect: every point that takes the
     # defaults' threshold reruns (the family sweeps set their own thresholds)
     out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(tiny_run / "tiny.yaml"),
                     "--config", "defaults={'element': {'threshold': 0.02}}")
-    n = int(re.search(r"run_point\s+(\d+)", out.stdout + out.stderr).group(1))
+    n = int(re.search(r"link_point\s+(\d+)", out.stdout + out.stderr).group(1))
     assert n == N_POINTS - (4 + 2 + 2 + 4 + 2 + 1 + 3 + 2)  # the sweeps with their own threshold
+
+
+def test_a_new_seed_computes_only_its_points(tiny_run, tmp_path):
+    """Adding a seed reruns the chunks of that sweep (each holds every seed of its network),
+    and they compute only the new seed's points: the others come from the cache; the finished
+    run files keep their contents."""
+    import shutil
+
+    work = tmp_path / "wf"
+    shutil.copytree(tiny_run, work, symlinks=True, ignore=shutil.ignore_patterns("figures"))
+    data = yaml.safe_load((tiny_run / "tiny.yaml").read_text())
+    data["sweeps"]["disorder"]["seeds"].append(3)
+    cfg = write_config(work, data, "seeds.yaml")
+    snakemake(work, "results/disorder.nc", "--cores", "2", "--configfile", str(cfg))
+    logs = sorted((work / "logs" / "run_chunk" / "disorder").glob("*.log"))
+    assert len(logs) == 2  # alpha 0 and 0.5: two networks but for the seed
+    for log in logs:
+        assert "1 of 3 points ran, the others were cached" in log.read_text()
+    new = xr.open_dataset(work / "results" / "disorder.nc")
+    old = xr.open_dataset(tiny_run / "results" / "disorder.nc")
+    for var in ("young_modulus", "failure_stress"):
+        assert np.array_equal(new[var].sel(seed=[1, 2]).values, old[var].values)
 
 
 @pytest.mark.parametrize("edit, key", [
@@ -323,26 +363,31 @@ def test_schema_rejects_before_any_job(tmp_path, edit, key):
     assert not (tmp_path / "results").exists()
 
 
+# the kill tests run the mesh-influence sweeps of TINY alone (run_sweeps), no speed chart
+KILL = {**TINY, "run_sweeps": list(SWEEPS), "speed_accuracy": None}
+N_KILL = 3 + 4 + 4 + 2 - 2  # their points, less the 2 that disorder and removal share
+
+
 def _start_and_kill(tmp_path, cfg, sig, group):
     cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d",
            str(tmp_path), "--cores", "2", "--configfile", str(cfg)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
-    runs = tmp_path / "results" / "runs"
+    cache = tmp_path / "results" / "cache"
     deadline = time.time() + 120
-    while time.time() < deadline and len(list(runs.rglob("*.nc"))) < 3:
-        time.sleep(0.1)
+    while time.time() < deadline and len(list(cache.glob("*.nc"))) < 3:
+        time.sleep(0.05)
     if group:
         os.killpg(proc.pid, sig)
     else:
         proc.send_signal(sig)
-    proc.wait(timeout=180)  # exits in ~1.4 s; once, under load, it took over 60 s
+    proc.wait(timeout=180)  # SIGTERM: Snakemake lets the running jobs finish (seconds here)
     if not group:
         os.killpg(proc.pid, signal.SIGKILL) if _alive(proc.pid) else None
-    done = {p: p.stat().st_mtime_ns for p in runs.rglob("*.nc")}
+    done = {p: p.stat().st_ino for p in cache.glob("*.nc")}  # a rewrite is a new inode
     for path in done:  # every result file present is whole
         xr.open_dataset(path).close()
-    assert 0 < len(done) < N_RUNS
+    assert 0 < len(done) < N_KILL
     return done
 
 
@@ -358,9 +403,10 @@ def _alive(pgid):
 def test_killed_run_resumes_to_the_same_datasets(tmp_path, tiny_run, how):
     """Kill snakemake mid-sweep (SIGTERM as `kill` or a scheduler sends it; SIGKILL of the
     whole process group, after which Snakemake's lock must be lifted with --unlock): running it
-    again recomputes only what is missing, and the datasets equal those of the uninterrupted run
-    (wall times aside)."""
-    cfg = write_config(tmp_path, TINY)
+    again computes only the points not yet in the cache (a killed chunk loses at most the
+    point in flight), and the datasets equal those of the uninterrupted run (wall times
+    aside)."""
+    cfg = write_config(tmp_path, KILL)
     sig = getattr(signal, how)
     done = _start_and_kill(tmp_path, cfg, sig, group=(how == "SIGKILL"))
     again = ["--cores", "2", "--configfile", str(cfg)]
@@ -368,10 +414,11 @@ def test_killed_run_resumes_to_the_same_datasets(tmp_path, tiny_run, how):
         snakemake(tmp_path, "--unlock", "--configfile", str(cfg))
         again.append("--rerun-incomplete")
     snakemake(tmp_path, *again)
-    redone = [p for p, mtime in done.items() if p.stat().st_mtime_ns != mtime]
-    # finished points are not recomputed; after SIGKILL, at most the jobs that were running
-    # (2 cores) may have written their file but not told Snakemake, and are redone
-    assert len(redone) <= (2 if how == "SIGKILL" else 0)
+    # the points finished before the kill were not computed again (a rewrite is a new inode;
+    # a chunk killed mid-way lost only its point in flight), and every scene is there once
+    # (disorder's alpha = 0 and removal's beta = 0 are one scene at N = 14: one file)
+    assert all(p.stat().st_ino == ino for p, ino in done.items())
+    assert len(list((tmp_path / "results" / "cache").glob("*.nc"))) == N_KILL
     for name in SWEEPS:
         a = xr.open_dataset(tmp_path / "results" / f"{name}.nc").drop_vars("wall_time")
         b = xr.open_dataset(tiny_run / "results" / f"{name}.nc").drop_vars("wall_time")

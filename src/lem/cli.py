@@ -60,32 +60,32 @@ def main(argv=None) -> int:
             from .geometry.packing import load_packing, packing_spec
 
             packing = load_packing(args.packing, packing_spec(scene))
-        from . import run_scene, write_atomic  # heavy imports only after validation
+        from . import simulate
 
         show = args.progress == "on" or (args.progress == "auto" and sys.stderr.isatty())
         progress = _progress_bar if show else None
-        ds = run_scene(scene, progress=progress, packing=packing)
+        run = simulate(scene, progress=progress, packing=packing)
     except SceneError as exc:
         print(f"lem: error: {exc}", file=sys.stderr)
         return 2
+    from .result import write_result
+
     try:
-        write_atomic(ds, args.output)
+        variables, attrs = write_result(run, args.output)
     except OSError as exc:
         print(f"lem: error: cannot write '{args.output}': {exc.strerror}", file=sys.stderr)
         return 2
-    if not ds.attrs["converged"]:
-        print(f"lem: warning: {ds.attrs['status']}", file=sys.stderr)
+    if not attrs["converged"]:
+        print(f"lem: warning: {attrs['status']}", file=sys.stderr)
         return 3
-    for note in filter(None, ds.attrs["notes"].split(" | ")):
+    for note in filter(None, attrs["notes"].split(" | ")):
         print(f"lem: note: {note}", file=sys.stderr)
-    if "conductivity" in ds:  # fuses
-        summary = (f"conductivity = {float(ds.conductivity):.6g}, failure current = "
-                   f"{float(ds.failure_current):.6g}")
-    else:
-        summary = (f"E = {float(ds.young_modulus):.6g}, nu = {float(ds.poisson_ratio):.4g}, "
-                   f"sigma_Y = {float(ds.failure_stress):.6g}")
-    print(f"lem: {args.output}: {summary} ({ds.attrs['status']}, "
-          f"{ds.attrs['wall_time_s']:.2f} s)")
+    names = [run.quantities[role][0] for role in ("modulus", "strength")]
+    shown = [f"{n} = {float(variables[n][1]):.6g}" for n in names]
+    if "poisson_ratio" in variables:
+        shown.insert(1, f"nu = {float(variables['poisson_ratio'][1]):.4g}")
+    print(f"lem: {args.output}: {', '.join(shown)} ({attrs['status']}, "
+          f"{attrs['wall_time_s']:.2f} s)")
     return 0
 
 

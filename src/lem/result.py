@@ -138,6 +138,7 @@ ATTRIBUTES = (
     Attribute("dofs_per_node", "dofs per node of the family"),
     Attribute("solver_method", "the method that ran (auto resolved)"),
     Attribute("solver_method_reason", "why that method"),
+    Attribute("solver_ordering", "the elimination order of the factor (auto resolved)"),
     Attribute("status", "how the run ended (not converged: why)"),
     Attribute("converged", "1 if every equilibrium converged"),
     Attribute("notes", "what a user must read, ' | '-separated (strain steps too large, "
@@ -195,23 +196,44 @@ def contract(run: RunRecord) -> dict[str, Variable]:
     return table
 
 
-def to_dataset(run: RunRecord):
-    """The result Dataset of a finished run (``lem.simulate``)."""
-    import xarray as xr  # here, not at import: a run that writes no file needs no writer
-
+def result_parts(run: RunRecord) -> tuple[dict, set, dict]:
+    """The result of a finished run as plain parts: variables (name -> (dims, values, attrs)),
+    the names among them that are coordinates, and the attributes."""
     q = run_quantities(run)
     table = contract(run)
     unknown = sorted(set(q.variables) - set(table))
     if unknown:
         raise KeyError(f"quantities without a row in lem.result.CONTRACT: {unknown}")
-    data, coords = {}, {}
+    variables = {}
     for name, value in q.variables.items():
         row = table[name]
-        attrs = {"units": row.units, "long_name": row.long_name, **row.extra}
-        (coords if row.coord else data)[name] = (row.dims, value, attrs)
-    ds = xr.Dataset(data, coords=coords)
-    ds.attrs = {"title": "lem: lattice element method run", **provenance(), **q.attributes}
+        variables[name] = (row.dims, value, {"units": row.units, "long_name": row.long_name,
+                                             **row.extra})
+    coords = {name for name in variables if table[name].coord}
+    attrs = {"title": "lem: lattice element method run", **provenance(), **q.attributes}
+    return variables, coords, attrs
+
+
+def to_dataset(run: RunRecord):
+    """The result Dataset of a finished run (``lem.simulate``)."""
+    import xarray as xr  # here, not at import: a run that writes a file needs no xarray
+
+    variables, coords, attrs = result_parts(run)
+    ds = xr.Dataset({k: v for k, v in variables.items() if k not in coords},
+                    coords={k: v for k, v in variables.items() if k in coords})
+    ds.attrs = attrs
     return ds
+
+
+def write_result(run: RunRecord, path, keep_existing: bool = False) -> tuple[dict, dict]:
+    """Write the result file of a finished run (atomically, netCDF4 alone: no xarray in the
+    process; ``keep_existing`` for a cache: lem.atomic.atomic_path); returns its variables
+    and attributes."""
+    from .netcdf import write_netcdf
+
+    variables, _, attrs = result_parts(run)
+    write_netcdf(path, variables, attrs, keep_existing)
+    return variables, attrs
 
 
 # the runs of each APPLIES group, in words (the generated tables)

@@ -144,6 +144,12 @@ SECTIONS: dict[str, dict[str, Key]] = {
                                   "keeps, relative to its own, so that one factor serves the "
                                   "whole run (error of this order against deleting it; "
                                   "docs/solvers.md)", low=0, high=1e-3, low_open=True),
+        "ordering": Key("choice", "auto", "elimination order of the small-displacement factor "
+                        "(linear, event): metis (PARDISO's parallel METIS); geometric (nested "
+                        "dissection of the network, lem.geometry.ordering: a third of the "
+                        "analysis time, solves 1.5x slower); auto: geometric where no element "
+                        "can break (one factorisation, no solve per event), metis otherwise",
+                        choices=("auto", "metis", "geometric")),
         "preconditioner": Key("choice", "stiffness", "cg preconditioner: stiffness (factorised "
                               "small-displacement stiffness) or none (plain NCG)",
                               choices=("stiffness", "none")),
@@ -298,6 +304,7 @@ class SolverScene:
     accuracy: float
     max_iter: int
     residual_stiffness: float
+    ordering: str
     preconditioner: str
     time_step: float
     damping: float

@@ -1,31 +1,46 @@
-# Helpers shared by the rules: sweep names, point paths, each point's scene (resolved once).
+# Helpers shared by the rules: sweep names, point paths, each point's scene (resolved once),
+# the chunks that run them and the cache they write to (lem.studies.batch).
 
 import lem.geometry.packing
 import lem.provenance
+import lem.studies.batch
 import lem.studies.speed
 import lem.studies.sweep
 
-SWEEPS = list(config["sweeps"])
+# the sweeps to run: config["run_sweeps"] (a user's own, without the default ones), else all
+SWEEPS = lem.studies.sweep.selected_sweeps(config)
 DEFAULTS = config.get("defaults") or {}
 # The hash of the package's sources is a parameter of each job that runs lem, so editing the
 # package reruns what it produced; `--forcerun RULE` forces a rerun without an edit.
 SOURCE_HASH = lem.provenance.source_hash()
+# every task's result, by the digest of its scene (or case, or mode) and of the sources
+CACHE = "results/cache"
 
 
-for _name, _sweep in config["sweeps"].items():
-    lem.studies.sweep.check_sweep(_name, _sweep)
+for _name in SWEEPS:
+    lem.studies.sweep.check_sweep(_name, config["sweeps"][_name])
 
 # sweep -> path of each point -> the point (lem.studies.sweep.points order), and each point's
-# resolved scene, made once here (its dict is the job's parameter: a change in it reruns it)
+# resolved scene, made once here; the chunk (a job) that runs each point, and its cache file
 POINTS = {}
 SCENES = {}
-for _name, _sweep in config["sweeps"].items():
+CHUNKS = {}
+POINT_CHUNK = {}
+for _name in SWEEPS:
+    _sweep = config["sweeps"][_name]
     POINTS[_name] = {}
     for _point in lem.studies.sweep.points(_sweep):
         _path = lem.studies.sweep.point_path(_name, _sweep, _point)
         POINTS[_name][_path] = _point
         SCENES[_path] = lem.studies.sweep.point_scene(DEFAULTS, _sweep, _point)
+    for _chunk, _members in lem.studies.sweep.chunks(_sweep).items():
+        _paths = [lem.studies.sweep.point_path(_name, _sweep, p) for p in _members]
+        CHUNKS[(_name, _chunk)] = _paths
+        for _path in _paths:
+            POINT_CHUNK[_path] = f"results/chunks/{_name}/{_chunk}.txt"
 SCENE_DICTS = {path: scene.to_dict() for path, scene in SCENES.items()}
+CACHED = {path: lem.studies.batch.cache_path(CACHE, scene, SOURCE_HASH)
+          for path, scene in SCENE_DICTS.items()}
 
 
 def packing_file(scene):
@@ -43,6 +58,7 @@ PACKINGS = {lem.geometry.packing.packing_digest(lem.geometry.packing.packing_spe
 wildcard_constraints:
     sweep="|".join(SWEEPS),
     point=r"nx~\d+/alpha~[^/]+/beta~[^/]+/([a-z]+\.[a-z_]+~[^/]+/)*seed~\d+",
+    chunk=r"[^/]+",
     nx=r"\d+",
     seed=r"\d+",
     digest=r"[0-9a-f]{16}",
@@ -57,38 +73,60 @@ def _path(wildcards):
     return f"results/runs/{wildcards.sweep}/{wildcards.point}.nc"
 
 
-def point_scene(wildcards):
-    """Resolved scene of one point (a plain dict)."""
-    return SCENE_DICTS[_path(wildcards)]
+def _chunk(wildcards):
+    return CHUNKS[(wildcards.sweep, wildcards.chunk)]
 
 
-def point_packing(wildcards):
-    """The packing file a point needs (none without particles)."""
-    scene = SCENES[_path(wildcards)]
-    return [packing_file(scene)] if scene.packing.particles else []
+def chunk_tasks(wildcards):
+    """The points of a chunk as tasks of lem.studies.batch.run_points: scene, cache file,
+    packing file. A change in any reruns the chunk, which runs only what is not cached."""
+    return [{"scene": SCENE_DICTS[p], "cache": CACHED[p],
+             "packing": packing_file(SCENES[p]) if SCENES[p].packing.particles else None}
+            for p in _chunk(wildcards)]
 
 
-def point_mem_mb(wildcards):
+def chunk_packings(wildcards):
+    return sorted({packing_file(SCENES[p]) for p in _chunk(wildcards)
+                   if SCENES[p].packing.particles})
+
+
+def mem_mb_of(nx):
     """Measured peak RSS: ~210 MB for Python + numba + MKL, then 3-6 kB per node (1.30 GB at
     N_x = 580, 0.57 GB at 250, 0.37 GB at 160); 8 kB per node leaves a margin."""
-    nx = int(wildcards.nx) if hasattr(wildcards, "nx") else SCENES[_path(wildcards)].lattice.nx
     return 300 + int(8e-3 * nx * nx)
 
 
-def point_runtime(wildcards):
+def chunk_mem_mb(wildcards):
+    """The largest point of the chunk (one runs at a time)."""
+    return max(mem_mb_of(SCENES[p].lattice.nx) for p in _chunk(wildcards))
+
+
+def chunk_runtime(wildcards):
     """Minutes. Measured: 18.8 s for N_x = 250 with 1000 steps to failure, 5.3 s for 160 with
-    200: ~3e-7 s per step and node; 5 min plus 20 times that."""
-    scene = SCENES[_path(wildcards)]
-    return 5 + int(1e-7 * scene.loading.steps * scene.lattice.nx ** 2)
+    200: ~3e-7 s per step and node; 5 min plus 20 times that, over the chunk's points."""
+    return 5 + int(sum(1e-7 * SCENES[p].loading.steps * SCENES[p].lattice.nx ** 2
+                       for p in _chunk(wildcards)))
 
 
-# The speed_accuracy chart (speed.smk): cases, their run files and resolved scenes.
+def point_chunk(wildcards):
+    return POINT_CHUNK[_path(wildcards)]
+
+
+def point_cached(wildcards):
+    return CACHED[_path(wildcards)]
+
+
+# The speed_accuracy chart (speed.smk): cases, their run files, resolved scenes and tasks.
 
 SPEED = config.get("speed_accuracy")
 SPEED_CASES = lem.studies.speed.cases(SPEED) if SPEED else {}
-SPEED_SCENES = {(label, nx, seed): lem.studies.speed.case_scene(
-    DEFAULTS, SPEED, SPEED_CASES[label], nx, seed).to_dict()
-    for label, nx, seed in (lem.studies.speed.run_keys(SPEED) if SPEED else [])}
+SPEED_TASKS = {}
+for _label, _nx, _seed in (lem.studies.speed.run_keys(SPEED) if SPEED else []):
+    _task = {"scene": lem.studies.speed.case_scene(DEFAULTS, SPEED, SPEED_CASES[_label], _nx,
+                                                   _seed).to_dict(),
+             "repeats": 1 if lem.studies.speed.is_reference(_label) else 3}
+    _task["cache"] = lem.studies.batch.cache_path(CACHE, {"speed_case": _task}, SOURCE_HASH)
+    SPEED_TASKS[(_label, _nx, _seed)] = _task
 
 
 wildcard_constraints:
@@ -103,5 +141,5 @@ def speed_runs(wildcards):
     return [speed_path(*key) for key in lem.studies.speed.run_keys(SPEED)]
 
 
-def speed_scene(wildcards):
-    return SPEED_SCENES[(wildcards.case, int(wildcards.nx), int(wildcards.seed))]
+def speed_cached(wildcards):
+    return SPEED_TASKS[(wildcards.case, int(wildcards.nx), int(wildcards.seed))]["cache"]

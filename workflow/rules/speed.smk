@@ -1,27 +1,48 @@
-# Speed against accuracy: every case of config["speed_accuracy"] on every (nx, seed),
-# timed, then compared with the reference run of the same sample.
+# Speed against accuracy: every case of config["speed_accuracy"] on every (nx, seed), timed in
+# one warm process, then compared with the reference run of the same sample.
 
-rule run_speed_case:
-    """One case on one sample, timed. threads: 2 keeps any other job off the machine while it
-    runs, so that the wall times are not a neighbour's."""
+rule run_speed_chart:
+    """Every case on every sample in one process, each timed after its own warm-up (median of
+    repeats); threads: 2 keeps any other job off the machine while it runs, so that the wall
+    times are not a neighbour's. Each case goes to the cache when done: a rerun times only
+    the cases not there."""
     output:
-        "results/runs/speed_accuracy/{case}/nx~{nx}/seed~{seed}.nc",
+        "results/chunks/speed_accuracy.txt",
     log:
-        "logs/run_speed_case/{case}/nx~{nx}/seed~{seed}.log",
+        "logs/run_speed_chart.log",
     benchmark:
-        "results/benchmarks/run_speed_case/{case}/nx~{nx}/seed~{seed}.tsv"
+        "results/benchmarks/run_speed_chart.tsv"
     params:
-        scene=speed_scene,
+        tasks=lambda w: list(SPEED_TASKS.values()),
         code=SOURCE_HASH,
-        repeats=lambda w: 1 if lem.studies.speed.is_reference(w.case) else 3,
     threads: 2
     resources:
-        mem_mb=point_mem_mb,
-        runtime=lambda w: 10 + int(2e-5 * speed_scene(w)["loading"]["steps"] * int(w.nx) ** 2),
+        mem_mb=lambda w: max(mem_mb_of(t["scene"]["lattice"]["nx"]) for t in SPEED_TASKS.values()),
+        runtime=lambda w: 10 + int(sum(2e-5 * t["scene"]["loading"]["steps"]
+                                       * t["scene"]["lattice"]["nx"] ** 2
+                                       for t in SPEED_TASKS.values())),
     conda:
         "../envs/lem.yaml"
     script:
-        "../scripts/run_speed_case.py"
+        "../scripts/run_speed_chart.py"
+
+
+rule link_speed_case:
+    """One case's run file: a hard link to its cached, timed result."""
+    input:
+        "results/chunks/speed_accuracy.txt",
+    output:
+        "results/runs/speed_accuracy/{case}/nx~{nx}/seed~{seed}.nc",
+    log:
+        "logs/link_speed_case/{case}/nx~{nx}/seed~{seed}.log",
+    benchmark:
+        "results/benchmarks/link_speed_case/{case}/nx~{nx}/seed~{seed}.tsv"
+    params:
+        cached=speed_cached,
+    conda:
+        "../envs/lem.yaml"
+    shell:
+        "ln -f {params.cached} {output} 2> {log} || cp {params.cached} {output} 2>> {log}"
 
 
 rule collect_speed:

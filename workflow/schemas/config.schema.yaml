@@ -43,6 +43,13 @@ properties:
         description: method and knobs of each case
   stability_map: {type: boolean, default: true, description: 'run the stability map (lem.studies.stability):
       each failure mode, method x parameter -> outcome'}
+  run_sweeps:
+    type: [array, 'null']
+    items: {type: string}
+    uniqueItems: true
+    default: null
+    description: 'the names of the sweeps to run (null: all of sweeps); with --configfile, your own sweeps
+      alone'
 required: [sweeps]
 additionalProperties: false
 $defs:
@@ -263,6 +270,14 @@ $defs:
       residual_stiffness: {type: number, exclusiveMinimum: 0, maximum: 0.001, description: 'linear, event:
           stiffness a broken element keeps, relative to its own, so that one factor serves the whole run
           (error of this order against deleting it; docs/solvers.md)', default: 1.0e-10}
+      ordering:
+        type: string
+        enum: [auto, metis, geometric]
+        description: 'elimination order of the small-displacement factor (linear, event): metis (PARDISO''s
+          parallel METIS); geometric (nested dissection of the network, lem.geometry.ordering: a third
+          of the analysis time, solves 1.5x slower); auto: geometric where no element can break (one factorisation,
+          no solve per event), metis otherwise'
+        default: auto
       preconditioner:
         type: string
         enum: [stiffness, none]
@@ -541,6 +556,12 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of solver.residual_stiffness: the dataset''s dim ''residual_stiffness'''
+      solver.ordering:
+        type: array
+        items: {$ref: '#/$defs/scene_solver/properties/ordering'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of solver.ordering: the dataset''s dim ''ordering'''
       solver.preconditioner:
         type: array
         items: {$ref: '#/$defs/scene_solver/properties/preconditioner'}

@@ -52,3 +52,15 @@ def choose_method(scene: Scene) -> tuple[str, str]:
                          "event-driven, exact break loads and no load-step error")
     return "linear", (f"auto: {within}; all-above rule: small-displacement solve at each "
                       "load step")
+
+
+def choose_ordering(scene: Scene) -> str:
+    """The factor's elimination order for ``solver.ordering: auto``: the geometric one saves
+    two thirds of PARDISO's analysis (0.6 s at 580^2) and costs 1.5x per solve (0.04 s), so
+    it pays below ~15 solves: where nothing can break (every threshold infinite), one
+    factorisation serves the run and no event solves anything (docs/solvers.md)."""
+    if scene.solver.ordering != "auto":
+        return scene.solver.ordering
+    thresholds = [scene.element.threshold] + [keys.get("threshold", scene.element.threshold)
+                                              for keys in scene.phases.given().values()]
+    return "geometric" if all(t == float("inf") for t in thresholds) else "metis"

@@ -25,19 +25,27 @@ ROUNDOFF_FLOOR = 64 * np.finfo(float).eps
 class Driver:
     """The state of one load path and the operations on it."""
 
-    def __init__(self, scene: Scene, model: ElementModel, grips: Grips, method: str, progress):
+    def __init__(self, scene: Scene, model: ElementModel, grips: Grips, method: str, progress,
+                 samples=None, ordering: str = "metis"):
         self.scene = scene
         self.model = model
         self.grips = grips
         self.method = METHODS[method]
-        self.solver = self.method.solver(scene.solver)
+        self.ordering = ordering
+        self.solver = self.method.solver(scene.solver, ordering)
         self.progress = progress
         self.constraints = stabilise(model, grips, model.zeros(), 0.0)
         # small-displacement methods: broken elements keep a residual stiffness, the free set
         # is fixed and one factor is updated (solve/updates.py); the exact energy re-pins
         # what breaks leave loose and preconditions with a refreshed factor
         self.fixed_pattern = self.solver.fixed_pattern
-        self.system = self.solver.system(model, self.constraints)
+        # a fixed pattern keeps one structure for the run: its analysis may serve the next
+        # point of the process on the same structure (drive/sample.py SampleCache)
+        self.samples, self.structure, analysis = samples, None, None
+        if samples is not None and self.fixed_pattern:
+            self.structure = samples.structure(scene, model.dofs, self.constraints.fixed)
+            analysis = samples.take_factor(self.structure)
+        self.system = self.solver.system(model, self.constraints, analysis)
         self.factorisations = 0
         self.unit_force = model.unit_force()
         self.history = History()
@@ -162,6 +170,8 @@ class Driver:
         in them (computed here, once: post-processing reads the record only)."""
         wall_time = time.perf_counter() - t_start
         model = self.model
+        if self.structure is not None:
+            self.samples.keep_factor(self.structure, self.system.analysed_factor())
         u_elastic = np.full_like(u, np.nan) if self.u_elastic is None else self.u_elastic
         forces = model.forces(u)
         mechanical = model.length_dofs >= 2
@@ -178,6 +188,7 @@ class Driver:
             end_forces=model.end_forces(u, forces) if mechanical else None,
             u_elastic=u_elastic, elastic_carrying=self.carrying,
             elastic_end_forces=self.elastic_end_forces, method=method, method_reason=reason,
+            ordering=self.ordering if self.fixed_pattern else "metis",
             status=self.status, notes=tuple(self.notes),
             factorisations=self.factorisations + self.system.factorisations,
             updates=self.system.updates, wall_time=wall_time, step_overshoot=overshoot)

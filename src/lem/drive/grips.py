@@ -13,10 +13,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 
 from ..elements.base import ElementModel
+from ..geometry.network import connected_components
 from ..solve.constraints import Constraints
 
 
@@ -110,8 +109,7 @@ def stabilise(model: ElementModel, grips: Grips, u: np.ndarray, scale: float) ->
     fixed[newly] = True
     template[newly] = values[newly]
     # rigid modes of every connected piece must be blocked by its fixed dofs
-    graph = coo_matrix((np.ones(alive.sum()), (node_i[alive], node_j[alive])), shape=(n, n))
-    n_comp, label = connected_components(graph, directed=False)
+    n_comp, label = connected_components(n, node_i[alive], node_j[alive])
     pos = model.positions
     order = np.argsort(label, kind="stable")
     bounds = np.searchsorted(label[order], np.arange(n_comp + 1))

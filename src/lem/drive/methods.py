@@ -18,15 +18,22 @@ from ..solve.updates import LinearSystem
 
 class LinearSolve:
     """The small-displacement solve on one factor kept current through breaks
-    (lem.solve.updates): broken elements keep the residual stiffness, the free set is fixed."""
+    (lem.solve.updates): broken elements keep the residual stiffness, the free set is fixed.
+    ``ordering``: geometric (lem.geometry.ordering) or metis (PARDISO's), as auto chose."""
 
     fixed_pattern = True
 
-    def __init__(self, options):
+    def __init__(self, options, ordering: str = "metis"):
         self.max_iter = options.max_iter
+        self.ordering = ordering
 
-    def system(self, model, constraints: Constraints) -> LinearSystem:
-        return LinearSystem(model, constraints)
+    def system(self, model, constraints: Constraints, analysis=None) -> LinearSystem:
+        order = None
+        if self.ordering == "geometric":
+            from ..geometry.ordering import free_dof_order
+
+            order = free_dof_order(model.network, model.dofs, constraints.free_index)
+        return LinearSystem(model, constraints, analysis, order)
 
     def __call__(self, model, system, constraints, u, tol, force_scale) -> Equilibrium:
         return solve_linear(model, constraints, u, system, tol, force_scale, self.max_iter)
@@ -34,15 +41,16 @@ class LinearSolve:
 
 class NCGSolve:
     """Nonlinear CG on the exact energy, preconditioned by a refreshed factor of the
-    small-displacement stiffness (or plain, as in the paper)."""
+    small-displacement stiffness (or plain, as in the paper). Its factors follow the elements
+    left, each analysed afresh: PARDISO orders them (``ordering`` is the linear solve's)."""
 
     fixed_pattern = False
 
-    def __init__(self, options):
+    def __init__(self, options, ordering: str = "metis"):
         self.max_iter = options.max_iter
         self.precondition = options.preconditioner == "stiffness"
 
-    def system(self, model, constraints: Constraints) -> StiffnessCache:
+    def system(self, model, constraints: Constraints, analysis=None) -> StiffnessCache:
         return StiffnessCache(model, constraints)
 
     def __call__(self, model, system, constraints, u, tol, force_scale) -> Equilibrium:
@@ -51,16 +59,17 @@ class NCGSolve:
 
 
 class FIRESolve:
-    """Damped explicit dynamics to rest (FIRE) on the exact energy."""
+    """Damped explicit dynamics to rest (FIRE) on the exact energy (no factor: ``ordering``
+    unused)."""
 
     fixed_pattern = False
 
-    def __init__(self, options):
+    def __init__(self, options, ordering: str = "metis"):
         self.max_iter = options.max_iter
         self.time_step = options.time_step
         self.damping = options.damping
 
-    def system(self, model, constraints: Constraints) -> StiffnessCache:
+    def system(self, model, constraints: Constraints, analysis=None) -> StiffnessCache:
         return StiffnessCache(model, constraints)
 
     def __call__(self, model, system, constraints, u, tol, force_scale) -> Equilibrium:

@@ -119,6 +119,7 @@ class RunRecord:
     # how it ran
     method: str
     method_reason: str
+    ordering: str  # the small-displacement factor's elimination order (metis, geometric)
     status: str
     notes: tuple  # what a user must read (result attrs)
     factorisations: int

@@ -11,12 +11,12 @@ import numpy as np
 from ..elements import FAMILIES
 from ..geometry.packing import Packing
 from ..scene import MODEL_TYPES, Scene
-from .auto import choose_method
+from .auto import choose_method, choose_ordering
 from .driver import Driver
 from .events import run_events
 from .methods import METHODS
 from .record import History, RunRecord
-from .sample import build_sample
+from .sample import SampleCache, build_sample
 from .stepping import NOTE_THRESHOLD, run_steps
 
 LOAD_PATHS = {"steps": run_steps, "events": run_events}
@@ -27,12 +27,14 @@ def load_sign(scene: Scene) -> float:
     return 1.0 if scene.loading.mode == "tension" else -1.0
 
 
-def simulate(scene: Scene, progress=None, packing: Packing | None = None) -> RunRecord:
-    """Run the load path of a scene: steps or events, equilibria, failure rule (sec. 4.3)."""
+def simulate(scene: Scene, progress=None, packing: Packing | None = None,
+             samples: SampleCache | None = None) -> RunRecord:
+    """Run the load path of a scene: steps or events, equilibria, failure rule (sec. 4.3).
+    ``samples``: what the points of one process share (a network, a factor's analysis)."""
     start = time.perf_counter()
     method, reason = choose_method(scene)
-    model, grips = build_sample(scene, METHODS[method].small_displacement, packing)
-    driver = Driver(scene, model, grips, method, progress)
+    model, grips = build_sample(scene, METHODS[method].small_displacement, packing, samples)
+    driver = Driver(scene, model, grips, method, progress, samples, choose_ordering(scene))
     for note in (*model.network.notes, *sample_notes(scene, model.linear)):
         driver.note(note)
     u, gradient, overshoot = LOAD_PATHS[METHODS[method].load_path](driver, load_sign(scene))

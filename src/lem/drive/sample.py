@@ -3,6 +3,9 @@ draws (sec. 3, 5.3) and its grips. The one place a scene becomes a model."""
 
 from __future__ import annotations
 
+import hashlib
+from collections import OrderedDict
+
 import numpy as np
 
 from ..elements import FAMILIES, ElementModel
@@ -100,8 +103,58 @@ def build_model(scene: Scene, network: Network, linear: bool) -> ElementModel:
                                                    linear, residual)
 
 
-def build_sample(scene: Scene, linear: bool,
-                 packing: Packing | None = None) -> tuple[ElementModel, Grips]:
-    """The scene's model (on its generated network) and grips."""
-    model = build_model(scene, build_network(scene, packing), linear)
+def network_key(scene: Scene) -> tuple:
+    """What a scene's network depends on: scenes with equal keys have equal networks."""
+    return (scene.lattice, scene.model, scene.packing, scene.matrix)
+
+
+class SampleCache:
+    """What the points of one process share (lem.studies.batch): the networks of the last
+    ``size`` network keys (with their patterns, built once), and per matrix structure one
+    factor whose analysis a later point's first factorisation reuses (PARDISO phase 22 only:
+    the ordering and symbolic analysis are a third of a factorisation at 580^2)."""
+
+    def __init__(self, size: int = 2):
+        self.size = size
+        self._networks: OrderedDict = OrderedDict()
+        self._factors: OrderedDict = OrderedDict()
+        self.reused = {"networks": 0, "analyses": 0}
+
+    def network(self, scene: Scene, packing: Packing | None) -> Network:
+        key = network_key(scene)
+        if key in self._networks:
+            self._networks.move_to_end(key)
+            self.reused["networks"] += 1
+        else:
+            self._networks[key] = build_network(scene, packing)
+            while len(self._networks) > self.size:
+                self._networks.popitem(last=False)
+        return self._networks[key]
+
+    @staticmethod
+    def structure(scene: Scene, dofs: int, fixed: np.ndarray) -> tuple:
+        """The key of a free stiffness's structure: the network, dofs per node, fixed dofs."""
+        return network_key(scene), dofs, hashlib.sha1(fixed.tobytes()).hexdigest()
+
+    def take_factor(self, structure: tuple):
+        """An analysed factor of that structure (removed from the cache), or None."""
+        factor = self._factors.pop(structure, None)
+        self.reused["analyses"] += factor is not None
+        return factor
+
+    def keep_factor(self, structure: tuple, factor) -> None:
+        if factor is None:
+            return
+        self._factors[structure] = factor
+        while len(self._factors) > self.size:
+            self._factors.popitem(last=False)
+
+
+def build_sample(scene: Scene, linear: bool, packing: Packing | None = None,
+                 samples: SampleCache | None = None) -> tuple[ElementModel, Grips]:
+    """The scene's model (on its generated network, or the one ``samples`` keeps) and
+    grips."""
+    network = (samples.network(scene, packing) if samples is not None
+               else build_network(scene, packing))
+    model = build_model(scene, network, linear)
     return model, make_grips(model, scene.loading.axis, scene.loading.grips)

@@ -113,6 +113,7 @@ class ElementModel(ABC):
         self.residual = float(residual)
         self.intact = np.ones(network.n_elements, dtype=bool)
         self.dormant = np.zeros(network.n_elements, dtype=bool)
+        self._weights = np.ones(network.n_elements)
         self.version = 0
         self.pattern = network.pattern  # where assemble() scatters (lem.elements.assembly)
         self._size = self.dofs * self.dofs * int(self.pattern.node_ptr[-1])  # full matrix nnz
@@ -149,8 +150,9 @@ class ElementModel(ABC):
 
     # ---- kernels ---------------------------------------------------------------------------
     @abstractmethod
-    def _update(self) -> None:
-        """Recompute the kernels' per-element arrays after a change of ``weights``."""
+    def _update(self, elements: np.ndarray | None = None) -> None:
+        """Recompute the kernels' per-element arrays after a change of ``weights``: of the
+        given elements (a break), or of all (None)."""
 
     @abstractmethod
     def energy_gradient(self, u: np.ndarray, grad: np.ndarray) -> float:
@@ -191,8 +193,8 @@ class ElementModel(ABC):
     @property
     def weights(self) -> np.ndarray:
         """Per element, the share of its stiffness the solves see: 1 active, ``residual``
-        broken, 0 dormant."""
-        return np.where(self.active, 1.0, np.where(self.intact, 0.0, self.residual))
+        broken, 0 dormant (kept current, not recomputed: read it, do not change it)."""
+        return self._weights
 
     @property
     def n_nodes(self) -> int:
@@ -208,12 +210,14 @@ class ElementModel(ABC):
     def break_elements(self, elements: np.ndarray) -> None:
         """Rupture (sec. 4.3): the element is gone from then on (but for its ``residual``)."""
         self.intact[elements] = False
+        self._weights[elements] = self.residual
         self.version += 1
-        self._update()
+        self._update(elements)
 
     def set_dormant(self, dormant: np.ndarray) -> None:
         """Leave the given elements out of the solves (they stay intact)."""
         self.dormant = dormant.copy()
+        self._weights = np.where(self.active, 1.0, np.where(self.intact, 0.0, self.residual))
         self.version += 1
         self._update()
 

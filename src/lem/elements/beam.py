@@ -273,11 +273,16 @@ class BeamModel(ElementModel):
     def section_width(self):
         return self.ratio * self.network.lengths
 
-    def _update(self):
+    def _update(self, elements=None):
         w = self.weights
-        self._ka = w * self.axial_stiffness
-        self._c4 = w * self.c4
-        self._c2 = w * self.c2
+        if elements is None:
+            self._ka = w * self.axial_stiffness
+            self._c4 = w * self.c4
+            self._c2 = w * self.c2
+        else:
+            self._ka[elements] = w[elements] * self.axial_stiffness[elements]
+            self._c4[elements] = w[elements] * self.c4[elements]
+            self._c2[elements] = w[elements] * self.c2[elements]
 
     def element_stiffness(self, elements):
         """The closed form of :func:`assemble`: ``k_a de de^T + c4 (dpi dpi^T + dpj dpj^T)

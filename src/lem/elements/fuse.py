@@ -106,8 +106,11 @@ class FuseModel(ElementModel):
     def axial(self):
         return self.conductance
 
-    def _update(self):
-        self._g = self.weights * self.conductance
+    def _update(self, elements=None):
+        if elements is None:
+            self._g = self.weights * self.conductance
+        else:
+            self._g[elements] = self.weights[elements] * self.conductance[elements]
 
     def element_stiffness(self, elements):
         """``g [[1, -1], [-1, 1]]`` (Kirchhoff's law, sec. 3)."""

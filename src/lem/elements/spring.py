@@ -203,8 +203,11 @@ class SpringModel(ElementModel):
     def axial(self):
         return self.stiffness
 
-    def _update(self):
-        self._k = self.weights * self.stiffness
+    def _update(self, elements=None):
+        if elements is None:
+            self._k = self.weights * self.stiffness
+        else:
+            self._k[elements] = self.weights[elements] * self.stiffness[elements]
 
     def element_stiffness(self, elements):
         """``k [[B, -B], [-B, B]]``, ``B = n n^T`` (eq. 4 linearised)."""

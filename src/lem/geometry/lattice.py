@@ -95,14 +95,19 @@ class MeshQuality:
 
 
 SHORT_ELEMENT = 0.1  # elements below a/10: the stability map's 'extreme alpha' (docs/solvers.md)
+# Below this alpha no triangle can fold: a corner moves towards the opposite side by at most
+# alpha a (|n_x| + |n_y|) <= 1.366 alpha a and the side towards it by as much, against a height
+# of sqrt(3)/2 a (docs/derivations.md)
+FOLD_FREE_ALPHA = (3.0 - np.sqrt(3.0)) / 4.0
 
 
-def mesh_quality(nx: int, ny: int, spacing: float, positions: np.ndarray,
+def mesh_quality(triangles: np.ndarray, alpha: float, spacing: float, positions: np.ndarray,
                  lengths: np.ndarray) -> MeshQuality:
     """Count inverted triangles (non-positive signed area: the lattice's triangles are all
-    counter-clockwise before disorder, so that is a fold) and short elements."""
-    tri = lattice_triangles(nx, ny)
-    inverted = int((signed_areas(positions, tri) <= 0).sum())
+    counter-clockwise before disorder, so that is a fold; none below FOLD_FREE_ALPHA) and
+    short elements."""
+    tri = triangles
+    inverted = 0 if alpha < FOLD_FREE_ALPHA else int((signed_areas(positions, tri) <= 0).sum())
     length = lengths / spacing
     return MeshQuality(int(tri.shape[0]), inverted,
                        float(length.min()) if length.size else np.nan,
@@ -177,11 +182,12 @@ def build_lattice(nx: int, ny: int, spacing: float, alpha: float, beta: float,
     sides = {"y": (np.flatnonzero(row == 0), np.flatnonzero(row == ny - 1)),
              "x": (np.flatnonzero(col == 0), np.flatnonzero(col == rowlen - 1))}
     n = positions.shape[0]
+    triangles = lattice_triangles(nx, ny)
     net = Network(positions=positions, node_i=node_i[keep], node_j=node_j[keep],
                   key=slots[keep], n_keys=3 * n, size=dimensions(nx, ny, spacing),
                   spacing=spacing, sides=sides, labels={"axis": (slots[keep] // n)},
-                  triangles=lattice_triangles(nx, ny))
-    quality = mesh_quality(nx, ny, spacing, positions, net.lengths)
+                  triangles=triangles)
+    quality = mesh_quality(triangles, alpha, spacing, positions, net.lengths)
     net.attrs.update(triangles=quality.triangles, inverted_triangles=quality.inverted,
                      shortest_element=quality.shortest, short_elements=quality.short)
     net.notes.extend(mesh_notes(quality, alpha))

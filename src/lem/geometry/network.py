@@ -179,6 +179,39 @@ def dof_csr(node_ptr, node_cols, dofs):
     return indptr, indices
 
 
+@njit(cache=True)
+def connected_components(n, node_i, node_j):
+    """Pieces of the graph of ``n`` nodes joined by the given elements: (count, label per
+    node), labels numbered in the order of each piece's lowest node (as scipy's csgraph).
+    Union-find with path halving; a node without elements is a piece of its own."""
+    parent = np.arange(n)
+    for e in range(node_i.size):
+        a, b = node_i[e], node_j[e]
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        while parent[b] != b:
+            parent[b] = parent[parent[b]]
+            b = parent[b]
+        if a != b:
+            if a < b:
+                parent[b] = a
+            else:
+                parent[a] = b
+    label = np.empty(n, dtype=np.int64)
+    count = 0
+    for v in range(n):
+        r = v
+        while parent[r] != r:
+            r = parent[r]
+        if r == v:
+            label[v] = count
+            count += 1
+        else:
+            label[v] = label[r]
+    return count, label
+
+
 def check_network(net: Network) -> None:
     """Reject what the pattern and the kernels assume away: self-loops, repeated pairs,
     out-of-range nodes, zero-length elements."""

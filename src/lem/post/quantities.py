@@ -159,6 +159,7 @@ def run_attributes(run: RunRecord) -> dict:
         "element_family": run.family,
         "solver_method": run.method,
         "solver_method_reason": run.method_reason,
+        "solver_ordering": run.ordering,
         "status": run.status,
         "converged": int(run.converged),
         "factorisations": run.factorisations,

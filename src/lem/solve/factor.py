@@ -67,11 +67,14 @@ class Factor:
     """
 
     def __init__(self, matrix: sp.csr_matrix, version: int, indefinite: bool = False,
-                 fixed_pattern: bool = False):
+                 fixed_pattern: bool = False, order: np.ndarray | None = None):
+        """``order``: the rows in the order to eliminate them (lem.geometry.ordering), else
+        PARDISO orders them (parallel METIS)."""
         self.version = version
         self.n = matrix.shape[0]
         self.fixed_pattern = fixed_pattern
         self._mtype = -2 if indefinite else 2  # PARDISO: real symmetric indefinite / SPD
+        self._perm = None if order is None else np.ascontiguousarray(order, dtype=np.int32)
         self._pardiso = pardiso_library()
         if self._pardiso is not None and self.n > 0:
             self._init_pardiso(upper_triangle(matrix, drop=not fixed_pattern))
@@ -91,6 +94,7 @@ class Factor:
         self._iparm = np.zeros(64, dtype=np.int32)
         self._iparm[0] = 1  # user iparm
         self._iparm[1] = 3  # parallel nested dissection
+        self._iparm[4] = 0 if self._perm is None else 1  # the user's order: perm[k] eliminated k-th
         self._iparm[9] = 13  # pivot perturbation 1e-13
         self._iparm[17] = -1  # report the factor's entries
         self._iparm[34] = 1  # zero-based indices
@@ -127,7 +131,8 @@ class Factor:
             ctypes.byref(ctypes.c_int32(self._mtype)), ctypes.byref(ctypes.c_int32(phase)),
             ctypes.byref(ctypes.c_int32(self.n)), self._data.ctypes.data_as(P(ctypes.c_double)),
             self._ia.ctypes.data_as(P(ctypes.c_int32)), self._ja.ctypes.data_as(P(ctypes.c_int32)),
-            None, ctypes.byref(ctypes.c_int32(nrhs)),
+            None if self._perm is None else self._perm.ctypes.data_as(P(ctypes.c_int32)),
+            ctypes.byref(ctypes.c_int32(nrhs)),
             self._iparm.ctypes.data_as(P(ctypes.c_int32)), ctypes.byref(ctypes.c_int32(0)),
             b.ctypes.data_as(P(ctypes.c_double)), x.ctypes.data_as(P(ctypes.c_double)),
             ctypes.byref(err))
@@ -141,6 +146,18 @@ class Factor:
         if self._mtype != -2 or self._pardiso is None:
             raise ValueError("inertia needs Factor(..., indefinite=True) with PARDISO")
         return int(self._iparm[22])
+
+    def solve_into(self, b: np.ndarray, out: np.ndarray) -> None:
+        """``out = A^-1 b`` for the columns of (n, k) arrays, ``b`` and ``out`` both
+        column-major (Fortran) contiguous."""
+        if self.n == 0:
+            return
+        if self._pardiso is None:
+            out[...] = self._lu.solve(b)
+            return
+        if not (b.flags.f_contiguous and out.flags.f_contiguous):
+            raise ValueError("solve_into needs column-major arrays")
+        self._call(33, b, out, 1 if b.ndim == 1 else b.shape[1])
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         """``A^-1 b`` for a vector or the columns of an (n, k) array (one pass over the factor
@@ -268,3 +285,8 @@ class StiffnessCache:
         if self.factor is None:
             self.refresh()
         return self.factor
+
+    def analysed_factor(self) -> None:
+        """None: its factors follow the pattern of the elements left (lem.solve.updates keeps
+        one structure; this cache does not)."""
+        return None

@@ -45,13 +45,23 @@ RANK_TOL = 1e-12
 
 @njit(cache=True)
 def _combine(x, W, m, y):
-    """``x + W[:, :m] @ y`` in one thread: numpy's BLAS would leave its threads spinning
-    against PARDISO's (the next solve measured 24 instead of 14 ms at 256^2)."""
+    """``x + W[:, :m] @ y`` in one thread (numpy's BLAS would leave its threads spinning
+    against PARDISO's: the next solve measured 24 instead of 14 ms at 256^2), four columns at
+    a pass over the result: a quarter of its memory traffic (25 % faster at 2 M rows), each
+    entry summing its columns in order as a column-by-column loop would (bit for bit)."""
     out = x.copy()
-    for j in range(m):
+    n = out.size
+    j = 0
+    while j + 4 <= m:
+        c0, c1, c2, c3 = y[j], y[j + 1], y[j + 2], y[j + 3]
+        for i in range(n):
+            out[i] = out[i] + W[i, j] * c0 + W[i, j + 1] * c1 + W[i, j + 2] * c2 + W[i, j + 3] * c3
+        j += 4
+    while j < m:
         c = y[j]
-        for i in range(out.size):
+        for i in range(n):
             out[i] += W[i, j] * c
+        j += 1
     return out
 
 
@@ -71,6 +81,7 @@ class LowRankFactor:
         self._x0_ext = np.append(self.x0, 0.0)  # index n: a prescribed dof's zero entry
         self.m = 0
         self.W = np.empty((self.n, 0), order="F")
+        self._rhs = np.zeros((self.n, 1), order="F")  # the new columns' right-hand sides
         self.rows = np.empty((0, 0), dtype=np.int64)
         self.vals = np.empty((0, 0))
         self.mu = np.empty(0)
@@ -80,22 +91,28 @@ class LowRankFactor:
         self._capacitance = None
 
     def _ut(self, y: np.ndarray) -> np.ndarray:
-        """``U^T y`` for y (n,) or (n, k)."""
-        ext = np.concatenate([y, np.zeros((1,) + y.shape[1:])])
-        return np.einsum("mq,mq...->m...", self.vals, ext[self.rows])
+        """``U^T y`` for y (n,) or (n, k) (a prescribed dof's index n has a zero entry)."""
+        safe = np.minimum(self.rows, self.n - 1)
+        return np.einsum("mq,mq...->m...", self.vals, y[safe])
 
     def add(self, rows: np.ndarray, vals: np.ndarray, mu: np.ndarray, c: np.ndarray) -> None:
         """Append k rank-1 terms ``mu_j u_j u_j^T`` (u_j from ``rows``/``vals``, (k, q)) and
-        their right-hand-side coefficients ``c`` (k,): one solve with k right-hand sides."""
+        their right-hand-side coefficients ``c`` (k,): one solve with k right-hand sides,
+        straight into the new columns of ``W``."""
         k = rows.shape[0]
-        dense = np.zeros((self.n + 1, k), order="F")
-        np.add.at(dense, (rows, np.arange(k)[:, None]), vals)
-        w_new = self.base.solve(dense[:-1])  # (n, k)
         if self.W.shape[1] < self.m + k:  # grow by doubling, columns contiguous
             grown = np.empty((self.n, max(2 * self.W.shape[1], self.m + k, 8)), order="F")
             grown[:, :self.m] = self.W[:, :self.m]
             self.W = grown
-        self.W[:, self.m:self.m + k] = w_new
+        if self._rhs.shape[1] < k:
+            self._rhs = np.zeros((self.n, k), order="F")
+        rhs = self._rhs[:, :k]  # all zeros between calls
+        free = rows < self.n  # index n: a prescribed dof, no entry
+        cols = np.broadcast_to(np.arange(k)[:, None], rows.shape)
+        np.add.at(rhs, (rows[free], cols[free]), vals[free])
+        w_new = self.W[:, self.m:self.m + k]
+        self.base.solve_into(rhs, w_new)
+        rhs[rows[free], cols[free]] = 0.0
         old = self.m
         self.rows = rows.copy() if not old else np.concatenate([self.rows, rows])
         self.vals = vals.copy() if not old else np.concatenate([self.vals, vals])
@@ -138,8 +155,15 @@ class LinearSystem:
     :meth:`solution`, which is ``K^-1 b`` at unit load for the current state, to round-off.
     """
 
-    def __init__(self, model, constraints: Constraints):
+    def __init__(self, model, constraints: Constraints, analysis: Factor | None = None,
+                 order: np.ndarray | None = None):
+        """``analysis``: a factor of a matrix of this system's structure (another point's, on
+        the same network: lem.drive.sample.SampleCache) whose ordering and symbolic analysis
+        the first factorisation reuses; ``order``: the free dofs in the order to eliminate
+        them (lem.geometry.ordering), else PARDISO's own."""
         self.model = model
+        self._analysis = analysis
+        self._order = order
         self.template = constraints.template
         self.fixed = constraints.fixed
         self.free_index = constraints.free_index
@@ -151,7 +175,7 @@ class LinearSystem:
         self._matrix = None
         self._matrix_version = -1
         self.version = model.version
-        self._weights = model.weights
+        self._weights = model.weights.copy()
 
     def current(self) -> sp.csr_matrix:
         """The stiffness of the model's current state on the free dofs (assembled on demand)."""
@@ -171,8 +195,14 @@ class LinearSystem:
         while True:
             matrix = regularised(self.current(), self.shift)
             try:
-                if self.factor is None:
-                    base = Factor(matrix, version, fixed_pattern=True)
+                if self.factor is None and self._analysis is not None:
+                    base, self._analysis = self._analysis, None
+                    try:
+                        base.refactor(matrix, version)
+                    except ValueError:  # another structure after all: analyse afresh
+                        base = Factor(matrix, version, fixed_pattern=True, order=self._order)
+                elif self.factor is None:
+                    base = Factor(matrix, version, fixed_pattern=True, order=self._order)
                 else:
                     base = self.factor.base
                     base.refactor(matrix, version)
@@ -186,7 +216,7 @@ class LinearSystem:
         self.factorisations += 1
         self.rent = 0.0
         self.version = version
-        self._weights = self.model.weights
+        self._weights = self.model.weights.copy()
         return self.factor
 
     def preconditioner(self) -> LowRankFactor:
@@ -220,7 +250,7 @@ class LinearSystem:
         f.add(*terms)
         self.updates += k
         self.version = self.model.version
-        self._weights = weights
+        self._weights[changed] = weights[changed]
 
     def _terms(self, elements, dw):
         """Rank-1 terms of ``sum_e dw_e K_e`` on the free dofs: rows, values, mu and the
@@ -245,3 +275,7 @@ class LinearSystem:
     def solution(self) -> np.ndarray:
         """``K^-1 b`` at unit load on the free dofs, for the current state."""
         return self.preconditioner().solution()
+
+    def analysed_factor(self) -> Factor | None:
+        """The factor whose analysis another system of the same structure may reuse."""
+        return None if self.factor is None else self.factor.base

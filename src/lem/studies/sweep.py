@@ -88,6 +88,10 @@ def config_schema() -> dict:
             "stability_map": {"type": "boolean", "default": True,
                               "description": "run the stability map (lem.studies.stability): each "
                                              "failure mode, method x parameter -> outcome"},
+            "run_sweeps": {"type": ["array", "null"], "items": {"type": "string"},
+                           "uniqueItems": True, "default": None,
+                           "description": "the names of the sweeps to run (null: all of "
+                                          "sweeps); with --configfile, your own sweeps alone"},
         },
         "required": ["sweeps"],
         "additionalProperties": False,
@@ -195,6 +199,16 @@ def _coerce(obj, schema: dict, root: dict):
     return obj
 
 
+def selected_sweeps(config: dict) -> list[str]:
+    """The sweeps a run makes: ``run_sweeps`` (by name) if given, else every sweep."""
+    names = config.get("run_sweeps") or list(config["sweeps"])
+    unknown = [n for n in names if n not in config["sweeps"]]
+    if unknown:
+        raise ValueError(f"config key 'run_sweeps': no sweep named {unknown[0]!r}; the sweeps "
+                         f"are: {', '.join(config['sweeps'])}")
+    return list(names)
+
+
 def dim_name(key: str) -> str:
     """The dataset dim of a varied key: its name without the section (``element.ratio`` ->
     ``ratio``); where a later section of the scene table reuses a name, ``section_name`` for it
@@ -266,6 +280,31 @@ def points(sweep: dict):
     varied = list((sweep.get("vary") or {}).values())
     return list(itertools.product(*(sweep_list(sweep, n) for n in ("nx", "alpha", "beta")),
                                   *varied, sweep_list(sweep, "seeds")))
+
+
+# sections whose keys make a point's network (lem.drive.sample.network_key); the seeds aside
+NETWORK_SECTIONS = ("lattice", "model", "packing", "matrix")
+
+
+def chunks(sweep: dict) -> dict[str, list[tuple]]:
+    """The sweep's points by chunk, the workflow's jobs: the points on one network but for
+    the seed (nx, alpha, beta and the varied keys of the network's sections), every seed and
+    every value of the other varied keys together. Within a chunk the points of one seed come
+    together, so that points on one network follow each other (they share it, and a factor's
+    analysis: lem.studies.batch). Chunk names are path-safe: ``nx~50_alpha~0.3_beta~0.0``."""
+    varied = list(sweep.get("vary") or {})
+    network = [i for i, key in enumerate(varied) if key.split(".")[0] in NETWORK_SECTIONS
+               and key != "packing.seed"]
+    out: dict[str, list[tuple]] = {}
+    order = {p: i for i, p in enumerate(points(sweep))}
+    for point in order:
+        nx, alpha, beta, *values, seed = point
+        parts = [f"nx~{nx}", f"alpha~{_text(alpha, 'float')}", f"beta~{_text(beta, 'float')}"]
+        parts += [f"{varied[i]}~{values[i]}" for i in network]
+        out.setdefault("_".join(parts), []).append(point)
+    for name, members in out.items():
+        members.sort(key=lambda p: (p[-1], order[p]))
+    return out
 
 
 def _text(value, kind: str) -> str:

@@ -10,13 +10,14 @@ rerun-incomplete: true          # resubmit what a killed run left half-done
 slurm-no-account: true          # sites with accounting: delete this line, set slurm_account
 slurm-status-command: squeue    # sacct needs accounting; squeue works on every cluster
 slurm-init-seconds-before-status-checks: 5
-# Small points share one cluster job: 20 points of ~1-10 s each make a job of minutes, so the
-# ~5-20 s a scheduler takes to start a job stays under ~10 % of its run time.
+# Each chunk (the points of a sweep on one network) is a cluster job; small chunks share one:
+# 4 chunks of ~1-60 s each make a job of minutes, so the ~5-20 s a scheduler takes to start a
+# job stays a small part of its run time. The link rules run on the submitting host.
 groups:
-  run_point: points
+  run_chunk: chunks
 group-components:
-  points: 20
-cores: 2                        # a group job asks for 2 cores and runs its points 2 at a time
+  chunks: 4
+cores: 2                        # a group job asks for 2 cores and runs its chunks 2 at a time
 default-resources:
   # slurm_partition: "compute"  # your site's partition (default: the cluster's default)
   # slurm_account: "myproject"  # with accounting enabled
