@@ -146,8 +146,8 @@ SECTIONS: dict[str, dict[str, Key]] = {
                                   "docs/solvers.md)", low=0, high=1e-3, low_open=True),
         "ordering": Key("choice", "auto", "elimination order of the small-displacement factor "
                         "(linear, event): metis (PARDISO's parallel METIS); geometric (nested "
-                        "dissection of the network, lem.geometry.ordering: a third of the "
-                        "analysis time, solves 1.5x slower); auto: geometric where no element "
+                        "dissection of the network, lem.geometry.ordering: 35-50 % less "
+                        "analysis time, solves 1.5-1.8x slower); auto: geometric where no element "
                         "can break (one factorisation, no solve per event), metis otherwise",
                         choices=("auto", "metis", "geometric")),
         "preconditioner": Key("choice", "stiffness", "cg preconditioner: stiffness (factorised "

@@ -274,9 +274,9 @@ $defs:
         type: string
         enum: [auto, metis, geometric]
         description: 'elimination order of the small-displacement factor (linear, event): metis (PARDISO''s
-          parallel METIS); geometric (nested dissection of the network, lem.geometry.ordering: a third
-          of the analysis time, solves 1.5x slower); auto: geometric where no element can break (one factorisation,
-          no solve per event), metis otherwise'
+          parallel METIS); geometric (nested dissection of the network, lem.geometry.ordering: 35-50 %
+          less analysis time, solves 1.5-1.8x slower); auto: geometric where no element can break (one
+          factorisation, no solve per event), metis otherwise'
         default: auto
       preconditioner:
         type: string

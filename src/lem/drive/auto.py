@@ -56,9 +56,9 @@ def choose_method(scene: Scene) -> tuple[str, str]:
 
 def choose_ordering(scene: Scene) -> str:
     """The factor's elimination order for ``solver.ordering: auto``: the geometric one saves
-    two thirds of PARDISO's analysis (0.6 s at 580^2) and costs 1.5x per solve (0.04 s), so
-    it pays below ~15 solves: where nothing can break (every threshold infinite), one
-    factorisation serves the run and no event solves anything (docs/solvers.md)."""
+    0.4 s of PARDISO's analysis and 0.05 s of its factorisation at 580^2 and costs 0.06 s more
+    per solve, so it pays below ~7 solves: where nothing can break (every threshold infinite),
+    one factorisation serves the run and no event solves anything (docs/throughput.md)."""
     if scene.solver.ordering != "auto":
         return scene.solver.ordering
     thresholds = [scene.element.threshold] + [keys.get("threshold", scene.element.threshold)

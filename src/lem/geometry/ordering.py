@@ -4,8 +4,8 @@ Geometric nested dissection (George 1973): a piece of the network is cut across 
 extent at the middle of its bounding box; the nodes of the upper part that touch the lower part
 are the separator; both parts are ordered the same way, then the separator last. On a 2D
 lattice this gives the N log N fill of nested dissection with no graph partitioner: at 580^2 the
-factor has 7 % fewer entries than METIS's and the analysis takes 0.34 s against 0.93 s
-(PARDISO, docs/solvers.md), the ordering itself 0.06 s.
+factor has 3 % fewer entries than METIS's and the analysis takes 0.66 s against 1.05 s, but
+PARDISO's solves are 1.5-1.7x slower with a user order (docs/throughput.md).
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-LEAF = 8  # pieces of at most this many nodes are left in their order (docs/solvers.md)
+LEAF = 8  # pieces of at most this many nodes keep their order (32: 5 % more fill; docs/throughput.md)
 
 
 @njit(cache=True)
