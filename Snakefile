@@ -5,7 +5,7 @@
 
 import os
 
-from snakemake.utils import min_version, validate
+from snakemake.utils import min_version
 
 min_version("8.0")
 
@@ -22,7 +22,8 @@ import lem.studies.sweep
 os.environ.setdefault("NUMBA_CACHE_DIR", os.path.join(workflow.basedir, ".numba_cache"))
 
 config.update(lem.studies.sweep.coerce_numbers(dict(config)))
-validate(config, "workflow/schemas/config.schema.yaml", set_default=False)
+# the schema of workflow/schemas/config.schema.yaml, one short error naming the bad key
+lem.studies.sweep.validate_config(config)
 
 
 include: "workflow/rules/common.smk"
@@ -43,6 +44,29 @@ localrules:
     link_point,
     link_speed_case,
     link_stability_mode,
+
+
+# a target that names no sweep: say which sweeps there are (before any job runs)
+KNOWN = "|".join([*SWEEPS, "speed_accuracy", "stability_map"])
+
+
+def _no_such_sweep(wildcards):
+    raise ValueError(f"no sweep named {wildcards.name!r} in this config; the sweeps are: "
+                     f"{', '.join(SWEEPS)} (and speed_accuracy, stability_map)")
+
+
+rule unknown_target:
+    """Any results/<name>.nc or results/figures/<name>.png|pdf whose name is not a sweep."""
+    input:
+        _no_such_sweep,
+    output:
+        "results/{name}.nc",
+        "results/figures/{name}.png",
+        "results/figures/{name}.pdf",
+    wildcard_constraints:
+        name=rf"(?!(?:{KNOWN})$)[^/]+",
+    shell:
+        "false"
 
 
 rule all:

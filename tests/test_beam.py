@@ -276,6 +276,13 @@ def test_printed_beam_equations_against_the_frame_element():
     m_i = 6 * EI / length ** 2 * (d[1] - d[4]) + EI / length * (4 * d[2] + 2 * d[5])
     assert end[1] == pytest.approx(q, rel=1e-12)
     assert end[2] == pytest.approx(m_i, rel=1e-12)
+    # the convention under which the printed eq. 8-9 are right: the two end rotations measured
+    # in opposite senses (Psi_i clockwise, Psi_j counter-clockwise, as a figure with arrows at
+    # both ends would draw them): with Psi_i = -psi_i, Psi_j = psi_j they are K d exactly
+    opposite = d * np.array([1, 1, -1, 1, 1, 1])
+    assert printed_q(opposite) == pytest.approx(end[1], rel=1e-12)
+    assert printed_m(opposite) == pytest.approx(end[2], rel=1e-12)
+    assert abs(printed_q(rot * np.array([1, 1, -1, 1, 1, 1]))) < 1e-15 * EI
     # eq. 23 as printed, U_M = E C_r^4 l^3 / 6 (3 dh / l - 2 dpsi_2)^2, is one square (rank
     # 1): it misses a bending mode the frame element resists, dh = 0 and psi_i = psi_j / 2:
 

@@ -1,5 +1,6 @@
 """Command line, result contract, bad input, atomic writes, determinism."""
 
+import io
 import json
 import subprocess
 import sys
@@ -9,7 +10,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
+import lem
 from lem import run_scene
+from lem.errors import SceneError
 from lem.cli import main
 from lem.atomic import write_atomic
 
@@ -73,7 +76,9 @@ BAD = [
 
 
 @pytest.mark.parametrize("override, key", BAD)
-def test_bad_value_names_the_key_and_writes_nothing(tmp_path, capsys, override, key):
+def test_bad_value_names_the_key_and_writes_nothing(tmp_path, capsys, monkeypatch, override,
+                                                    key):
+    monkeypatch.setattr(sys, "stdin", io.StringIO("{}"))  # '-': the scene from stdin
     out = tmp_path / "r.nc"
     assert main(["run", "-", "-o", str(out), "--set", override]) == 2
     err = capsys.readouterr().err
@@ -103,19 +108,105 @@ def test_missing_scene_file(tmp_path, capsys):
 def test_console_script_exit_codes(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "lem.cli", "run", "-", "-o",
                           str(tmp_path / "x.nc"), "--set", "lattice.beta=2"],
-                         capture_output=True, text=True)
+                         capture_output=True, text=True, input="{}")
     assert bad.returncode == 2 and "lattice.beta" in bad.stderr
     assert not (tmp_path / "x.nc").exists()
     unconverged = subprocess.run([sys.executable, "-m", "lem.cli", "run", "-", "-o",
                                   str(tmp_path / "u.nc"), *SMALL, "--set", "solver.method=cg",
                                   "--set", "solver.preconditioner=none",
-                                  "--set", "solver.max_iter=2"], capture_output=True, text=True)
+                                  "--set", "solver.max_iter=2"], capture_output=True, text=True,
+                                 input="{}")
     assert unconverged.returncode == 3 and "not converged" in unconverged.stderr
     assert xr.open_dataset(tmp_path / "u.nc").attrs["converged"] == 0
     helptext = subprocess.run([sys.executable, "-m", "lem.cli", "--help"],
                               capture_output=True, text=True).stdout
     for word in ("young_modulus", "broken_step", "alpha", "most-critical"):
         assert word in helptext
+
+
+def test_scene_from_stdin(tmp_path):
+    out = subprocess.run([sys.executable, "-m", "lem.cli", "run", "-", "-o", str(tmp_path / "s.nc"),
+                          "--progress", "off"], capture_output=True, text=True,
+                         input="lattice: {nx: 6, ny: 7}\nloading: {steps: 2}\n")
+    assert out.returncode == 0, out.stderr
+    assert json.loads(xr.open_dataset(tmp_path / "s.nc").attrs["scene"])["lattice"]["ny"] == 7
+
+
+@pytest.mark.parametrize("text", ["", "# only a comment\n"])
+def test_empty_scene_is_refused_by_name(tmp_path, capsys, text):
+    scene = tmp_path / "empty.yaml"
+    scene.write_text(text)
+    assert main(["run", str(scene), "-o", str(tmp_path / "r.nc")]) == 2
+    err = capsys.readouterr().err
+    assert "scene file" in err and "empty.yaml" in err and "is empty" in err and "{}" in err
+    assert not (tmp_path / "r.nc").exists()
+
+
+def test_wrong_file_kinds_are_refused_by_name(tmp_path, capsys):
+    scene = tmp_path / "s.yaml"
+    scene.write_text("lattice: {nx: 6, ny: 6}\nloading: {steps: 1}\n")
+    result = tmp_path / "r.nc"
+    assert main(["run", str(scene), "-o", str(result), "--progress", "off"]) == 0
+    capsys.readouterr()
+    # a run result given as the packing
+    assert main(["run", str(scene), "-o", str(tmp_path / "x.nc"), "--packing", str(result)]) == 2
+    assert f"'{result}' is a lem run result, not a packing file" in capsys.readouterr().err
+    # a YAML file given where a netCDF file is read
+    assert main(["run", str(scene), "-o", str(tmp_path / "x.nc"), "--packing", str(scene)]) == 2
+    assert "is not a netCDF file" in capsys.readouterr().err
+    assert main(["export", str(scene), "--vtu", str(tmp_path / "v")]) == 2
+    err = capsys.readouterr().err
+    assert "s.yaml' is not a netCDF file" in err and "backend" not in err
+    assert not (tmp_path / "x.nc").exists() and not (tmp_path / "v").exists()
+
+
+def test_set_reaches_any_depth(tmp_path):
+    from lem.scene import load_scene
+
+    scene = tmp_path / "g.yaml"
+    scene.write_text("lattice: {nx: 20, ny: 20}\npacking: {particles: 2}\n")
+    s = load_scene(scene, ["phases.particle.stiffness=5", "phases.particle.threshold=0.5"])
+    assert s.phases.given()["particle"] == {"stiffness": 5, "threshold": 0.5}
+    with pytest.raises(SceneError, match="phases.particle.stifness"):
+        load_scene(scene, ["phases.particle.stifness=5"])
+    with pytest.raises(SceneError, match="'lattice.nx' holds 20, not a mapping"):
+        load_scene(scene, ["lattice.nx.deep=1"])
+
+
+def test_version_and_the_square_note(tmp_path):
+    version = subprocess.run([sys.executable, "-m", "lem.cli", "--version"], capture_output=True,
+                             text=True)
+    assert version.returncode == 0 and version.stdout.strip() == f"lem {lem.__version__}"
+    out = subprocess.run([sys.executable, "-m", "lem.cli", "run", "-", "-o", str(tmp_path / "n.nc"),
+                          "--set", "lattice.nx=8", "--set", "loading.steps=1"],
+                         capture_output=True, text=True, input="{}")
+    assert out.returncode == 0
+    assert "the lattice is 8 x 50 (nx x ny): --set changes only the key it names" in out.stderr
+    both = subprocess.run([sys.executable, "-m", "lem.cli", "run", "-", "-o", str(tmp_path / "m.nc"),
+                           "--set", "lattice.nx=8", "--set", "lattice.ny=8",
+                           "--set", "loading.steps=1"], capture_output=True, text=True,
+                          input="{}")
+    assert both.returncode == 0 and "nx x ny" not in both.stderr
+
+
+@pytest.mark.parametrize("method", ["linear", "event"])
+def test_progress_line(tmp_path, method):
+    """Steps: a bar with the step count, strain, stress, broken count, elapsed and ETA; events:
+    the event count without a made-up denominator; the line ends before the summary."""
+    out = subprocess.run([sys.executable, "-m", "lem.cli", "run", "-", "-o", str(tmp_path / "p.nc"),
+                          "--progress", "on", *SMALL, "--set", f"solver.method={method}"],
+                         capture_output=True, input=b"{}")  # bytes: text mode reads \r as \n
+    assert out.returncode == 0, out.stderr
+    last = out.stderr.decode().split("\r")[-1].split("lem: note:")[0]
+    assert last.endswith("\n")
+    broken = int(xr.open_dataset(tmp_path / "p.nc").n_broken.values[-1])
+    assert f"broken {broken}" in last and "stress" in last and "elapsed" in last
+    if method == "linear":
+        status = xr.open_dataset(tmp_path / "p.nc").attrs["status"]  # "... at step 9"
+        assert f"step {status.rsplit('step ', 1)[1]}/20" in last and "ETA 0:00" in last
+    else:
+        assert "event " in last and "/" not in last.split("event ")[1].split()[0]
+        assert "(max_strain" in last
 
 
 def test_write_is_atomic(tmp_path, monkeypatch, scene):

@@ -363,6 +363,37 @@ def test_schema_rejects_before_any_job(tmp_path, edit, key):
     assert not (tmp_path / "results").exists()
 
 
+def test_a_sweep_key_typo_is_one_short_message(tmp_path):
+    """A misspelled key names itself with its sweep and what is allowed there, in a few lines
+    (not the schema)."""
+    cfg = write_config(tmp_path, {"sweeps": {"disorder": {"alpah": [0.1]}}}, "bad.yaml")
+    out = snakemake(tmp_path, "-n", "--configfile", str(cfg), check=False)
+    text = out.stdout + out.stderr
+    assert out.returncode != 0
+    assert "config key 'sweeps.disorder.alpah': unknown; allowed there: alpha, beta" in text
+    assert len(text.strip().splitlines()) <= 10
+
+
+def test_a_target_naming_no_sweep_lists_the_sweeps(tmp_path):
+    out = snakemake(tmp_path, "-n", "results/figures/nosuch.png", check=False)
+    text = out.stdout + out.stderr
+    assert out.returncode != 0
+    assert "no sweep named 'nosuch' in this config; the sweeps are: size, disorder" in text
+    assert not (tmp_path / "results").exists()
+
+
+def test_run_sweeps_runs_only_the_named_sweeps(tmp_path):
+    """A user's file with its own sweep and run_sweeps: only that sweep's jobs are planned."""
+    mine = {"run_sweeps": ["mine"], "speed_accuracy": None, "stability_map": False,
+            "sweeps": {"mine": {"nx": [6], "seeds": [1, 2]}}}
+    out = snakemake(tmp_path, "-n", "--configfile", str(write_config(tmp_path, mine)))
+    planned = [line.split()[-1] for line in out.stdout.splitlines()
+               if line.startswith(("rule ", "localrule "))]
+    assert sorted(set(planned)) == ["all:", "collect_sweep:", "link_point:", "plot_sweep:",
+                                    "run_chunk:"]
+    assert planned.count("link_point:") == 2 and planned.count("run_chunk:") == 1
+
+
 # the kill tests run the mesh-influence sweeps of TINY alone (run_sweeps), no speed chart
 KILL = {**TINY, "run_sweeps": list(SWEEPS), "speed_accuracy": None}
 N_KILL = 3 + 4 + 4 + 2 - 2  # their points, less the 2 that disorder and removal share

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import argparse
 import sys
+import time
 
+from ._version import __version__
 from .errors import SceneError
 from .result import contract_text
 from .scene import load_scene, spec_text
@@ -17,11 +19,13 @@ def _parser() -> argparse.ArgumentParser:
                     "granular sample, under uniaxial load (Topin, Delenne & Radjai).",
         epilog="scene keys (YAML; any key may be omitted):\n" + spec_text() + "\n\n"
         + contract_text())
+    p.add_argument("--version", action="version", version=f"lem {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run one scene and write its netCDF result",
                        formatter_class=argparse.RawDescriptionHelpFormatter,
                        epilog=contract_text())
-    r.add_argument("scene", help="scene YAML file ('-' for all defaults)")
+    r.add_argument("scene", help="scene YAML file ('-': read it from standard input; a scene "
+                   "of all defaults is the mapping {})")
     r.add_argument("-o", "--output", required=True, help="netCDF result to write")
     r.add_argument("--set", dest="overrides", action="append", default=[],
                    metavar="SECTION.KEY=VALUE", help="override one scene key (repeatable)")
@@ -52,7 +56,8 @@ def main(argv=None) -> int:
         sys.stdout.write(contract_document())
         return 0
     try:
-        scene = load_scene(None if args.scene == "-" else args.scene, args.overrides)
+        scene = load_scene(args.scene, args.overrides)
+        _note_square(args.overrides, scene)
         if args.command == "pack":
             return _pack(scene, args.output)
         packing = None
@@ -63,8 +68,12 @@ def main(argv=None) -> int:
         from . import simulate
 
         show = args.progress == "on" or (args.progress == "auto" and sys.stderr.isatty())
-        progress = _progress_bar if show else None
-        run = simulate(scene, progress=progress, packing=packing)
+        progress = ProgressLine() if show else None
+        try:
+            run = simulate(scene, progress=progress, packing=packing)
+        finally:
+            if progress is not None:
+                progress.close()
     except SceneError as exc:
         print(f"lem: error: {exc}", file=sys.stderr)
         return 2
@@ -87,6 +96,16 @@ def main(argv=None) -> int:
     print(f"lem: {args.output}: {', '.join(shown)} ({attrs['status']}, "
           f"{attrs['wall_time_s']:.2f} s)")
     return 0
+
+
+def _note_square(overrides: list[str], scene) -> None:
+    """Sweeps set ny = nx; a scene does not. Say so when --set changes one side only."""
+    given = {item.partition("=")[0].strip() for item in overrides}
+    if ("lattice.nx" in given) != ("lattice.ny" in given):
+        nx, ny = scene.lattice.nx, scene.lattice.ny
+        if nx != ny:
+            print(f"lem: note: the lattice is {nx} x {ny} (nx x ny): --set changes only the key "
+                  "it names (sweeps set ny = nx; set both for a square sample)", file=sys.stderr)
 
 
 def _pack(scene, output: str) -> int:
@@ -114,12 +133,45 @@ def _export(args) -> int:
     return 0
 
 
-def _progress_bar(step: int, steps: int) -> None:
-    width = 40
-    done = int(width * step / steps)
-    end = "\n" if step == steps else ""
-    sys.stderr.write(f"\r[{'#' * done}{'.' * (width - done)}] step {step}/{steps}{end}")
-    sys.stderr.flush()
+class ProgressLine:
+    """One line on stderr, rewritten after each step or event: the bar (steps) or the strain
+    reached (events), stress, broken elements, elapsed time and, for steps, the ETA."""
+
+    def __init__(self, stream=None):
+        self.stream = stream if stream is not None else sys.stderr
+        self.start = time.perf_counter()
+        self.open = False
+
+    def __call__(self, p) -> None:
+        elapsed = time.perf_counter() - self.start
+        stats = f"strain {p.strain:.4g}  stress {p.stress:.4g}  broken {p.broken}"
+        if p.total:
+            width = 30
+            done = int(width * p.done / p.total)
+            eta = elapsed / p.done * (p.total - p.done) if p.done else float("nan")
+            line = (f"[{'#' * done}{'.' * (width - done)}] step {p.done}/{p.total}  {stats}  "
+                    f"{_clock(elapsed)} elapsed, ETA {_clock(eta)}")
+        else:
+            line = (f"event {p.done}  {stats} (max_strain {p.max_strain:.4g})  "
+                    f"{_clock(elapsed)} elapsed")
+        self.stream.write("\r" + line + "\033[K")
+        self.stream.flush()
+        self.open = True
+
+    def close(self) -> None:
+        """End the line, so that what follows starts on its own."""
+        if self.open:
+            self.stream.write("\n")
+            self.stream.flush()
+            self.open = False
+
+
+def _clock(seconds: float) -> str:
+    if not seconds == seconds:  # NaN: not known yet
+        return "--:--"
+    m, s = divmod(int(round(seconds)), 60)
+    h, m = divmod(m, 60)
+    return f"{h}:{m:02d}:{s:02d}" if h else f"{m}:{s:02d}"
 
 
 if __name__ == "__main__":

@@ -29,8 +29,9 @@ def export_vtu(result: str | Path, directory: str | Path) -> list[Path]:
     try:
         with xr.open_dataset(result) as ds:
             ds.load()
-    except (OSError, ValueError) as exc:
-        raise ValueError(f"'{result}' is not a netCDF result of lem run ({exc})") from None
+    except (OSError, ValueError):
+        raise ValueError(f"'{result}' is not a netCDF file (lem export reads the result "
+                         "file of lem run)") from None
     if "node_i" not in ds or "x" not in ds:
         raise ValueError(f"'{result}' is not a lem run result (no nodes and elements)")
     n = ds.sizes["node"]

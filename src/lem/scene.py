@@ -11,6 +11,7 @@ key may be omitted. A bad value raises :class:`SceneError` naming the key and wh
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -465,13 +466,15 @@ def element_keys(family: str) -> list[str]:
 
 
 def apply_overrides(data: dict, overrides: list[str]) -> dict:
-    """Apply ``section.key=value`` strings (value parsed as YAML) to a nested mapping."""
-    out = {s: dict(v) if isinstance(v, dict) else v for s, v in (data or {}).items()}
+    """Apply ``section.key[.sub...]=value`` strings (value parsed as YAML) to a nested mapping:
+    ``phases.particle.stiffness=5`` reaches as deep as the scene goes."""
+    out = _copy_nested(data or {})
     for item in overrides:
         path, sep, text = item.partition("=")
-        section, dot, name = path.strip().partition(".")
-        if not sep or not dot or not name:
+        parts = path.strip().split(".")
+        if not sep or len(parts) < 2 or not all(parts):
             raise SceneError(f"override {item!r} must read section.key=value, e.g. lattice.nx=80")
+        section, name = parts[0], parts[1]
         if section not in SPEC:
             raise SceneError(f"unknown scene section '{section}'; allowed: {', '.join(SPEC)}")
         if name not in SPEC[section]:
@@ -481,27 +484,42 @@ def apply_overrides(data: dict, overrides: list[str]) -> dict:
             value = yaml.safe_load(text)
         except yaml.YAMLError as exc:
             raise SceneError(f"override {item!r}: value is not valid YAML ({exc})") from None
-        sec = out.setdefault(section, {})
-        if not isinstance(sec, dict):
-            raise SceneError(f"scene key '{section}' must be a mapping")
-        sec[name] = value
+        node = out
+        for depth, part in enumerate(parts[:-1]):
+            child = node.get(part)
+            if child is None:
+                child = node[part] = {}
+            if not isinstance(child, dict):
+                raise SceneError(f"scene key '{'.'.join(parts[:depth + 1])}' holds "
+                                 f"{child!r}, not a mapping, so {path!r} cannot be set")
+            node = child
+        node[parts[-1]] = value
     return out
 
 
+def _copy_nested(data: dict) -> dict:
+    return {k: _copy_nested(v) if isinstance(v, dict) else v for k, v in data.items()}
+
+
 def read_scene_file(path: str | Path) -> dict:
-    """Read a YAML scene file into a mapping; an unreadable or malformed file is a SceneError."""
-    path = Path(path)
+    """Read a YAML scene file (``-``: standard input) into a mapping; an unreadable, empty or
+    malformed file is a SceneError (all defaults: a file holding ``{}``)."""
+    name = "standard input" if str(path) == "-" else f"scene file '{path}'"
     try:
-        text = path.read_text()
+        text = sys.stdin.read() if str(path) == "-" else Path(path).read_text()
     except OSError as exc:
-        raise SceneError(f"cannot read scene file '{path}': {exc.strerror}") from None
+        raise SceneError(f"cannot read {name}: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise SceneError(f"{name} is not a YAML text file") from None
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
-        raise SceneError(f"scene file '{path}' is not valid YAML: {exc}") from None
-    if data is not None and not isinstance(data, dict):
-        raise SceneError(f"scene file '{path}' must hold a mapping of sections {', '.join(SPEC)}")
-    return data or {}
+        raise SceneError(f"{name} is not valid YAML: {exc}") from None
+    if data is None:
+        raise SceneError(f"{name} is empty; a scene of all defaults is the mapping {{}}")
+    if not isinstance(data, dict):
+        raise SceneError(f"{name} must hold a mapping of sections {', '.join(SPEC)}")
+    return data
 
 
 def load_scene(path: str | Path | None, overrides: list[str] = ()) -> Scene:

@@ -15,7 +15,7 @@ from ..solve.constraints import Constraints, Equilibrium
 from ..solve.factor import StiffnessCache
 from .grips import Grips, reaction, stabilise
 from .methods import METHODS
-from .record import Breaks, History, RunRecord
+from .record import Breaks, History, Progress, RunRecord
 
 # the exact energy's forces carry a round-off of ~eps k a per element, a residual floor of
 # ~ROUNDOFF_FLOOR / |strain| that no iteration goes below (derivations.md)
@@ -80,6 +80,13 @@ class Driver:
                         f"the exact energy at strain {constraints.scale:.3g} ({floor:.2g} = 64 "
                         "eps / |strain|): such equilibria converged to the floor")
         return self.solver(self.model, self.system, constraints, u, tol, force_scale)
+
+    def report(self, unit: str, done: int, total: int | None, strain: float,
+               stress: float) -> None:
+        """Hand the progress callback (if any) where the run stands."""
+        if self.progress is not None:
+            self.progress(Progress(unit, done, total, abs(strain), self.scene.loading.max_strain,
+                                   stress, self.n_broken))
 
     def stress(self, eq: Equilibrium) -> float:
         """Grip reaction over the width (eq. 2): stress, or current density for fuses."""

@@ -87,6 +87,5 @@ def run_events(driver: Driver, sign: float) -> tuple[np.ndarray, np.ndarray, flo
         # just after: stress and energy filled by the next solve
         driver.record(sign * eps, np.nan, np.nan, np.nan, eq.iterations, 1, eq.residual, True,
                       time.perf_counter())
-        if driver.progress is not None:
-            driver.progress(events, scene.failure.max_cycles)
+        driver.report("event", events, None, eps, stress)
     return u1 * eps, eq.grad * eps, 0.0

@@ -17,6 +17,19 @@ from ..scene import Scene
 from .grips import Grips
 
 
+@dataclass(frozen=True)
+class Progress:
+    """What a run reports after each load step or event (``simulate(progress=...)``)."""
+
+    unit: str  # "step" or "event"
+    done: int  # steps or events so far
+    total: int | None  # the load path's steps; None for events (not known ahead)
+    strain: float  # applied strain now
+    max_strain: float  # loading.max_strain
+    stress: float  # stress carried now [force / length]
+    broken: int  # elements broken so far
+
+
 @dataclass
 class History:
     """What one load path records, row by row (row 0 is the unloaded state)."""

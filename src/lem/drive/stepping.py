@@ -75,8 +75,7 @@ def run_steps(driver: Driver, sign: float) -> tuple[np.ndarray, np.ndarray, floa
         stress = driver.stress(eq)
         driver.record(strain, stress, np.nan if elastic is None else elastic, eq.energy, its,
                       cycles, eq.residual, ok, t_step)
-        if driver.progress is not None:
-            driver.progress(step, steps)
+        driver.report("step", step, steps, strain, stress)
         if not ok:
             break
         driver.peak = max(driver.peak, abs(stress))

@@ -142,8 +142,16 @@ def load_packing(path: str | Path, spec: dict | None = None) -> Packing:
     path = Path(path)
     if not path.is_file():
         raise PackingError(f"packing file '{path}' does not exist")
-    with xr.open_dataset(path) as ds:
-        ds.load()
+    try:
+        with xr.open_dataset(path) as ds:
+            ds.load()
+    except (OSError, ValueError):
+        raise PackingError(f"packing file '{path}' is not a netCDF file (lem pack writes "
+                           "one)") from None
+    if "spec" not in ds.attrs or "radius" not in ds:
+        kind = "a lem run result" if "node_i" in ds else "not a packing"
+        raise PackingError(f"'{path}' is {kind}, not a packing file of lem pack (a disk "
+                           "packing with its spec)")
     stored = json.loads(ds.attrs["spec"])
     if spec is not None:
         for key in sorted(set(stored) | set(spec)):

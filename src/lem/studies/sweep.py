@@ -199,6 +199,28 @@ def _coerce(obj, schema: dict, root: dict):
     return obj
 
 
+def validate_config(config: dict) -> None:
+    """The config against its schema, with one short error naming the first bad key by its
+    path (``sweeps.disorder.alpah``) and what is allowed there, instead of the schema dump."""
+    import jsonschema
+
+    schema = config_schema()
+    validator = jsonschema.Draft202012Validator(schema)
+    error = jsonschema.exceptions.best_match(validator.iter_errors(config))
+    if error is None:
+        return
+    where = ".".join(str(p) for p in error.absolute_path) or "(top level)"
+    if error.validator == "additionalProperties":
+        allowed = sorted(error.schema.get("properties", {}))
+        extra = sorted(set(error.instance) - set(allowed))
+        key = f"{where}.{extra[0]}" if error.absolute_path else extra[0]
+        raise ValueError(f"config key '{key}': unknown; allowed there: {', '.join(allowed)}")
+    if error.validator == "enum":
+        raise ValueError(f"config key '{where}': {error.instance!r} is not allowed; allowed: "
+                         f"{', '.join(map(str, error.validator_value))}")
+    raise ValueError(f"config key '{where}': {error.message}")
+
+
 def selected_sweeps(config: dict) -> list[str]:
     """The sweeps a run makes: ``run_sweeps`` (by name) if given, else every sweep."""
     names = config.get("run_sweeps") or list(config["sweeps"])
