@@ -12,7 +12,7 @@ from lem.drive.auto import GEOMETRIC_ERROR, PEAK_STRAIN, choose_method
 @pytest.mark.parametrize("overrides, method, words", [
     ([], "linear", "all-above"),
     (["failure.rule=most-critical"], "event", "event-driven"),
-    (["loading.mode=compression"], "cg", "buckle"),
+    (["loading.mode=compression"], "newton", "buckle"),
     (["element.threshold=0.05"], "cg", "exceeds solver.accuracy"),
     (["element.threshold=0.05", "solver.accuracy=0.05"], "linear", "within"),
     (["element.threshold=.inf", "loading.max_strain=0.002"], "linear", "within"),

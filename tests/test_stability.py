@@ -17,17 +17,25 @@ EXPECTED = {
     "percolation": ((0.2, 0.3, 0.34, 0.4), {
         "linear": (R, R, R, R), "event": (R, R, R, R),
         "cg": (R, R, F, R),  # no exact method converges at the threshold (and says so)
+        "newton": (R, R, F, R),
         "dynamic": (F, F, F, F)}),
     "strain_step": ((5, 100), {
-        "linear": (N, R), "event": (R, R), "cg": (N, R), "dynamic": (N, R)}),
+        "linear": (N, R), "event": (R, R), "cg": (N, R), "newton": (N, R), "dynamic": (N, R)}),
     "time_step": ((0.5, 1.0, 2.0, 5.0, 20.0), {"dynamic": (R, R, R, R, F)}),
-    "disorder": ((0.3, 0.45, 0.5), {m: (R, R, R) for m in ("linear", "event", "cg", "dynamic")}),
+    "disorder": ((0.3, 0.45, 0.5), {m: (R, R, R) for m in ("linear", "event", "cg", "newton",
+                                                           "dynamic")}),
     "slender_beams": ((0.01, 0.03, 0.1, 0.3), {
         "linear": (R, R, R, R), "event": (R, R, R, R), "cg": (R, R, R, R),
-        "dynamic": (F, R, R, R)}),  # C_r = 0.01: FIRE out of iterations (rotations ~ C_r^4)
+        "newton": (R, R, R, R), "dynamic": (F, R, R, R)}),  # C_r = 0.01: FIRE out of iterations (rotations ~ C_r^4)
     "compression": ((0.01, 0.025, 0.03, 0.045), {
         "linear": (R, R, N, N), "event": (R, R, N, N),  # cannot buckle, past buckling
-        "cg": (R, R, R, R), "dynamic": (R, R, F, F)}),  # FIRE stalls at the bifurcation
+        "cg": (R, R, R, R), "newton": (R, R, R, R),
+        "dynamic": (R, R, F, F)}),  # FIRE stalls at the bifurcation
+    # a compressed granular sample cracking into fragments: each exact method stalls in one
+    # cell and the other takes over (test below); FIRE cannot settle it; the small-displacement
+    # model is off by 11 % at matrix fraction 0.8, and says it cannot buckle
+    "fragments": ((0.3, 0.5, 0.8), {
+        "linear": (R, R, N), "cg": (R, R, R), "newton": (R, R, R), "dynamic": (F, F, F)}),
 }
 
 
@@ -47,6 +55,20 @@ def test_every_cell_has_its_expected_outcome(mode):
     failed = ds.outcome.values == F
     assert all(str(s).startswith("not converged") for s in ds.status.values[failed])
     assert np.all(np.isnan(ds.measured.values[failed]))
+
+
+@pytest.mark.slow
+def test_fragments_need_both_exact_solvers():
+    """Near-mechanisms of a cracking compressed sample: NCG stalls at matrix fraction 0.3 and
+    Newton finishes; Newton stalls at 0.5 and NCG finishes; both notes say so, and both
+    methods land on the reference's sigma_Y."""
+    ds = mode_map("fragments")
+    assert "Newton took over after NCG stalled" in str(ds.notes.sel(solver="cg", value=0.3).values)
+    assert "NCG took over after Newton stalled" in str(ds.notes.sel(solver="newton",
+                                                                    value=0.5).values)
+    for method in ("cg", "newton"):
+        assert np.allclose(ds.measured.sel(solver=method), ds.reference.sel(solver=method),
+                           rtol=1e-2)
 
 
 def test_percolation_cells_are_the_physics():
@@ -168,7 +190,8 @@ COLUMN = ["lattice.nx=6", "lattice.ny=60", "loading.mode=compression", "loading.
           "loading.max_strain=0.045", "loading.steps=45", "element.threshold=.inf"]
 
 
-def test_compression_buckling_is_found_by_the_exact_model(scene):
+@pytest.mark.parametrize("method", ["cg", "newton"])
+def test_compression_buckling_is_found_by_the_exact_model(scene, method):
     """A slender column (width b = 5a, height L = 59 sqrt(3)/2 a) in clamped compression.
     Euler, clamped-clamped: eps_c = pi^2 b^2 / (3 L^2) = 0.0315; with Timoshenko's shear
     correction 1 / (1 + eps_c E / (kappa G)), E/G = 8/3, kappa = 5/6: 0.0286. The exact model
@@ -177,7 +200,7 @@ def test_compression_buckling_is_found_by_the_exact_model(scene):
     cannot buckle, and says that too."""
     eps_c = np.pi**2 * 25 / (3 * (59 * np.sqrt(3) / 2) ** 2)
     eps_c /= 1 + eps_c * (8 / 3) / (5 / 6)
-    cg = run_scene(scene(*COLUMN, "solver.method=cg"))
+    cg = run_scene(scene(*COLUMN, f"solver.method={method}"))
     assert cg.attrs["converged"] == 1, cg.attrs["status"]
     assert "buckling" in cg.attrs["notes"]
     strain, stress = -cg.strain.values[1:], -cg.stress.values[1:]

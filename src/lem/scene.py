@@ -131,8 +131,11 @@ SECTIONS: dict[str, dict[str, Key]] = {
                       "solve; event: exact event-driven failure of linear springs (one break "
                       "per event at its exact strain; loading.steps unused, failure.max_cycles "
                       "caps the events); dynamic: damped explicit dynamics to rest (FIRE) on the "
-                      "exact energy; auto: chosen for the scene, reason in the result",
-                      choices=("auto", "cg", "linear", "event", "dynamic")),
+                      "exact energy; newton: Newton's method on the exact energy, its tangent "
+                      "shifted until positive definite (converges where NCG stalls: "
+                      "compression, fragments; cg falls back to it); auto: chosen for the "
+                      "scene, reason in the result",
+                      choices=("auto", "cg", "newton", "linear", "event", "dynamic")),
         "tol": Key("float", 1.0e-8, "equilibrium tolerance: largest free-dof force over the "
                    "typical element force k a |strain|", low=0, high=1, low_open=True,
                    high_open=True),

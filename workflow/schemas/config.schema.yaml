@@ -254,12 +254,14 @@ $defs:
     properties:
       method:
         type: string
-        enum: [auto, cg, linear, event, dynamic]
+        enum: [auto, cg, newton, linear, event, dynamic]
         description: 'cg: geometrically exact energy minimisation by nonlinear conjugate gradient (sec.
           4.1); linear: small-displacement sparse solve; event: exact event-driven failure of linear springs
           (one break per event at its exact strain; loading.steps unused, failure.max_cycles caps the
-          events); dynamic: damped explicit dynamics to rest (FIRE) on the exact energy; auto: chosen
-          for the scene, reason in the result'
+          events); dynamic: damped explicit dynamics to rest (FIRE) on the exact energy; newton: Newton''s
+          method on the exact energy, its tangent shifted until positive definite (converges where NCG
+          stalls: compression, fragments; cg falls back to it); auto: chosen for the scene, reason in
+          the result'
         default: auto
       tol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: 'equilibrium tolerance:
           largest free-dof force over the typical element force k a |strain|', default: 1.0e-08}
@@ -648,12 +650,14 @@ $defs:
     properties:
       method:
         type: string
-        enum: [cg, linear, event, dynamic]
+        enum: [cg, newton, linear, event, dynamic]
         description: 'cg: geometrically exact energy minimisation by nonlinear conjugate gradient (sec.
           4.1); linear: small-displacement sparse solve; event: exact event-driven failure of linear springs
           (one break per event at its exact strain; loading.steps unused, failure.max_cycles caps the
-          events); dynamic: damped explicit dynamics to rest (FIRE) on the exact energy; auto: chosen
-          for the scene, reason in the result'
+          events); dynamic: damped explicit dynamics to rest (FIRE) on the exact energy; newton: Newton''s
+          method on the exact energy, its tangent shifted until positive definite (converges where NCG
+          stalls: compression, fragments; cg falls back to it); auto: chosen for the scene, reason in
+          the result'
       steps: {$ref: '#/$defs/scene_loading/properties/steps'}
       tol: {$ref: '#/$defs/scene_solver/properties/tol'}
       time_step: {$ref: '#/$defs/scene_solver/properties/time_step'}

@@ -56,6 +56,7 @@ class Driver:
         self.carrying = np.zeros(model.n_nodes, dtype=bool)
         self.status = "completed"
         self.notes: list[str] = []  # what a user must read: only through note()
+        self._said: set[str] = set()
         self.peak = 0.0
         self.n_broken = 0
         self._floor_noted = False
@@ -79,7 +80,12 @@ class Driver:
                         f"solver.tol {self.scene.solver.tol:g} is below the round-off floor of "
                         f"the exact energy at strain {constraints.scale:.3g} ({floor:.2g} = 64 "
                         "eps / |strain|): such equilibria converged to the floor")
-        return self.solver(self.model, self.system, constraints, u, tol, force_scale)
+        eq = self.solver(self.model, self.system, constraints, u, tol, force_scale)
+        kind = eq.message.split(" (")[0]  # e.g. "Newton took over after NCG stalled"
+        if eq.converged and kind != "converged" and kind not in self._said:
+            self._said.add(kind)  # said once, with its first occurrence
+            self.note(f"from strain {constraints.scale:.4g} on: {eq.message}")
+        return eq
 
     def report(self, unit: str, done: int, total: int | None, strain: float,
                stress: float) -> None:

@@ -4,16 +4,20 @@ with the model, its system (the factor the method keeps: lem.solve) and the cons
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ..errors import SceneError
 from ..solve.constraints import Constraints, Equilibrium
 from ..solve.dynamic import solve_dynamic
-from ..solve.equilibrium import solve_cg, solve_linear
+from ..solve.equilibrium import solve_cg, solve_linear, solve_newton
 from ..solve.factor import StiffnessCache
 from ..solve.updates import LinearSystem
+
+
+# Newton's iterations per equilibrium (each a factorisation; a few near a minimum)
+NEWTON_MAX_ITER = 200
 
 
 class LinearSolve:
@@ -54,8 +58,41 @@ class NCGSolve:
         return StiffnessCache(model, constraints)
 
     def __call__(self, model, system, constraints, u, tol, force_scale) -> Equilibrium:
-        return solve_cg(model, constraints, u, system if self.precondition else None, tol,
-                        force_scale, self.max_iter)
+        eq = solve_cg(model, constraints, u, system if self.precondition else None, tol,
+                      force_scale, self.max_iter)
+        if eq.converged or "non-finite" in eq.message:
+            return eq
+        # NCG stalled (near-mechanisms of a compressed or fragmented sample): Newton on the
+        # same energy from where it stopped; the driver notes it
+        new = solve_newton(model, constraints, eq.u, tol, force_scale, NEWTON_MAX_ITER)
+        message = (f"Newton took over after NCG stalled ({eq.message})" if new.converged
+                   else f"{eq.message}; Newton from there: {new.message}")
+        return replace(new, iterations=eq.iterations + new.iterations, message=message)
+
+
+class NewtonSolve:
+    """Newton's method on the exact energy, its tangent shifted until positive definite
+    (lem.solve.equilibrium.solve_newton), preconditioned NCG from where it stopped if it stalls.
+    Its system preconditions that NCG and the escape from unstable equilibria."""
+
+    fixed_pattern = False
+
+    def __init__(self, options, ordering: str = "metis"):
+        self.max_iter = min(options.max_iter, NEWTON_MAX_ITER)
+        self.ncg_max_iter = options.max_iter
+
+    def system(self, model, constraints: Constraints, analysis=None) -> StiffnessCache:
+        return StiffnessCache(model, constraints)
+
+    def __call__(self, model, system, constraints, u, tol, force_scale) -> Equilibrium:
+        eq = solve_newton(model, constraints, u, tol, force_scale, self.max_iter)
+        if eq.converged or "non-finite" in eq.message:
+            return eq
+        # Newton stalled: preconditioned NCG from where it stopped; the driver notes it
+        new = solve_cg(model, constraints, eq.u, system, tol, force_scale, self.ncg_max_iter)
+        message = (f"NCG took over after Newton stalled ({eq.message})" if new.converged
+                   else f"{eq.message}; NCG from there: {new.message}")
+        return replace(new, iterations=eq.iterations + new.iterations, message=message)
 
 
 class FIRESolve:
@@ -113,6 +150,7 @@ METHODS = {
     "linear": Method(True, LinearSolve, "steps"),
     "event": Method(True, LinearSolve, "events"),
     "cg": Method(False, NCGSolve, "steps"),
+    "newton": Method(False, NewtonSolve, "steps"),
     "dynamic": Method(False, FIRESolve, "steps"),
     "lammps": Method(True, LammpsSolve, "steps"),  # model.type dem only (scene.MODEL_TYPES)
 }

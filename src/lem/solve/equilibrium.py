@@ -1,11 +1,14 @@
 """Quasi-static equilibrium solvers (paper sec. 4, 4.1), for any element family.
 
-Two methods behind one call signature, both warm-started from the previous state and both
+Three methods behind one call signature, both warm-started from the previous state and both
 reporting iterations, final residual and a converged flag:
 
 * :func:`solve_cg` minimises the total potential energy (eq. 17) by nonlinear conjugate gradient
   (Polak-Ribiere+, restarts) with a safeguarded Newton line search on ``phi(t) = U(u + t d)``.
   Preconditioned by the factorised small-displacement stiffness, or plain as in the paper.
+* :func:`solve_newton` minimises the same energy by Newton's method on its tangent stiffness,
+  shifted until positive definite (a descent step at saddles and near-mechanisms), with the
+  same line search: the exact-model solver that converges where NCG stalls.
 * :func:`solve_linear` solves the small-displacement problem ``K_ff u_f = -K_fp u_p`` directly,
   on a factor kept current through breaks by low-rank updates (:mod:`lem.solve.updates`), and
   checks the residual: PCG on the same factor mops up any drift.
@@ -20,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from .constraints import Constraints, Equilibrium
-from .factor import SHIFT_MAX, StiffnessCache
+from .factor import SHIFT_MAX, Factor, StiffnessCache, pardiso_library, regularised
 from .updates import LinearSystem
 
 
@@ -199,3 +202,79 @@ def _line_search(model, u, d, slope0: float, t_guess):
         else:
             t = newton if newton > t else 2.0 * t
     return t, lo > 0.0
+
+
+# Shifts of the tangent (times its mean diagonal) tried in turn until it is positive definite.
+# 0 first: at a stable minimum Newton is then exact and converges quadratically; 1e-10 is the
+# small-displacement methods' residual stiffness, enough for the floppy mechanisms and loose
+# pieces a crack leaves; larger shifts make the step tend to (scaled) steepest descent.
+NEWTON_SHIFTS = (0.0, 1e-10, 1e-8, 1e-6, 1e-4, 1e-2, 1.0)
+
+
+def solve_newton(model, constraints: Constraints, u0: np.ndarray, tol: float,
+                 force_scale: float, max_iter: int) -> Equilibrium:
+    """Minimise the total potential energy (eq. 15, 17) by Newton's method.
+
+    Each iteration factors the tangent stiffness ``H`` (the energy's Hessian on the free dofs)
+    shifted to ``H + mu mean(diag H) I`` with the first ``mu`` of :data:`NEWTON_SHIFTS`, from
+    one below the last that served, whose LDL^T factor has no negative or perturbed pivot
+    (PARDISO's inertia; without it, the first that gives a descent step), then searches the
+    energy along the step (:func:`_line_search`); a step cut below a quarter raises the next
+    iteration's first shift by two (the quadratic model is poor: Levenberg-Marquardt's rule),
+    a full one lowers it by one. Compressed, buckling or fragmented states
+    whose near-mechanisms stall NCG get a descent step from the shift; near a stable minimum
+    the shift returns to 0 and the convergence is quadratic.
+    """
+    free = ~constraints.fixed
+    free_nodes = free.reshape(u0.shape)
+    weights = free_weights(model, free)
+    u = u0.copy()
+    uf = u.reshape(-1)
+    uf[constraints.fixed] = constraints.values[constraints.fixed]
+    grad = np.empty_like(u)
+    energy = model.energy_gradient(u, grad)
+    res = residual_norm(grad.reshape(-1)[free], weights, force_scale)
+    inertia = pardiso_library() is not None
+    factor, start = None, 0
+    for it in range(1, max_iter + 1):
+        if res <= tol:
+            return Equilibrium(u, grad, energy, it - 1, res, True, "converged")
+        if not np.isfinite(res):
+            return Equilibrium(u, grad, energy, it - 1, res, False,
+                               "diverged (non-finite forces)")
+        g = grad.reshape(-1)[free]
+        tangent = model.tangent_matrix(u, constraints.free_index)
+        step = None
+        for level in range(start, len(NEWTON_SHIFTS)):
+            shifted = regularised(tangent, NEWTON_SHIFTS[level]) if level else tangent
+            if factor is None:
+                factor = Factor(shifted, it, indefinite=inertia, fixed_pattern=True)
+            else:
+                factor.refactor(shifted, it)
+            if inertia and (factor.negative_eigenvalues or factor.perturbed_pivots):
+                continue
+            d = np.zeros_like(u)
+            d.reshape(-1)[free] = -factor.solve(g)
+            slope = float(np.vdot(np.where(free_nodes, grad, 0.0), d))
+            if not np.isfinite(slope) or slope >= 0.0:
+                continue
+            t, ok = _line_search(model, u, d, slope, 1.0)
+            if ok:
+                step = t * d
+                break
+        # trust in the quadratic model, as Levenberg-Marquardt: a step the line search cut
+        # short (near-mechanisms) starts the next iteration two shifts higher; a full step
+        # one lower
+        if step is not None:
+            start = min(level + 2, len(NEWTON_SHIFTS) - 1) if t < 0.25 else \
+                (max(level - 1, 0) if t > 0.75 else level)
+        if step is None:
+            return Equilibrium(u, grad, energy, it, res, False,
+                               f"Newton found no descent step at residual {res:.3g}")
+        u += step
+        energy = model.energy_gradient(u, grad)
+        res = residual_norm(grad.reshape(-1)[free], weights, force_scale)
+    if res <= tol:
+        return Equilibrium(u, grad, energy, max_iter, res, True, "converged")
+    return Equilibrium(u, grad, energy, max_iter, res, False,
+                       f"no convergence in {max_iter} Newton iterations (residual {res:.3g})")

@@ -147,6 +147,11 @@ class Factor:
             raise ValueError("inertia needs Factor(..., indefinite=True) with PARDISO")
         return int(self._iparm[22])
 
+    @property
+    def perturbed_pivots(self) -> int:
+        """Pivots PARDISO had to perturb (a singular or nearly singular matrix; PARDISO only)."""
+        return int(self._iparm[13]) if self._pardiso is not None else 0
+
     def solve_into(self, b: np.ndarray, out: np.ndarray) -> None:
         """``out = A^-1 b`` for the columns of (n, k) arrays, ``b`` and ``out`` both
         column-major (Fortran) contiguous."""

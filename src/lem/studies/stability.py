@@ -22,7 +22,7 @@ import numpy as np
 from ..scene import load_scene
 
 OUTCOMES = ("right", "noted", "failed", "unchecked", "wrong")
-METHODS = ("linear", "event", "cg", "dynamic")
+METHODS = ("linear", "event", "cg", "newton", "dynamic")
 
 _ELASTIC = ["element.threshold=.inf", "loading.steps=2", "loading.max_strain=0.002",
             "solver.max_iter=20000"]
@@ -34,6 +34,10 @@ _FRACTURE = ["lattice.nx=16", "lattice.ny=16", "lattice.alpha=0.3", "loading.max
 # elements would do so from 0.022 on, below buckling (0.0286): the 0.025 cell catches it.
 _COLUMN = ["lattice.nx=6", "lattice.ny=60", "loading.mode=compression", "loading.grips=clamped",
            "element.threshold=0.02", "failure.rule=most-critical", "solver.max_iter=20000"]
+
+_FRAGMENTS = ["lattice.nx=24", "lattice.ny=28", "packing.particles=6", "phases.particle.stiffness=5",
+              "phases.particle_matrix.threshold=0.001", "loading.mode=compression",
+              "loading.max_strain=0.01", "loading.steps=20", "solver.max_iter=5000"]
 
 # mode -> parameter, values, scene overrides for a value, measured quantity, relative
 # tolerance, methods, and the reference: a method exact for the cell's question, per model
@@ -78,8 +82,18 @@ MODES = {
         base=lambda v: [*_COLUMN, f"loading.steps={int(round(v * 1000))}"],
         quantity="failure_stress", tol=5e-2, methods=METHODS,
         explains={"cannot buckle": "buckling"}, reference=["solver.method=cg"]),
+    # a compressed, cracking granular sample: loose fragments and pores leave near-mechanisms
+    # (docs/solvers.md, "Newton on the exact energy"); the parameter is the matrix content,
+    # the reference Newton at a tighter tolerance, for every method (the exact model is the
+    # question in compression); the event method, whose load path (one break per event) is
+    # another question, is not on this mode
+    "fragments": dict(
+        parameter="matrix.fraction", values=(0.3, 0.5, 0.8),
+        base=lambda v: list(_FRAGMENTS), quantity="failure_stress", tol=1e-2,
+        methods=("linear", "cg", "newton", "dynamic"), explains={"cannot buckle": None},
+        reference=["solver.method=newton", "solver.tol=1e-10"]),
 }
-EXACT = ("cg", "dynamic")  # methods on the geometrically exact energy (eq. 15)
+EXACT = ("cg", "newton", "dynamic")  # methods on the geometrically exact energy (eq. 15)
 
 
 def _value(ds, quantity: str) -> float:
