@@ -32,6 +32,7 @@ include: "workflow/rules/collect.smk"
 include: "workflow/rules/plot.smk"
 include: "workflow/rules/speed.smk"
 include: "workflow/rules/stability.smk"
+include: "workflow/rules/targets.smk"
 
 
 localrules:
@@ -44,29 +45,6 @@ localrules:
     link_point,
     link_speed_case,
     link_stability_mode,
-
-
-# a target that names no sweep: say which sweeps there are (before any job runs)
-KNOWN = "|".join([*SWEEPS, "speed_accuracy", "stability_map"])
-
-
-def _no_such_sweep(wildcards):
-    raise ValueError(f"no sweep named {wildcards.name!r} in this config; the sweeps are: "
-                     f"{', '.join(SWEEPS)} (and speed_accuracy, stability_map)")
-
-
-rule unknown_target:
-    """Any results/<name>.nc or results/figures/<name>.png|pdf whose name is not a sweep."""
-    input:
-        _no_such_sweep,
-    output:
-        "results/{name}.nc",
-        "results/figures/{name}.png",
-        "results/figures/{name}.pdf",
-    wildcard_constraints:
-        name=rf"(?!(?:{KNOWN})$)[^/]+",
-    shell:
-        "false"
 
 
 rule all:

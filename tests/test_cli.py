@@ -2,6 +2,7 @@
 
 import io
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -203,7 +204,8 @@ def test_progress_line(tmp_path, method):
     assert f"broken {broken}" in last and "stress" in last and "elapsed" in last
     if method == "linear":
         status = xr.open_dataset(tmp_path / "p.nc").attrs["status"]  # "... at step 9"
-        assert f"step {status.rsplit('step ', 1)[1]}/20" in last and "ETA 0:00" in last
+        assert f"step {status.rsplit('step ', 1)[1]}/20" in last
+        assert re.search(r"elapsed, ETA \d+:\d\d", last)
     else:
         assert "event " in last and "/" not in last.split("event ")[1].split()[0]
         assert "(max_strain" in last

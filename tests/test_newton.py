@@ -47,10 +47,10 @@ def test_auto_takes_newton_in_compression(scene):
 
 @pytest.mark.slow
 def test_the_compressed_granular_sample_converges_every_step():
-    """scenes/granular_compression.yaml: with NCG (auto's choice before) it stopped "not
+    """benchmarks/granular_compression.yaml: with NCG (auto's choice before) it stopped "not
     converged at step 19, cycle 7" after 20000 iterations; Newton converges every step and
     follows it to failure (docs/solvers.md)."""
-    ds = run_scene(load_scene(ROOT / "scenes" / "granular_compression.yaml"))
+    ds = run_scene(load_scene(ROOT / "benchmarks" / "granular_compression.yaml"))
     assert ds.attrs["solver_method"] == "newton"
     assert ds.attrs["converged"] == 1 and bool(ds.converged.all())
     assert ds.attrs["status"].startswith("sample failed")

@@ -114,7 +114,7 @@ def test_lem_run_needs_no_xarray(tmp_path):
             "'lattice.nx=6', '--set', 'lattice.ny=6']); print('xarray' in sys.modules, "
             "'pandas' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code, str(tmp_path / "r.nc")],
-                         capture_output=True, text=True, check=True)
+                         capture_output=True, text=True, check=True, input="{}")
     assert out.stdout.split()[-2:] == ["False", "False"]
     assert xr.open_dataset(tmp_path / "r.nc").sizes["node"] == 33
 

@@ -143,3 +143,8 @@ def speed_runs(wildcards):
 
 def speed_cached(wildcards):
     return SPEED_TASKS[(wildcards.case, int(wildcards.nx), int(wildcards.seed))]["cache"]
+
+
+def no_such_sweep(wildcards):
+    """Input of unknown_target (targets.smk): refuse a target naming no sweep, list the sweeps."""
+    raise ValueError(lem.studies.sweep.no_such_sweep(wildcards.name, SWEEPS))

@@ -64,7 +64,8 @@ class NCGSolve:
             return eq
         # NCG stalled (near-mechanisms of a compressed or fragmented sample): Newton on the
         # same energy from where it stopped; the driver notes it
-        new = solve_newton(model, constraints, eq.u, tol, force_scale, NEWTON_MAX_ITER)
+        new = solve_newton(model, constraints, eq.u, tol, force_scale,
+                           min(self.max_iter, NEWTON_MAX_ITER))
         message = (f"Newton took over after NCG stalled ({eq.message})" if new.converged
                    else f"{eq.message}; Newton from there: {new.message}")
         return replace(new, iterations=eq.iterations + new.iterations, message=message)

@@ -231,6 +231,15 @@ def selected_sweeps(config: dict) -> list[str]:
     return list(names)
 
 
+OUTPUT_NAMES = ("speed_accuracy", "stability_map")  # outputs named like sweeps, not sweeps
+
+
+def no_such_sweep(name: str, sweeps: list[str]) -> str:
+    """What to say of a target ``results/<name>...`` that names no sweep of this config."""
+    return (f"no sweep named {name!r} in this config; the sweeps are: {', '.join(sweeps)} "
+            f"(and {', '.join(OUTPUT_NAMES)})")
+
+
 def dim_name(key: str) -> str:
     """The dataset dim of a varied key: its name without the section (``element.ratio`` ->
     ``ratio``); where a later section of the scene table reuses a name, ``section_name`` for it
