@@ -104,7 +104,7 @@ def test_every_rule_has_a_log_and_a_benchmark():
         for block in re.split(r"^rule ", path.read_text(), flags=re.M)[1:]:
             name = block.split(":", 1)[0].strip()
             rules[name] = block
-    assert len(rules) == 12
+    assert len(rules) == 13  # the 12 that make results, and unknown_target (targets.smk)
     for name, block in rules.items():
         assert re.search(r"^\s+log:", block, re.M), name
         assert re.search(r"^\s+benchmark:", block, re.M), name

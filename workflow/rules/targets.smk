@@ -14,6 +14,8 @@ rule unknown_target:
         "results/figures/{name}.pdf",
     log:
         "logs/unknown_target/{name}.log",
+    benchmark:
+        "results/benchmarks/unknown_target/{name}.tsv"
     wildcard_constraints:
         name=rf"(?!(?:{KNOWN})$)[^/]+",
     conda:

@@ -101,6 +101,19 @@ def _pcg(matrix, rhs, x0, factor, abs_tol: float, max_iter: int):
     return x, max_iter, False
 
 
+def _start(model, constraints: Constraints, u0: np.ndarray, force_scale: float):
+    """The exact-energy solvers' first state: ``u0`` with the prescribed values, its energy,
+    gradient and residual (free mask by dof and by node, residual weights)."""
+    free = ~constraints.fixed
+    weights = free_weights(model, free)
+    u = u0.copy()
+    u.reshape(-1)[constraints.fixed] = constraints.values[constraints.fixed]
+    grad = np.empty_like(u)
+    energy = model.energy_gradient(u, grad)
+    res = residual_norm(grad.reshape(-1)[free], weights, force_scale)
+    return free, free.reshape(u0.shape), weights, u, grad, energy, res
+
+
 def solve_cg(model, constraints: Constraints, u0: np.ndarray, cache: StiffnessCache | None,
              tol: float, force_scale: float, max_iter: int) -> Equilibrium:
     """Minimise the total potential energy (eq. 15, 17) by preconditioned nonlinear CG.
@@ -108,16 +121,9 @@ def solve_cg(model, constraints: Constraints, u0: np.ndarray, cache: StiffnessCa
     ``cache`` gives the preconditioner (the factorised small-displacement stiffness, refreshed
     when too stale); ``None`` runs plain NCG as in the paper.
     """
-    free = ~constraints.fixed
-    free_nodes = free.reshape(u0.shape)
-    weights = free_weights(model, free)
-    u = u0.copy()
-    uf = u.reshape(-1)
-    uf[constraints.fixed] = constraints.values[constraints.fixed]
-    grad = np.empty_like(u)
-    energy = model.energy_gradient(u, grad)
+    free, free_nodes, weights, u, grad, energy, res = _start(model, constraints, u0,
+                                                             force_scale)
     g = np.where(free_nodes, grad, 0.0)
-    res = residual_norm(g.reshape(-1)[free], weights, force_scale)
     if res <= tol:
         return Equilibrium(u, grad, energy, 0, res, True, "converged")
 
@@ -225,15 +231,8 @@ def solve_newton(model, constraints: Constraints, u0: np.ndarray, tol: float,
     whose near-mechanisms stall NCG get a descent step from the shift; near a stable minimum
     the shift returns to 0 and the convergence is quadratic.
     """
-    free = ~constraints.fixed
-    free_nodes = free.reshape(u0.shape)
-    weights = free_weights(model, free)
-    u = u0.copy()
-    uf = u.reshape(-1)
-    uf[constraints.fixed] = constraints.values[constraints.fixed]
-    grad = np.empty_like(u)
-    energy = model.energy_gradient(u, grad)
-    res = residual_norm(grad.reshape(-1)[free], weights, force_scale)
+    free, free_nodes, weights, u, grad, energy, res = _start(model, constraints, u0,
+                                                             force_scale)
     inertia = pardiso_library() is not None
     factor, start = None, 0
     for it in range(1, max_iter + 1):
