@@ -33,6 +33,7 @@ include: "workflow/rules/plot.smk"
 include: "workflow/rules/speed.smk"
 include: "workflow/rules/stability.smk"
 include: "workflow/rules/targets.smk"
+include: "workflow/rules/ship.smk"
 
 
 localrules:
@@ -45,6 +46,7 @@ localrules:
     link_point,
     link_speed_case,
     link_stability_mode,
+    ship_figures,
 
 
 rule all:

@@ -104,13 +104,27 @@ def test_every_rule_has_a_log_and_a_benchmark():
         for block in re.split(r"^rule ", path.read_text(), flags=re.M)[1:]:
             name = block.split(":", 1)[0].strip()
             rules[name] = block
-    assert len(rules) == 13  # the 12 that make results, and unknown_target (targets.smk)
+    assert len(rules) == 14  # 12 that make results, unknown_target, ship_figures
     for name, block in rules.items():
         assert re.search(r"^\s+log:", block, re.M), name
         assert re.search(r"^\s+benchmark:", block, re.M), name
         if re.search(r"^\s+script:", block, re.M):
             script = re.search(r'"\.\./scripts/(\w+\.py)"', block).group(1)
             assert "job_log(snakemake.log[0])" in (ROOT / "workflow/scripts" / script).read_text()
+
+
+def test_shipped_figures_are_there_and_regenerated_by_one_rule(tmp_path):
+    """Every figure README and docs show is in docs/figures/, and ship_figures copies each one
+    the default config makes (the paper's Figs. 3, 5, 6, 7 among them) from results/."""
+    shown = set(re.findall(r"\(((?:docs/)?figures/[a-z_]+\.png)\)",
+                           (ROOT / "README.md").read_text()
+                           + "".join(p.read_text() for p in (ROOT / "docs").glob("*.md"))))
+    for path in shown:
+        assert (ROOT / "docs" / path.removeprefix("docs/")).is_file(), path
+    out = snakemake(tmp_path, "-n", "--forceall", "ship_figures")
+    for name in ("size", "notch", "disorder", "removal", "stability_map", "speed_accuracy"):
+        assert f"docs/figures/{name}.png" in out.stdout
+        assert (ROOT / "docs" / "figures" / f"{name}.png").is_file()
 
 
 def test_lint_is_clean():

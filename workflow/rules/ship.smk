@@ -1,0 +1,26 @@
+# The figures shipped in docs/figures/ (README and docs show them), regenerated from a run's
+# results by one command: `snakemake --cores 2 ship_figures` (then commit docs/figures/).
+# The default sweeps' figures, the chart and the map; docs/figures/speed_accuracy_beam.png
+# comes from workflow/presets/beam_speed.yaml.
+
+SHIPPED = [s for s in ("size", "notch", "disorder", "removal", "beam", "fuse", "bursts",
+                       "spring_vs_beam", "granular", "force_network", "notch_granular",
+                       "models", "models_failure") if s in SWEEPS]
+SHIPPED += ["speed_accuracy"] if SPEED else []
+SHIPPED += ["stability_map"] if config.get("stability_map", True) else []
+
+
+rule ship_figures:
+    """Copy the shipped figures from results/figures/ into docs/figures/."""
+    input:
+        expand("results/figures/{name}.png", name=SHIPPED),
+    output:
+        expand("docs/figures/{name}.png", name=SHIPPED),
+    log:
+        "logs/ship_figures.log",
+    benchmark:
+        "results/benchmarks/ship_figures.tsv"
+    conda:
+        "../envs/lem.yaml"
+    shell:
+        "for f in {input}; do cp $f docs/figures/; done 2> {log}"
