@@ -54,4 +54,7 @@ def test_the_compressed_granular_sample_converges_every_step():
     assert ds.attrs["solver_method"] == "newton"
     assert ds.attrs["converged"] == 1 and bool(ds.converged.all())
     assert ds.attrs["status"].startswith("sample failed")
-    assert float(ds.failure_stress) < 0 and int(ds.n_broken[-1]) > 100
+    # the numbers of docs/solvers.md: sigma_Y -0.00304, 574 breaks, 1086 Newton iterations
+    assert float(ds.failure_stress) == pytest.approx(-0.00304, rel=2e-3)
+    assert int(ds.n_broken[-1]) == pytest.approx(574, rel=0.1)
+    assert int(ds.iterations.sum()) == pytest.approx(1086, rel=0.1)

@@ -33,7 +33,7 @@ EXPECTED = {
         "dynamic": (R, R, F, F)}),  # FIRE stalls at the bifurcation
     # a compressed granular sample cracking into fragments: each exact method stalls in one
     # cell and the other takes over (test below); FIRE cannot settle it; the small-displacement
-    # model is off by 11 % at matrix fraction 0.8, and says it cannot buckle
+    # model is off by 12 % at matrix fraction 0.8 (asserted below), and says it cannot buckle
     "fragments": ((0.3, 0.5, 0.8), {
         "linear": (R, R, N), "cg": (R, R, R), "newton": (R, R, R), "dynamic": (F, F, F)}),
 }
@@ -69,6 +69,10 @@ def test_fragments_need_both_exact_solvers():
     for method in ("cg", "newton"):
         assert np.allclose(ds.measured.sel(solver=method), ds.reference.sel(solver=method),
                            rtol=1e-2)
+    # the small-displacement model at matrix fraction 0.8: 12 % off (docs/solvers.md)
+    gap = float(ds.measured.sel(solver="linear", value=0.8)
+                / ds.reference.sel(solver="linear", value=0.8)) - 1
+    assert 0.11 < gap < 0.13
 
 
 def test_percolation_cells_are_the_physics():

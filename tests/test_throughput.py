@@ -41,6 +41,23 @@ def test_points_on_one_network_share_it_and_the_analysis_bit_for_bit():
     assert samples.reused == {"networks": 3, "analyses": 2}
 
 
+def test_an_analysis_is_shared_only_within_one_elimination_order():
+    """An unbreakable point (auto: geometric order) and a breakable one (METIS) on one lattice
+    share the network but not the analysis, so each equals its fresh run bit for bit."""
+    base = ["lattice.nx=24", "lattice.ny=24", "lattice.alpha=0.3", "solver.method=linear",
+            "loading.steps=3", "loading.max_strain=0.02"]
+    samples = SampleCache()
+    for threshold in (".inf", "0.01", ".inf"):
+        scene = lem.load_scene(None, [*base, f"element.threshold={threshold}"])
+        plain, shared = lem.simulate(scene), lem.simulate(scene, samples=samples)
+        assert plain.ordering == shared.ordering == ("geometric" if threshold == ".inf"
+                                                     else "metis")
+        assert np.array_equal(plain.u_final, shared.u_final)
+        assert np.array_equal(plain.history.stress, shared.history.stress, equal_nan=True)
+    # the third point finds the first one's geometric analysis; the second found none
+    assert samples.reused == {"networks": 2, "analyses": 1}
+
+
 def test_the_geometric_ordering_solves_the_same_system():
     """Nested dissection of the lattice (lem.geometry.ordering) orders every free dof once;
     the solution equals PARDISO's own ordering's to round-off, for springs and beams; auto

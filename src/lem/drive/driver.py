@@ -43,7 +43,8 @@ class Driver:
         # point of the process on the same structure (drive/sample.py SampleCache)
         self.samples, self.structure, analysis = samples, None, None
         if samples is not None and self.fixed_pattern:
-            self.structure = samples.structure(scene, model.dofs, self.constraints.fixed)
+            self.structure = samples.structure(scene, model.dofs, self.constraints.fixed,
+                                               ordering)
             analysis = samples.take_factor(self.structure)
         self.system = self.solver.system(model, self.constraints, analysis)
         self.factorisations = 0

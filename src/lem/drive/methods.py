@@ -20,6 +20,17 @@ from ..solve.updates import LinearSystem
 NEWTON_MAX_ITER = 200
 
 
+def hand_over(eq: Equilibrium, first: str, then: str, solve_then) -> Equilibrium:
+    """``eq`` if it converged (or diverged); else ``solve_then`` from where ``first`` stopped,
+    its message saying so (the driver notes it once), the iterations of both."""
+    if eq.converged or "non-finite" in eq.message:
+        return eq
+    new = solve_then(eq.u)
+    message = (f"{then} took over after {first} stalled ({eq.message})" if new.converged
+               else f"{eq.message}; {then} from there: {new.message}")
+    return replace(new, iterations=eq.iterations + new.iterations, message=message)
+
+
 class LinearSolve:
     """The small-displacement solve on one factor kept current through breaks
     (lem.solve.updates): broken elements keep the residual stiffness, the free set is fixed.
@@ -60,15 +71,9 @@ class NCGSolve:
     def __call__(self, model, system, constraints, u, tol, force_scale) -> Equilibrium:
         eq = solve_cg(model, constraints, u, system if self.precondition else None, tol,
                       force_scale, self.max_iter)
-        if eq.converged or "non-finite" in eq.message:
-            return eq
-        # NCG stalled (near-mechanisms of a compressed or fragmented sample): Newton on the
-        # same energy from where it stopped; the driver notes it
-        new = solve_newton(model, constraints, eq.u, tol, force_scale,
-                           min(self.max_iter, NEWTON_MAX_ITER))
-        message = (f"Newton took over after NCG stalled ({eq.message})" if new.converged
-                   else f"{eq.message}; Newton from there: {new.message}")
-        return replace(new, iterations=eq.iterations + new.iterations, message=message)
+        # NCG stalled (near-mechanisms of a compressed or fragmented sample): Newton
+        return hand_over(eq, "NCG", "Newton", lambda u1: solve_newton(
+            model, constraints, u1, tol, force_scale, min(self.max_iter, NEWTON_MAX_ITER)))
 
 
 class NewtonSolve:
@@ -87,13 +92,8 @@ class NewtonSolve:
 
     def __call__(self, model, system, constraints, u, tol, force_scale) -> Equilibrium:
         eq = solve_newton(model, constraints, u, tol, force_scale, self.max_iter)
-        if eq.converged or "non-finite" in eq.message:
-            return eq
-        # Newton stalled: preconditioned NCG from where it stopped; the driver notes it
-        new = solve_cg(model, constraints, eq.u, system, tol, force_scale, self.ncg_max_iter)
-        message = (f"NCG took over after Newton stalled ({eq.message})" if new.converged
-                   else f"{eq.message}; NCG from there: {new.message}")
-        return replace(new, iterations=eq.iterations + new.iterations, message=message)
+        return hand_over(eq, "Newton", "NCG", lambda u1: solve_cg(
+            model, constraints, u1, system, tol, force_scale, self.ncg_max_iter))
 
 
 class FIRESolve:

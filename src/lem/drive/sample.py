@@ -103,16 +103,21 @@ def build_model(scene: Scene, network: Network, linear: bool) -> ElementModel:
                                                    linear, residual)
 
 
+# the scene sections a network is made from (scenes equal in them have equal networks)
+NETWORK_SECTIONS = ("lattice", "model", "packing", "matrix")
+
+
 def network_key(scene: Scene) -> tuple:
     """What a scene's network depends on: scenes with equal keys have equal networks."""
-    return (scene.lattice, scene.model, scene.packing, scene.matrix)
+    return tuple(getattr(scene, section) for section in NETWORK_SECTIONS)
 
 
 class SampleCache:
     """What the points of one process share (lem.studies.batch): the networks of the last
-    ``size`` network keys (with their patterns, built once), and per matrix structure one
-    factor whose analysis a later point's first factorisation reuses (PARDISO phase 22 only:
-    the ordering and symbolic analysis are a third of a factorisation at 580^2)."""
+    ``size`` network keys (with their patterns, built once), and per matrix structure and
+    elimination order one factor whose analysis a later point's first factorisation reuses
+    (PARDISO phase 22 only: the analysis is 1.05 s of the 2.05 s first factorisation at 580^2,
+    docs/throughput.md)."""
 
     def __init__(self, size: int = 2):
         self.size = size
@@ -132,9 +137,11 @@ class SampleCache:
         return self._networks[key]
 
     @staticmethod
-    def structure(scene: Scene, dofs: int, fixed: np.ndarray) -> tuple:
-        """The key of a free stiffness's structure: the network, dofs per node, fixed dofs."""
-        return network_key(scene), dofs, hashlib.sha1(fixed.tobytes()).hexdigest()
+    def structure(scene: Scene, dofs: int, fixed: np.ndarray, ordering: str) -> tuple:
+        """The key of a factor's analysis: the network, dofs per node, fixed dofs and the
+        elimination order (a reused analysis keeps its order: another would change the
+        point's last digits)."""
+        return network_key(scene), dofs, hashlib.sha1(fixed.tobytes()).hexdigest(), ordering
 
     def take_factor(self, structure: tuple):
         """An analysed factor of that structure (removed from the cache), or None."""

@@ -106,10 +106,10 @@ def mesh_quality(triangles: np.ndarray, alpha: float, spacing: float, positions:
     """Count inverted triangles (non-positive signed area: the lattice's triangles are all
     counter-clockwise before disorder, so that is a fold; none below FOLD_FREE_ALPHA) and
     short elements."""
-    tri = triangles
-    inverted = 0 if alpha < FOLD_FREE_ALPHA else int((signed_areas(positions, tri) <= 0).sum())
+    inverted = 0 if alpha < FOLD_FREE_ALPHA else int((signed_areas(positions, triangles) <= 0)
+                                                     .sum())
     length = lengths / spacing
-    return MeshQuality(int(tri.shape[0]), inverted,
+    return MeshQuality(int(triangles.shape[0]), inverted,
                        float(length.min()) if length.size else np.nan,
                        int((length < SHORT_ELEMENT).sum()))
 

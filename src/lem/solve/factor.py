@@ -162,6 +162,10 @@ class Factor:
             return
         if not (b.flags.f_contiguous and out.flags.f_contiguous):
             raise ValueError("solve_into needs column-major arrays")
+        # Every thread, as in the factorisation: switching MKL to one thread for the solves
+        # makes the next numerical refactorisation (phase 22) crash, and the solves are faster
+        # on two (14 against 22 ms at 256^2); KMP_BLOCKTIME=0 (lem/__init__.py) stops the
+        # idle OpenMP threads spinning against the numpy work between solves.
         self._call(33, b, out, 1 if b.ndim == 1 else b.shape[1])
 
     def solve(self, b: np.ndarray) -> np.ndarray:
@@ -171,14 +175,9 @@ class Factor:
             return np.zeros(b.shape)
         if self._pardiso is None:
             return self._lu.solve(b)
-        nrhs = 1 if b.ndim == 1 else b.shape[1]
         b = np.asfortranarray(b, dtype=np.float64)
         x = np.empty_like(b, order="F")
-        # Every thread, as in the factorisation: switching MKL to one thread for the solves
-        # makes the next numerical refactorisation (phase 22) crash, and the solves are faster
-        # on two (14 against 22 ms at 256^2); KMP_BLOCKTIME=0 (lem/__init__.py) stops the
-        # idle OpenMP threads spinning against the numpy work between solves.
-        self._call(33, b, x, nrhs)
+        self.solve_into(b, x)
         return x
 
     def __del__(self):

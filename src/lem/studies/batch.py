@@ -1,7 +1,8 @@
 """Many tasks in one process: the workflow's chunks, the speed chart, the stability map.
 
 A process start costs more than a small sweep point (interpreter, numpy, numba and its first
-cached call: about 0.5 s of a 0.55 s point, docs/benchmarks.md), so one job runs many tasks.
+cached call: 0.66 s on this machine, against 0.038 s per point in one process;
+docs/throughput.md), so one job runs many tasks.
 Each task's result goes to a content-addressed cache, ``results/cache/<digest>.nc``, written
 atomically the moment it is done; the digest is that of the task (its resolved scene, or its
 case or mode) and of the package's sources. A job that is run again, after a kill, a config
@@ -34,6 +35,19 @@ def cache_path(root: str | Path, task: dict, code: str | None = None) -> str:
     return str(Path(root) / f"{digest(task, code)}.nc")
 
 
+def run_missing(tasks: list[dict], run_one, log=print) -> int:
+    """Run ``run_one(task)`` for each task whose cache file is missing (it writes the file and
+    returns its log line); returns how many ran."""
+    ran = 0
+    for task in tasks:
+        if Path(task["cache"]).exists():
+            log(f"{task['cache']}: cached")
+            continue
+        log(run_one(task))
+        ran += 1
+    return ran
+
+
 def run_points(tasks: list[dict], log=print) -> int:
     """Run sweep points: each task ``{"scene": dict, "cache": path, "packing": path|None}``
     whose cache file is missing; returns how many ran."""
@@ -44,22 +58,23 @@ def run_points(tasks: list[dict], log=print) -> int:
     from ..scene import scene_from_dict
 
     samples = SampleCache()
-    ran = 0
-    for task in tasks:
-        if Path(task["cache"]).exists():
-            log(f"{task['cache']}: cached")
-            continue
+    packings = {}  # file -> packing: the points of one packing read it once
+
+    def run_one(task):
         start = time.perf_counter()
         scene = scene_from_dict(task["scene"])
-        packing = (load_packing(task["packing"], packing_spec(scene)) if task.get("packing")
-                   else None)
+        packing = None
+        if task.get("packing"):
+            if task["packing"] not in packings:
+                packings[task["packing"]] = load_packing(task["packing"], packing_spec(scene))
+            packing = packings[task["packing"]]
         run = simulate(scene, packing=packing, samples=samples)
         _, attrs = write_result(run, task["cache"], keep_existing=True)
-        ran += 1
-        log(f"{task['cache']}: {attrs['status']}; converged={attrs['converged']}; "
-            f"simulate {attrs['wall_time_s']:.3f} s, whole point "
-            f"{time.perf_counter() - start:.3f} s; notes: {attrs['notes'] or 'none'}")
-    return ran
+        return (f"{task['cache']}: {attrs['status']}; converged={attrs['converged']}; "
+                f"simulate {attrs['wall_time_s']:.3f} s, whole point "
+                f"{time.perf_counter() - start:.3f} s; notes: {attrs['notes'] or 'none'}")
+
+    return run_missing(tasks, run_one, log)
 
 
 def run_speed_cases(tasks: list[dict], log=print) -> int:
@@ -69,19 +84,15 @@ def run_speed_cases(tasks: list[dict], log=print) -> int:
     from ..scene import scene_from_dict
     from .speed import timed_run
 
-    ran = 0
-    for task in tasks:
-        if Path(task["cache"]).exists():
-            log(f"{task['cache']}: cached")
-            continue
+    def run_one(task):
         ds, median, times = timed_run(scene_from_dict(task["scene"]),
                                       repeats=task["repeats"])
         ds.attrs["wall_time_median_s"] = median
         ds.attrs["wall_time_repeats_s"] = times
         write_atomic(ds, task["cache"], keep_existing=True)
-        ran += 1
-        log(f"{task['cache']}: {ds.attrs['status']}; median {median:.4g} s of {times}")
-    return ran
+        return f"{task['cache']}: {ds.attrs['status']}; median {median:.4g} s of {times}"
+
+    return run_missing(tasks, run_one, log)
 
 
 def run_stability_modes(tasks: list[dict], log=print) -> int:
@@ -89,16 +100,12 @@ def run_stability_modes(tasks: list[dict], log=print) -> int:
     from ..atomic import write_atomic
     from .stability import run_mode
 
-    ran = 0
-    for task in tasks:
-        if Path(task["cache"]).exists():
-            log(f"{task['cache']}: cached")
-            continue
+    def run_one(task):
         ds = run_mode(task["mode"])
         write_atomic(ds, task["cache"], keep_existing=True)
-        ran += 1
-        log(f"{task['mode']}:\n{ds.outcome.to_pandas().to_string()}")
-    return ran
+        return f"{task['mode']}:\n{ds.outcome.to_pandas().to_string()}"
+
+    return run_missing(tasks, run_one, log)
 
 
 def write_manifest(path: str | Path, tasks: list[dict]) -> None:

@@ -20,6 +20,7 @@ import json
 
 import numpy as np
 
+from ..drive.sample import NETWORK_SECTIONS
 from ..scene import SPEC, Scene, element_keys, element_table, scene_defs, scene_from_dict
 from .figures import FIGURES, figures_text
 from .granular import GRANULAR_SCALARS, force_densities
@@ -313,10 +314,6 @@ def points(sweep: dict):
                                   *varied, sweep_list(sweep, "seeds")))
 
 
-# sections whose keys make a point's network (lem.drive.sample.network_key); the seeds aside
-NETWORK_SECTIONS = ("lattice", "model", "packing", "matrix")
-
-
 def chunks(sweep: dict) -> dict[str, list[tuple]]:
     """The sweep's points by chunk, the workflow's jobs: the points on one network but for
     the seed (nx, alpha, beta and the varied keys of the network's sections), every seed and
@@ -329,10 +326,7 @@ def chunks(sweep: dict) -> dict[str, list[tuple]]:
     out: dict[str, list[tuple]] = {}
     order = {p: i for i, p in enumerate(points(sweep))}
     for point in order:
-        nx, alpha, beta, *values, seed = point
-        parts = [f"nx~{nx}", f"alpha~{_text(alpha, 'float')}", f"beta~{_text(beta, 'float')}"]
-        parts += [f"{varied[i]}~{values[i]}" for i in network]
-        out.setdefault("_".join(parts), []).append(point)
+        out.setdefault("_".join(_path_parts(varied, point, network)), []).append(point)
     for name, members in out.items():
         members.sort(key=lambda p: (p[-1], order[p]))
     return out
@@ -343,13 +337,22 @@ def _text(value, kind: str) -> str:
     return repr(float(value)) if kind == "float" else str(value)
 
 
+def _path_parts(varied: list[str], point: tuple, which) -> list[str]:
+    """``nx~..``, ``alpha~..``, ``beta~..`` and ``key~value`` of the varied keys ``which``
+    (indices into ``varied``) of a point: the words of its path and of its chunk's name."""
+    nx, alpha, beta, *values, _ = point
+    parts = [f"nx~{nx}", f"alpha~{_text(alpha, 'float')}", f"beta~{_text(beta, 'float')}"]
+    for i in which:
+        section, _, field = varied[i].partition(".")
+        parts.append(f"{varied[i]}~{_text(values[i], SPEC[section][field].kind)}")
+    return parts
+
+
 def point_path(name: str, sweep: dict, point: tuple) -> str:
     """``results/runs/<sweep>/nx~../alpha~../beta~../[key~../]seed~...nc``."""
-    nx, alpha, beta, *varied, seed = point
-    parts = [f"nx~{nx}", f"alpha~{_text(alpha, 'float')}", f"beta~{_text(beta, 'float')}"]
-    for key, value in zip(sweep.get("vary") or {}, varied):
-        section, _, field = key.partition(".")
-        parts.append(f"{key}~{_text(value, SPEC[section][field].kind)}")
+    varied = list(sweep.get("vary") or {})
+    parts = _path_parts(varied, point, range(len(varied)))
+    seed = point[-1]
     return "/".join(["results", "runs", name, *parts, f"seed~{seed}.nc"])
 
 
