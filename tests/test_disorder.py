@@ -1,6 +1,6 @@
 """The paper's claims on disorder (sec. 5.2, Fig. 6 and 7) against this lattice.
 
-Findings (docs/paper-notes.md, README; the numbers there are these tests' numbers, N = 30,
+Findings (docs/paper-notes.md, docs/findings.md; the numbers there are these tests' numbers, N = 30,
 seeds 0-5, 150 strain steps to 0.02, all-above, linear solver): with one spring stiffness k for
 all elements, alpha does lower E (E(0.5)/E(0) = 0.69), against the paper's 'no influence'; and
 so it does with k scaled as 1/l (a fixed section EA/l), so the drop is the non-affine relaxation

@@ -104,6 +104,6 @@ def test_poisson_fit_uses_only_nodes_that_carry_load(scene):
     measured, carrying, every, idle = nus(0.3)
     assert idle > 0.1 * 30 * 30 - 30  # about a fifth of the nodes carry nothing
     assert measured == pytest.approx(carrying, rel=1e-12)
-    assert 1 - every / carrying == pytest.approx(0.03, abs=0.003)  # README: biased by 3 %
+    assert 1 - every / carrying == pytest.approx(0.03, abs=0.003)  # docs/running.md: biased by 3 %
     measured, carrying, every, idle = nus(0.0)
     assert idle == 0 and measured == pytest.approx(every, rel=1e-12)

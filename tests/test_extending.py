@@ -267,7 +267,7 @@ def test_help_readme_and_docs_are_the_contract():
     """lem --help, the README's result table and docs/results.md are generated from the
     contract table (`lem contract` writes docs/results.md)."""
     from lem.cli import _parser
-    from lem.result import contract_markdown, contract_rows, contract_text
+    from lem.result import contract_markdown, contract_rows, contract_summary, contract_text
 
     helptext = _parser().format_help()
     assert contract_text() in helptext
@@ -277,7 +277,7 @@ def test_help_readme_and_docs_are_the_contract():
     assert contract_markdown() in docs
     readme = (ROOT / "README.md").read_text()
     block = re.search(r"<!-- contract -->\n(.*?)<!-- /contract -->", readme, re.S).group(1)
-    assert block == contract_markdown()
+    assert block == contract_summary()
 
 
 def test_config_comment_names_the_registered_figures():

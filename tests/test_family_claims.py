@@ -1,4 +1,4 @@
-"""The numbers README.md and docs/families.md quote for the element-family sweeps, re-measured
+"""The numbers docs/findings.md and docs/families.md quote for the element-family sweeps, re-measured
 on the same scenes and seeds as config.yaml's sweeps (run here in-process, not by Snakemake):
 the burst exponent of the random fuse network, and springs against beams under threshold
 disorder. `pytest -s tests/test_family_claims.py` prints them."""
@@ -14,7 +14,7 @@ from lem.post.bursts import fit_exponent
 from lem.studies.sweep import point_scene, points
 
 CONFIG = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
-TAU = 2.536  # docs/families.md and README: 2.54 +- 0.07 (1692 bursts)
+TAU = 2.536  # docs/families.md and docs/findings.md: 2.54 +- 0.07 (1692 bursts)
 SIGMA_RATIO = {0.0: 1.072, 0.3: 1.081, 0.6: 1.057, 0.9: 1.346}  # beam / spring sigma_Y
 
 

@@ -84,7 +84,7 @@ def test_sweep_on_slurm_equals_the_local_run(cluster, tmp_path):
     cfg = tmp_path / "small.yaml"
     cfg.write_text(yaml.safe_dump(CONFIG))
     on_slurm, local = tmp_path / "slurm", tmp_path / "local"
-    # the README's cluster command, with this config
+    # the cluster command of docs/workflow.md, with this config
     run(on_slurm, cfg, "--workflow-profile", "workflow/profiles/slurm", env=cluster.env)
     run(local, cfg, "--cores", "2")
     for name in CONFIG["sweeps"]:

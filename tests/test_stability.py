@@ -228,7 +228,7 @@ def test_extreme_disorder_folds_the_mesh_and_says_so(scene):
     makes a signed area vanish, docs/paper-notes.md) and carries no such note."""
     from lem.geometry.lattice import build_lattice
 
-    for seed in range(1, 6):  # README and paper-notes: 1-2 % inverted, shortest 0.014-0.033 a
+    for seed in range(1, 6):  # docs/findings.md and paper-notes: 1-2 % inverted, shortest 0.014-0.033 a
         folded = build_lattice(50, 50, 1.0, 0.5, 0.0, (), seed).attrs
         assert folded["triangles"] == 49 * (2 * 50 - 3)
         assert 0.01 < folded["inverted_triangles"] / folded["triangles"] < 0.02

@@ -7,6 +7,7 @@ import sys
 import time
 
 from ._version import __version__
+from .drive.checkpoint import DEFAULT_EVERY, checkpoint_path
 from .errors import SceneError
 from .result import contract_text
 from .scene import load_scene, spec_text
@@ -33,6 +34,12 @@ def _parser() -> argparse.ArgumentParser:
                    help="progress bar on stderr (auto: only on a terminal)")
     r.add_argument("--packing", metavar="FILE", help="packing file of the scene (lem pack); "
                    "without it a scene with particles is packed in this run")
+    r.add_argument("--checkpoint-every", type=float, default=DEFAULT_EVERY, metavar="SECONDS",
+                   help="write the run's state to OUTPUT.checkpoint.npz every SECONDS between "
+                   f"steps or events (default {DEFAULT_EVERY:g}: a shorter run writes none; 0: "
+                   "never); removed once the result is written")
+    r.add_argument("--resume", action="store_true", help="go on from OUTPUT.checkpoint.npz "
+                   "(same scene, same lem): the result is bit for bit the uninterrupted run's")
     k = sub.add_parser("pack", help="pack the disks of a scene and write the packing file")
     k.add_argument("scene", help="scene YAML file")
     k.add_argument("-o", "--output", required=True, help="packing netCDF to write")
@@ -69,8 +76,12 @@ def main(argv=None) -> int:
 
         show = args.progress == "on" or (args.progress == "auto" and sys.stderr.isatty())
         progress = ProgressLine() if show else None
+        saved = checkpoint_path(args.output)
+        if args.resume and saved.is_file():
+            print(f"lem: resuming from '{saved}'", file=sys.stderr)
         try:
-            run = simulate(scene, progress=progress, packing=packing)
+            run = simulate(scene, progress=progress, packing=packing, checkpoint=saved,
+                           checkpoint_every=args.checkpoint_every, resume=args.resume)
         finally:
             if progress is not None:
                 progress.close()
@@ -84,6 +95,7 @@ def main(argv=None) -> int:
     except OSError as exc:
         print(f"lem: error: cannot write '{args.output}': {exc.strerror}", file=sys.stderr)
         return 2
+    saved.unlink(missing_ok=True)  # the result is whole: the checkpoint has done its work
     if not attrs["converged"]:
         print(f"lem: warning: {attrs['status']}", file=sys.stderr)
         return 3

@@ -279,7 +279,7 @@ def contract_document() -> str:
 
 
 def contract_markdown() -> str:
-    """The contract as markdown tables (README, docs/results.md): variables, then
+    """The contract as markdown tables (docs/results.md): variables, then
     attributes."""
     lines = ["| variable | dims | units | long name | runs that have it |",
              "|---|---|---|---|---|"]
@@ -290,6 +290,19 @@ def contract_markdown() -> str:
               "on the lattice |" for a in GRANULAR_LATTICE_ATTRIBUTES]
     lines += [f"| `{a}` | the contact graph (docs/beam-particle.md) | beam-particle, dem |"
               for a in BOND_ATTRIBUTES]
+    return "\n".join(lines) + "\n"
+
+
+def contract_summary() -> str:
+    """The README's short form of the contract: the variables by dims, grouped by the runs
+    that have them."""
+    groups: dict[str, dict[str, list]] = {}
+    for name, dims, _, _, has in contract_rows():
+        groups.setdefault(dims, {}).setdefault(has, []).append(f"`{name}`")
+    lines = ["| dims | variables, by the runs that have them |", "|---|---|"]
+    lines += [f"| {dims} | " + "; ".join(f"{has}: {', '.join(names)}"
+                                        for has, names in by_runs.items()) + " |"
+              for dims, by_runs in groups.items()]
     return "\n".join(lines) + "\n"
 
 

@@ -13,9 +13,10 @@ from ..elements.base import ElementModel
 from ..scene import Scene
 from ..solve.constraints import Constraints, Equilibrium
 from ..solve.factor import StiffnessCache
+from ..solve.updates import broken_count
 from .grips import Grips, reaction, stabilise
 from .methods import METHODS
-from .record import Breaks, History, Progress, RunRecord
+from .record import HISTORY_COLUMNS, Breaks, History, Progress, RunRecord
 
 # the exact energy's forces carry a round-off of ~eps k a per element, a residual floor of
 # ~ROUNDOFF_FLOOR / |strain| that no iteration goes below (derivations.md)
@@ -61,6 +62,10 @@ class Driver:
         self.peak = 0.0
         self.n_broken = 0
         self._floor_noted = False
+        self.checkpoint_to = None  # a lem.drive.checkpoint.Checkpoint, or None
+        self._started = time.perf_counter()
+        self._elapsed_before = 0.0  # s computed before a resume
+        self._first_broken = broken_count(model)  # non-intact before any break (none)
 
     def note(self, text: str) -> None:
         """Add a note for the user (each text once): the one way notes enter a run."""
@@ -153,6 +158,82 @@ class Driver:
             b.energy_released[first:first + count] = [(before - energy) / count] * count
             b.pending = ()
 
+    # ---- checkpoints -----------------------------------------------------------------------
+    def checkpoint(self, loop: dict) -> None:
+        """Between two steps or events: hand the state to the checkpoint if one is due
+        (``loop``: where the load path's loop goes on from, lem.drive.stepping/events)."""
+        if self.checkpoint_to is not None and self.checkpoint_to.due():
+            state = self.snapshot()
+            state.update({f"loop.{k}": v for k, v in loop.items()})
+            self.checkpoint_to.save(state)
+
+    def snapshot(self) -> dict:
+        """The run's state between two steps or events, as arrays and plain values: what a
+        fresh driver of the same scene needs (:meth:`restore`) to go on bit for bit."""
+        h, b, c = self.history, self.breaks, self.constraints
+        state = {f"history.{name}": np.asarray(getattr(h, name)) for name in HISTORY_COLUMNS}
+        state.update({
+            "breaks.element": np.asarray(b.element, dtype=np.int64),
+            "breaks.stress": np.asarray(b.stress, dtype=float),
+            "breaks.energy_released": np.asarray(b.energy_released, dtype=float),
+            "breaks.pending": list(b.pending), "broken_step": self.broken_step,
+            "carrying": self.carrying, "dormant": self.model.dormant,
+            "constraints.fixed": c.fixed, "constraints.template": c.template,
+            "constraints.scale": c.scale, "status": self.status, "notes": list(self.notes),
+            "said": sorted(self._said), "peak": self.peak, "n_broken": self.n_broken,
+            "floor_noted": self._floor_noted, "factorisations": self.factorisations,
+            "elapsed": self._elapsed_before + time.perf_counter() - self._started})
+        for name in ("u_elastic", "elastic_end_forces"):
+            if getattr(self, name) is not None:
+                state[name] = getattr(self, name)
+        state.update({f"system.{k}": v for k, v in self.system.snapshot().items()})
+        return state
+
+    def restore(self, state: dict) -> dict:
+        """Bring this fresh driver (same scene, same sample) to a snapshot: the breaks replayed
+        onto the model in their order, the solver's factor remade as it was (lem.solve), the
+        records put back. Returns the loop's state."""
+        order = np.asarray(state["breaks.element"], dtype=np.int64)
+        done = [self._first_broken]
+
+        def break_to(count: int) -> None:
+            first, last = done[0] - self._first_broken, count - self._first_broken
+            if last > first:
+                self.model.break_elements(order[first:last])
+                done[0] = count
+
+        system = {k[7:]: v for k, v in state.items() if k.startswith("system.")}
+        if not self.fixed_pattern:  # the cache of the constraints it was made for
+            self.system = self.solver.system(
+                self.model, Constraints(np.asarray(system["fixed"], dtype=bool),
+                                        np.asarray(system["template"], dtype=float)))
+        self.system.restore(system, break_to)
+        break_to(self._first_broken + order.size)
+        dormant = np.asarray(state["dormant"], dtype=bool)
+        if not np.array_equal(dormant, self.model.dormant):
+            self.model.set_dormant(dormant)
+        self.constraints = Constraints(np.asarray(state["constraints.fixed"], dtype=bool),
+                                       np.asarray(state["constraints.template"], dtype=float),
+                                       float(state["constraints.scale"]))
+        for name in HISTORY_COLUMNS:
+            setattr(self.history, name, np.asarray(state[f"history.{name}"]).tolist())
+        self.breaks.element = order.tolist()
+        self.breaks.stress = np.asarray(state["breaks.stress"]).tolist()
+        self.breaks.energy_released = np.asarray(state["breaks.energy_released"]).tolist()
+        pending = state["breaks.pending"]
+        self.breaks.pending = (int(pending[0]), int(pending[1]), float(pending[2])) if pending else ()
+        self.broken_step = np.asarray(state["broken_step"], dtype=np.int64).copy()
+        self.carrying = np.asarray(state["carrying"], dtype=bool).copy()
+        self.u_elastic = state.get("u_elastic")
+        self.elastic_end_forces = state.get("elastic_end_forces")
+        self.status, self.notes = state["status"], list(state["notes"])
+        self._said, self._floor_noted = set(state["said"]), bool(state["floor_noted"])
+        self.peak, self.n_broken = float(state["peak"]), int(state["n_broken"])
+        self.factorisations = int(state["factorisations"])
+        self._elapsed_before = float(state["elapsed"])
+        self._started = time.perf_counter()
+        return {k[5:]: v for k, v in state.items() if k.startswith("loop.")}
+
     # ---- records ---------------------------------------------------------------------------
     def record(self, strain, stress, elastic, energy, iterations, cycles, residual, converged,
                t0) -> None:
@@ -182,7 +263,7 @@ class Driver:
                t_start: float, overshoot: float = 0.0) -> RunRecord:
         """Freeze the run: the history, the final and first states and what the elements carry
         in them (computed here, once: post-processing reads the record only)."""
-        wall_time = time.perf_counter() - t_start
+        wall_time = self._elapsed_before + time.perf_counter() - t_start
         model = self.model
         if self.structure is not None:
             self.samples.keep_factor(self.structure, self.system.analysed_factor())

@@ -25,15 +25,20 @@ from ..solve.constraints import Constraints
 from .driver import Driver
 
 
-def run_events(driver: Driver, sign: float) -> tuple[np.ndarray, np.ndarray, float]:
+def run_events(driver: Driver, sign: float,
+               resume: dict | None = None) -> tuple[np.ndarray, np.ndarray, float]:
     """Fill the driver's history event by event; returns the final u, the energy gradient
-    there and 0 (no overshoot)."""
+    there and 0 (no overshoot). ``resume``: the loop's state from a checkpoint
+    (lem.drive.checkpoint), else from the unloaded sample."""
     scene, model = driver.scene, driver.model
     eps_max = scene.loading.max_strain
     h = driver.history
     u1 = model.zeros()  # solution at unit strain along the load, warm start
     eps = 0.0  # strain magnitude reached so far
     events = 0
+    if resume:
+        u1 = np.array(resume["u1"], dtype=float)
+        eps, events = float(resume["eps"]), int(resume["events"])
     while True:
         t0 = time.perf_counter()
         c = driver.constraints
@@ -88,4 +93,5 @@ def run_events(driver: Driver, sign: float) -> tuple[np.ndarray, np.ndarray, flo
         driver.record(sign * eps, np.nan, np.nan, np.nan, eq.iterations, 1, eq.residual, True,
                       time.perf_counter())
         driver.report("event", events, None, eps, stress)
+        driver.checkpoint({"u1": u1, "eps": eps, "events": events})
     return u1 * eps, eq.grad * eps, 0.0

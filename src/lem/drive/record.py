@@ -56,6 +56,10 @@ class History:
                     np.asarray(self.wall_time, dtype=float))
 
 
+HISTORY_COLUMNS = ("strain", "stress", "elastic_stress", "energy", "n_broken", "iterations",
+                   "cycles", "residual", "converged", "wall_time")
+
+
 @dataclass(frozen=True)
 class Rows:
     """The history of a finished run, one array per column (the step dim of the result)."""

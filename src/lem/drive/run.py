@@ -5,6 +5,7 @@ only joins them and adds the notes a run can measure on itself."""
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -12,6 +13,7 @@ from ..elements import FAMILIES
 from ..geometry.packing import Packing
 from ..scene import MODEL_TYPES, Scene
 from .auto import choose_method, choose_ordering
+from .checkpoint import DEFAULT_EVERY, Checkpoint, run_identity
 from .driver import Driver
 from .events import run_events
 from .methods import METHODS
@@ -28,16 +30,28 @@ def load_sign(scene: Scene) -> float:
 
 
 def simulate(scene: Scene, progress=None, packing: Packing | None = None,
-             samples: SampleCache | None = None) -> RunRecord:
+             samples: SampleCache | None = None, checkpoint: str | Path | None = None,
+             checkpoint_every: float = DEFAULT_EVERY, resume: bool = False) -> RunRecord:
     """Run the load path of a scene: steps or events, equilibria, failure rule (sec. 4.3).
-    ``samples``: what the points of one process share (a network, a factor's analysis)."""
+    ``samples``: what the points of one process share (a network, a factor's analysis);
+    ``checkpoint``: a file to write the run's state to every ``checkpoint_every`` seconds
+    and, with ``resume``, to go on from (lem.drive.checkpoint; the caller removes it)."""
+    if resume and checkpoint is None:
+        raise ValueError("simulate(resume=True) needs the checkpoint file")
     start = time.perf_counter()
     method, reason = choose_method(scene)
+    saver = state = None
+    if checkpoint is not None:
+        saver = Checkpoint(checkpoint, checkpoint_every, run_identity(scene, method, packing))
+        state = saver.load() if resume else None  # refused before any work if it is not ours
     model, grips = build_sample(scene, METHODS[method].small_displacement, packing, samples)
     driver = Driver(scene, model, grips, method, progress, samples, choose_ordering(scene))
     for note in (*model.network.notes, *sample_notes(scene, model.linear)):
         driver.note(note)
-    u, gradient, overshoot = LOAD_PATHS[METHODS[method].load_path](driver, load_sign(scene))
+    loop = driver.restore(state) if state is not None else None
+    driver.checkpoint_to = saver
+    u, gradient, overshoot = LOAD_PATHS[METHODS[method].load_path](driver, load_sign(scene),
+                                                                   loop)
     for note in self_check_notes(driver.history, model.linear, method, overshoot,
                                  scene.loading.steps):
         driver.note(note)

@@ -14,19 +14,22 @@ from .driver import Driver
 NOTE_THRESHOLD = 0.01
 
 
-def run_steps(driver: Driver, sign: float) -> tuple[np.ndarray, np.ndarray, float]:
+def run_steps(driver: Driver, sign: float,
+              resume: dict | None = None) -> tuple[np.ndarray, np.ndarray, float]:
     """Fill the driver's history step by step; returns the final u, the energy gradient there
-    and the largest overshoot of the failure index at a step's first check."""
+    and the largest overshoot of the failure index at a step's first check. ``resume``: the
+    loop's state from a checkpoint (lem.drive.checkpoint), else from the unloaded sample."""
     scene, model = driver.scene, driver.model
     steps = scene.loading.steps
-    u = model.zeros()
-    overshoot = 0.0
-    buckled = False
+    first, u, overshoot, buckled = 1, model.zeros(), 0.0, False
+    if resume:
+        first, u = int(resume["step"]), np.array(resume["u"], dtype=float)
+        overshoot, buckled = float(resume["overshoot"]), bool(resume["buckled"])
     # buckling exists only in the exact model, and under compression (docs/solvers.md)
     check_stability = not model.linear and scene.loading.mode == "compression"
     if check_stability:  # imported here: its eigensolver is 0.1 s of every start-up
         from .instability import escape_instability
-    for step in range(1, steps + 1):
+    for step in range(first, steps + 1):
         t_step = time.perf_counter()
         strain = sign * scene.loading.max_strain * step / steps
         prev = driver.history.strain[-1]
@@ -81,4 +84,7 @@ def run_steps(driver: Driver, sign: float) -> tuple[np.ndarray, np.ndarray, floa
         driver.peak = max(driver.peak, abs(stress))
         if driver.stop(stress, f"step {step}"):
             break
+        if step < steps:
+            driver.checkpoint({"step": step + 1, "u": u, "overshoot": overshoot,
+                               "buckled": buckled})
     return u, eq.grad, overshoot

@@ -97,6 +97,11 @@ class Factor:
         self._iparm[4] = 0 if self._perm is None else 1  # the user's order: perm[k] eliminated k-th
         self._iparm[9] = 13  # pivot perturbation 1e-13
         self._iparm[17] = -1  # report the factor's entries
+        # two-level factorisation: the default's scheduling makes the factor differ in the last
+        # bits from process to process (a 30^2 beam tangent, one time in three, both LDL^T and
+        # Cholesky), which no run that resumes or repeats may do; this one was bitwise the
+        # same in every trial and 13 % faster at 256^2 (docs/throughput.md)
+        self._iparm[23] = 1
         self._iparm[34] = 1  # zero-based indices
         self._data = np.ascontiguousarray(upper.data, dtype=np.float64)
         self._ia = np.ascontiguousarray(upper.indptr, dtype=np.int32)
@@ -267,6 +272,7 @@ class StiffnessCache:
         self.factorisations = 0
         self.updates = 0  # it refactors; it never updates (lem.solve.updates does)
         self.shift = SHIFT_LINEAR
+        self._made_at = None  # (broken count, dormant elements) of the model at the factor
 
     def current(self) -> sp.csr_matrix:
         if self.version != self.model.version:
@@ -278,6 +284,7 @@ class StiffnessCache:
     def refresh(self) -> Factor:
         self.factor = Factor(regularised(self.current(), self.shift), self.model.version)
         self.factorisations += 1
+        self._made_at = (int(np.count_nonzero(~self.model.intact)), self.model.dormant.copy())
         return self.factor
 
     @property
@@ -294,3 +301,24 @@ class StiffnessCache:
         """None: its factors follow the pattern of the elements left (lem.solve.updates keeps
         one structure; this cache does not)."""
         return None
+
+    def snapshot(self) -> dict:
+        """What :meth:`restore` needs (a checkpoint): the constraints it was made for, the
+        shift, and the model state its factor was made from (a stale factor preconditions the
+        rest of the run: it must be the same one)."""
+        state = {"fixed": self.free_index < 0, "template": self.template, "shift": self.shift,
+                 "factorisations": self.factorisations, "made_at": -1}
+        if self._made_at is not None:
+            state["made_at"], state["made_dormant"] = self._made_at
+        return state
+
+    def restore(self, state: dict, break_to) -> None:
+        """Remake the factor from the model state it was made from (``break_to(count)``
+        breaks the model's elements up to that count, in the run's order)."""
+        self.shift = float(state["shift"])
+        if int(state["made_at"]) >= 0:
+            break_to(int(state["made_at"]))
+            if not np.array_equal(state["made_dormant"], self.model.dormant):
+                self.model.set_dormant(state["made_dormant"])
+            self.refresh()
+        self.factorisations = int(state["factorisations"])

@@ -176,6 +176,9 @@ class LinearSystem:
         self._matrix_version = -1
         self.version = model.version
         self._weights = model.weights.copy()
+        # broken-element counts at the last factorisation, then at each update since: what
+        # brings a fresh system to this one's factor, operation for operation (restore)
+        self._replay: list[int] = []
 
     def current(self) -> sp.csr_matrix:
         """The stiffness of the model's current state on the free dofs (assembled on demand)."""
@@ -217,6 +220,7 @@ class LinearSystem:
         self.rent = 0.0
         self.version = version
         self._weights = self.model.weights.copy()
+        self._replay = [broken_count(self.model)]
         return self.factor
 
     def preconditioner(self) -> LowRankFactor:
@@ -251,6 +255,7 @@ class LinearSystem:
         self.updates += k
         self.version = self.model.version
         self._weights[changed] = weights[changed]
+        self._replay.append(broken_count(self.model))
 
     def _terms(self, elements, dw):
         """Rank-1 terms of ``sum_e dw_e K_e`` on the free dofs: rows, values, mu and the
@@ -279,3 +284,31 @@ class LinearSystem:
     def analysed_factor(self) -> Factor | None:
         """The factor whose analysis another system of the same structure may reuse."""
         return None if self.factor is None else self.factor.base
+
+    def snapshot(self) -> dict:
+        """What :meth:`restore` needs to rebuild this factor bit for bit (a checkpoint): the
+        shift, the counters, and the broken counts of the operations since the last
+        factorisation (the low-rank columns themselves, n x m, are not stored)."""
+        return {"replay": np.asarray(self._replay, dtype=np.int64), "shift": self.shift,
+                "factorisations": self.factorisations, "updates": self.updates}
+
+    def restore(self, state: dict, break_to) -> None:
+        """Redo, on a fresh system of the same model, the last factorisation and the updates
+        since (``break_to(count)`` breaks the model's elements up to that count, in the
+        run's order): the same operations on the same values, so the same factor."""
+        counts = [int(c) for c in state["replay"]]
+        if counts:
+            break_to(counts[0])
+            self.shift = float(state["shift"])
+            self.factor = None
+            self.refresh()
+            for count in counts[1:]:
+                break_to(count)
+                self.update()
+        self.factorisations = int(state["factorisations"])
+        self.updates = int(state["updates"])
+
+
+def broken_count(model) -> int:
+    """Elements of the model not intact (the run's breaks, in order: lem.drive.driver)."""
+    return int(np.count_nonzero(~model.intact))
