@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .drive.record import RunRecord
-from .elements.base import FORCE_PER_LENGTH, ROLES
+from .elements.base import FORCE_PER_LENGTH, ROLES, SHEAR
 from .geometry.phases import NODE_PHASES, PHASES
 from .post.quantities import APPLIES, run_quantities
 from .provenance import provenance
@@ -52,7 +52,7 @@ ROLE_DIMS = {"modulus": (), "strength": (), "peak_load": (), "load": ("step",),
 CONTRACT = (
     Variable("step", ("step",), "1", "load row (0 = unloaded)", "all", coord=True),
     Variable("poisson_ratio", (), "1", "Poisson ratio (homogeneous strain fitted to the "
-             "load-carrying nodes' displacements)", "mechanical"),
+             "load-carrying nodes' displacements)", "uniaxial"),
     Variable("n_broken", ("step",), "1", "elements broken so far", "all"),
     Variable("iterations", ("step",), "1", "solver iterations in the row (all relaxation "
              "cycles)", "all"),
@@ -238,6 +238,7 @@ def write_result(run: RunRecord, path, keep_existing: bool = False) -> tuple[dic
 
 # the runs of each APPLIES group, in words (the generated tables)
 HAS_TEXT = {"all": "every run", "mechanical": "springs, beams",
+            "uniaxial": "springs, beams in tension or compression",
             "lattice": "on the triangular lattice", "cells": "springs, beams on the lattice",
             "granular": "with particles", "contacts": "springs, beams with particles",
             "phase_stress": "springs, beams with particles on the lattice",
@@ -261,6 +262,10 @@ def contract_rows() -> list[tuple[str, str, str, str, str]]:
             else next(iter(units))
         owners = sorted({f for fams in units.values() for f in fams}, key=list(FAMILIES).index)
         out.append((row.name, _dims(row.dims), text, row.long_name, ", ".join(owners)))
+    for row in family_rows(SHEAR, (), (), ""):  # simple shear names its own roles
+        if row.name not in merged:
+            out.append((row.name, _dims(row.dims), row.units, row.long_name,
+                        "springs, beams in shear"))
     energy = "; ".join(sorted({f"{fam.quantities['energy'][1]}" for fam in FAMILIES.values()}))
     for row in CONTRACT:
         units = energy if row.units == "energy" else row.units

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 import sys
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -105,8 +105,10 @@ SECTIONS: dict[str, dict[str, Key]] = {
         for name in PHASES
     },
     "loading": {
-        "mode": Key("choice", "tension", "uniaxial tension or compression, sec. 4.3",
-                    choices=("tension", "compression")),
+        "mode": Key("choice", "tension", "uniaxial tension or compression (sec. 4.3), or "
+                    "simple shear: the loaded grip moved across the load by strain x L, both "
+                    "grips clamped (springs, beams; docs/running.md)",
+                    choices=("tension", "compression", "shear")),
         "axis": Key("choice", "y", "loading direction", choices=("x", "y")),
         "grips": Key("choice", "frictionless", "frictionless: grip nodes slide freely across the "
                      "load, one node pinned; clamped: grip nodes fixed across the load",
@@ -114,6 +116,10 @@ SECTIONS: dict[str, dict[str, Key]] = {
         "max_strain": Key("float", 0.02, "imposed strain at the last step", low=0, high=0.5,
                           low_open=True),
         "steps": Key("int", 100, "number of equal strain steps", low=1),
+        "path": Key("path", None, "null (monotonic to max_strain), or strain targets to go "
+                    "to in turn, each in [0, max_strain] along the mode (unload-reload cycles: "
+                    "[0.01, 0, 0.02]); the steps keep the size max_strain / steps, each leg "
+                    "ending on its target"),
     },
     "failure": {
         "rule": Key("choice", "all-above", "all-above: break every element over its threshold; "
@@ -292,6 +298,7 @@ class LoadingScene:
     grips: str
     max_strain: float
     steps: int
+    path: tuple[float, ...]  # () for monotonic loading
 
 
 @dataclass(frozen=True)
@@ -332,6 +339,7 @@ class Scene:
         d = {name: asdict(getattr(self, name)) for name in SPEC if name != "element"}
         notch = d["lattice"]["notch"]
         d["lattice"]["notch"] = [list(s) for s in notch] if notch else None
+        d["loading"]["path"] = list(d["loading"]["path"]) or None
         d["element"] = self.element.to_dict()
         d["phases"] = {k: dict(v) or None for k, v in self.phases.given().items()}
         return {name: d[name] for name in SPEC}
@@ -343,6 +351,8 @@ _SECTIONS = {"lattice": LatticeScene, "model": ModelScene, "packing": PackingSce
 
 
 def _describe(key: Key) -> str:
+    if key.kind == "path":
+        return "null or a list of strains in [0, max_strain], each differing from the one before"
     if key.kind == "notch":
         return "null, [x0, y0, x1, y1] or a list of such, each in [0, 1]"
     if key.kind == "phase":
@@ -351,6 +361,8 @@ def _describe(key: Key) -> str:
 
 
 def _check(name: str, key: Key, value: Any, family: str | None = None) -> Any:
+    if key.kind == "path":
+        return _check_path(name, value, _describe(key))
     if key.kind == "notch":
         return _check_notch(name, value, _describe(key))
     if key.kind == "phase":
@@ -371,6 +383,17 @@ def _check(name: str, key: Key, value: Any, family: str | None = None) -> Any:
                                  f"{', '.join(phase_keys(family))}")
         return tuple((k, check(f"{name}.{k}", table[k], value[k])) for k in sorted(value))
     return check(name, key, value)
+
+
+def _check_path(name: str, value: Any, allowed: str) -> tuple[float, ...]:
+    """The targets' form (their range against max_strain is checked with the section)."""
+    if value is None:
+        return ()
+    ok = (isinstance(value, (list, tuple)) and value
+          and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value))
+    if not ok:
+        raise SceneError(f"scene key '{name}': got {value!r}; allowed: {allowed}")
+    return tuple(float(v) for v in value)
 
 
 def _check_notch(name: str, value: Any, allowed: str):
@@ -445,10 +468,39 @@ def scene_from_dict(data: dict | None) -> Scene:
         if got != want:
             raise SceneError(f"scene key '{dotted}': {got!r} with model.type "
                              f"{sections['model'].type}; allowed: {allowed}")
+    _check_path_range(sections["loading"])
+    sections["loading"] = _shear_grips(sections["loading"], data.get("loading") or {},
+                                       element.type, sections["model"].type)
     for phase, keys in sections["phases"].given().items():
         _check_laws(f"phases.{phase}", {**dict(threshold_spread=element.threshold_spread,
                                                weibull_modulus=element.weibull_modulus), **keys})
     return Scene(**sections)
+
+
+def _shear_grips(loading: LoadingScene, given: dict, family: str, model: str) -> LoadingScene:
+    """Simple shear holds both grips along the load: clamped, whatever the default says."""
+    if loading.mode != "shear":
+        return loading
+    if family == "fuse":
+        raise SceneError("scene key 'loading.mode': shear with element.type fuse; allowed: "
+                         "tension (a fuse network has one potential per node, no shear)")
+    if given.get("grips") == "frictionless":
+        raise SceneError("scene key 'loading.grips': frictionless with loading.mode shear; "
+                         "allowed: clamped (simple shear holds both grips along the load)")
+    return replace(loading, grips="clamped")
+
+
+def _check_path_range(loading: LoadingScene) -> None:
+    previous = 0.0
+    for k, target in enumerate(loading.path):
+        if not 0 <= target <= loading.max_strain:
+            raise SceneError(f"scene key 'loading.path': target {k} is {target:g}; allowed: "
+                             f"strains in [0, loading.max_strain = {loading.max_strain:g}]")
+        if target == previous:
+            raise SceneError(f"scene key 'loading.path': target {k} is {target:g}, where the "
+                             "path already is; allowed: each target differing from the one "
+                             "before (the first from 0)")
+        previous = target
 
 
 def _check_laws(where: str, keys: dict) -> None:
@@ -536,6 +588,10 @@ def _key_schema(key: Key) -> dict:
         prop = {"type": "string", "enum": list(key.choices)}
     elif key.kind == "phase":
         prop = {"anyOf": [{"type": "null"}, {"$ref": "#/$defs/phase"}]}
+    elif key.kind == "path":
+        prop = {"anyOf": [{"type": "null"},
+                          {"type": "array", "items": {"type": "number", "minimum": 0},
+                           "minItems": 1}]}
     elif key.kind == "notch":
         prop = {"anyOf": [{"type": "null"}, {"$ref": "#/$defs/segment"},
                           {"type": "array", "items": {"$ref": "#/$defs/segment"},

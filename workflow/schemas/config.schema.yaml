@@ -215,8 +215,9 @@ $defs:
     properties:
       mode:
         type: string
-        enum: [tension, compression]
-        description: uniaxial tension or compression, sec. 4.3
+        enum: [tension, compression, shear]
+        description: 'uniaxial tension or compression (sec. 4.3), or simple shear: the loaded grip moved
+          across the load by strain x L, both grips clamped (springs, beams; docs/running.md)'
         default: tension
       axis:
         type: string
@@ -232,6 +233,16 @@ $defs:
       max_strain: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: imposed strain at the
           last step, default: 0.02}
       steps: {type: integer, minimum: 1, description: number of equal strain steps, default: 100}
+      path:
+        anyOf:
+        - {type: 'null'}
+        - type: array
+          items: {type: number, minimum: 0}
+          minItems: 1
+        description: 'null (monotonic to max_strain), or strain targets to go to in turn, each in [0,
+          max_strain] along the mode (unload-reload cycles: [0.01, 0, 0.02]); the steps keep the size
+          max_strain / steps, each leg ending on its target'
+        default: null
     additionalProperties: false
     default: {}
   scene_failure:

@@ -29,16 +29,22 @@ def run_events(driver: Driver, sign: float,
                resume: dict | None = None) -> tuple[np.ndarray, np.ndarray, float]:
     """Fill the driver's history event by event; returns the final u, the energy gradient
     there and 0 (no overshoot). ``resume``: the loop's state from a checkpoint
-    (lem.drive.checkpoint), else from the unloaded sample."""
+    (lem.drive.checkpoint), else from the unloaded sample.
+
+    With ``loading.path`` the load goes to each target in turn: on a loading leg event by
+    event, on an unloading leg straight (nothing breaks as the load falls: the damaged network
+    is linear), one row at each target; a reloading leg meets its first event above the
+    largest strain before, where the last avalanche left every load factor."""
     scene, model = driver.scene, driver.model
-    eps_max = scene.loading.max_strain
+    targets = scene.loading.path or (scene.loading.max_strain,)
     h = driver.history
     u1 = model.zeros()  # solution at unit strain along the load, warm start
     eps = 0.0  # strain magnitude reached so far
-    events = 0
+    events, leg, after_break = 0, 0, False
     if resume:
         u1 = np.array(resume["u1"], dtype=float)
         eps, events = float(resume["eps"]), int(resume["events"])
+        leg, after_break = int(resume["leg"]), bool(resume["after_break"])
     while True:
         t0 = time.perf_counter()
         c = driver.constraints
@@ -51,38 +57,47 @@ def run_events(driver: Driver, sign: float,
             break
         sigma1 = driver.stress(eq)  # stress at unit strain (signed)
         driver.elastic_state(u1)
-        if events:  # complete the row after the last break
+        if after_break:  # complete the row after the last break
             driver.settled(eq.energy * eps * eps)
             h.stress[-1] = h.elastic_stress[-1] = sigma1 * eps
             h.energy[-1] = eq.energy * eps * eps
             h.iterations[-1] = eq.iterations
             h.residual[-1] = eq.residual
             h.wall_time[-1] += time.perf_counter() - t0
+            after_break = False
             if driver.stop(sigma1 * eps, f"event {events}"):
                 break
         # u1 is the state at unit strain in the loading direction: load factors are strains
         factors = model.load_factors(u1)
         factors[~model.intact] = np.inf
         best = int(np.argmin(factors)) if factors.size else 0
-        if not factors.size or not np.isfinite(factors[best]):
-            # nothing can break: the load goes elastically to max_strain
-            driver.record(sign * eps_max, sigma1 * eps_max, sigma1 * eps_max,
-                          eq.energy * eps_max ** 2, eq.iterations, 0, eq.residual, True, t0)
-            eps = eps_max
-            driver.status = f"no element is loaded towards its threshold after {events} events"
-            break
-        eps_event = max(eps, float(factors[best]))
-        if eps_event > eps_max:
-            driver.record(sign * eps_max, sigma1 * eps_max, sigma1 * eps_max,
-                          eq.energy * eps_max ** 2, eq.iterations, 0, eq.residual, True, t0)
-            eps = eps_max
-            driver.status = f"reached max_strain after {events} events"
-            break
+        next_event = float(factors[best]) if factors.size else np.inf
+        if not max(eps, next_event) <= targets[leg]:
+            # no break before the target: the load goes there elastically, then down the
+            # unloading legs that follow, which break nothing
+            while True:
+                eps = targets[leg]
+                driver.record(sign * eps, sigma1 * eps, sigma1 * eps, eq.energy * eps ** 2,
+                              eq.iterations, 0, eq.residual, True, t0)
+                leg += 1
+                if leg == len(targets) or targets[leg] > eps:
+                    break
+            if leg == len(targets):
+                if not np.isfinite(next_event):
+                    driver.status = ("no element is loaded towards its threshold after "
+                                     f"{events} events")
+                else:
+                    end = "the end of loading.path" if scene.loading.path else "max_strain"
+                    driver.status = f"reached {end} after {events} events"
+                break
+            driver.checkpoint({"u1": u1, "eps": eps, "events": events, "leg": leg,
+                               "after_break": after_break})
+            continue
         if events >= scene.failure.max_cycles:
             driver.status = f"stopped after {events} events (failure.max_cycles)"
             break
         events += 1
-        eps = eps_event
+        eps = max(eps, next_event)
         stress = sigma1 * eps
         energy = eq.energy * eps * eps
         driver.record(sign * eps, stress, stress, energy, eq.iterations, 0, eq.residual, True,
@@ -92,6 +107,8 @@ def run_events(driver: Driver, sign: float,
         # just after: stress and energy filled by the next solve
         driver.record(sign * eps, np.nan, np.nan, np.nan, eq.iterations, 1, eq.residual, True,
                       time.perf_counter())
+        after_break = True
         driver.report("event", events, None, eps, stress)
-        driver.checkpoint({"u1": u1, "eps": eps, "events": events})
+        driver.checkpoint({"u1": u1, "eps": eps, "events": events, "leg": leg,
+                           "after_break": after_break})
     return u1 * eps, eq.grad * eps, 0.0

@@ -26,13 +26,16 @@ class Grips:
     fixed_grip: np.ndarray  # nodes held along the load
     loaded_grip: np.ndarray  # nodes displaced along the load
     load_axis: int  # geometric axis of the load: 0 = x, 1 = y
-    load_column: int  # dof column driven by the grip (the potential's 0 for fuses)
+    load_column: int  # dof column driven by the grip (the potential's 0 for fuses; shear: across)
     length: float  # L along the load (eq. 2): strain = displacement / length
     width: float  # L across the load (eq. 2): stress = force / width
     constraints: Constraints
 
 
-def make_grips(model: ElementModel, axis: str, grips: str) -> Grips:
+def make_grips(model: ElementModel, axis: str, grips: str, mode: str = "tension") -> Grips:
+    """The grips of a load along ``axis``. In simple shear (``mode``) both grips are clamped
+    and the loaded one moves across the load by ``strain * L``: the shear strain gamma, its
+    reaction across the load over the width the shear stress."""
     net = model.network
     low, high = net.sides[axis]
     lx, ly = net.size
@@ -42,6 +45,12 @@ def make_grips(model: ElementModel, axis: str, grips: str) -> Grips:
     fixed = np.zeros((net.n_nodes, d), dtype=bool)
     template = np.zeros((net.n_nodes, d))
     fixed[low, column] = fixed[high, column] = True
+    if mode == "shear":
+        column = 1 - load_axis  # the grip moves, and its reaction is read, across the load
+        fixed[low, :] = fixed[high, :] = True
+        template[high, column] = length
+        return Grips(low, high, load_axis, column, length, width,
+                     Constraints(fixed.reshape(-1), template.reshape(-1)))
     template[high, column] = length
     if d >= 2:
         cross = 1 - load_axis

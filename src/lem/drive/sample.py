@@ -164,4 +164,4 @@ def build_sample(scene: Scene, linear: bool, packing: Packing | None = None,
     network = (samples.network(scene, packing) if samples is not None
                else build_network(scene, packing))
     model = build_model(scene, network, linear)
-    return model, make_grips(model, scene.loading.axis, scene.loading.grips)
+    return model, make_grips(model, scene.loading.axis, scene.loading.grips, scene.loading.mode)

@@ -14,30 +14,49 @@ from .driver import Driver
 NOTE_THRESHOLD = 0.01
 
 
+def strain_schedule(loading) -> np.ndarray:
+    """Strain magnitudes of the steps: ``steps`` equal steps to ``max_strain``, or along
+    ``loading.path``, each leg in as many steps of at most ``max_strain / steps`` as it needs,
+    the last on its target (unloading legs included: unload-reload cycles)."""
+    if not loading.path:
+        return np.array([loading.max_strain * step / loading.steps
+                         for step in range(1, loading.steps + 1)])
+    size = loading.max_strain / loading.steps
+    strains, start = [], 0.0
+    for target in loading.path:
+        n = max(1, int(np.ceil(abs(target - start) / size - 1e-9)))
+        strains += [start + (target - start) * i / n for i in range(1, n)] + [target]
+        start = target
+    return np.array(strains)
+
+
 def run_steps(driver: Driver, sign: float,
               resume: dict | None = None) -> tuple[np.ndarray, np.ndarray, float]:
     """Fill the driver's history step by step; returns the final u, the energy gradient there
     and the largest overshoot of the failure index at a step's first check. ``resume``: the
     loop's state from a checkpoint (lem.drive.checkpoint), else from the unloaded sample."""
     scene, model = driver.scene, driver.model
-    steps = scene.loading.steps
+    schedule = strain_schedule(scene.loading)
+    steps = schedule.size
+    size = scene.loading.max_strain / scene.loading.steps  # the force scale's floor at 0
     first, u, overshoot, buckled = 1, model.zeros(), 0.0, False
     if resume:
         first, u = int(resume["step"]), np.array(resume["u"], dtype=float)
         overshoot, buckled = float(resume["overshoot"]), bool(resume["buckled"])
     # buckling exists only in the exact model, and under compression (docs/solvers.md)
-    check_stability = not model.linear and scene.loading.mode == "compression"
+    check_stability = not model.linear and scene.loading.mode != "tension"  # shear: a diagonal compresses
     if check_stability:  # imported here: its eigensolver is 0.1 s of every start-up
         from .instability import escape_instability
     for step in range(first, steps + 1):
         t_step = time.perf_counter()
-        strain = sign * scene.loading.max_strain * step / steps
+        strain = sign * schedule[step - 1]
         prev = driver.history.strain[-1]
+        virgin = abs(strain) >= max(np.abs(driver.history.strain))  # not below a past strain
         if prev != 0.0:
             u = u * (strain / prev)  # the linear response to the same stiffness scales with load
         c = driver.constraints
         constraints = Constraints(c.fixed, c.template, strain)
-        force_scale = driver.unit_force * abs(strain)
+        force_scale = driver.unit_force * max(abs(strain), size)
         its, cycles, ok, elastic = 0, 0, True, None
         while True:
             eq = driver.equilibrium(constraints, u, force_scale)
@@ -82,7 +101,7 @@ def run_steps(driver: Driver, sign: float,
         if not ok:
             break
         driver.peak = max(driver.peak, abs(stress))
-        if driver.stop(stress, f"step {step}"):
+        if virgin and driver.stop(stress, f"step {step}"):  # unloading is no failure
             break
         if step < steps:
             driver.checkpoint({"step": step + 1, "u": u, "overshoot": overshoot,

@@ -57,6 +57,20 @@ ELECTRICAL = {
                 "current per unit width at the row's first equilibrium, before failures"),
     "energy": ("energy", "power", "elastic energy stored after the row (eq. 17)"),
 }
+# simple shear (loading.mode shear) of a mechanical family: the same roles, named for shear
+SHEAR = {
+    "modulus": ("shear_modulus", FORCE_PER_LENGTH,
+                "shear modulus G (initial slope of shear stress vs shear strain)"),
+    "strength": ("shear_strength", FORCE_PER_LENGTH, "peak shear stress"),
+    "peak_load": ("failure_shear_strain", "1", "shear strain at the peak shear stress"),
+    "load": ("shear_strain", "1", "imposed shear strain gamma (grip displacement across the "
+             "load / L, eq. 2)"),
+    "response": ("shear_stress", FORCE_PER_LENGTH,
+                 "shear stress (grip reaction across the load / width) after the row's failures"),
+    "elastic": ("elastic_shear_stress", FORCE_PER_LENGTH,
+                "shear stress at the row's first equilibrium, before its failures"),
+    "energy": MECHANICAL["energy"],
+}
 ROLES = tuple(MECHANICAL)
 
 # The element keys of every family: threshold and the disorder of thresholds and of the

@@ -28,6 +28,7 @@ from .stress import mean_stress, node_stress
 APPLIES = {
     "all": lambda r: True,
     "mechanical": lambda r: r.length_dofs >= 2,  # displacements: springs and beams
+    "uniaxial": lambda r: r.length_dofs >= 2 and r.scene.loading.mode != "shear",
     "lattice": lambda r: "axis" in r.network.labels,  # made by the triangular lattice
     "cells": lambda r: r.length_dofs >= 2 and r.network.triangles is not None,  # node areas
     "granular": lambda r: r.network.particles is not None,  # particles
@@ -64,7 +65,7 @@ def run_quantities(run: RunRecord) -> Quantities:
         names["response"]: h.stress,
         names["elastic"]: h.elastic_stress,
     }
-    if APPLIES["mechanical"](run):
+    if APPLIES["uniaxial"](run):
         out["poisson_ratio"] = m.poisson_ratio
     out.update({
         names["energy"]: h.energy, "n_broken": h.n_broken, "iterations": h.iterations,

@@ -28,7 +28,7 @@ from .granular import GRANULAR_SCALARS, force_densities
 # scene keys a sweep sets through its own lists (or cannot vary: a notch is not a scalar)
 NOT_VARIED = ("lattice.nx", "lattice.ny", "lattice.alpha", "lattice.beta", "lattice.seed",
               "lattice.notch", "phases.particle", "phases.matrix", "phases.particle_matrix",
-              "phases.particle_particle")
+              "phases.particle_particle", "loading.path")
 # Sweep names whose files would collide with other outputs: results/runs/speed_accuracy/...,
 # results/figures/stability_map.png, results/runs/stability/{mode}.nc
 RESERVED_NAMES = ("speed_accuracy", "stability_map", "stability")
