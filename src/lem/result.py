@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .drive.record import RunRecord
-from .elements.base import FORCE_PER_LENGTH, ROLES, SHEAR
+from .elements.base import FORCE_PER_LENGTH, LOADING_QUANTITIES, ROLES
 from .geometry.phases import NODE_PHASES, PHASES
 from .post.quantities import APPLIES, run_quantities
 from .provenance import provenance
@@ -51,6 +51,8 @@ ROLE_DIMS = {"modulus": (), "strength": (), "peak_load": (), "load": ("step",),
 
 CONTRACT = (
     Variable("step", ("step",), "1", "load row (0 = unloaded)", "all", coord=True),
+    Variable("tensile_strength", (), FORCE_PER_LENGTH, "splitting tensile strength 2 P_max / "
+             "(pi D) of the Brazilian test", "brazilian"),
     Variable("poisson_ratio", (), "1", "Poisson ratio (homogeneous strain fitted to the "
              "load-carrying nodes' displacements)", "uniaxial"),
     Variable("n_broken", ("step",), "1", "elements broken so far", "all"),
@@ -156,6 +158,8 @@ ATTRIBUTES = (
     Attribute("inverted_triangles", "of them, folded by alpha (non-positive area)", "lattice"),
     Attribute("shortest_element", "shortest element over the spacing", "lattice"),
     Attribute("short_elements", "elements shorter than a/10", "lattice"),
+    Attribute("disk_diameter", "diameter D of the disk cut from the lattice (lattice.shape disk)",
+              "brazilian"),
     Attribute("particles", "particles of the packing", "granular"),
     Attribute("packing_fraction", "area fraction of the disks in their box", "granular"),
     Attribute("packing_status", "why the packer stopped", "granular"),
@@ -239,6 +243,7 @@ def write_result(run: RunRecord, path, keep_existing: bool = False) -> tuple[dic
 # the runs of each APPLIES group, in words (the generated tables)
 HAS_TEXT = {"all": "every run", "mechanical": "springs, beams",
             "uniaxial": "springs, beams in tension or compression",
+            "brazilian": "Brazilian tests",
             "lattice": "on the triangular lattice", "cells": "springs, beams on the lattice",
             "granular": "with particles", "contacts": "springs, beams with particles",
             "phase_stress": "springs, beams with particles on the lattice",
@@ -262,10 +267,11 @@ def contract_rows() -> list[tuple[str, str, str, str, str]]:
             else next(iter(units))
         owners = sorted({f for fams in units.values() for f in fams}, key=list(FAMILIES).index)
         out.append((row.name, _dims(row.dims), text, row.long_name, ", ".join(owners)))
-    for row in family_rows(SHEAR, (), (), ""):  # simple shear names its own roles
-        if row.name not in merged:
-            out.append((row.name, _dims(row.dims), row.units, row.long_name,
-                        "springs, beams in shear"))
+    for mode, names in LOADING_QUANTITIES.items():  # shear and platens name their own roles
+        for row in family_rows(names, (), (), ""):
+            if row.name not in merged and row.name not in {o[0] for o in out}:
+                out.append((row.name, _dims(row.dims), row.units, row.long_name,
+                            f"springs, beams: loading.mode {mode}"))
     energy = "; ".join(sorted({f"{fam.quantities['energy'][1]}" for fam in FAMILIES.values()}))
     for row in CONTRACT:
         units = energy if row.units == "energy" else row.units

@@ -69,6 +69,10 @@ SECTIONS: dict[str, dict[str, Key]] = {
         "seed": Key("int", 1, "integer seed of every random draw of the sample", low=0),
         "notch": Key("notch", None, "null, one segment [x0, y0, x1, y1] or a list of them, in "
                      "fractions of the node span; elements crossing a segment are removed"),
+        "shape": Key("choice", "rectangle", "the sample cut from the lattice: rectangle (the "
+                     "whole lattice) or disk (the largest inscribed, for loading.mode "
+                     "brazilian); the cut's counts are in the run's notes",
+                     choices=("rectangle", "disk")),
     },
     "model": {
         "type": Key("choice", "lattice", "; ".join(f"{name}: {m.help}"
@@ -105,10 +109,11 @@ SECTIONS: dict[str, dict[str, Key]] = {
         for name in PHASES
     },
     "loading": {
-        "mode": Key("choice", "tension", "uniaxial tension or compression (sec. 4.3), or "
-                    "simple shear: the loaded grip moved across the load by strain x L, both "
-                    "grips clamped (springs, beams; docs/running.md)",
-                    choices=("tension", "compression", "shear")),
+        "mode": Key("choice", "tension", "uniaxial tension or compression (sec. 4.3); simple "
+                    "shear: the loaded grip moved across the load by strain x L, both grips "
+                    "clamped (springs, beams); brazilian: a disk (lattice.shape) between two "
+                    "rigid platens along the axis (docs/running.md)",
+                    choices=("tension", "compression", "shear", "brazilian")),
         "axis": Key("choice", "y", "loading direction", choices=("x", "y")),
         "grips": Key("choice", "frictionless", "frictionless: grip nodes slide freely across the "
                      "load, one node pinned; clamped: grip nodes fixed across the load",
@@ -116,6 +121,9 @@ SECTIONS: dict[str, dict[str, Key]] = {
         "max_strain": Key("float", 0.02, "imposed strain at the last step", low=0, high=0.5,
                           low_open=True),
         "steps": Key("int", 100, "number of equal strain steps", low=1),
+        "contact": Key("float", 3.0, "brazilian: width of each platen's contact, in "
+                       "spacings: the rim nodes within half of it of the diameter across the "
+                       "load", low=0, low_open=True),
         "path": Key("path", None, "null (monotonic to max_strain), or strain targets to go "
                     "to in turn, each in [0, max_strain] along the mode (unload-reload cycles: "
                     "[0.01, 0, 0.02]); the steps keep the size max_strain / steps, each leg "
@@ -235,6 +243,7 @@ class LatticeScene:
     beta: float
     seed: int
     notch: tuple[tuple[float, float, float, float], ...]
+    shape: str
 
 
 @dataclass(frozen=True)
@@ -298,6 +307,7 @@ class LoadingScene:
     grips: str
     max_strain: float
     steps: int
+    contact: float
     path: tuple[float, ...]  # () for monotonic loading
 
 
@@ -469,12 +479,30 @@ def scene_from_dict(data: dict | None) -> Scene:
             raise SceneError(f"scene key '{dotted}': {got!r} with model.type "
                              f"{sections['model'].type}; allowed: {allowed}")
     _check_path_range(sections["loading"])
+    _check_shape(sections["lattice"], sections["loading"], sections["model"].type, element.type)
     sections["loading"] = _shear_grips(sections["loading"], data.get("loading") or {},
                                        element.type, sections["model"].type)
     for phase, keys in sections["phases"].given().items():
         _check_laws(f"phases.{phase}", {**dict(threshold_spread=element.threshold_spread,
                                                weibull_modulus=element.weibull_modulus), **keys})
     return Scene(**sections)
+
+
+def _check_shape(lattice: LatticeScene, loading: LoadingScene, model: str,
+                 family: str) -> None:
+    """A Brazilian test needs its disk, and a disk has no grips but the platens."""
+    if loading.mode == "brazilian" and family == "fuse":
+        raise SceneError("scene key 'loading.mode': brazilian with element.type fuse; allowed: "
+                         "tension (platens press; a fuse network carries a current)")
+    if loading.mode == "brazilian" and lattice.shape != "disk":
+        raise SceneError(f"scene key 'lattice.shape': {lattice.shape} with loading.mode "
+                         "brazilian; allowed: disk (the test splits a disk between platens)")
+    if lattice.shape == "disk" and loading.mode != "brazilian":
+        raise SceneError(f"scene key 'loading.mode': {loading.mode} with lattice.shape disk; "
+                         "allowed: brazilian (a disk is loaded between two platens)")
+    if lattice.shape == "disk" and model != "lattice":
+        raise SceneError(f"scene key 'lattice.shape': disk with model.type {model}; allowed: "
+                         "rectangle (the bonded models have no lattice to cut)")
 
 
 def _shear_grips(loading: LoadingScene, given: dict, family: str, model: str) -> LoadingScene:

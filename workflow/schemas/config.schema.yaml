@@ -77,6 +77,12 @@ $defs:
         description: null, one segment [x0, y0, x1, y1] or a list of them, in fractions of the node span;
           elements crossing a segment are removed
         default: null
+      shape:
+        type: string
+        enum: [rectangle, disk]
+        description: 'the sample cut from the lattice: rectangle (the whole lattice) or disk (the largest
+          inscribed, for loading.mode brazilian); the cut''s counts are in the run''s notes'
+        default: rectangle
     additionalProperties: false
     default: {}
   scene_element:
@@ -215,9 +221,10 @@ $defs:
     properties:
       mode:
         type: string
-        enum: [tension, compression, shear]
-        description: 'uniaxial tension or compression (sec. 4.3), or simple shear: the loaded grip moved
-          across the load by strain x L, both grips clamped (springs, beams; docs/running.md)'
+        enum: [tension, compression, shear, brazilian]
+        description: 'uniaxial tension or compression (sec. 4.3); simple shear: the loaded grip moved
+          across the load by strain x L, both grips clamped (springs, beams); brazilian: a disk (lattice.shape)
+          between two rigid platens along the axis (docs/running.md)'
         default: tension
       axis:
         type: string
@@ -233,6 +240,8 @@ $defs:
       max_strain: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: imposed strain at the
           last step, default: 0.02}
       steps: {type: integer, minimum: 1, description: number of equal strain steps, default: 100}
+      contact: {type: number, exclusiveMinimum: 0, description: 'brazilian: width of each platen''s contact,
+          in spacings: the rim nodes within half of it of the diameter across the load', default: 3.0}
       path:
         anyOf:
         - {type: 'null'}
@@ -347,6 +356,12 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of lattice.spacing: the dataset''s dim ''spacing'''
+      lattice.shape:
+        type: array
+        items: {$ref: '#/$defs/scene_lattice/properties/shape'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of lattice.shape: the dataset''s dim ''shape'''
       element.type:
         type: array
         items: {$ref: '#/$defs/scene_element/properties/type'}
@@ -521,6 +536,12 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of loading.steps: the dataset''s dim ''steps'''
+      loading.contact:
+        type: array
+        items: {$ref: '#/$defs/scene_loading/properties/contact'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of loading.contact: the dataset''s dim ''contact'''
       failure.rule:
         type: array
         items: {$ref: '#/$defs/scene_failure/properties/rule'}

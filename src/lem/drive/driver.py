@@ -9,7 +9,7 @@ import time
 
 import numpy as np
 
-from ..elements.base import SHEAR, ElementModel
+from ..elements.base import LOADING_QUANTITIES, ElementModel
 from ..scene import Scene
 from ..solve.constraints import Constraints, Equilibrium
 from ..solve.factor import StiffnessCache
@@ -273,7 +273,7 @@ class Driver:
         return RunRecord(
             scene=self.scene, network=model.network, grips=self.grips, family=model.family,
             dofs=model.dofs, length_dofs=model.length_dofs, linear=model.linear,
-            quantities=dict(SHEAR if self.scene.loading.mode == "shear" else model.quantities),
+            quantities=dict(LOADING_QUANTITIES.get(self.scene.loading.mode, model.quantities)),
             node_variables=model.node_variables,
             force_variables=model.force_variables, threshold_units=model.threshold_units,
             threshold=model.threshold,

@@ -45,6 +45,8 @@ def make_grips(model: ElementModel, axis: str, grips: str, mode: str = "tension"
     fixed = np.zeros((net.n_nodes, d), dtype=bool)
     template = np.zeros((net.n_nodes, d))
     fixed[low, column] = fixed[high, column] = True
+    if mode == "brazilian":
+        width = 1.0  # the response is the platen force per unit thickness, P
     if mode == "shear":
         column = 1 - load_axis  # the grip moves, and its reaction is read, across the load
         fixed[low, :] = fixed[high, :] = True

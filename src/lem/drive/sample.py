@@ -16,6 +16,7 @@ from ..geometry.packing import Packing, PackingError, pack, packing_spec
 from ..geometry.phases import PHASES, mesh_phases
 from ..scene import MODEL_TYPES, Scene, phase_keys
 from ..streams import stream
+from ..geometry.shapes import cut_disk
 from .grips import Grips, make_grips
 
 
@@ -37,6 +38,8 @@ def lattice_network(scene: Scene, packing: Packing | None) -> Network:
     """The lattice (sec. 2, 5.2) and, with particles, its phases on the packing (sec. 5.3)."""
     s = scene.lattice
     network = build_lattice(s.nx, s.ny, s.spacing, s.alpha, s.beta, s.notch, s.seed)
+    if s.shape == "disk":
+        network = cut_disk(network, scene.loading.contact)
     return network if packing is None else mesh_phases(network, packing, scene.matrix.fraction)
 
 

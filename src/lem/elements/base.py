@@ -71,6 +71,19 @@ SHEAR = {
                 "shear stress at the row's first equilibrium, before its failures"),
     "energy": MECHANICAL["energy"],
 }
+# the Brazilian test (loading.mode brazilian): the platens' force per unit thickness P
+BRAZILIAN = {
+    "modulus": ("disk_stiffness", "force", "initial slope of P against the platen strain"),
+    "strength": ("peak_load", "force", "peak platen force P (negative: compressive)"),
+    "peak_load": ("failure_platen_strain", "1", "platen strain at the peak load"),
+    "load": ("platen_strain", "1", "imposed platen displacement / D"),
+    # not "load": xarray's Dataset.load() would hide it from ds.load
+    "response": ("platen_load", "force", "platen force per unit thickness P after the row's "
+                 "failures (negative: compressive)"),
+    "elastic": ("elastic_platen_load", "force", "platen force at the row's first equilibrium"),
+    "energy": MECHANICAL["energy"],
+}
+LOADING_QUANTITIES = {"shear": SHEAR, "brazilian": BRAZILIAN}  # else the family's own
 ROLES = tuple(MECHANICAL)
 
 # The element keys of every family: threshold and the disorder of thresholds and of the

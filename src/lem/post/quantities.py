@@ -28,7 +28,9 @@ from .stress import mean_stress, node_stress
 APPLIES = {
     "all": lambda r: True,
     "mechanical": lambda r: r.length_dofs >= 2,  # displacements: springs and beams
-    "uniaxial": lambda r: r.length_dofs >= 2 and r.scene.loading.mode != "shear",
+    "uniaxial": lambda r: (r.length_dofs >= 2
+                           and r.scene.loading.mode in ("tension", "compression")),
+    "brazilian": lambda r: r.scene.loading.mode == "brazilian",
     "lattice": lambda r: "axis" in r.network.labels,  # made by the triangular lattice
     "cells": lambda r: r.length_dofs >= 2 and r.network.triangles is not None,  # node areas
     "granular": lambda r: r.network.particles is not None,  # particles
@@ -67,6 +69,8 @@ def run_quantities(run: RunRecord) -> Quantities:
     }
     if APPLIES["uniaxial"](run):
         out["poisson_ratio"] = m.poisson_ratio
+    if APPLIES["brazilian"](run):  # the splitting strength 2 P_max / (pi D)
+        out["tensile_strength"] = 2 * abs(m.failure_stress) / (np.pi * run.network.size[0])
     out.update({
         names["energy"]: h.energy, "n_broken": h.n_broken, "iterations": h.iterations,
         "cycles": h.cycles, "residual": h.residual, "converged": h.converged.astype(np.int8),
