@@ -1,11 +1,12 @@
 # lem workflow config: `snakemake --cores 2` runs every sweep below.
 # defaults: the scene every sweep starts from (keys and allowed values: `lem --help`).
-# sweeps: name -> lists nx (= ny), seeds, alpha and beta (default [0.0]); vary: {section.key:
+# sweeps: name -> lists nx (ny = aspect nx, aspect 1 unless set), seeds, alpha and beta
+# (default [0.0]); vary: {section.key:
 # [values]} for any other scene key (each a dim of the dataset, e.g. vary:
 # {element.threshold_spread: [0, 0.3]}; named without the section unless two sections share the
 # name: matrix.fraction -> matrix_fraction); figure (lem.studies.figures): curves | cracks |
 # beam | fuse | bursts | spring_vs_beam | granular | force_network | granular_cracks | models |
-# models_failure; and any scene keys to override
+# size_effect | models_failure; and any scene keys to override
 # for that sweep, in the scene's nested form (a sweep varying element.type gives each family
 # its own element keys). A point's lattice.seed is its seed value, and so is its packing.seed
 # unless the sweep sets one (each seed a new packing; its alphas share it). Validated against
@@ -114,6 +115,16 @@ sweeps:
     element: {type: beam, ratio: 0.3, poisson: 0.0, threshold: .inf}
     phases: {particle: {modulus: 10.0}}
     loading: {mode: compression, max_strain: 1.0e-4, steps: 1}
+  size_effect:     # three-point bending of geometrically similar notched beams (docs/running.md)
+    nx: [35, 70, 139, 277]
+    aspect: 0.231    # N_y / N_x: depth D = sqrt(3)/2 N_y = 6.9 ... 55 a, span S = 0.8 (N_x - 1) = 4 D
+    alpha: [0.3]
+    seeds: [1, 2, 3, 4, 5, 6]
+    figure: size_effect
+    lattice: {notch: [[0.5, 0.0, 0.5, 0.2]]}   # from the supports' face, 0.2 of the depth
+    loading: {mode: bending, max_strain: 0.1}   # deflection / span; the run ends at failure
+    failure: {rule: most-critical}
+    solver: {method: event}
   models_failure:  # sec. 7: the beam-particle model's failure (eq. 30) against the LEM's
     nx: [80]
     seeds: [1, 2, 3]

@@ -48,6 +48,7 @@ TINY = {
                    "vary": {"matrix.fraction": [0.2], "element.modulus": [1.0],
                             "model.type": ["lattice", "beam-particle", "dem"]}},
         "models_failure": {"nx": [30], "seeds": [1], "packing": {"particles": 12}},
+        "size_effect": {"nx": [35, 70], "seeds": [1, 2]},  # beams: N_y = 0.231 N_x
     },
     "speed_accuracy": {
         "nx": [8], "seeds": [1],
@@ -59,7 +60,7 @@ TINY = {
     },
     "stability_map": False,  # its modes are tested in test_stability
 }
-N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 3 + 2  # sweep points
+N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 3 + 2 + 4  # sweep points
 N_RUNS = N_POINTS + 7  # then the speed cases and the two references (spring, beam)
 
 
@@ -219,6 +220,17 @@ def test_element_family_sweeps(tiny_run):
         assert (tiny_run / "results" / "figures" / f"{name}.png").stat().st_size > 5000
 
 
+def test_size_effect_sweep(tiny_run):
+    """size_effect: notched beams on N_y = 0.231 N_x, their flexural strengths against the
+    depth, the law's fit (or its slope alone), the figure."""
+    ds = xr.open_dataset(tiny_run / "results/size_effect.nc")
+    assert ds.flexural_strength.dims == ("nx", "alpha", "beta", "seed")
+    assert np.allclose(ds.depth.values, np.sqrt(3) / 2 * np.round(ds.nx.values * 0.231))
+    assert (ds.flexural_strength.mean("seed").diff("nx") < 0).all()  # the larger, the weaker
+    assert np.isfinite(float(ds.size_effect_slope)) and float(ds.size_effect_slope) < 0
+    assert (tiny_run / "results" / "figures" / "size_effect.png").stat().st_size > 5000
+
+
 def test_granular_sweeps(tiny_run):
     """granular, force_network and notch_granular: dims, force statistics and densities, the
     crack distance of Fig. 8, one packing file per packing spec, the figures."""
@@ -362,7 +374,7 @@ def test_a_new_seed_computes_only_its_points(tiny_run, tmp_path):
     ({"sweeps": {"disorder": {"alpha": [0.0, 0.7]}}}, "0.7"),
     ({"sweeps": {"size": {"nx": [1]}}}, "nx"),
     ({"defaults": {"element": {"stifness": 1.0}}}, "stifness"),
-    ({"defaults": {"loading": {"mode": "shear"}}}, "shear"),
+    ({"defaults": {"loading": {"mode": "torsion"}}}, "torsion"),
     # a sweep named like another output would overwrite it (results/figures/stability_map.png)
     ({"sweeps": {"stability_map": {"nx": [6], "alpha": [0.0], "beta": [0.0], "seeds": [1]}}},
      "stability_map"),
@@ -384,7 +396,7 @@ def test_a_sweep_key_typo_is_one_short_message(tmp_path):
     out = snakemake(tmp_path, "-n", "--configfile", str(cfg), check=False)
     text = out.stdout + out.stderr
     assert out.returncode != 0
-    assert "config key 'sweeps.disorder.alpah': unknown; allowed there: alpha, beta" in text
+    assert "config key 'sweeps.disorder.alpah': unknown; allowed there: alpha, aspect, beta" in text
     assert len(text.strip().splitlines()) <= 10
 
 

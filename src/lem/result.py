@@ -53,6 +53,8 @@ CONTRACT = (
     Variable("step", ("step",), "1", "load row (0 = unloaded)", "all", coord=True),
     Variable("tensile_strength", (), FORCE_PER_LENGTH, "splitting tensile strength 2 P_max / "
              "(pi D) of the Brazilian test", "brazilian"),
+    Variable("flexural_strength", (), FORCE_PER_LENGTH, "flexural strength 3 P_max S / (2 h^2), "
+             "h the net section's depth (less the mid-span notch)", "bending"),
     Variable("poisson_ratio", (), "1", "Poisson ratio (homogeneous strain fitted to the "
              "load-carrying nodes' displacements)", "uniaxial"),
     Variable("n_broken", ("step",), "1", "elements broken so far", "all"),
@@ -243,7 +245,7 @@ def write_result(run: RunRecord, path, keep_existing: bool = False) -> tuple[dic
 # the runs of each APPLIES group, in words (the generated tables)
 HAS_TEXT = {"all": "every run", "mechanical": "springs, beams",
             "uniaxial": "springs, beams in tension or compression",
-            "brazilian": "Brazilian tests",
+            "brazilian": "Brazilian tests", "bending": "three-point bending",
             "lattice": "on the triangular lattice", "cells": "springs, beams on the lattice",
             "granular": "with particles", "contacts": "springs, beams with particles",
             "phase_stress": "springs, beams with particles on the lattice",

@@ -112,8 +112,9 @@ SECTIONS: dict[str, dict[str, Key]] = {
         "mode": Key("choice", "tension", "uniaxial tension or compression (sec. 4.3); simple "
                     "shear: the loaded grip moved across the load by strain x L, both grips "
                     "clamped (springs, beams); brazilian: a disk (lattice.shape) between two "
-                    "rigid platens along the axis (docs/running.md)",
-                    choices=("tension", "compression", "shear", "brazilian")),
+                    "rigid platens along the axis; bending: three-point bending, supports on "
+                    "the low side, the load on the high side's middle (docs/running.md)",
+                    choices=("tension", "compression", "shear", "brazilian", "bending")),
         "axis": Key("choice", "y", "loading direction", choices=("x", "y")),
         "grips": Key("choice", "frictionless", "frictionless: grip nodes slide freely across the "
                      "load, one node pinned; clamped: grip nodes fixed across the load",
@@ -123,7 +124,10 @@ SECTIONS: dict[str, dict[str, Key]] = {
         "steps": Key("int", 100, "number of equal strain steps", low=1),
         "contact": Key("float", 3.0, "brazilian: width of each platen's contact, in "
                        "spacings: the rim nodes within half of it of the diameter across the "
-                       "load", low=0, low_open=True),
+                       "load; bending: width of the loaded patch at mid-span", low=0,
+                       low_open=True),
+        "span": Key("float", 0.8, "bending: support span S as a fraction of the node span "
+                    "across the load", low=0, high=1, low_open=True),
         "path": Key("path", None, "null (monotonic to max_strain), or strain targets to go "
                     "to in turn, each in [0, max_strain] along the mode (unload-reload cycles: "
                     "[0.01, 0, 0.02]); the steps keep the size max_strain / steps, each leg "
@@ -308,6 +312,7 @@ class LoadingScene:
     max_strain: float
     steps: int
     contact: float
+    span: float
     path: tuple[float, ...]  # () for monotonic loading
 
 
@@ -500,6 +505,12 @@ def _check_shape(lattice: LatticeScene, loading: LoadingScene, model: str,
     if lattice.shape == "disk" and loading.mode != "brazilian":
         raise SceneError(f"scene key 'loading.mode': {loading.mode} with lattice.shape disk; "
                          "allowed: brazilian (a disk is loaded between two platens)")
+    if loading.mode == "bending" and family == "fuse":
+        raise SceneError("scene key 'loading.mode': bending with element.type fuse; allowed: "
+                         "tension (a fuse network carries a current, it does not bend)")
+    if loading.mode == "bending" and model != "lattice":
+        raise SceneError(f"scene key 'loading.mode': bending with model.type {model}; allowed: "
+                         "tension, compression, shear (the bonded models have no beam to bend)")
     if lattice.shape == "disk" and model != "lattice":
         raise SceneError(f"scene key 'lattice.shape': disk with model.type {model}; allowed: "
                          "rectangle (the bonded models have no lattice to cut)")

@@ -221,10 +221,11 @@ $defs:
     properties:
       mode:
         type: string
-        enum: [tension, compression, shear, brazilian]
+        enum: [tension, compression, shear, brazilian, bending]
         description: 'uniaxial tension or compression (sec. 4.3); simple shear: the loaded grip moved
           across the load by strain x L, both grips clamped (springs, beams); brazilian: a disk (lattice.shape)
-          between two rigid platens along the axis (docs/running.md)'
+          between two rigid platens along the axis; bending: three-point bending, supports on the low
+          side, the load on the high side''s middle (docs/running.md)'
         default: tension
       axis:
         type: string
@@ -241,7 +242,10 @@ $defs:
           last step, default: 0.02}
       steps: {type: integer, minimum: 1, description: number of equal strain steps, default: 100}
       contact: {type: number, exclusiveMinimum: 0, description: 'brazilian: width of each platen''s contact,
-          in spacings: the rim nodes within half of it of the diameter across the load', default: 3.0}
+          in spacings: the rim nodes within half of it of the diameter across the load; bending: width
+          of the loaded patch at mid-span', default: 3.0}
+      span: {type: number, exclusiveMinimum: 0, maximum: 1, description: 'bending: support span S as a
+          fraction of the node span across the load', default: 0.8}
       path:
         anyOf:
         - {type: 'null'}
@@ -542,6 +546,12 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of loading.contact: the dataset''s dim ''contact'''
+      loading.span:
+        type: array
+        items: {$ref: '#/$defs/scene_loading/properties/span'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of loading.span: the dataset''s dim ''span'''
       failure.rule:
         type: array
         items: {$ref: '#/$defs/scene_failure/properties/rule'}
@@ -626,7 +636,9 @@ $defs:
         items: {type: integer, minimum: 2}
         minItems: 1
         uniqueItems: true
-        description: sample sizes N_x (= N_y)
+        description: sample sizes N_x (N_y = aspect N_x)
+      aspect: {type: number, exclusiveMinimum: 0, default: 1.0, description: 'N_y / N_x of every point
+          (rounded; 1: square samples; a beam in bending: geometrically similar samples)'}
       alpha:
         type: array
         items: {$ref: '#/$defs/scene_lattice/properties/alpha'}
@@ -650,7 +662,7 @@ $defs:
       figure:
         type: string
         enum: [curves, cracks, beam, fuse, bursts, spring_vs_beam, granular, force_network, granular_cracks,
-          models, models_failure]
+          models, size_effect, models_failure]
         default: curves
         description: 'curves: E and sigma_Y (fuses: conductivity, failure current) against the first varied
           dim, mean, std and min-max over seeds, with the theory lines (Figs. 3, 6, 7); cracks: the lattice
@@ -661,8 +673,10 @@ $defs:
           key; granular: E, sigma_Y and the contact-force statistics against the matrix fraction (sec.
           5.3-6); force_network: the normal force network and the force densities (Figs. 10-11); granular_cracks:
           cracks on two meshes with and without particles, their distance over seeds (Fig. 8); models:
-          the LEM against the beam-particle model and the LAMMPS DEM (sec. 6-7); models_failure: the LEM''s
-          crack and peak against the beam-particle model''s (sec. 7)'
+          the LEM against the beam-particle model and the LAMMPS DEM (sec. 6-7); size_effect: the flexural
+          strength of geometrically similar notched beams against their depth, log-log, with Bazant''s
+          size-effect law fitted (three-point bending); models_failure: the LEM''s crack and peak against
+          the beam-particle model''s (sec. 7)'
       vary: {$ref: '#/$defs/vary'}
       lattice: {$ref: '#/$defs/scene_lattice', description: overrides of the scene's lattice keys}
       element: {$ref: '#/$defs/scene_element', description: overrides of the scene's element keys}

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..elements.base import ElementModel
+from ..geometry.lattice import node_span
 from ..geometry.network import connected_components
 from ..solve.constraints import Constraints
 
@@ -30,6 +31,35 @@ class Grips:
     length: float  # L along the load (eq. 2): strain = displacement / length
     width: float  # L across the load (eq. 2): stress = force / width
     constraints: Constraints
+
+
+def bending_grips(model: ElementModel, axis: str, span: float, contact: float) -> Grips:
+    """Three-point bending along ``axis``: two supports on the low side ``span`` (a fraction
+    of the node span across the load) apart about the middle, each the side's node nearest its
+    place, both held along the load and the first across it too (a pin and a roller); the load
+    on the high side's nodes within ``contact / 2`` spacings of the middle, moved by
+    ``strain * S`` towards the supports. Strain is the deflection over the span S; the response
+    the load per unit thickness."""
+    net = model.network
+    low, high = net.sides[axis]
+    load_axis = 1 if axis == "y" else 0
+    cross = 1 - load_axis
+    pos = net.positions
+    extent = node_span(net.size, net.spacing, cross)  # nominal: the lattice starts at 0
+    middle, length = 0.5 * extent, span * extent
+    supports = np.array([low[np.argmin(np.abs(pos[low, cross] - (middle + side * length / 2)))]
+                         for side in (-1.0, 1.0)])
+    loaded = high[np.abs(pos[high, cross] - middle) <= 0.5 * contact * net.spacing]
+    if not loaded.size:  # a contact narrower than the spacing: the node nearest the middle
+        loaded = high[[np.argmin(np.abs(pos[high, cross] - middle))]]
+    d = model.dofs
+    fixed = np.zeros((net.n_nodes, d), dtype=bool)
+    template = np.zeros((net.n_nodes, d))
+    fixed[supports, load_axis] = fixed[loaded, load_axis] = True
+    fixed[supports[0], cross] = True
+    template[loaded, load_axis] = length
+    return Grips(supports, loaded, load_axis, load_axis, length, 1.0,
+                 Constraints(fixed.reshape(-1), template.reshape(-1)))
 
 
 def make_grips(model: ElementModel, axis: str, grips: str, mode: str = "tension") -> Grips:

@@ -25,9 +25,9 @@ LOAD_PATHS = {"steps": run_steps, "events": run_events}
 
 
 def load_sign(scene: Scene) -> float:
-    """-1 in compression and between platens, +1 in tension and shear: the sign of the
-    imposed strain."""
-    return -1.0 if scene.loading.mode in ("compression", "brazilian") else 1.0
+    """-1 in compression, between platens and in bending (towards the supports), +1 in
+    tension and shear: the sign of the imposed strain."""
+    return -1.0 if scene.loading.mode in ("compression", "brazilian", "bending") else 1.0
 
 
 def simulate(scene: Scene, progress=None, packing: Packing | None = None,

@@ -17,7 +17,7 @@ from ..geometry.phases import PHASES, mesh_phases
 from ..scene import MODEL_TYPES, Scene, phase_keys
 from ..streams import stream
 from ..geometry.shapes import cut_disk
-from .grips import Grips, make_grips
+from .grips import Grips, bending_grips, make_grips
 
 
 def scene_packing(scene: Scene, packing: Packing | None = None) -> Packing | None:
@@ -167,4 +167,7 @@ def build_sample(scene: Scene, linear: bool, packing: Packing | None = None,
     network = (samples.network(scene, packing) if samples is not None
                else build_network(scene, packing))
     model = build_model(scene, network, linear)
-    return model, make_grips(model, scene.loading.axis, scene.loading.grips, scene.loading.mode)
+    loading = scene.loading
+    if loading.mode == "bending":
+        return model, bending_grips(model, loading.axis, loading.span, loading.contact)
+    return model, make_grips(model, loading.axis, loading.grips, loading.mode)

@@ -83,7 +83,19 @@ BRAZILIAN = {
     "elastic": ("elastic_platen_load", "force", "platen force at the row's first equilibrium"),
     "energy": MECHANICAL["energy"],
 }
-LOADING_QUANTITIES = {"shear": SHEAR, "brazilian": BRAZILIAN}  # else the family's own
+# three-point bending (loading.mode bending): the load P at mid-span, the deflection over S
+BENDING = {
+    "modulus": ("bending_stiffness", "force", "initial slope of P against the deflection ratio"),
+    "strength": ("peak_bending_load", "force", "peak load P at mid-span (negative: downwards)"),
+    "peak_load": ("failure_deflection_ratio", "1", "deflection ratio at the peak load"),
+    "load": ("deflection_ratio", "1", "load-point deflection / span S"),
+    "response": ("bending_load", "force", "load per unit thickness P at mid-span after the "
+                 "row's failures (negative: downwards)"),
+    "elastic": ("elastic_bending_load", "force", "load P at the row's first equilibrium"),
+    "energy": MECHANICAL["energy"],
+}
+LOADING_QUANTITIES = {"shear": SHEAR, "brazilian": BRAZILIAN,
+                      "bending": BENDING}  # else the family's own
 ROLES = tuple(MECHANICAL)
 
 # The element keys of every family: threshold and the disorder of thresholds and of the

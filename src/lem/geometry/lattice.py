@@ -32,6 +32,12 @@ def dimensions(nx: int, ny: int, spacing: float) -> tuple[float, float]:
     return nx * spacing, SQRT3_2 * ny * spacing
 
 
+def node_span(size: tuple[float, float], spacing: float, axis: int) -> float:
+    """The regular lattice's node span along an axis, ``(nx - 1) a`` or ``(ny - 1) sqrt(3)/2
+    a``, from eq. 2's size (the nominal one: alpha moves nodes, not the sample)."""
+    return size[axis] - (spacing if axis == 0 else SQRT3_2 * spacing)
+
+
 def node_index(k, l, nx: int):
     """Eq. 3: index of the node at half-spacing column ``k`` (``k + l`` even) of row ``l``."""
     return (np.asarray(k) + np.asarray(l) * (2 * nx - 1)) // 2

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..drive.record import RunRecord
+from ..geometry.lattice import node_span
 from ..geometry.phases import MATRIX, PARTICLE
 from .bursts import burst_sizes
 from .contacts import contact_forces
@@ -31,6 +32,7 @@ APPLIES = {
     "uniaxial": lambda r: (r.length_dofs >= 2
                            and r.scene.loading.mode in ("tension", "compression")),
     "brazilian": lambda r: r.scene.loading.mode == "brazilian",
+    "bending": lambda r: r.scene.loading.mode == "bending",
     "lattice": lambda r: "axis" in r.network.labels,  # made by the triangular lattice
     "cells": lambda r: r.length_dofs >= 2 and r.network.triangles is not None,  # node areas
     "granular": lambda r: r.network.particles is not None,  # particles
@@ -53,6 +55,22 @@ class Quantities:
     attributes: dict
 
 
+def ligament(run: RunRecord) -> float:
+    """The depth of a bent beam's net section: eq. 2's depth (a row holds a strip of
+    sqrt(3)/2 a: the bending stiffness is Timoshenko's for it, docs/running.md) less the
+    notches cut into the supports' face at mid-span (``[0.5, 0, 0.5, d]`` cuts d of the node
+    span)."""
+    axis, net = run.grips.load_axis, run.network
+    depth, span = float(net.size[axis]), node_span(net.size, net.spacing, axis)
+    cut = 0.0
+    for seg in run.scene.lattice.notch:
+        (x0, y0), (x1, y1) = (seg[0], seg[1]), (seg[2], seg[3])
+        along, across = ((y0, y1), (x0, x1)) if axis == 1 else ((x0, x1), (y0, y1))
+        if min(along) == 0.0 and min(across) <= 0.5 <= max(across):
+            cut = max(cut, max(along))
+    return depth - cut * span
+
+
 def run_quantities(run: RunRecord) -> Quantities:
     m = measure(run)
     h = run.history
@@ -71,6 +89,9 @@ def run_quantities(run: RunRecord) -> Quantities:
         out["poisson_ratio"] = m.poisson_ratio
     if APPLIES["brazilian"](run):  # the splitting strength 2 P_max / (pi D)
         out["tensile_strength"] = 2 * abs(m.failure_stress) / (np.pi * run.network.size[0])
+    if APPLIES["bending"](run):  # 3 P S / (2 h^2) over the net section
+        out["flexural_strength"] = (3 * abs(m.failure_stress) * run.grips.length
+                                    / (2 * ligament(run) ** 2))
     out.update({
         names["energy"]: h.energy, "n_broken": h.n_broken, "iterations": h.iterations,
         "cycles": h.cycles, "residual": h.residual, "converged": h.converged.astype(np.int8),

@@ -15,6 +15,7 @@ from typing import Callable
 import numpy as np
 
 from .granular import crack_distances, failure_comparison, model_comparison
+from .size_effect import size_effect_fit
 
 
 def burst_histogram(dims, shape, coords, runs, point):
@@ -64,6 +65,10 @@ FIGURES = {
                               runs=True, collect=crack_distances),
     "models": Figure("the LEM against the beam-particle model and the LAMMPS DEM (sec. 6-7)",
                      f"{GRANULAR}:plot_models", runs=True, collect=model_comparison),
+    "size_effect": Figure("the flexural strength of geometrically similar notched beams "
+                          "against their depth, log-log, with Bazant's size-effect law fitted "
+                          "(three-point bending)", "lem.studies.size_effect:plot_size_effect",
+                          collect=size_effect_fit),
     "models_failure": Figure("the LEM's crack and peak against the beam-particle model's "
                              "(sec. 7)", f"{GRANULAR}:plot_models_failure", runs=True,
                              collect=failure_comparison),

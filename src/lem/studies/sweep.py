@@ -37,7 +37,15 @@ LIST_DEFAULTS = {"alpha": [0.0], "beta": [0.0]}
 
 # the scalars collected from each run, by kind of element (lem.elements.base quantities)
 SCALARS = {"mechanical": ("young_modulus", "failure_stress", "poisson_ratio", "failure_strain"),
-           "electrical": ("conductivity", "failure_current", "failure_field")}
+           "electrical": ("conductivity", "failure_current", "failure_field"),
+           "shear": ("shear_modulus", "shear_strength", "failure_shear_strain"),
+           "brazilian": ("disk_stiffness", "peak_load", "tensile_strength",
+                         "failure_platen_strain"),
+           "bending": ("bending_stiffness", "peak_bending_load", "flexural_strength",
+                       "failure_deflection_ratio")}
+# the scalar that tells each kind of run (the first found, in this order), else mechanical
+KIND_MARKS = (("conductivity", "electrical"), ("shear_modulus", "shear"),
+              ("tensile_strength", "brazilian"), ("flexural_strength", "bending"))
 
 
 def sweep_list(sweep: dict, name: str) -> list:
@@ -54,7 +62,10 @@ def config_schema() -> dict:
     defs = scene_defs()
     sweep_props = {
         "nx": {"type": "array", "items": {"type": "integer", "minimum": 2}, "minItems": 1,
-               "uniqueItems": True, "description": "sample sizes N_x (= N_y)"},
+               "uniqueItems": True, "description": "sample sizes N_x (N_y = aspect N_x)"},
+        "aspect": {"type": "number", "exclusiveMinimum": 0, "default": 1.0,
+                   "description": "N_y / N_x of every point (rounded; 1: square samples; a "
+                                  "beam in bending: geometrically similar samples)"},
         "alpha": {"type": "array", "items": _ref("lattice", "alpha"), "minItems": 1,
                   "uniqueItems": True, "default": LIST_DEFAULTS["alpha"],
                   "description": "geometric disorder values"},
@@ -286,7 +297,8 @@ def point_scene(defaults: dict, sweep: dict, point: tuple) -> Scene:
     data = merge_nested(defaults or {}, sweep_overrides(sweep))
     nx, alpha, beta, *varied, seed = point
     lattice = data.setdefault("lattice", {})
-    lattice.update(nx=int(nx), ny=int(nx), alpha=float(alpha), beta=float(beta), seed=int(seed))
+    ny = max(2, int(round(nx * float(sweep.get("aspect", 1.0)))))
+    lattice.update(nx=int(nx), ny=ny, alpha=float(alpha), beta=float(beta), seed=int(seed))
     if "seed" not in (data.get("packing") or {}) and "packing.seed" not in (sweep.get("vary")
                                                                               or {}):
         data.setdefault("packing", {})["seed"] = int(seed)  # a new seed: a new packing too
@@ -365,7 +377,8 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict):
     example = point_scene(defaults, sweep, points(sweep)[0])
     coords = {d: np.asarray(sweep_list(sweep, d), dtype=t)
               for d, t in (("nx", np.int64), ("alpha", float), ("beta", float))}
-    coord_attrs = {"nx": ("1", "nodes per row N_x (= N_y)"),
+    coord_attrs = {"nx": ("1", f"nodes per row N_x (N_y = {float(sweep.get('aspect', 1.0)):g} "
+                              "N_x, rounded)"),
                    "alpha": ("1", "geometric disorder alpha"),
                    "beta": ("1", "fraction of elements removed beta")}
     for key, values in (sweep.get("vary") or {}).items():
@@ -382,7 +395,7 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict):
     point = {ix: tuple(coords[d][i].item() for d, i in zip(dim_names, ix))
              for ix in np.ndindex(shape)}
     first = runs[point[(0,) * len(shape)]]
-    kind = "electrical" if "conductivity" in first else "mechanical"
+    kind = next((k for mark, k in KIND_MARKS if mark in first), "mechanical")
     scalars = SCALARS[kind] + (GRANULAR_SCALARS if "weak_fraction_compression" in first else ())
     names = list(scalars) + ["wall_time", "iterations", "converged", "n_broken", "dofs"]
     arrays = {n: np.full(shape, np.nan) for n in names}
