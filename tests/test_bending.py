@@ -65,3 +65,27 @@ def test_notched_beam_cracks_from_the_notch_tip():
 def test_bad_combinations_are_refused_by_name(keys, message):
     with pytest.raises(SceneError, match=message):
         load_scene(None, keys)
+
+
+@pytest.mark.slow
+def test_size_effect_sweep_follows_lefm():
+    """docs/running.md: the default config's size_effect sweep (D = 6.9 ... 55 a, 6 seeds)
+    gives seed means 0.0144, 0.0104, 0.0073, 0.0051 and the slope -0.496 +- 0.029, with a
+    non-positive intercept of Bazant's regression (B f_t and D0 undetermined)."""
+    from pathlib import Path
+
+    import yaml
+
+    from lem.studies.size_effect import fit_size_effect
+    from lem.studies.sweep import point_scene, points
+
+    config = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
+    sweep = config["sweeps"]["size_effect"]
+    runs = {p: run_scene(point_scene(config.get("defaults"), sweep, p)) for p in points(sweep)}
+    depth = np.array([r.attrs["L_y"] for r in runs.values()])
+    sigma = np.array([float(r.flexural_strength) for r in runs.values()])
+    means = [sigma[depth == d].mean() for d in np.unique(depth)]
+    assert np.allclose(means, [0.0144, 0.0104, 0.0073, 0.0051], atol=5e-5), means
+    fit = fit_size_effect(depth, sigma)
+    assert abs(fit["slope"] + 0.496) <= 5e-4 and abs(fit["slope_se"] - 0.029) <= 5e-4
+    assert np.isnan(fit["sigma0"]) and np.isnan(fit["d0"])

@@ -67,7 +67,8 @@ FIGURES = {
                      f"{GRANULAR}:plot_models", runs=True, collect=model_comparison),
     "size_effect": Figure("the flexural strength of geometrically similar notched beams "
                           "against their depth, log-log, with Bazant's size-effect law fitted "
-                          "(three-point bending)", "lem.studies.size_effect:plot_size_effect",
+                          "(three-point bending)",
+                          "lem.studies.size_effect_plots:plot_size_effect",
                           collect=size_effect_fit),
     "models_failure": Figure("the LEM's crack and peak against the beam-particle model's "
                              "(sec. 7)", f"{GRANULAR}:plot_models_failure", runs=True,

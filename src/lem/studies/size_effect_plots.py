@@ -1,0 +1,39 @@
+"""The size-effect figure (figure ``size_effect``; the fit is lem.studies.size_effect)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .plotting import save_figure
+
+
+def plot_size_effect(ds, runs, path_png, path_pdf, title):
+    """sigma_N against D on log-log axes: every seed, the means, Bazant's law and its two
+    asymptotes (strength: sigma0; LEFM: slope -1/2)."""
+    import matplotlib.pyplot as plt
+
+    sigma = ds.flexural_strength.squeeze(drop=True)
+    depth = ds.depth.values
+    fig, ax = plt.subplots(figsize=(5.5, 4.2), layout="constrained")
+    for seed in sigma.seed.values:
+        ax.plot(depth, sigma.sel(seed=seed).values, "o", color="0.6", ms=3)
+    ax.plot(depth, sigma.mean("seed").values, "s", color="k", label="mean over seeds")
+    s0, d0 = float(ds.size_effect_sigma0), float(ds.size_effect_d0)
+    grid = np.geomspace(depth.min() / 2, depth.max() * 2, 100)
+    if np.isfinite(s0):
+        ax.plot(grid, s0 / np.sqrt(1 + grid / d0), "-", color="C0",
+                label=f"Bazant: B f_t = {s0:.3g} ± {float(ds.size_effect_sigma0_se):.2g}, "
+                      f"D0 = {d0:.3g} ± {float(ds.size_effect_d0_se):.2g}")
+        ax.axhline(s0, ls=":", color="C0", lw=0.8)
+    lefm = float(ds.size_effect_lefm)
+    if np.isfinite(lefm):
+        ax.plot(grid, lefm / np.sqrt(grid), ls="--", color="C0", lw=0.8,
+                label="LEFM asymptote: D^-1/2")
+    ax.plot([], [], " ", label=f"slope {float(ds.size_effect_slope):.3f} ± "
+                               f"{float(ds.size_effect_slope_se):.3f}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("depth D (spacings)")
+    ax.set_ylabel("nominal strength sigma_N = 3 P S / (2 h^2)")
+    ax.legend(fontsize=7)
+    save_figure(fig, path_png, path_pdf, title)
