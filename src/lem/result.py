@@ -51,6 +51,10 @@ ROLE_DIMS = {"modulus": (), "strength": (), "peak_load": (), "load": ("step",),
 
 CONTRACT = (
     Variable("step", ("step",), "1", "load row (0 = unloaded)", "all", coord=True),
+    Variable("lateral_strain", ("step",), "1", "strain of the free sides across the load "
+             "(their mean displacement apart over eq. 2's length)", "uniaxial"),
+    Variable("confining_pressure", (), FORCE_PER_LENGTH, "pressure on the free sides "
+             "(loading.confinement), applied before the axial strain", "confined"),
     Variable("tensile_strength", (), FORCE_PER_LENGTH, "splitting tensile strength 2 P_max / "
              "(pi D) of the Brazilian test", "brazilian"),
     Variable("flexural_strength", (), FORCE_PER_LENGTH, "flexural strength 3 P_max S / (2 h^2), "
@@ -246,6 +250,7 @@ def write_result(run: RunRecord, path, keep_existing: bool = False) -> tuple[dic
 HAS_TEXT = {"all": "every run", "mechanical": "springs, beams",
             "uniaxial": "springs, beams in tension or compression",
             "brazilian": "Brazilian tests", "bending": "three-point bending",
+            "confined": "confined tension or compression",
             "lattice": "on the triangular lattice", "cells": "springs, beams on the lattice",
             "granular": "with particles", "contacts": "springs, beams with particles",
             "phase_stress": "springs, beams with particles on the lattice",

@@ -126,6 +126,10 @@ SECTIONS: dict[str, dict[str, Key]] = {
                        "spacings: the rim nodes within half of it of the diameter across the "
                        "load; bending: width of the loaded patch at mid-span", low=0,
                        low_open=True),
+        "confinement": Key("float", 0.0, "tension, compression: a pressure on the free sides "
+                           "(dead loads on their nodes by tributary length), applied first at "
+                           "zero strain, then the axial strain (a biaxial test); 0: none",
+                           low=0, unit="force / length"),
         "span": Key("float", 0.8, "bending: support span S as a fraction of the node span "
                     "across the load", low=0, high=1, low_open=True),
         "path": Key("path", None, "null (monotonic to max_strain), or strain targets to go "
@@ -312,6 +316,7 @@ class LoadingScene:
     max_strain: float
     steps: int
     contact: float
+    confinement: float
     span: float
     path: tuple[float, ...]  # () for monotonic loading
 
@@ -485,6 +490,8 @@ def scene_from_dict(data: dict | None) -> Scene:
                              f"{sections['model'].type}; allowed: {allowed}")
     _check_path_range(sections["loading"])
     _check_shape(sections["lattice"], sections["loading"], sections["model"].type, element.type)
+    _check_confinement(sections["loading"], sections["solver"].method, sections["model"].type,
+                       element.type)
     sections["loading"] = _shear_grips(sections["loading"], data.get("loading") or {},
                                        element.type, sections["model"].type)
     for phase, keys in sections["phases"].given().items():
@@ -514,6 +521,25 @@ def _check_shape(lattice: LatticeScene, loading: LoadingScene, model: str,
     if lattice.shape == "disk" and model != "lattice":
         raise SceneError(f"scene key 'lattice.shape': disk with model.type {model}; allowed: "
                          "rectangle (the bonded models have no lattice to cut)")
+
+
+def _check_confinement(loading: LoadingScene, solver_method: str, model: str,
+                       family: str) -> None:
+    """Dead loads and a strain: the response is no longer proportional to one load."""
+    if not loading.confinement:
+        return
+    if loading.mode not in ("tension", "compression"):
+        raise SceneError(f"scene key 'loading.confinement': {loading.confinement:g} with "
+                         f"loading.mode {loading.mode}; allowed: 0, or a tension or "
+                         "compression test")
+    if solver_method == "event":
+        raise SceneError("scene key 'solver.method': event with loading.confinement > 0; "
+                         "allowed: linear, cg, newton, dynamic (the event method needs a "
+                         "response proportional to one load)")
+    if family == "fuse" or model != "lattice":
+        raise SceneError(f"scene key 'loading.confinement': {loading.confinement:g} with "
+                         f"element.type {family}, model.type {model}; allowed: 0 (a pressure "
+                         "acts on springs and beams of a lattice)")
 
 
 def _shear_grips(loading: LoadingScene, given: dict, family: str, model: str) -> LoadingScene:

@@ -244,6 +244,9 @@ $defs:
       contact: {type: number, exclusiveMinimum: 0, description: 'brazilian: width of each platen''s contact,
           in spacings: the rim nodes within half of it of the diameter across the load; bending: width
           of the loaded patch at mid-span', default: 3.0}
+      confinement: {type: number, minimum: 0, description: 'tension, compression: a pressure on the free
+          sides (dead loads on their nodes by tributary length), applied first at zero strain, then the
+          axial strain (a biaxial test); 0: none', default: 0.0}
       span: {type: number, exclusiveMinimum: 0, maximum: 1, description: 'bending: support span S as a
           fraction of the node span across the load', default: 0.8}
       path:
@@ -546,6 +549,12 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of loading.contact: the dataset''s dim ''contact'''
+      loading.confinement:
+        type: array
+        items: {$ref: '#/$defs/scene_loading/properties/confinement'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of loading.confinement: the dataset''s dim ''confinement'''
       loading.span:
         type: array
         items: {$ref: '#/$defs/scene_loading/properties/span'}

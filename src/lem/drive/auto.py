@@ -48,7 +48,7 @@ def choose_method(scene: Scene) -> tuple[str, str]:
     within = (f"{scene.element.type} elements are linear: no model error" if linear_family
               else f"the small-displacement model's expected sigma_Y error {err:.2g} is "
               f"within solver.accuracy {scene.solver.accuracy:g}")
-    if scene.failure.rule == "most-critical":
+    if scene.failure.rule == "most-critical" and not scene.loading.confinement:
         return "event", (f"auto: {within}; most-critical rule with linear elements: "
                          "event-driven, exact break loads and no load-step error")
     return "linear", (f"auto: {within}; all-above rule: small-displacement solve at each "

@@ -6,6 +6,7 @@ these and nothing else."""
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -13,8 +14,10 @@ from ..elements.base import LOADING_QUANTITIES, ElementModel
 from ..scene import Scene
 from ..solve.constraints import Constraints, Equilibrium
 from ..solve.factor import StiffnessCache
+from ..solve.loads import DeadLoaded
 from ..solve.updates import broken_count
-from .grips import Grips, reaction, stabilise
+from .grips import (Grips, firm_nodes, held_by_grips, lateral_strain, reaction,
+                    side_pressure, stabilise)
 from .methods import METHODS
 from .record import HISTORY_COLUMNS, Breaks, History, Progress, RunRecord
 
@@ -48,6 +51,11 @@ class Driver:
                                                ordering)
             analysis = samples.take_factor(self.structure)
         self.system = self.solver.system(model, self.constraints, analysis)
+        # what the solvers minimise: the model's energy, less a confining pressure's work
+        pressure = scene.loading.confinement
+        self._pressure = side_pressure(model, scene.loading.axis, pressure) if pressure else None
+        self.loaded = DeadLoaded(model, self._pressure) if pressure else model
+        self._shed_pressure()
         self.factorisations = 0
         self.unit_force = model.unit_force()
         self.history = History()
@@ -66,6 +74,14 @@ class Driver:
         self._started = time.perf_counter()
         self._elapsed_before = 0.0  # s computed before a resume
         self._first_broken = broken_count(model)  # non-intact before any break (none)
+
+    def _shed_pressure(self) -> None:
+        """A confining pressure acts on the side nodes still joined to both grips and held
+        firmly by their own elements: a node a crack cuts off, or leaves on a hinge, sheds its
+        load (it would be pushed away, resisted by nothing but the residual stiffness)."""
+        if self._pressure is not None:
+            held = held_by_grips(self.model, self.grips) & firm_nodes(self.model)
+            self.loaded.dead_load = np.where(held[:, None], self._pressure, 0.0)
 
     def note(self, text: str) -> None:
         """Add a note for the user (each text once): the one way notes enter a run."""
@@ -86,7 +102,9 @@ class Driver:
                         f"solver.tol {self.scene.solver.tol:g} is below the round-off floor of "
                         f"the exact energy at strain {constraints.scale:.3g} ({floor:.2g} = 64 "
                         "eps / |strain|): such equilibria converged to the floor")
-        eq = self.solver(self.model, self.system, constraints, u, tol, force_scale)
+        eq = self.solver(self.loaded, self.system, constraints, u, tol, force_scale)
+        if self.loaded is not self.model:  # record the elastic energy stored, not U - f.u
+            eq = replace(eq, energy=eq.energy + float(np.vdot(self.loaded.dead_load, eq.u)))
         kind = eq.message.split(" (")[0]  # e.g. "Newton took over after NCG stalled"
         if eq.converged and kind != "converged" and kind not in self._said:
             self._said.add(kind)  # said once, with its first occurrence
@@ -99,6 +117,10 @@ class Driver:
         if self.progress is not None:
             self.progress(Progress(unit, done, total, abs(strain), self.scene.loading.max_strain,
                                    stress, self.n_broken))
+
+    def lateral(self, u: np.ndarray) -> float:
+        """The free sides' strain across the load (mechanical families; NaN for fuses)."""
+        return lateral_strain(u, self.model, self.grips) if self.model.length_dofs else np.nan
 
     def stress(self, eq: Equilibrium) -> float:
         """Grip reaction over the width (eq. 2): stress, or current density for fuses."""
@@ -140,6 +162,7 @@ class Driver:
         b.stress.extend([stress] * elements.size)
         b.energy_released.extend([np.nan] * elements.size)
         self.model.break_elements(elements)
+        self._shed_pressure()
         if self.fixed_pattern:  # the residual stiffness keeps it definite (solve/updates.py)
             c = self.constraints
             self.constraints = Constraints(c.fixed, c.template, scale)
@@ -212,6 +235,7 @@ class Driver:
         dormant = np.asarray(state["dormant"], dtype=bool)
         if not np.array_equal(dormant, self.model.dormant):
             self.model.set_dormant(dormant)
+        self._shed_pressure()
         self.constraints = Constraints(np.asarray(state["constraints.fixed"], dtype=bool),
                                        np.asarray(state["constraints.template"], dtype=float),
                                        float(state["constraints.scale"]))
@@ -236,8 +260,9 @@ class Driver:
 
     # ---- records ---------------------------------------------------------------------------
     def record(self, strain, stress, elastic, energy, iterations, cycles, residual, converged,
-               t0) -> None:
+               t0, lateral=np.nan) -> None:
         h = self.history
+        h.lateral_strain.append(lateral)
         h.strain.append(strain)
         h.stress.append(stress)
         h.elastic_stress.append(elastic)

@@ -95,6 +95,59 @@ def make_grips(model: ElementModel, axis: str, grips: str, mode: str = "tension"
                  Constraints(fixed.reshape(-1), template.reshape(-1)))
 
 
+def side_pressure(model: ElementModel, axis: str, pressure: float) -> np.ndarray:
+    """Dead loads (N, dofs) of a pressure on the two free sides (the sides across the load):
+    each side node pushed inwards by ``pressure`` times its tributary length (half the gaps to
+    its neighbours along the side), scaled so that a side carries pressure x eq. 2's length
+    along the load."""
+    net = model.network
+    load_axis = 1 if axis == "y" else 0
+    cross = 1 - load_axis
+    loads = np.zeros((net.n_nodes, model.dofs))
+    for nodes, inward in zip(net.sides["x" if cross == 0 else "y"], (1.0, -1.0)):
+        order = nodes[np.argsort(net.positions[nodes, load_axis], kind="stable")]
+        gaps = np.diff(net.positions[order, load_axis])
+        share = 0.5 * (np.append(gaps, 0.0) + np.insert(gaps, 0, 0.0))
+        loads[order, cross] += inward * pressure * share * (net.size[load_axis] / share.sum())
+    return loads
+
+
+def held_by_grips(model: ElementModel, grips: Grips) -> np.ndarray:
+    """Nodes joined through intact elements to both grips: the body a pressure can act on
+    (a side node cut off from it would be pushed away by its load, resisted by nothing)."""
+    intact = np.flatnonzero(model.intact & model.active)
+    _, label = connected_components(model.n_nodes, model.node_i[intact], model.node_j[intact])
+    body = np.intersect1d(label[grips.fixed_grip], label[grips.loaded_grip])
+    return np.isin(label, body)
+
+
+FIRM = 1e-6  # a node whose own stiffness block is this close to singular is on a hinge
+
+
+def firm_nodes(model: ElementModel) -> np.ndarray:
+    """Nodes whose own small-displacement stiffness block (their length dofs, the elements
+    left) is definite: a pressure on any other node acts on a mechanism."""
+    d, n = model.dofs, model.n_nodes
+    k = model.full_stiffness()
+    rows = d * np.arange(n)[:, None] + np.arange(2)
+    block = np.empty((n, 2, 2))
+    for a in range(2):
+        for b in range(2):
+            block[:, a, b] = np.asarray(k[rows[:, a], rows[:, b]]).ravel()
+    lam = np.linalg.eigvalsh(block)
+    scale = max(float(lam[:, 1].max()), 1e-300)
+    return lam[:, 0] > FIRM * scale
+
+
+def lateral_strain(u: np.ndarray, model: ElementModel, grips: Grips) -> float:
+    """The free sides' mean displacement across the load, apart, over eq. 2's length across:
+    the sample's lateral strain (tension positive)."""
+    net = model.network
+    cross = 1 - grips.load_axis
+    low, high = net.sides["x" if cross == 0 else "y"]
+    return float((u[high, cross].mean() - u[low, cross].mean()) / net.size[cross])
+
+
 def reaction(grad: np.ndarray, grips: Grips) -> float:
     """Force the loaded grip applies along the load: sum of the energy gradient on its nodes."""
     return float(grad[grips.loaded_grip, grips.load_column].sum())

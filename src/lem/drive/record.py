@@ -44,6 +44,7 @@ class History:
     residual: list = field(default_factory=lambda: [0.0])
     converged: list = field(default_factory=lambda: [True])
     wall_time: list = field(default_factory=lambda: [0.0])
+    lateral_strain: list = field(default_factory=lambda: [0.0])  # of the free sides
 
     def frozen(self) -> "Rows":
         return Rows(np.asarray(self.strain, dtype=float), np.asarray(self.stress, dtype=float),
@@ -53,11 +54,12 @@ class History:
                     np.asarray(self.iterations, dtype=np.int64),
                     np.asarray(self.cycles, dtype=np.int64),
                     np.asarray(self.residual, dtype=float), np.asarray(self.converged, dtype=bool),
-                    np.asarray(self.wall_time, dtype=float))
+                    np.asarray(self.wall_time, dtype=float),
+                    np.asarray(self.lateral_strain, dtype=float))
 
 
 HISTORY_COLUMNS = ("strain", "stress", "elastic_stress", "energy", "n_broken", "iterations",
-                   "cycles", "residual", "converged", "wall_time")
+                   "cycles", "residual", "converged", "wall_time", "lateral_strain")
 
 
 @dataclass(frozen=True)
@@ -74,6 +76,7 @@ class Rows:
     residual: np.ndarray
     converged: np.ndarray  # bool
     wall_time: np.ndarray  # s
+    lateral_strain: np.ndarray  # the free sides' strain across the load (grips.lateral_strain)
 
 
 @dataclass

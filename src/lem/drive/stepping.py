@@ -18,11 +18,12 @@ def strain_schedule(loading) -> np.ndarray:
     """Strain magnitudes of the steps: ``steps`` equal steps to ``max_strain``, or along
     ``loading.path``, each leg in as many steps of at most ``max_strain / steps`` as it needs,
     the last on its target (unloading legs included: unload-reload cycles)."""
+    first = [0.0] if loading.confinement else []  # the pressure alone, at zero strain
     if not loading.path:
-        return np.array([loading.max_strain * step / loading.steps
-                         for step in range(1, loading.steps + 1)])
+        return np.array(first + [loading.max_strain * step / loading.steps
+                                 for step in range(1, loading.steps + 1)])
     size = loading.max_strain / loading.steps
-    strains, start = [], 0.0
+    strains, start = first, 0.0
     for target in loading.path:
         n = max(1, int(np.ceil(abs(target - start) / size - 1e-9)))
         strains += [start + (target - start) * i / n for i in range(1, n)] + [target]
@@ -56,12 +57,14 @@ def run_steps(driver: Driver, sign: float,
             u = u * (strain / prev)  # the linear response to the same stiffness scales with load
         c = driver.constraints
         constraints = Constraints(c.fixed, c.template, strain)
-        force_scale = driver.unit_force * max(abs(strain), size)
+        # the typical element force: the strain's, and a confining pressure's over a spacing
+        force_scale = (driver.unit_force * max(abs(strain), size)
+                       + scene.loading.confinement * model.network.spacing)
         its, cycles, ok, elastic = 0, 0, True, None
         while True:
             eq = driver.equilibrium(constraints, u, force_scale)
             if eq.converged and check_stability:
-                eq, escapes = escape_instability(model, constraints, eq, driver.system,
+                eq, escapes = escape_instability(driver.loaded, constraints, eq, driver.system,
                                                  force_scale, driver.equilibrium,
                                                  model.network.spacing)
                 if escapes and not buckled:
@@ -96,7 +99,7 @@ def run_steps(driver: Driver, sign: float,
             cycles += 1
         stress = driver.stress(eq)
         driver.record(strain, stress, np.nan if elastic is None else elastic, eq.energy, its,
-                      cycles, eq.residual, ok, t_step)
+                      cycles, eq.residual, ok, t_step, driver.lateral(u))
         driver.report("step", step, steps, strain, stress)
         if not ok:
             break

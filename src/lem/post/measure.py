@@ -51,7 +51,9 @@ def measure(run) -> Measures:
     if not ok.all() or len(strain) < 2:
         return Measures(nan, nan, nan, nan)
     elastic = np.asarray(hist.elastic_stress)
-    young = elastic[1] / strain[1]
+    # the first strain step's secant (after a confining pressure's row at zero strain)
+    k = int(np.flatnonzero(strain != 0)[0]) if np.any(strain != 0) else 1
+    young = (elastic[k] - elastic[k - 1]) / (strain[k] - strain[k - 1])
     carrying = run.elastic_carrying
     poisson = nan
     if run.length_dofs and carrying.sum() >= 3:  # fuses have no Poisson ratio

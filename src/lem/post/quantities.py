@@ -31,6 +31,7 @@ APPLIES = {
     "mechanical": lambda r: r.length_dofs >= 2,  # displacements: springs and beams
     "uniaxial": lambda r: (r.length_dofs >= 2
                            and r.scene.loading.mode in ("tension", "compression")),
+    "confined": lambda r: r.scene.loading.confinement > 0,
     "brazilian": lambda r: r.scene.loading.mode == "brazilian",
     "bending": lambda r: r.scene.loading.mode == "bending",
     "lattice": lambda r: "axis" in r.network.labels,  # made by the triangular lattice
@@ -87,6 +88,9 @@ def run_quantities(run: RunRecord) -> Quantities:
     }
     if APPLIES["uniaxial"](run):
         out["poisson_ratio"] = m.poisson_ratio
+        out["lateral_strain"] = h.lateral_strain
+    if APPLIES["confined"](run):
+        out["confining_pressure"] = run.scene.loading.confinement
     if APPLIES["brazilian"](run):  # the splitting strength 2 P_max / (pi D)
         out["tensile_strength"] = 2 * abs(m.failure_stress) / (np.pi * run.network.size[0])
     if APPLIES["bending"](run):  # 3 P S / (2 h^2) over the net section

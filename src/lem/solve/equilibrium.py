@@ -53,6 +53,10 @@ def solve_linear(model, constraints: Constraints, u0: np.ndarray, system: Linear
     free = ~constraints.fixed
     weights = free_weights(model, free)
     x = constraints.scale * system.solution()
+    load = getattr(model, "dead_load", None)  # lem.solve.loads: K_ff u_f = -K_fp u_p + f_f
+    load_free = None if load is None else load.reshape(-1)[free]
+    if load_free is not None:
+        x = x + system.preconditioner().solve(load_free)
     iterations = 1
     for attempt in range(3):
         u = u0.reshape(-1).copy()
@@ -67,6 +71,8 @@ def solve_linear(model, constraints: Constraints, u0: np.ndarray, system: Linear
         if attempt == 1:
             system.refresh()  # the updated factor no longer solves well enough
         rhs = constraints.scale * system.unit_rhs
+        if load_free is not None:
+            rhs = rhs + load_free
         x, its, _ = _pcg(system.current(), rhs, x, system.preconditioner(), tol * force_scale,
                          max_iter if attempt else min(max_iter, 20))
         iterations += its

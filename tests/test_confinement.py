@@ -1,0 +1,72 @@
+"""Confinement (``loading.confinement``): a pressure on the free sides as dead loads, applied
+at zero strain before the axial strain.
+
+Closed form (docs/running.md, "Confinement"): with the grips held at zero axial strain and
+free to slide across it, a pressure p on the sides puts the sample in uniaxial strain:
+eps_lat = -p / (K + G) and sigma_axial = -p lambda / (lambda + 2 mu) = -p / 3 for the regular
+spring lattice (K = sqrt(3)/2 k, G = sqrt(3)/4 k, lambda = mu); the sample's edges make both
+converge as 1/N (eq. 2's lengths against the node spans), so Richardson's 2 f(2N) - f(N)
+removes the first order. With G from tests/test_shear.py this gives the bulk modulus."""
+
+import numpy as np
+import pytest
+
+from lem import SceneError, load_scene, run_scene
+
+K, G = np.sqrt(3) / 2, np.sqrt(3) / 4
+PRESSURE = 0.001
+
+
+def confined_state(n: int) -> tuple[float, float]:
+    ds = run_scene(load_scene(None, [f"lattice.nx={n}", f"lattice.ny={n}",
+                                     "element.threshold=.inf", "loading.mode=compression",
+                                     f"loading.confinement={PRESSURE}",
+                                     "loading.max_strain=0.001", "loading.steps=2",
+                                     "solver.method=linear"]))
+    assert float(ds.strain[1]) == 0.0 and float(ds.confining_pressure) == PRESSURE
+    return float(ds.lateral_strain[1]), float(ds.stress[1])
+
+
+def test_uniaxial_strain_under_the_pressure():
+    (lat1, ax1), (lat2, ax2) = confined_state(40), confined_state(80)
+    lateral = 2 * lat2 - lat1
+    axial = 2 * ax2 - ax1
+    assert lateral == pytest.approx(-PRESSURE / (K + G), rel=1e-3)  # measured: 1.1e-4
+    assert axial == pytest.approx(-PRESSURE / 3, rel=2e-3)  # measured: 6e-4
+    bulk = -PRESSURE / lateral - G  # K + G from the pressure, G from simple shear
+    assert bulk == pytest.approx(K, rel=2e-3)
+
+
+def test_confinement_strengthens_the_sample_in_compression():
+    """A pressure that holds the sides back raises the peak axial stress: 30^2, alpha 0.3,
+    springs breaking in tension (measured: -0.0150 unconfined, -0.0215 at p = 0.004)."""
+    peaks = []
+    for pressure in (0.0, 0.004):
+        ds = run_scene(load_scene(None, ["lattice.nx=30", "lattice.ny=30", "lattice.alpha=0.3",
+                                         "loading.mode=compression",
+                                         f"loading.confinement={pressure}",
+                                         "loading.max_strain=0.05", "loading.steps=250",
+                                         "solver.method=linear"]))
+        assert int(ds.converged.min()) == 1 and int(ds.n_broken[-1]) > 0
+        peaks.append(float(ds.failure_stress))
+    assert peaks[1] < peaks[0] < 0
+    assert peaks == pytest.approx([-0.0150, -0.0215], abs=5e-5)
+
+
+def test_unconfined_runs_keep_their_lateral_strain_and_no_pressure():
+    ds = run_scene(load_scene(None, ["lattice.nx=12", "lattice.ny=12", "loading.steps=5",
+                                     "element.threshold=.inf"]))
+    assert "confining_pressure" not in ds
+    nu = -float(ds.lateral_strain[1]) / float(ds.strain[1])
+    assert nu == pytest.approx(float(ds.poisson_ratio), rel=0.1)
+
+
+@pytest.mark.parametrize("keys, message", [
+    (["loading.confinement=0.001", "solver.method=event"], "solver.method.*event"),
+    (["loading.confinement=0.001", "loading.mode=shear"], "loading.confinement"),
+    (["loading.confinement=0.001", "element.type=fuse"], "loading.confinement"),
+    (["loading.confinement=-1"], "loading.confinement"),
+])
+def test_bad_combinations_are_refused_by_name(keys, message):
+    with pytest.raises(SceneError, match=message):
+        load_scene(None, keys)
