@@ -63,7 +63,7 @@ def test_fracture_reports_the_splitting_strength_and_the_cut():
 
 
 @pytest.mark.parametrize("keys, message", [
-    (["loading.mode=brazilian"], "lattice.shape.*allowed: disk"),
+    (["loading.mode=brazilian", "lattice.shape=rectangle"], "lattice.shape.*allowed: disk"),
     (["lattice.shape=disk"], "loading.mode.*allowed: brazilian"),
     (["lattice.shape=disk", "loading.mode=brazilian", "element.type=fuse"], "fuse"),
     (["lattice.shape=disk", "loading.mode=brazilian", "model.type=beam-particle",
@@ -73,3 +73,20 @@ def test_fracture_reports_the_splitting_strength_and_the_cut():
 def test_bad_combinations_are_refused_by_name(keys, message):
     with pytest.raises(SceneError, match=message):
         load_scene(None, keys)
+
+
+def test_bearing_strips_keep_the_contact_whole():
+    """loading.strip: no element within the strip's depth of a platen breaks; the peak load
+    rises (measured on this 60 a disk: splitting strength 0.00211 without, 0.00287 with 8 a)."""
+    keys = ["lattice.nx=61", "lattice.ny=71", "lattice.alpha=0.3", "loading.mode=brazilian",
+            "loading.contact=6", "loading.max_strain=0.05", "solver.method=event",
+            "failure.rule=most-critical"]
+    plain = run_scene(load_scene(None, keys))
+    strips = run_scene(load_scene(None, [*keys, "loading.strip=8"]))
+    assert load_scene(None, keys).lattice.shape == "disk"  # auto: the disk for brazilian
+    assert float(strips.tensile_strength) > 1.2 * float(plain.tensile_strength)
+    assert float(plain.tensile_strength) == pytest.approx(0.00211, abs=5e-6)
+    assert float(strips.tensile_strength) == pytest.approx(0.00287, abs=5e-6)
+    broken = strips.broken_step.values >= 0
+    unbreakable = ~np.isfinite(strips.threshold.values)  # the strips' elements
+    assert unbreakable.sum() > 20 and not np.any(broken & unbreakable)

@@ -69,10 +69,11 @@ SECTIONS: dict[str, dict[str, Key]] = {
         "seed": Key("int", 1, "integer seed of every random draw of the sample", low=0),
         "notch": Key("notch", None, "null, one segment [x0, y0, x1, y1] or a list of them, in "
                      "fractions of the node span; elements crossing a segment are removed"),
-        "shape": Key("choice", "rectangle", "the sample cut from the lattice: rectangle (the "
-                     "whole lattice) or disk (the largest inscribed, for loading.mode "
-                     "brazilian); the cut's counts are in the run's notes",
-                     choices=("rectangle", "disk")),
+        "shape": Key("choice", "auto", "the sample cut from the lattice: rectangle (the "
+                     "whole lattice), disk (the largest inscribed, for loading.mode "
+                     "brazilian; the cut's counts are in the run's notes), or auto: the disk "
+                     "for a Brazilian test, else the rectangle",
+                     choices=("auto", "rectangle", "disk")),
     },
     "model": {
         "type": Key("choice", "lattice", "; ".join(f"{name}: {m.help}"
@@ -130,6 +131,9 @@ SECTIONS: dict[str, dict[str, Key]] = {
                            "(dead loads on their nodes by tributary length), applied first at "
                            "zero strain, then the axial strain (a biaxial test); 0: none",
                            low=0, unit="force / length"),
+        "strip": Key("float", 0.0, "brazilian: elements within this many spacings of a "
+                     "platen's nodes do not break (bearing strips: the split starts inside, "
+                     "not at the contact); 0: none", low=0),
         "span": Key("float", 0.8, "bending: support span S as a fraction of the node span "
                     "across the load", low=0, high=1, low_open=True),
         "path": Key("path", None, "null (monotonic to max_strain), or strain targets to go "
@@ -316,6 +320,7 @@ class LoadingScene:
     max_strain: float
     steps: int
     contact: float
+    strip: float
     confinement: float
     span: float
     path: tuple[float, ...]  # () for monotonic loading
@@ -489,6 +494,9 @@ def scene_from_dict(data: dict | None) -> Scene:
             raise SceneError(f"scene key '{dotted}': {got!r} with model.type "
                              f"{sections['model'].type}; allowed: {allowed}")
     _check_path_range(sections["loading"])
+    if sections["lattice"].shape == "auto":
+        shape = "disk" if sections["loading"].mode == "brazilian" else "rectangle"
+        sections["lattice"] = replace(sections["lattice"], shape=shape)
     _check_shape(sections["lattice"], sections["loading"], sections["model"].type, element.type)
     _check_confinement(sections["loading"], sections["solver"].method, sections["model"].type,
                        element.type)

@@ -79,10 +79,11 @@ $defs:
         default: null
       shape:
         type: string
-        enum: [rectangle, disk]
-        description: 'the sample cut from the lattice: rectangle (the whole lattice) or disk (the largest
-          inscribed, for loading.mode brazilian); the cut''s counts are in the run''s notes'
-        default: rectangle
+        enum: [auto, rectangle, disk]
+        description: 'the sample cut from the lattice: rectangle (the whole lattice), disk (the largest
+          inscribed, for loading.mode brazilian; the cut''s counts are in the run''s notes), or auto:
+          the disk for a Brazilian test, else the rectangle'
+        default: auto
     additionalProperties: false
     default: {}
   scene_element:
@@ -247,6 +248,9 @@ $defs:
       confinement: {type: number, minimum: 0, description: 'tension, compression: a pressure on the free
           sides (dead loads on their nodes by tributary length), applied first at zero strain, then the
           axial strain (a biaxial test); 0: none', default: 0.0}
+      strip: {type: number, minimum: 0, description: 'brazilian: elements within this many spacings of
+          a platen''s nodes do not break (bearing strips: the split starts inside, not at the contact);
+          0: none', default: 0.0}
       span: {type: number, exclusiveMinimum: 0, maximum: 1, description: 'bending: support span S as a
           fraction of the node span across the load', default: 0.8}
       path:
@@ -555,6 +559,12 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of loading.confinement: the dataset''s dim ''confinement'''
+      loading.strip:
+        type: array
+        items: {$ref: '#/$defs/scene_loading/properties/strip'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of loading.strip: the dataset''s dim ''strip'''
       loading.span:
         type: array
         items: {$ref: '#/$defs/scene_loading/properties/span'}

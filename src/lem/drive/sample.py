@@ -93,6 +93,17 @@ def phase_properties(element, phases: dict, network: Network, seed: int):
     return threshold, value
 
 
+def bearing_strips(network: Network, depth: float, axis: str) -> np.ndarray:
+    """Elements with both ends within ``depth`` spacings of a platen's nodes (the disk's
+    sides along the load, lem.geometry.shapes.cut_disk): a Brazilian test's bearing strips."""
+    pos = network.positions
+    near = np.zeros(network.n_nodes, dtype=bool)
+    for platen in network.sides[axis]:
+        for node in platen:
+            near |= np.hypot(*(pos - pos[node]).T) <= depth * network.spacing
+    return near[network.node_i] & near[network.node_j]
+
+
 def build_model(scene: Scene, network: Network, linear: bool) -> ElementModel:
     """The model of the scene's ``element`` (and ``phases``, on a network labelled by phase)
     on ``network``; thresholds and properties drawn on their own streams of lattice.seed
@@ -101,6 +112,9 @@ def build_model(scene: Scene, network: Network, linear: bool) -> ElementModel:
     lem.solve.updates); the exact energy deletes it."""
     phases = scene.phases.given() if MODEL_TYPES[scene.model.type].phases else {}
     threshold, value = phase_properties(scene.element, phases, network, scene.lattice.seed)
+    if scene.loading.mode == "brazilian" and scene.loading.strip > 0:
+        strips = bearing_strips(network, scene.loading.strip, scene.loading.axis)
+        threshold = np.where(strips, np.inf, threshold)
     residual = scene.solver.residual_stiffness if linear else 0.0
     return FAMILIES[scene.element.type].from_scene(scene.element, network, threshold, value,
                                                    linear, residual)
