@@ -36,6 +36,13 @@ EXPECTED = {
     # model is off by 12 % at matrix fraction 0.8 (asserted below), and says it cannot buckle
     "fragments": ((0.3, 0.5, 0.8), {
         "linear": (R, R, N), "cg": (R, R, R), "newton": (R, R, R), "dynamic": (F, F, F)}),
+    # compression under a confining pressure: the small-displacement model is off by 4-6 %
+    # (it cannot buckle, noted) and stops when the cracked sample collapses under the dead
+    # loads (0.004); Newton's hand-over to NCG runs out of iterations at 0.002; FIRE cannot
+    # settle the cracking sample
+    "confinement": ((0.0, 0.001, 0.002, 0.004), {
+        "linear": (N, R, N, F), "cg": (R, R, R, R), "newton": (R, R, F, R),
+        "dynamic": (F, F, F, F)}),
 }
 
 

@@ -81,14 +81,17 @@ def self_check_notes(hist: History, linear: bool, method: str, overshoot: float,
     step's strain increment over the break strain, linear elements) and the curvature of the
     exact model's stress-strain line at the first step."""
     notes = []
-    secant = hist.elastic_stress[1:3]
-    if (not linear and len(secant) == 2 and hist.n_broken[1] == 0 and secant[0]
+    strain, elastic = np.asarray(hist.strain), np.asarray(hist.elastic_stress)
+    k = int(np.flatnonzero(strain != 0)[0]) if np.any(strain != 0) else 1
+    secant = elastic[k:k + 2] - elastic[k - 1]  # the increment from a pressure's row
+    if (not linear and len(secant) == 2 and hist.n_broken[k] == 0 and secant[0]
             and method != "event"):
         # E is the secant at the first step; the second step's secant shows how far the
         # exact model has already curved away from the initial slope (measure.py)
-        s1, s2 = secant[0] / hist.strain[1], secant[1] / hist.strain[2]
+        s1 = secant[0] / (strain[k] - strain[k - 1])
+        s2 = secant[1] / (strain[k + 1] - strain[k - 1])
         if abs(s2 / s1 - 1) > NOTE_THRESHOLD:
-            notes.append(f"E is the secant at strain {hist.strain[1]:.3g}, where the exact model "
+            notes.append(f"E is the secant at strain {hist.strain[k]:.3g}, where the exact model "
                          f"is already nonlinear: the next step's secant differs by "
                          f"{s2 / s1 - 1:+.2%}; a smaller first step (more loading.steps) "
                          "brings E closer to the initial slope")

@@ -39,6 +39,9 @@ _FRAGMENTS = ["lattice.nx=24", "lattice.ny=28", "packing.particles=6", "phases.p
               "phases.particle_matrix.threshold=0.001", "loading.mode=compression",
               "loading.max_strain=0.01", "loading.steps=20", "solver.max_iter=5000"]
 
+_CONFINED = ["lattice.nx=16", "lattice.ny=16", "lattice.alpha=0.3", "loading.mode=compression",
+             "loading.max_strain=0.04", "loading.steps=100", "solver.max_iter=5000"]
+
 # mode -> parameter, values, scene overrides for a value, measured quantity, relative
 # tolerance, methods, and the reference: a method exact for the cell's question, per model
 # (linear-model methods against ``reference``, exact-model ones against ``exact_reference``
@@ -92,6 +95,14 @@ MODES = {
         base=lambda v: list(_FRAGMENTS), quantity="failure_stress", tol=1e-2,
         methods=("linear", "cg", "newton", "dynamic"), explains={"cannot buckle": None},
         reference=["solver.method=newton", "solver.tol=1e-10"]),
+    # compression under a confining pressure (dead loads on the free sides): once cracks run,
+    # fragments pushed by the pressure leave the small-displacement model's fixed pattern near
+    # a mechanism (it stops, and says so); the exact model re-pins them and goes on
+    "confinement": dict(
+        parameter="loading.confinement", values=(0.0, 0.001, 0.002, 0.004),
+        base=lambda v: list(_CONFINED), quantity="failure_stress", tol=1e-2,
+        methods=("linear", "cg", "newton", "dynamic"), explains={"cannot buckle": None},
+        reference=["solver.method=newton", "solver.tol=1e-10", "solver.max_iter=20000"]),
 }
 EXACT = ("cg", "newton", "dynamic")  # methods on the geometrically exact energy (eq. 15)
 
