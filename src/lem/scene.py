@@ -97,6 +97,12 @@ SECTIONS: dict[str, dict[str, Key]] = {
                         "packing jams (about 0.82-0.84)", low=0, high=1, high_open=True),
         "seed": Key("int", 1, "seed of the packing (radii, packer), independent of "
                     "lattice.seed", low=0),
+        "file": Key("file", None, "null (pack disks), or a packing of your own: .csv (columns "
+                    "x, y, r or radius or diameter; optional id; '# box: x0 y0 x1 y1'), .nc "
+                    "(x, y, radius), LAMMPS .data (atom_style sphere) or .dump; sets "
+                    "packing.particles (docs/granular.md)"),
+        "diameter_nodes": Key("float", 8.0, "packing.file: lattice spacings per mean diameter "
+                              "(the file's unit is scaled to it)", low=0, low_open=True),
     },
     "matrix": {
         "fraction": Key("float", 0.2, "fraction of the pore space filled with binding matrix, "
@@ -291,6 +297,8 @@ class PackingScene:
     distribution: str
     fraction: float
     seed: int
+    file: str | None
+    diameter_nodes: float
 
 
 @dataclass(frozen=True)
@@ -376,6 +384,8 @@ _SECTIONS = {"lattice": LatticeScene, "model": ModelScene, "packing": PackingSce
 
 
 def _describe(key: Key) -> str:
+    if key.kind == "file":
+        return "null or a file path"
     if key.kind == "path":
         return "null or a list of strains in [0, max_strain], each differing from the one before"
     if key.kind == "notch":
@@ -386,6 +396,10 @@ def _describe(key: Key) -> str:
 
 
 def _check(name: str, key: Key, value: Any, family: str | None = None) -> Any:
+    if key.kind == "file":
+        if value is not None and not (isinstance(value, str) and value):
+            raise SceneError(f"scene key '{name}': got {value!r}; allowed: {_describe(key)}")
+        return value
     if key.kind == "path":
         return _check_path(name, value, _describe(key))
     if key.kind == "notch":
@@ -494,6 +508,9 @@ def scene_from_dict(data: dict | None) -> Scene:
             raise SceneError(f"scene key '{dotted}': {got!r} with model.type "
                              f"{sections['model'].type}; allowed: {allowed}")
     _check_path_range(sections["loading"])
+    if sections["packing"].file is not None:
+        sections["packing"] = _file_packing(sections["packing"], sections["lattice"],
+                                            data.get("packing") or {})
     if sections["lattice"].shape == "auto":
         shape = "disk" if sections["loading"].mode == "brazilian" else "rectangle"
         sections["lattice"] = replace(sections["lattice"], shape=shape)
@@ -561,6 +578,30 @@ def _shear_grips(loading: LoadingScene, given: dict, family: str, model: str) ->
         raise SceneError("scene key 'loading.grips': frictionless with loading.mode shear; "
                          "allowed: clamped (simple shear holds both grips along the load)")
     return replace(loading, grips="clamped")
+
+
+def _file_packing(packing: PackingScene, lattice: LatticeScene, given: dict) -> PackingScene:
+    """A packing of one's own: read and validated here (its errors name the file and row), its
+    scaled box checked against the lattice, packing.particles set from it."""
+    from .geometry.packing_files import PackingFileError, file_packing
+
+    try:
+        _, radii, box, _ = file_packing(packing.file, packing.diameter_nodes, lattice.spacing)
+    except PackingFileError as exc:
+        raise SceneError(f"scene key 'packing.file': {exc}") from None
+    if given.get("particles") not in (None, radii.size):
+        raise SceneError(f"scene key 'packing.particles': {given['particles']} with "
+                         f"packing.file ({radii.size} disks); allowed: unset (the file's count)")
+    # the box, a spacing beyond the node box on each side, within the lattice's (eq. 1)
+    a = lattice.spacing
+    need_x = max(2, math.ceil(box[0] / a - 1e-9) - 1)
+    need_y = max(2, math.ceil((box[1] - 2 * a) / (math.sqrt(3) / 2 * a) - 1e-9) + 1)
+    if lattice.nx < need_x or lattice.ny < need_y:
+        raise SceneError(f"scene keys 'lattice.nx', 'lattice.ny': {lattice.nx} x {lattice.ny}; "
+                         f"the packing's box is {box[0]:.4g} x {box[1]:.4g} spacings at "
+                         f"packing.diameter_nodes {packing.diameter_nodes:g}; allowed: nx >= "
+                         f"{need_x} and ny >= {need_y}")
+    return replace(packing, particles=int(radii.size))
 
 
 def _check_path_range(loading: LoadingScene) -> None:
@@ -661,6 +702,8 @@ def _key_schema(key: Key) -> dict:
         prop = {"type": "string", "enum": list(key.choices)}
     elif key.kind == "phase":
         prop = {"anyOf": [{"type": "null"}, {"$ref": "#/$defs/phase"}]}
+    elif key.kind == "file":
+        prop = {"anyOf": [{"type": "null"}, {"type": "string", "minLength": 1}]}
     elif key.kind == "path":
         prop = {"anyOf": [{"type": "null"},
                           {"type": "array", "items": {"type": "number", "minimum": 0},

@@ -174,6 +174,16 @@ $defs:
           0: grow the disks until the packing jams (about 0.82-0.84)', default: 0.0}
       seed: {type: integer, minimum: 0, description: 'seed of the packing (radii, packer), independent
           of lattice.seed', default: 1}
+      file:
+        anyOf:
+        - {type: 'null'}
+        - {type: string, minLength: 1}
+        description: 'null (pack disks), or a packing of your own: .csv (columns x, y, r or radius or
+          diameter; optional id; ''# box: x0 y0 x1 y1''), .nc (x, y, radius), LAMMPS .data (atom_style
+          sphere) or .dump; sets packing.particles (docs/granular.md)'
+        default: null
+      diameter_nodes: {type: number, exclusiveMinimum: 0, description: 'packing.file: lattice spacings
+          per mean diameter (the file''s unit is scaled to it)', default: 8.0}
     additionalProperties: false
     default: {}
   scene_matrix:
@@ -511,6 +521,18 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of packing.seed: the dataset''s dim ''packing_seed'''
+      packing.file:
+        type: array
+        items: {$ref: '#/$defs/scene_packing/properties/file'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of packing.file: the dataset''s dim ''file'''
+      packing.diameter_nodes:
+        type: array
+        items: {$ref: '#/$defs/scene_packing/properties/diameter_nodes'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of packing.diameter_nodes: the dataset''s dim ''diameter_nodes'''
       matrix.fraction:
         type: array
         items: {$ref: '#/$defs/scene_matrix/properties/fraction'}

@@ -53,6 +53,11 @@ def packing_spec(scene) -> dict:
     node box (``(nx - 1) a`` by ``(ny - 1) sqrt(3)/2 a``) with a margin of one spacing a on each
     side (origin at ``(-a, -a)``); alpha, beta and the lattice seed play no part."""
     p, lat = scene.packing, scene.lattice
+    if p.file is not None:  # one's own packing: the file's content and its scaling
+        from .packing_files import file_digest
+
+        return {"file": p.file, "digest": file_digest(p.file),
+                "diameter_nodes": p.diameter_nodes, "spacing": lat.spacing}
     return {"particles": p.particles, "size_ratio": p.size_ratio,
             "small_fraction": p.small_fraction, "distribution": p.distribution,
             "fraction": p.fraction, "seed": p.seed,
@@ -91,7 +96,9 @@ def _size_check(spec: dict, radii: np.ndarray, fraction: float) -> None:
 
 
 def pack(spec: dict) -> Packing:
-    """Pack the disks of ``spec`` (packing_spec) in its box."""
+    """Pack the disks of ``spec`` (packing_spec) in its box, or read them from its file."""
+    if "file" in spec:
+        return read_packing(spec)
     import spheropack
 
     rng = stream(spec["seed"], "packing")
@@ -118,6 +125,22 @@ def pack(spec: dict) -> Packing:
                       time.perf_counter() - start)
     _size_check(spec, packing.radii, packing.fraction)
     return packing
+
+
+def read_packing(spec: dict) -> Packing:
+    """The packing of ``spec['file']`` (lem.geometry.packing_files), scaled onto the lattice."""
+    from .packing_files import PackingFileError, file_packing
+
+    start = time.perf_counter()
+    try:
+        centres, radii, box, scale = file_packing(spec["file"], spec["diameter_nodes"],
+                                                  spec["spacing"])
+    except PackingFileError as exc:
+        raise PackingError(f"scene key 'packing.file': {exc}") from None
+    fraction = float(np.pi * np.sum(radii ** 2) / (box[0] * box[1]))
+    status = (f"read from {spec['file']}: {radii.size} disks, 1 file unit = {scale:.6g} "
+              f"lattice spacings (mean diameter {spec['diameter_nodes']:g} spacings)")
+    return Packing(centres, radii, dict(spec), fraction, status, time.perf_counter() - start)
 
 
 def save_packing(packing: Packing, path: str | Path) -> None:

@@ -1,0 +1,102 @@
+"""Packings from one's own files (``packing.file``): CSV, netCDF, LAMMPS data and dump files
+give the run of the same disks packed by lem, in any length unit; bad files are refused by
+name, with the row."""
+
+import numpy as np
+import pytest
+
+from lem import SceneError, load_scene, run_scene
+from lem.geometry.packing import pack, packing_spec
+
+LATTICE = ["lattice.nx=40", "lattice.ny=46"]
+
+
+@pytest.fixture(scope="module")
+def generated():
+    """A packing of lem's packer and its run."""
+    scene = load_scene(None, [*LATTICE, "packing.particles=12"])
+    packing = pack(packing_spec(scene))
+    box = [-1.0, -1.0, packing.spec["box_x"] - 1.0, packing.spec["box_y"] - 1.0]
+    return packing, box, run_scene(scene)
+
+
+def write(path, kind, centres, radii, box, unit=1.0):
+    c, r, b = centres * unit, radii * unit, [float(v) * unit for v in box]
+    if kind == "csv":
+        rows = "".join(f"{i},{x!r},{y!r},{q!r}\n" for i, ((x, y), q) in
+                       enumerate(zip(c.tolist(), r.tolist())))
+        path.write_text(f"# box: {b[0]!r} {b[1]!r} {b[2]!r} {b[3]!r}\nid,x,y,r\n" + rows)
+    elif kind == "data":
+        atoms = "".join(f"{i + 1} 1 {2 * q!r} 1.0 {x!r} {y!r} 0.0\n" for i, ((x, y), q) in
+                        enumerate(zip(c.tolist(), r.tolist())))
+        path.write_text(f"LAMMPS data\n\n{r.size} atoms\n1 atom types\n\n{b[0]!r} {b[2]!r} xlo "
+                        f"xhi\n{b[1]!r} {b[3]!r} ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n"
+                        + atoms)
+    elif kind == "dump":
+        atoms = "".join(f"{i + 1} 1 {x!r} {y!r} 0.0 {q!r}\n" for i, ((x, y), q) in
+                        enumerate(zip(c.tolist(), r.tolist())))
+        path.write_text(f"ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n{r.size}\nITEM: BOX BOUNDS "
+                        f"ff ff pp\n{b[0]!r} {b[2]!r}\n{b[1]!r} {b[3]!r}\n-0.5 0.5\nITEM: ATOMS "
+                        "id type x y z radius\n" + atoms)
+    elif kind == "nc":
+        import netCDF4
+
+        with netCDF4.Dataset(path, "w") as ds:
+            ds.createDimension("particle", r.size)
+            for name, values in (("x", c[:, 0]), ("y", c[:, 1]), ("radius", r)):
+                ds.createVariable(name, "f8", ("particle",))[:] = values
+            ds.box = b
+    return path
+
+
+@pytest.mark.parametrize("kind, unit", [("csv", 1.0), ("data", 1.0), ("dump", 1.0),
+                                        ("nc", 1.0), ("csv", 1e-3)])
+def test_a_file_of_the_same_disks_gives_the_same_run(generated, tmp_path, kind, unit):
+    packing, box, reference = generated
+    path = write(tmp_path / f"disks.{kind}", kind, packing.centres, packing.radii, box, unit)
+    scene = load_scene(None, [*LATTICE, f"packing.file={path}",
+                              f"packing.diameter_nodes={2 * float(packing.radii.mean())!r}"])
+    assert scene.packing.particles == 12
+    ds = run_scene(scene)
+    assert f"1 file unit = {1 / unit:.6g} lattice spacings" in ds.attrs["packing_status"]
+    for name in ("particle_x", "particle_radius", "normal_force"):
+        assert np.allclose(ds[name].values, reference[name].values, rtol=1e-9,
+                           atol=1e-12 * float(np.abs(reference[name]).max())), name
+    assert float(ds.young_modulus) == pytest.approx(float(reference.young_modulus), rel=1e-9)
+
+
+def bad_csv(tmp_path, rows, box="0 0 10 10"):
+    path = tmp_path / "bad.csv"
+    path.write_text(f"# box: {box}\nx,y,r\n" + "".join(f"{row}\n" for row in rows))
+    return str(path)
+
+
+@pytest.mark.parametrize("rows, message", [
+    (["2,2,1", "6,6,-1"], "line 4: radius -1"),
+    (["2,2,1", "9.5,5,1"], "line 4: the disk at (9.5, 5) of radius 1 reaches outside"),
+    (["2,2,1", "5,5,1", "3.5,2,1"], "line 3 and line 5: the disks overlap by 50.00%"),
+    (["2,2,one"], "line 3: '2,2,one' is not numbers"),
+])
+def test_bad_rows_are_named(tmp_path, rows, message):
+    with pytest.raises(SceneError, match="packing.file") as err:
+        load_scene(None, [*LATTICE, f"packing.file={bad_csv(tmp_path, rows)}"])
+    assert message in str(err.value)
+
+
+def test_bad_files_and_combinations_are_refused(tmp_path):
+    with pytest.raises(SceneError, match="does not exist"):
+        load_scene(None, ["packing.file=nosuch.csv"])
+    other = tmp_path / "disks.txt"
+    other.write_text("x y r\n")
+    with pytest.raises(SceneError, match="allowed: .csv, .nc"):
+        load_scene(None, [f"packing.file={other}"])
+    no_radius = tmp_path / "nor.csv"
+    no_radius.write_text("x,y\n1,2\n")
+    with pytest.raises(SceneError, match="allowed: columns x, y and r"):
+        load_scene(None, [f"packing.file={no_radius}"])
+    good = bad_csv(tmp_path, ["2,2,1", "6,6,1"])
+    with pytest.raises(SceneError, match="packing.particles.*unset"):
+        load_scene(None, [*LATTICE, f"packing.file={good}", "packing.particles=5"])
+    with pytest.raises(SceneError, match=r"allowed: nx >= 19 and ny >= 22"):
+        load_scene(None, ["lattice.nx=10", "lattice.ny=10", f"packing.file={good}",
+                          "packing.diameter_nodes=4"])
