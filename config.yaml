@@ -6,7 +6,7 @@
 # {element.threshold_spread: [0, 0.3]}; named without the section unless two sections share the
 # name: matrix.fraction -> matrix_fraction); figure (lem.studies.figures): curves | cracks |
 # beam | fuse | bursts | spring_vs_beam | granular | force_network | granular_cracks | models |
-# size_effect | models_failure; and any scene keys to override
+# size_effect | resolution | models_failure; and any scene keys to override
 # for that sweep, in the scene's nested form (a sweep varying element.type gives each family
 # its own element keys). A point's lattice.seed is its seed value, and so is its packing.seed
 # unless the sweep sets one (each seed a new packing; its alphas share it). Validated against
@@ -123,6 +123,17 @@ sweeps:
     figure: size_effect
     lattice: {notch: [[0.5, 0.0, 0.5, 0.2]]}   # from the supports' face, 0.2 of the depth
     loading: {mode: bending, max_strain: 0.1}   # deflection / span; the run ends at failure
+    failure: {rule: most-critical}
+    solver: {method: event}
+  resolution:      # the resolution a granular scene needs: one packing, d/a = 4 ... 24
+    nx: [2]          # unused: packing.lattice fit sizes the lattice to the packing at each d/a
+    seeds: [1]
+    vary: {packing.diameter_nodes: [4, 6, 8, 12, 16, 24]}
+    figure: resolution
+    packing: {file: scenes/packing_40.csv, lattice: fit}   # 40 disks, mean diameter 1 mm
+    matrix: {fraction: 0.3}
+    phases: {particle: {stiffness: 10.0}, particle_matrix: {threshold: 0.005}}
+    loading: {max_strain: 0.03}
     failure: {rule: most-critical}
     solver: {method: event}
   models_failure:  # sec. 7: the beam-particle model's failure (eq. 30) against the LEM's

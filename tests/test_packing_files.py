@@ -100,3 +100,48 @@ def test_bad_files_and_combinations_are_refused(tmp_path):
     with pytest.raises(SceneError, match=r"allowed: nx >= 19 and ny >= 22"):
         load_scene(None, ["lattice.nx=10", "lattice.ny=10", f"packing.file={good}",
                           "packing.diameter_nodes=4"])
+
+
+def test_the_lattice_fits_the_packing_at_any_resolution():
+    """packing.lattice fit: the smallest lattice that holds the shipped packing's box, which
+    grows with packing.diameter_nodes (a resolution sweep varies that key alone)."""
+    sizes = []
+    for d in (4, 8, 16):
+        scene = load_scene(None, ["packing.file=scenes/packing_40.csv", "packing.lattice=fit",
+                                  f"packing.diameter_nodes={d}"])
+        sizes.append((scene.lattice.nx, scene.lattice.ny))
+        assert scene.packing.particles == 40
+        # one node fewer on either side and the box would not fit
+        with pytest.raises(SceneError, match="allowed: nx >="):
+            load_scene(None, ["packing.file=scenes/packing_40.csv",
+                              f"packing.diameter_nodes={d}", f"lattice.nx={sizes[-1][0] - 1}",
+                              f"lattice.ny={sizes[-1][1]}"])
+    assert sizes == [(25, 29), (51, 59), (102, 118)]
+
+
+@pytest.mark.slow
+def test_resolution_table_of_the_docs():
+    """docs/granular.md's table: the config's resolution sweep, each d/a against the finest
+    (24), and E at d/a = 32 (outside the sweep)."""
+    from pathlib import Path
+
+    import yaml
+
+    from lem.studies.granular import pair_forces, pearson
+    from lem.studies.sweep import anchor_files, point_scene, points
+
+    root = Path(__file__).resolve().parents[1]
+    config = yaml.safe_load((root / "config.yaml").read_text())
+    sweep = config["sweeps"]["resolution"]
+    anchor_files(sweep, str(root))
+    runs = {p[3]: run_scene(point_scene(config.get("defaults"), sweep, p)) for p in points(sweep)}
+    finest = runs[24]
+    quoted = {4: (-0.435, 0.941), 6: (-0.293, 0.968), 8: (-0.207, 0.979), 12: (-0.085, 0.976),
+              16: (-0.018, 0.974)}
+    for d, (e_gap, r) in quoted.items():
+        gap = float(runs[d].young_modulus) / float(finest.young_modulus) - 1
+        assert abs(gap - e_gap) <= 5e-4, (d, gap)
+        assert abs(pearson(pair_forces(runs[d]), pair_forces(finest))[0] - r) <= 5e-4, d
+    point = (2, 0.0, 0.0, 32.0, 1)
+    e32 = float(run_scene(point_scene(config.get("defaults"), sweep, point)).young_modulus)
+    assert abs(e32 - 3.778) <= 5e-4 and abs(float(finest.young_modulus) - 3.568) <= 5e-4

@@ -49,6 +49,7 @@ TINY = {
                             "model.type": ["lattice", "beam-particle", "dem"]}},
         "models_failure": {"nx": [30], "seeds": [1], "packing": {"particles": 12}},
         "size_effect": {"nx": [35, 70], "seeds": [1, 2]},  # beams: N_y = 0.231 N_x
+        "resolution": {"nx": [2], "seeds": [1], "vary": {"packing.diameter_nodes": [4, 6]}},
     },
     "speed_accuracy": {
         "nx": [8], "seeds": [1],
@@ -60,7 +61,7 @@ TINY = {
     },
     "stability_map": False,  # its modes are tested in test_stability
 }
-N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 3 + 2 + 4  # sweep points
+N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 3 + 2 + 4 + 2  # sweep points
 N_RUNS = N_POINTS + 7  # then the speed cases and the two references (spring, beam)
 
 
@@ -229,6 +230,16 @@ def test_size_effect_sweep(tiny_run):
     assert (ds.flexural_strength.mean("seed").diff("nx") < 0).all()  # the larger, the weaker
     assert np.isfinite(float(ds.size_effect_slope)) and float(ds.size_effect_slope) < 0
     assert (tiny_run / "results" / "figures" / "size_effect.png").stat().st_size > 5000
+
+
+def test_resolution_sweep(tiny_run):
+    """resolution: the shipped packing at two d/a, each against the finer, the figure."""
+    ds = xr.open_dataset(tiny_run / "results/resolution.nc").squeeze()
+    assert list(ds.diameter_nodes.values) == [4.0, 6.0]
+    assert float(ds.force_pearson.sel(diameter_nodes=6.0)) == pytest.approx(1.0)
+    assert 0.3 < float(ds.force_pearson.sel(diameter_nodes=4.0)) < 1.0
+    assert float(ds.young_modulus_error.sel(diameter_nodes=6.0)) == 0.0
+    assert (tiny_run / "results" / "figures" / "resolution.png").stat().st_size > 5000
 
 
 def test_granular_sweeps(tiny_run):

@@ -103,6 +103,9 @@ SECTIONS: dict[str, dict[str, Key]] = {
                     "packing.particles (docs/granular.md)"),
         "diameter_nodes": Key("float", 8.0, "packing.file: lattice spacings per mean diameter "
                               "(the file's unit is scaled to it)", low=0, low_open=True),
+        "lattice": Key("choice", "given", "packing.file: given (lattice.nx, ny as set, which must "
+                       "hold the box) or fit (the smallest lattice that holds it: a resolution "
+                       "sweep varies diameter_nodes alone)", choices=("given", "fit")),
     },
     "matrix": {
         "fraction": Key("float", 0.2, "fraction of the pore space filled with binding matrix, "
@@ -299,6 +302,7 @@ class PackingScene:
     seed: int
     file: str | None
     diameter_nodes: float
+    lattice: str
 
 
 @dataclass(frozen=True)
@@ -509,8 +513,8 @@ def scene_from_dict(data: dict | None) -> Scene:
                              f"{sections['model'].type}; allowed: {allowed}")
     _check_path_range(sections["loading"])
     if sections["packing"].file is not None:
-        sections["packing"] = _file_packing(sections["packing"], sections["lattice"],
-                                            data.get("packing") or {})
+        sections["packing"], sections["lattice"] = _file_packing(
+            sections["packing"], sections["lattice"], data.get("packing") or {})
     if sections["lattice"].shape == "auto":
         shape = "disk" if sections["loading"].mode == "brazilian" else "rectangle"
         sections["lattice"] = replace(sections["lattice"], shape=shape)
@@ -580,9 +584,11 @@ def _shear_grips(loading: LoadingScene, given: dict, family: str, model: str) ->
     return replace(loading, grips="clamped")
 
 
-def _file_packing(packing: PackingScene, lattice: LatticeScene, given: dict) -> PackingScene:
+def _file_packing(packing: PackingScene, lattice: LatticeScene,
+                  given: dict) -> tuple[PackingScene, LatticeScene]:
     """A packing of one's own: read and validated here (its errors name the file and row), its
-    scaled box checked against the lattice, packing.particles set from it."""
+    scaled box checked against the lattice (or the lattice fitted to it), packing.particles
+    set from it."""
     from .geometry.packing_files import PackingFileError, file_packing
 
     try:
@@ -596,12 +602,14 @@ def _file_packing(packing: PackingScene, lattice: LatticeScene, given: dict) -> 
     a = lattice.spacing
     need_x = max(2, math.ceil(box[0] / a - 1e-9) - 1)
     need_y = max(2, math.ceil((box[1] - 2 * a) / (math.sqrt(3) / 2 * a) - 1e-9) + 1)
+    if packing.lattice == "fit":
+        lattice = replace(lattice, nx=need_x, ny=need_y)
     if lattice.nx < need_x or lattice.ny < need_y:
         raise SceneError(f"scene keys 'lattice.nx', 'lattice.ny': {lattice.nx} x {lattice.ny}; "
                          f"the packing's box is {box[0]:.4g} x {box[1]:.4g} spacings at "
                          f"packing.diameter_nodes {packing.diameter_nodes:g}; allowed: nx >= "
                          f"{need_x} and ny >= {need_y}")
-    return replace(packing, particles=int(radii.size))
+    return replace(packing, particles=int(radii.size)), lattice
 
 
 def _check_path_range(loading: LoadingScene) -> None:

@@ -19,6 +19,8 @@ CACHE = "results/cache"
 
 for _name in SWEEPS:
     lem.studies.sweep.check_sweep(_name, config["sweeps"][_name])
+    # a packing file named relative to the repository, wherever the workflow runs (-d)
+    lem.studies.sweep.anchor_files(config["sweeps"][_name], workflow.basedir)
 
 # sweep -> path of each point -> the point (lem.studies.sweep.points order), and each point's
 # resolved scene, made once here; the chunk (a job) that runs each point, and its cache file

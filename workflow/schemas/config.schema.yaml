@@ -184,6 +184,12 @@ $defs:
         default: null
       diameter_nodes: {type: number, exclusiveMinimum: 0, description: 'packing.file: lattice spacings
           per mean diameter (the file''s unit is scaled to it)', default: 8.0}
+      lattice:
+        type: string
+        enum: [given, fit]
+        description: 'packing.file: given (lattice.nx, ny as set, which must hold the box) or fit (the
+          smallest lattice that holds it: a resolution sweep varies diameter_nodes alone)'
+        default: given
     additionalProperties: false
     default: {}
   scene_matrix:
@@ -533,6 +539,12 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of packing.diameter_nodes: the dataset''s dim ''diameter_nodes'''
+      packing.lattice:
+        type: array
+        items: {$ref: '#/$defs/scene_packing/properties/lattice'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of packing.lattice: the dataset''s dim ''lattice'''
       matrix.fraction:
         type: array
         items: {$ref: '#/$defs/scene_matrix/properties/fraction'}
@@ -703,7 +715,7 @@ $defs:
       figure:
         type: string
         enum: [curves, cracks, beam, fuse, bursts, spring_vs_beam, granular, force_network, granular_cracks,
-          models, size_effect, models_failure]
+          models, size_effect, resolution, models_failure]
         default: curves
         description: 'curves: E and sigma_Y (fuses: conductivity, failure current) against the first varied
           dim, mean, std and min-max over seeds, with the theory lines (Figs. 3, 6, 7); cracks: the lattice
@@ -716,8 +728,10 @@ $defs:
           cracks on two meshes with and without particles, their distance over seeds (Fig. 8); models:
           the LEM against the beam-particle model and the LAMMPS DEM (sec. 6-7); size_effect: the flexural
           strength of geometrically similar notched beams against their depth, log-log, with Bazant''s
-          size-effect law fitted (three-point bending); models_failure: the LEM''s crack and peak against
-          the beam-particle model''s (sec. 7)'
+          size-effect law fitted (three-point bending); resolution: one packing meshed at several lattice
+          spacings per diameter: E, sigma_Y, the contact forces and the crack against the finest mesh,
+          and against the cost; models_failure: the LEM''s crack and peak against the beam-particle model''s
+          (sec. 7)'
       vary: {$ref: '#/$defs/vary'}
       lattice: {$ref: '#/$defs/scene_lattice', description: overrides of the scene's lattice keys}
       element: {$ref: '#/$defs/scene_element', description: overrides of the scene's element keys}

@@ -15,6 +15,7 @@ from typing import Callable
 import numpy as np
 
 from .granular import crack_distances, failure_comparison, model_comparison
+from .resolution import resolution_metrics
 from .size_effect import size_effect_fit
 
 
@@ -70,6 +71,10 @@ FIGURES = {
                           "(three-point bending)",
                           "lem.studies.size_effect_plots:plot_size_effect",
                           collect=size_effect_fit),
+    "resolution": Figure("one packing meshed at several lattice spacings per diameter: E, "
+                         "sigma_Y, the contact forces and the crack against the finest mesh, "
+                         "and against the cost", "lem.studies.resolution_plots:plot_resolution",
+                         runs=True, collect=resolution_metrics),
     "models_failure": Figure("the LEM's crack and peak against the beam-particle model's "
                              "(sec. 7)", f"{GRANULAR}:plot_models_failure", runs=True,
                              collect=failure_comparison),

@@ -17,6 +17,7 @@ from __future__ import annotations
 import copy
 import itertools
 import json
+from pathlib import Path
 
 import numpy as np
 
@@ -289,6 +290,15 @@ def check_sweep(name: str, sweep: dict) -> None:
         if field in (sweep.get(section) or {}):
             raise ValueError(f"sweep '{name}': '{key}' is both varied (vary) and fixed "
                              f"({section}: {{{field}: ...}}); keep one")
+
+
+def anchor_files(sweep: dict, base: str) -> None:
+    """A sweep's relative ``packing.file`` made absolute against ``base`` (the workflow's
+    directory), in place: the same file wherever the workflow runs."""
+    packing = sweep.get("packing") or {}
+    path = packing.get("file")
+    if path and not Path(path).is_absolute():
+        packing["file"] = str(Path(base) / path)
 
 
 def point_scene(defaults: dict, sweep: dict, point: tuple) -> Scene:
