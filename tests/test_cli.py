@@ -265,9 +265,16 @@ SCENES = sorted((Path(__file__).parents[1] / "scenes").glob("*.yaml"))
                          ids=lambda p: p.name)
 def test_shipped_scenes_run_clean(path, tmp_path):
     """A newcomer's first runs: every shipped scene runs to its end without a warning or a
-    note (a note means the scene asks for less accuracy than its own run says it needs)."""
+    note (a note means the scene asks for less accuracy than its own run says it needs), but
+    the granular ones' resolution note: they are meshed at about 10 spacings per diameter,
+    enough for their contact forces, not for E within 5 % (docs/granular.md)."""
     out = subprocess.run([sys.executable, "-m", "lem.cli", "run", str(path), "-o",
                           str(tmp_path / "r.nc")], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
-    assert "note:" not in out.stderr and "warning" not in out.stderr, out.stderr
-    assert xr.open_dataset(tmp_path / "r.nc").attrs["notes"] == ""
+    assert "warning" not in out.stderr, out.stderr
+    notes = xr.open_dataset(tmp_path / "r.nc").attrs["notes"]
+    if "granular" in path.name:
+        assert notes.startswith("coarse granular mesh:") and " | " not in notes, notes
+        assert "contact forces are at Pearson >= 0.95" in notes
+    else:
+        assert notes == "" and "note:" not in out.stderr, out.stderr

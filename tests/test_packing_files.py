@@ -145,3 +145,18 @@ def test_resolution_table_of_the_docs():
     point = (2, 0.0, 0.0, 32.0, 1)
     e32 = float(run_scene(point_scene(config.get("defaults"), sweep, point)).young_modulus)
     assert abs(e32 - 3.778) <= 5e-4 and abs(float(finest.young_modulus) - 3.568) <= 5e-4
+
+
+def test_a_coarse_granular_scene_says_what_it_would_need():
+    """The resolution note: below d/a = 16 (E) and 6 (contact forces), with the cost at 16."""
+    def notes(d):
+        return run_scene(load_scene(None, ["packing.file=scenes/packing_40.csv",
+                                           "packing.lattice=fit", f"packing.diameter_nodes={d}",
+                                           "element.threshold=.inf", "loading.steps=1",
+                                           "solver.method=linear"])).attrs["notes"]
+
+    coarse, middle, fine = notes(4), notes(8), notes(16)
+    assert "4 lattice spacings per mean particle diameter" in coarse
+    assert "below Pearson 0.95" in coarse and "at d/a = 16 this scene would have about" in coarse
+    assert "contact forces are at Pearson >= 0.95" in middle
+    assert "coarse granular mesh" not in fine

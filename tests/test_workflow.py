@@ -259,8 +259,9 @@ def test_granular_sweeps(tiny_run):
     assert notch.crack_distance.dims == ("nx", "beta", "particles", "seed")
     assert np.isfinite(notch.crack_distance).all()
     # one packing per spec: granular's two points share one, notch_granular's two alphas too,
-    # and models' three model types use granular's (the same spec: 12 disks, 30^2, seed 1)
-    assert len(list((tiny_run / "results" / "packings").glob("*.nc"))) == 3
+    # and models' three model types use granular's (the same spec: 12 disks, 30^2, seed 1);
+    # resolution's file is one spec per diameter_nodes (its scaling)
+    assert len(list((tiny_run / "results" / "packings").glob("*.nc"))) == 3 + 2
     models = xr.open_dataset(tiny_run / "results/models.nc").squeeze()
     assert list(models.compared_model.values) == ["beam-particle", "dem"]
     assert 0.3 < float(models.pearson.sel(compared_model="beam-particle")) < 1.0

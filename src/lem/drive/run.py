@@ -56,6 +56,8 @@ def simulate(scene: Scene, progress=None, packing: Packing | None = None,
     for note in self_check_notes(driver.history, model.linear, method, overshoot,
                                  scene.loading.steps):
         driver.note(note)
+    for note in resolution_notes(model.network, scene):
+        driver.note(note)
     return driver.finish(u, gradient, method, reason, start, overshoot)
 
 
@@ -73,6 +75,33 @@ def sample_notes(scene: Scene, linear: bool) -> list[str]:
                      "stresses hold only below the buckling strain of the sample; "
                      "solver.method: cg follows the buckled branch (docs/solvers.md)")
     return notes
+
+
+# What the resolution study (docs/granular.md, tests/test_packing_files.py) found a granular
+# lattice needs, in spacings per mean particle diameter: E within 5 % of the finest mesh, and
+# the contact forces at Pearson 0.95 with it (one packing, particles 10x stiffer).
+RESOLUTION_E = 16.0
+RESOLUTION_FORCES = 6.0
+
+
+def resolution_notes(network, scene: Scene) -> list[str]:
+    """A granular lattice coarser than the resolution study says E needs: what it would take
+    (nodes x (d/a ratio)^2, cost x its cube: the factor's N^1.5; no wall time: notes are
+    part of the result, which is the same bit for bit run to run)."""
+    if network.particles is None or MODEL_TYPES[scene.model.type].mesh != "lattice":
+        return []
+    d_a = 2 * float(np.mean(network.particles["radius"])) / network.spacing
+    if d_a >= RESOLUTION_E:
+        return []
+    grow = RESOLUTION_E / d_a
+    forces = ("and its contact forces below Pearson 0.95 (d/a >= 6)" if d_a < RESOLUTION_FORCES
+              else "(its contact forces are at Pearson >= 0.95 from d/a = 6)")
+    return [f"coarse granular mesh: {d_a:.3g} lattice spacings per mean particle diameter; the "
+            f"resolution study (docs/granular.md) puts E more than 5 % from the fine-mesh "
+            f"value below d/a = {RESOLUTION_E:g} {forces}; at d/a = {RESOLUTION_E:g} this "
+            f"scene would have about {network.n_nodes * grow ** 2:.3g} nodes and cost about "
+            f"{grow ** 3:.2g} times this run (a larger lattice.nx, ny with the same "
+            "packing.particles, or packing.diameter_nodes for a packing.file)"]
 
 
 def self_check_notes(hist: History, linear: bool, method: str, overshoot: float,
