@@ -6,7 +6,7 @@
 # {element.threshold_spread: [0, 0.3]}; named without the section unless two sections share the
 # name: matrix.fraction -> matrix_fraction); figure (lem.studies.figures): curves | cracks |
 # beam | fuse | bursts | spring_vs_beam | granular | force_network | granular_cracks | models |
-# size_effect | resolution | models_failure; and any scene keys to override
+# size_effect | confinement | resolution | models_failure; and any scene keys to override
 # for that sweep, in the scene's nested form (a sweep varying element.type gives each family
 # its own element keys). A point's lattice.seed is its seed value, and so is its packing.seed
 # unless the sweep sets one (each seed a new packing; its alphas share it). Validated against
@@ -125,6 +125,14 @@ sweeps:
     loading: {mode: bending, max_strain: 0.1}   # deflection / span; the run ends at failure
     failure: {rule: most-critical}
     solver: {method: event}
+  confinement:     # the strength envelope: compression under a confining pressure (biaxial)
+    nx: [16]
+    alpha: [0.0, 0.3]
+    seeds: [1, 2]
+    vary: {loading.confinement: [0.0, 0.001, 0.002, 0.004]}
+    figure: confinement
+    loading: {mode: compression, max_strain: 0.04, steps: 100}
+    solver: {method: cg}   # the exact model: right at every pressure on the stability map
   resolution:      # the resolution a granular scene needs: one packing, d/a = 4 ... 24
     nx: [2]          # unused: packing.lattice fit sizes the lattice to the packing at each d/a
     seeds: [1]

@@ -34,3 +34,26 @@ def test_beams_far_above_d0_give_the_lefm_slope_and_no_law():
         assert fit["d0"] < 8.0 / 5
     assert fit["slope"] == pytest.approx(-0.5, abs=3 * fit["slope_se"])
     assert fit["lefm_coefficient"] == pytest.approx(0.04, rel=0.03)
+
+
+def test_the_figure_draws_one_seed_and_many(tmp_path):
+    """plot_size_effect on a dataset of one seed (a cluster test's tiny sweep) and of three."""
+    import xarray as xr
+
+    from lem.studies.size_effect_plots import plot_size_effect
+
+    for seeds in ([1], [1, 2, 3]):
+        depth = np.array([8.0, 16.0, 32.0])
+        sigma = 0.04 / np.sqrt(depth)[:, None] * (1 + 0.01 * np.arange(len(seeds)))
+        fit = fit_size_effect(np.repeat(depth, len(seeds)), sigma.ravel())
+        ds = xr.Dataset({"flexural_strength": (("nx", "alpha", "beta", "seed"),
+                                               sigma[:, None, None, :]),
+                         "depth": (("nx",), depth)},
+                        coords={"nx": [35, 70, 139], "alpha": [0.3], "beta": [0.0],
+                                "seed": seeds})
+        for k, v in fit.items():
+            name = {"lefm_coefficient": "lefm"}.get(k, k)
+            ds[f"size_effect_{name}"] = v
+        png = tmp_path / f"s{len(seeds)}.png"
+        plot_size_effect(ds, None, png, tmp_path / f"s{len(seeds)}.pdf", "t")
+        assert png.stat().st_size > 5000

@@ -47,11 +47,13 @@ CONFIG = {
         "models_failure": {"nx": [24], "seeds": [1], "packing": {"particles": 8}},
         "size_effect": {"nx": [35, 70], "seeds": [1]},
         "resolution": {"nx": [2], "seeds": [1], "vary": {"packing.diameter_nodes": [4, 6]}},
+        "confinement": {"nx": [8], "alpha": [0.3], "seeds": [1],
+                        "vary": {"loading.confinement": [0.0, 0.004]}},
     },
     "speed_accuracy": None,  # timings belong to one machine, not a cluster
     "stability_map": False,
 }
-N_POINTS = 7 + 2 + 2 + 1 + 2 + 3 + 2 + 2 + 2 + 2
+N_POINTS = 7 + 2 + 2 + 1 + 2 + 3 + 2 + 2 + 2 + 2 + 2
 
 
 def opted_in() -> bool:

@@ -50,6 +50,8 @@ TINY = {
         "models_failure": {"nx": [30], "seeds": [1], "packing": {"particles": 12}},
         "size_effect": {"nx": [35, 70], "seeds": [1, 2]},  # beams: N_y = 0.231 N_x
         "resolution": {"nx": [2], "seeds": [1], "vary": {"packing.diameter_nodes": [4, 6]}},
+        "confinement": {"nx": [8], "alpha": [0.3], "seeds": [1],
+                        "vary": {"loading.confinement": [0.0, 0.002, 0.004]}},
     },
     "speed_accuracy": {
         "nx": [8], "seeds": [1],
@@ -61,7 +63,7 @@ TINY = {
     },
     "stability_map": False,  # its modes are tested in test_stability
 }
-N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 3 + 2 + 4 + 2  # sweep points
+N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 3 + 2 + 4 + 2 + 3  # sweep points
 N_RUNS = N_POINTS + 7  # then the speed cases and the two references (spring, beam)
 
 
@@ -230,6 +232,14 @@ def test_size_effect_sweep(tiny_run):
     assert (ds.flexural_strength.mean("seed").diff("nx") < 0).all()  # the larger, the weaker
     assert np.isfinite(float(ds.size_effect_slope)) and float(ds.size_effect_slope) < 0
     assert (tiny_run / "results" / "figures" / "size_effect.png").stat().st_size > 5000
+
+
+def test_confinement_sweep(tiny_run):
+    """confinement: peak axial stress against the pressure, its envelope, the figure."""
+    ds = xr.open_dataset(tiny_run / "results/confinement.nc")
+    assert "confinement" in ds.failure_stress.dims and int(ds.converged.min()) == 1
+    assert float(ds.envelope_slope.squeeze()) > 0  # confinement strengthens
+    assert (tiny_run / "results" / "figures" / "confinement.png").stat().st_size > 5000
 
 
 def test_resolution_sweep(tiny_run):

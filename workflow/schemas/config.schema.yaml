@@ -715,7 +715,7 @@ $defs:
       figure:
         type: string
         enum: [curves, cracks, beam, fuse, bursts, spring_vs_beam, granular, force_network, granular_cracks,
-          models, size_effect, resolution, models_failure]
+          models, size_effect, confinement, resolution, models_failure]
         default: curves
         description: 'curves: E and sigma_Y (fuses: conductivity, failure current) against the first varied
           dim, mean, std and min-max over seeds, with the theory lines (Figs. 3, 6, 7); cracks: the lattice
@@ -728,10 +728,11 @@ $defs:
           cracks on two meshes with and without particles, their distance over seeds (Fig. 8); models:
           the LEM against the beam-particle model and the LAMMPS DEM (sec. 6-7); size_effect: the flexural
           strength of geometrically similar notched beams against their depth, log-log, with Bazant''s
-          size-effect law fitted (three-point bending); resolution: one packing meshed at several lattice
-          spacings per diameter: E, sigma_Y, the contact forces and the crack against the finest mesh,
-          and against the cost; models_failure: the LEM''s crack and peak against the beam-particle model''s
-          (sec. 7)'
+          size-effect law fitted (three-point bending); confinement: the peak axial stress of compression
+          tests against the confining pressure, per alpha, with the strength envelope''s fitted slope;
+          resolution: one packing meshed at several lattice spacings per diameter: E, sigma_Y, the contact
+          forces and the crack against the finest mesh, and against the cost; models_failure: the LEM''s
+          crack and peak against the beam-particle model''s (sec. 7)'
       vary: {$ref: '#/$defs/vary'}
       lattice: {$ref: '#/$defs/scene_lattice', description: overrides of the scene's lattice keys}
       element: {$ref: '#/$defs/scene_element', description: overrides of the scene's element keys}

@@ -15,6 +15,7 @@ from typing import Callable
 import numpy as np
 
 from .granular import crack_distances, failure_comparison, model_comparison
+from .confinement import confinement_envelope
 from .resolution import resolution_metrics
 from .size_effect import size_effect_fit
 
@@ -71,6 +72,10 @@ FIGURES = {
                           "(three-point bending)",
                           "lem.studies.size_effect_plots:plot_size_effect",
                           collect=size_effect_fit),
+    "confinement": Figure("the peak axial stress of compression tests against the confining "
+                          "pressure, per alpha, with the strength envelope's fitted slope",
+                          "lem.studies.confinement_plots:plot_confinement",
+                          collect=confinement_envelope),
     "resolution": Figure("one packing meshed at several lattice spacings per diameter: E, "
                          "sigma_Y, the contact forces and the crack against the finest mesh, "
                          "and against the cost", "lem.studies.resolution_plots:plot_resolution",

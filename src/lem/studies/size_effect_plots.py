@@ -12,7 +12,9 @@ def plot_size_effect(ds, runs, path_png, path_pdf, title):
     asymptotes (strength: sigma0; LEFM: slope -1/2)."""
     import matplotlib.pyplot as plt
 
-    sigma = ds.flexural_strength.squeeze(drop=True)
+    sigma = ds.flexural_strength
+    sigma = sigma.squeeze([d for d in sigma.dims if d not in ("nx", "seed")
+                           and sigma.sizes[d] == 1], drop=True)  # one seed keeps its dim
     depth = ds.depth.values
     fig, ax = plt.subplots(figsize=(5.5, 4.2), layout="constrained")
     for seed in sigma.seed.values:
