@@ -17,7 +17,9 @@ def plot_confinement(ds, runs, path_png, path_pdf, title):
     p = ds[DIM].values
     fig, ax = plt.subplots(figsize=(5.5, 4.2), layout="constrained")
     for k, alpha in enumerate(ds.alpha.values):
-        one = peak.sel(alpha=alpha).squeeze(drop=True)
+        one = peak.sel(alpha=alpha)
+        one = one.squeeze([d for d in one.dims if d not in (DIM, "seed")
+                           and one.sizes[d] == 1], drop=True)  # one seed keeps its dim
         for seed in one.seed.values:
             ax.plot(p, one.sel(seed=seed).values, "o", color=f"C{k}", ms=3, alpha=0.5)
         slope = float(ds.envelope_slope.sel(alpha=alpha).squeeze())
