@@ -45,15 +45,16 @@ CONFIG = {
                    "vary": {"matrix.fraction": [0.2], "element.modulus": [1.0],
                             "model.type": ["lattice", "beam-particle"]}},
         "models_failure": {"nx": [24], "seeds": [1], "packing": {"particles": 8}},
-        "size_effect": {"nx": [35, 70], "seeds": [1]},
-        "resolution": {"nx": [2], "seeds": [1], "vary": {"packing.diameter_nodes": [4, 6]}},
-        "confinement": {"nx": [8], "alpha": [0.3], "seeds": [1],
-                        "vary": {"loading.confinement": [0.0, 0.004]}},
     },
+    # the sweeps above only (config.yaml's later studies run in tests/test_workflow.py): each
+    # more sweep is more cluster jobs, and their scheduling is what this test pays for
+    "run_sweeps": ["size", "disorder", "removal", "notch", "beam", "fuse", "bursts",
+                   "spring_vs_beam", "granular", "force_network", "notch_granular", "models",
+                   "models_failure"],
     "speed_accuracy": None,  # timings belong to one machine, not a cluster
     "stability_map": False,
 }
-N_POINTS = 7 + 2 + 2 + 1 + 2 + 3 + 2 + 2 + 2 + 2 + 2
+N_POINTS = 7 + 2 + 2 + 1 + 2 + 3 + 2 + 2
 
 
 def opted_in() -> bool:

@@ -45,14 +45,17 @@ def run_steps(driver: Driver, sign: float,
         first, u = int(resume["step"]), np.array(resume["u"], dtype=float)
         overshoot, buckled = float(resume["overshoot"]), bool(resume["buckled"])
     # buckling exists only in the exact model, and under compression (docs/solvers.md)
-    check_stability = not model.linear and scene.loading.mode != "tension"  # shear: a diagonal compresses
+    # (and in shear, where a diagonal of the lattice is compressed)
+    check_stability = not model.linear and scene.loading.mode != "tension"
     if check_stability:  # imported here: its eigensolver is 0.1 s of every start-up
         from .instability import escape_instability
+    reached = float(np.max(np.abs(driver.history.strain)))  # the largest strain so far
     for step in range(first, steps + 1):
         t_step = time.perf_counter()
         strain = sign * schedule[step - 1]
         prev = driver.history.strain[-1]
-        virgin = abs(strain) >= max(np.abs(driver.history.strain))  # not below a past strain
+        virgin = abs(strain) >= reached  # not below a past strain
+        reached = max(reached, abs(strain))
         if prev != 0.0:
             u = u * (strain / prev)  # the linear response to the same stiffness scales with load
         c = driver.constraints
