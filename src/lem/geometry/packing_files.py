@@ -12,6 +12,7 @@ overlapping by more than ``OVERLAP_TOL`` of the smaller radius.
 from __future__ import annotations
 
 import csv
+import functools
 import hashlib
 from pathlib import Path
 
@@ -221,9 +222,25 @@ def file_packing(path, diameter_nodes: float, spacing: float):
     """The file's disks scaled onto the lattice: (centres, radii, box size (W, H), scale),
     the mean diameter ``diameter_nodes`` spacings, the box's lower-left corner one spacing
     below and left of the lattice's first node (as lem's packer places its box:
-    lem.geometry.packing.packing_spec)."""
+    lem.geometry.packing.packing_spec). Read and validated once per file version: a sweep
+    parses the scene of every point, and the run reads the packing again."""
+    path = Path(path)
+    if not path.is_file():
+        raise PackingFileError(f"packing file '{path}' does not exist")
+    stat = path.stat()
+    return _file_packing(str(path.resolve()), stat.st_mtime_ns, stat.st_size,
+                         str(path), float(diameter_nodes), float(spacing))
+
+
+@functools.lru_cache(maxsize=32)
+def _file_packing(resolved: str, mtime_ns: int, size: int, shown: str, diameter_nodes: float,
+                  spacing: float):
+    """file_packing's work, keyed by the file's version (path, mtime, size)."""
+    path = shown
     centres, radii, box, rows = read_disks(path)
     box = validate(path, centres, radii, box, rows)
     scale = diameter_nodes * spacing / (2 * float(radii.mean()))
-    return ((centres - box[:2]) * scale - spacing, radii * scale, (box[2:] - box[:2]) * scale,
-            scale)
+    out = ((centres - box[:2]) * scale - spacing, radii * scale, (box[2:] - box[:2]) * scale)
+    for array in out:  # shared by every caller of this file version: read only
+        array.flags.writeable = False
+    return (*out, scale)
