@@ -16,6 +16,7 @@ import xarray as xr
 from lem import load_scene, simulate, to_dataset
 from lem.drive import checkpoint as ck
 from lem.cli import main
+from lem.solve.factor import SERIAL_BELOW
 
 TIMING = ("step_wall_time", "wall_time_s")
 WRITE = ck.Checkpoint.save  # the only entries two runs may differ in
@@ -220,13 +221,16 @@ def test_a_short_run_leaves_no_checkpoint(tmp_path, monkeypatch):
 
 
 @pytest.mark.slow
-def test_processes_of_one_scene_agree_bit_for_bit(tmp_path):
+@pytest.mark.parametrize("n", [30, 60])
+def test_processes_of_one_scene_agree_bit_for_bit(n, tmp_path):
     """Three processes of a Newton scene: one result. With PARDISO's default parallel
-    factorisation about one run in three of this scene differed in the last bits (the factor's
-    scheduling); lem.solve.factor asks for the two-level one (docs/throughput.md)."""
+    factorisation about one run in three of the 30^2 scene differed in the last bits (the
+    factor's scheduling); lem.solve.factor asks for the two-level one, and runs factors below
+    SERIAL_BELOW unknowns on one thread: 30^2 beams (2,700) on one, 60^2 (10,800) on all."""
+    assert 3 * 30 ** 2 < SERIAL_BELOW < 3 * 60 ** 2
     scene = tmp_path / "s.yaml"
     scene.write_text("{}\n")
-    args = ["--set", "lattice.nx=30", "--set", "lattice.ny=30", "--set", "lattice.alpha=0.3",
+    args = ["--set", f"lattice.nx={n}", "--set", f"lattice.ny={n}", "--set", "lattice.alpha=0.3",
             "--set", "element.type=beam", "--set", "loading.mode=compression",
             "--set", "loading.max_strain=0.03", "--set", "loading.steps=40",
             "--set", "solver.method=newton"]

@@ -67,15 +67,23 @@ class Factor:
     """
 
     def __init__(self, matrix: sp.csr_matrix, version: int, indefinite: bool = False,
-                 fixed_pattern: bool = False, order: np.ndarray | None = None):
+                 fixed_pattern: bool = False, order: np.ndarray | None = None,
+                 threads: int | None = None):
         """``order``: the rows in the order to eliminate them (lem.geometry.ordering), else
-        PARDISO orders them (parallel METIS)."""
+        PARDISO orders them (parallel METIS). ``threads``: PARDISO's for every phase of this
+        factor (0 all); by default one below SERIAL_BELOW unknowns, where waking a second
+        costs more than it saves, else all."""
         self.version = version
         self.n = matrix.shape[0]
         self.fixed_pattern = fixed_pattern
         self._mtype = -2 if indefinite else 2  # PARDISO: real symmetric indefinite / SPD
         self._perm = None if order is None else np.ascontiguousarray(order, dtype=np.int32)
         self._pardiso = pardiso_library()
+        if threads is None:
+            threads = 1 if self.n < SERIAL_BELOW else 0
+        if threads < 0:
+            raise ValueError(f"Factor: threads must be >= 0 (0: all), got {threads}")
+        self._threads = threads
         if self._pardiso is not None and self.n > 0:
             self._init_pardiso(upper_triangle(matrix, drop=not fixed_pattern))
         else:
@@ -128,6 +136,18 @@ class Factor:
         self._call(22, dummy, dummy.copy())
 
     def _call(self, phase: int, b: np.ndarray, x: np.ndarray, nrhs: int = 1) -> None:
+        """One PARDISO phase, on this factor's thread count (every phase of a factor on the
+        same count: a refactorisation on another count than the analysis's crashes)."""
+        if self._threads:
+            _set_threads(self._threads)
+            try:
+                self._pardiso_call(phase, b, x, nrhs)
+            finally:
+                _set_threads(0)
+        else:
+            self._pardiso_call(phase, b, x, nrhs)
+
+    def _pardiso_call(self, phase: int, b: np.ndarray, x: np.ndarray, nrhs: int) -> None:
         P = ctypes.POINTER
         err = ctypes.c_int32(0)
         one = ctypes.c_int32(1)
@@ -167,10 +187,9 @@ class Factor:
             return
         if not (b.flags.f_contiguous and out.flags.f_contiguous):
             raise ValueError("solve_into needs column-major arrays")
-        # Every thread, as in the factorisation: switching MKL to one thread for the solves
-        # makes the next numerical refactorisation (phase 22) crash, and the solves are faster
-        # on two (14 against 22 ms at 256^2); KMP_BLOCKTIME=0 (lem/__init__.py) stops the
-        # idle OpenMP threads spinning against the numpy work between solves.
+        # The factorisation's threads: switching to one for the solves alone makes the next
+        # refactorisation (phase 22) crash, and at 256^2 two are faster (5.6 against 12.2 ms);
+        # KMP_BLOCKTIME=0 (lem/__init__.py) stops idle OpenMP threads spinning between solves.
         self._call(33, b, out, 1 if b.ndim == 1 else b.shape[1])
 
     def solve(self, b: np.ndarray) -> np.ndarray:
@@ -202,6 +221,16 @@ SHIFT_MAX = 1e-3
 
 _PARDISO = []
 
+# Unknowns below which a factor runs on one thread. Measured (benchmarks/bench_threads.py,
+# docs/performance.md): with the two-level factorisation a solve on two threads costs a
+# wake-up of ~0.3 ms, 3.5x one thread's at 32^2 springs; the two break even near 80^2.
+SERIAL_BELOW = 10_000
+
+
+def _set_threads(count: int) -> None:
+    """MKL's thread count for this thread's next calls (0: back to the global one)."""
+    _PARDISO[1](count)
+
 
 def pardiso_library():
     """MKL's ``pardiso`` entry point through pypardiso's loader, or None.
@@ -222,9 +251,11 @@ def pardiso_library():
             import pypardiso
 
             solver = pypardiso.PyPardisoSolver()
-            _PARDISO.append(solver._mkl_pardiso)
+            local = solver.libmkl.MKL_Set_Num_Threads_Local  # C interface, by value
+            local.argtypes = [ctypes.c_int]
+            _PARDISO.extend([solver._mkl_pardiso, local])
         except Exception:  # no MKL on this platform: SuperLU fallback
-            _PARDISO.append(None)
+            _PARDISO.extend([None, None])
     return _PARDISO[0]
 
 
