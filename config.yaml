@@ -6,7 +6,7 @@
 # {element.threshold_spread: [0, 0.3]}; named without the section unless two sections share the
 # name: matrix.fraction -> matrix_fraction); figure (lem.studies.figures): curves | cracks |
 # beam | fuse | bursts | spring_vs_beam | granular | force_network | granular_cracks | models |
-# size_effect | confinement | resolution | models_failure; and any scene keys to override
+# size_effect | confinement | edges | resolution | models_failure; and any scene keys to override
 # for that sweep, in the scene's nested form (a sweep varying element.type gives each family
 # its own element keys). A point's lattice.seed is its seed value, and so is its packing.seed
 # unless the sweep sets one (each seed a new packing; its alphas share it). Validated against
@@ -133,6 +133,14 @@ sweeps:
     figure: confinement
     loading: {mode: compression, max_strain: 0.04, steps: 100}
     solver: {method: cg}   # the exact model: right at every pressure on the stability map
+  edges:           # Fig. 3 split: E of the rectangle, the x-wrapped strip and the periodic cell
+    nx: [10, 20, 40, 80, 160]
+    alpha: [0.0, 0.3]
+    seeds: [1, 2, 3]
+    vary: {lattice.periodic: [none, x, xy]}
+    figure: edges
+    loading: {max_strain: 1.0e-4, steps: 1}   # E only: one elastic step, nothing breaks
+    solver: {method: linear}
   resolution:      # the resolution a granular scene needs: one packing, d/a = 4 ... 24
     nx: [2]          # unused: packing.lattice fit sizes the lattice to the packing at each d/a
     seeds: [1]

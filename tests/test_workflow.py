@@ -52,6 +52,7 @@ TINY = {
         "resolution": {"nx": [2], "seeds": [1], "vary": {"packing.diameter_nodes": [4, 6]}},
         "confinement": {"nx": [8], "alpha": [0.3], "seeds": [1],
                         "vary": {"loading.confinement": [0.0, 0.002, 0.004]}},
+        "edges": {"nx": [6, 12], "alpha": [0.0], "seeds": [1]},
     },
     "speed_accuracy": {
         "nx": [8], "seeds": [1],
@@ -63,7 +64,7 @@ TINY = {
     },
     "stability_map": False,  # its modes are tested in test_stability
 }
-N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 3 + 2 + 4 + 2 + 3  # sweep points
+N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 3 + 2 + 4 + 2 + 3 + 6  # sweep points
 N_RUNS = N_POINTS + 7  # then the speed cases and the two references (spring, beam)
 
 
@@ -129,6 +130,23 @@ def test_shipped_figures_are_there_and_regenerated_by_one_rule(tmp_path):
     for name in ("size", "notch", "disorder", "removal", "stability_map", "speed_accuracy"):
         assert f"docs/figures/{name}.png" in out.stdout
         assert (ROOT / "docs" / "figures" / f"{name}.png").is_file()
+
+
+@pytest.mark.parametrize("preset", sorted((ROOT / "workflow" / "presets").glob("*.yaml")),
+                         ids=lambda p: p.stem)
+def test_every_preset_is_a_valid_config_whose_points_resolve(preset):
+    """A preset merged onto config.yaml passes the schema, and every point of its sweeps
+    resolves to a scene (the scene's own checks: a bad combination would fail here, not
+    after an hour on a cluster)."""
+    from lem.studies.sweep import merge_nested, point_scene, points, validate_config
+
+    config = merge_nested(yaml.safe_load((ROOT / "config.yaml").read_text()),
+                          yaml.safe_load(preset.read_text()))
+    validate_config(config)
+    for name, sweep in yaml.safe_load(preset.read_text()).get("sweeps", {}).items():
+        sweep = merge_nested(config["sweeps"].get(name, {}), sweep)
+        for point in points(sweep):
+            point_scene(config["defaults"], sweep, point)
 
 
 def test_lint_is_clean():
@@ -240,6 +258,20 @@ def test_confinement_sweep(tiny_run):
     assert "confinement" in ds.failure_stress.dims and int(ds.converged.min()) == 1
     assert float(ds.envelope_slope.squeeze()) > 0  # confinement strengthens
     assert (tiny_run / "results" / "figures" / "confinement.png").stat().st_size > 5000
+
+
+def test_edges_sweep(tiny_run):
+    """edges: rectangle, x-wrapped strip and periodic cell of the regular lattice at two
+    sizes: the cell is exact at both, the gaps shrink with N, the figure."""
+    ds = xr.open_dataset(tiny_run / "results/edges.nc").squeeze()
+    assert list(ds.periodic.values) == ["none", "x", "xy"]
+    cell = ds.young_modulus.sel(periodic="xy").values
+    assert cell == pytest.approx(2 / np.sqrt(3), rel=1e-12)
+    for gap in (ds.edge_gap, ds.grip_gap):
+        assert abs(float(gap.sel(nx=12))) < abs(float(gap.sel(nx=6)))
+    assert float(ds.grip_gap_exponent) == pytest.approx(1.0, abs=0.2)
+    assert np.isnan(ds.failure_stress.sel(periodic="xy")).all()  # a cell has no strength
+    assert (tiny_run / "results" / "figures" / "edges.png").stat().st_size > 5000
 
 
 def test_resolution_sweep(tiny_run):

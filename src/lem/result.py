@@ -14,13 +14,16 @@ unit length (unit thickness).
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from .drive.cell import CellRecord
 from .drive.record import RunRecord
 from .elements.base import FORCE_PER_LENGTH, LOADING_QUANTITIES, ROLES
 from .geometry.phases import NODE_PHASES, PHASES
+from .post.cell import VOIGT, cell_moduli
 from .post.quantities import APPLIES, run_quantities
 from .provenance import provenance
 
@@ -137,6 +140,39 @@ CONTRACT = (
     Variable("particle_radius", ("particle",), "length", "particle radius", "granular"),
 )
 
+# A periodic cell's result (lattice.periodic; lem.drive.cell, lem.post.cell): its own rows.
+CELL_CONTRACT = (
+    Variable("young_modulus", (), FORCE_PER_LENGTH, "Young modulus of the cell along the load "
+             "axis: 1/S_aa (wrapped both ways), the loaded grip's stress per unit strain "
+             "(wrapped along x)", "periodic"),
+    Variable("poisson_ratio", (), "1", "Poisson ratio -S_ab/S_aa (both ways), the rows' "
+             "stretch per unit strain (along x)", "periodic"),
+    Variable("shear_modulus", (), FORCE_PER_LENGTH, "shear modulus 1/S_33 (wrapped both ways; "
+             "NaN along x)", "periodic"),
+    Variable("bulk_modulus", (), FORCE_PER_LENGTH, "2D bulk modulus 1/(S_11 + S_22 + 2 S_12) "
+             "(wrapped both ways; NaN along x)", "periodic"),
+    Variable("voigt", ("voigt",), "1", "Voigt component: xx, yy, xy (engineering shear)",
+             "periodic", coord=True),
+    Variable("voigt_strain", ("voigt_strain",), "1", "the unit mean strain of a column",
+             "periodic", coord=True),
+    Variable("stiffness", ("voigt", "voigt_strain"), FORCE_PER_LENGTH, "stiffness tensor C: "
+             "mean stress per unit mean strain (wrapped both ways; NaN along x)", "periodic"),
+    Variable("load_case", ("load_case",), "1", "unit load: a mean strain xx, yy, xy (both "
+             "ways) or the grips' strain y (along x)", "periodic", coord=True),
+    Variable("cell_ux", ("load_case", "node"), "length", "x displacement per unit load",
+             "periodic"),
+    Variable("cell_uy", ("load_case", "node"), "length", "y displacement per unit load",
+             "periodic"),
+    Variable("x", ("node",), "length", "reference x position (images: their master's plus "
+             "the period)", "periodic"),
+    Variable("y", ("node",), "length", "reference y position", "periodic"),
+    Variable("master", ("node",), "1", "the node an image repeats (a master itself)",
+             "periodic"),
+    Variable("node_i", ("element",), "1", "first node of the element", "periodic"),
+    Variable("node_j", ("element",), "1", "second node (an image where the element leaves "
+             "the cell)", "periodic"),
+)
+
 ATTRIBUTES = (
     Attribute("title", "lem: lattice element method run"),
     Attribute("lem_version", "the package version"),
@@ -164,6 +200,8 @@ ATTRIBUTES = (
     Attribute("inverted_triangles", "of them, folded by alpha (non-positive area)", "lattice"),
     Attribute("shortest_element", "shortest element over the spacing", "lattice"),
     Attribute("short_elements", "elements shorter than a/10", "lattice"),
+    Attribute("periodic", "lattice.periodic of a cell: x or xy", "periodic"),
+    Attribute("image_nodes", "image nodes the wrapped elements end on", "periodic"),
     Attribute("disk_diameter", "diameter D of the disk cut from the lattice (lattice.shape disk)",
               "brazilian"),
     Attribute("particles", "particles of the packing", "granular"),
@@ -206,9 +244,34 @@ def contract(run: RunRecord) -> dict[str, Variable]:
     return table
 
 
-def result_parts(run: RunRecord) -> tuple[dict, set, dict]:
+def cell_parts(run: CellRecord) -> tuple[dict, set, dict]:
+    """:func:`result_parts` of a periodic cell."""
+    moduli = cell_moduli(run)
+    net = run.network
+    values = {**moduli, "voigt": np.array(VOIGT), "voigt_strain": np.array(VOIGT),
+              "load_case": np.array(run.cases), "cell_ux": run.u[:, :, 0],
+              "cell_uy": run.u[:, :, 1], "x": net.positions[:, 0], "y": net.positions[:, 1],
+              "master": net.images.master, "node_i": net.node_i, "node_j": net.node_j}
+    variables = {row.name: (row.dims, values[row.name], {"units": row.units,
+                                                        "long_name": row.long_name})
+                 for row in CELL_CONTRACT}
+    coords = {row.name for row in CELL_CONTRACT if row.coord}
+    attrs = {"title": "lem: lattice element method run (periodic cell)", **provenance(),
+             "scene": json.dumps(run.scene.to_dict()), "element_family": run.family,
+             "dofs_per_node": run.dofs, "solver_method": "periodic cell",
+             "solver_method_reason": "lattice.periodic: one factor of the tied stiffness, "
+             "no load path (lem.drive.cell)", "status": "completed", "converged": 1,
+             "notes": " | ".join(run.notes), "wall_time_s": run.wall_time,
+             "L_x": net.size[0], "L_y": net.size[1], "n_nodes": net.n_nodes,
+             "n_elements": net.n_elements, **{k: v for k, v in net.attrs.items()}}
+    return variables, coords, attrs
+
+
+def result_parts(run: RunRecord | CellRecord) -> tuple[dict, set, dict]:
     """The result of a finished run as plain parts: variables (name -> (dims, values, attrs)),
     the names among them that are coordinates, and the attributes."""
+    if isinstance(run, CellRecord):
+        return cell_parts(run)
     q = run_quantities(run)
     table = contract(run)
     unknown = sorted(set(q.variables) - set(table))
@@ -254,7 +317,8 @@ HAS_TEXT = {"all": "every run", "mechanical": "springs, beams",
             "lattice": "on the triangular lattice", "cells": "springs, beams on the lattice",
             "granular": "with particles", "contacts": "springs, beams with particles",
             "phase_stress": "springs, beams with particles on the lattice",
-            "first_contacts": "springs, beams with particles (first equilibrium)"}
+            "first_contacts": "springs, beams with particles (first equilibrium)",
+            "periodic": "periodic cells (lattice.periodic)"}
 
 
 def contract_rows() -> list[tuple[str, str, str, str, str]]:
@@ -280,7 +344,7 @@ def contract_rows() -> list[tuple[str, str, str, str, str]]:
                 out.append((row.name, _dims(row.dims), row.units, row.long_name,
                             f"springs, beams: loading.mode {mode}"))
     energy = "; ".join(sorted({f"{fam.quantities['energy'][1]}" for fam in FAMILIES.values()}))
-    for row in CONTRACT:
+    for row in CONTRACT + CELL_CONTRACT:
         units = energy if row.units == "energy" else row.units
         out.append((row.name, _dims(row.dims), units, row.long_name, HAS_TEXT[row.has]))
     return out

@@ -74,6 +74,12 @@ SECTIONS: dict[str, dict[str, Key]] = {
                      "brazilian; the cut's counts are in the run's notes), or auto: the disk "
                      "for a Brazilian test, else the rectangle",
                      choices=("auto", "rectangle", "disk")),
+        "periodic": Key("choice", "none", "none, or a periodic cell measured elastically "
+                        "(lem.drive.cell, no load path): x wraps the rows (every row nx "
+                        "nodes) between the loading's grips on the y sides, the lateral "
+                        "strain free; xy wraps the rows too (ny even) and imposes mean "
+                        "strains: E, nu, G, K and the stiffness tensor, no edges at all",
+                        choices=("none", "x", "xy")),
     },
     "model": {
         "type": Key("choice", "lattice", "; ".join(f"{name}: {m.help}"
@@ -265,6 +271,7 @@ class LatticeScene:
     seed: int
     notch: tuple[tuple[float, float, float, float], ...]
     shape: str
+    periodic: str
 
 
 @dataclass(frozen=True)
@@ -519,6 +526,7 @@ def scene_from_dict(data: dict | None) -> Scene:
         shape = "disk" if sections["loading"].mode == "brazilian" else "rectangle"
         sections["lattice"] = replace(sections["lattice"], shape=shape)
     _check_shape(sections["lattice"], sections["loading"], sections["model"].type, element.type)
+    _check_periodic(sections, element.type)
     _check_confinement(sections["loading"], sections["solver"].method, sections["model"].type,
                        element.type)
     sections["loading"] = _shear_grips(sections["loading"], data.get("loading") or {},
@@ -550,6 +558,41 @@ def _check_shape(lattice: LatticeScene, loading: LoadingScene, model: str,
     if lattice.shape == "disk" and model != "lattice":
         raise SceneError(f"scene key 'lattice.shape': disk with model.type {model}; allowed: "
                          "rectangle (the bonded models have no lattice to cut)")
+
+
+def _check_periodic(sections: dict, family: str) -> None:
+    """A periodic cell is measured elastically on the lattice: what it cannot be is refused."""
+    lattice, loading = sections["lattice"], sections["loading"]
+    if lattice.periodic == "none":
+        return
+    name = f"scene key 'lattice.periodic': {lattice.periodic}"
+    if family == "fuse":
+        raise SceneError(f"{name} with element.type fuse; allowed: none (periodic cells of "
+                         "springs and beams)")
+    if sections["model"].type != "lattice" or sections["packing"].particles:
+        raise SceneError(f"{name} with model.type {sections['model'].type} and "
+                         f"packing.particles {sections['packing'].particles}; allowed: none "
+                         "(a packing is not periodic: a periodic cell is a lattice without "
+                         "particles)")
+    if lattice.shape != "rectangle":
+        raise SceneError(f"{name} with lattice.shape {lattice.shape}; allowed: none (a cell "
+                         "is the whole rectangle)")
+    if loading.mode not in ("tension", "compression") or loading.confinement or loading.path:
+        raise SceneError(f"{name} with loading.mode {loading.mode}, confinement "
+                         f"{loading.confinement:g}, path {loading.path}; allowed: none (a "
+                         "cell is measured in tension or compression without confinement or "
+                         "path: the elastic moduli, lem.drive.cell)")
+    if lattice.periodic == "x" and loading.axis != "y":
+        raise SceneError(f"{name} with loading.axis {loading.axis}; allowed: y (the grips "
+                         "hold the rows' ends of a cell wrapped along x)")
+    if lattice.periodic == "xy" and lattice.ny % 2:
+        raise SceneError(f"scene key 'lattice.ny': {lattice.ny} with lattice.periodic xy; "
+                         "allowed: an even number (rows alternate their offset, so a cell "
+                         "wraps after an even number of them)")
+    if lattice.nx < 3 or (lattice.periodic == "xy" and lattice.ny < 4):
+        raise SceneError(f"scene key 'lattice.nx': {lattice.nx}, ny {lattice.ny} with "
+                         f"lattice.periodic {lattice.periodic}; allowed: nx >= 3 (and ny >= 4 "
+                         "for xy): a wrapped element must not double another")
 
 
 def _check_confinement(loading: LoadingScene, solver_method: str, model: str,

@@ -84,6 +84,14 @@ $defs:
           inscribed, for loading.mode brazilian; the cut''s counts are in the run''s notes), or auto:
           the disk for a Brazilian test, else the rectangle'
         default: auto
+      periodic:
+        type: string
+        enum: [none, x, xy]
+        description: 'none, or a periodic cell measured elastically (lem.drive.cell, no load path): x
+          wraps the rows (every row nx nodes) between the loading''s grips on the y sides, the lateral
+          strain free; xy wraps the rows too (ny even) and imposes mean strains: E, nu, G, K and the stiffness
+          tensor, no edges at all'
+        default: none
     additionalProperties: false
     default: {}
   scene_element:
@@ -389,6 +397,12 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of lattice.shape: the dataset''s dim ''shape'''
+      lattice.periodic:
+        type: array
+        items: {$ref: '#/$defs/scene_lattice/properties/periodic'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of lattice.periodic: the dataset''s dim ''periodic'''
       element.type:
         type: array
         items: {$ref: '#/$defs/scene_element/properties/type'}
@@ -715,7 +729,7 @@ $defs:
       figure:
         type: string
         enum: [curves, cracks, beam, fuse, bursts, spring_vs_beam, granular, force_network, granular_cracks,
-          models, size_effect, confinement, resolution, models_failure]
+          models, size_effect, confinement, edges, resolution, models_failure]
         default: curves
         description: 'curves: E and sigma_Y (fuses: conductivity, failure current) against the first varied
           dim, mean, std and min-max over seeds, with the theory lines (Figs. 3, 6, 7); cracks: the lattice
@@ -730,9 +744,12 @@ $defs:
           strength of geometrically similar notched beams against their depth, log-log, with Bazant''s
           size-effect law fitted (three-point bending); confinement: the peak axial stress of compression
           tests against the confining pressure, per alpha, with the strength envelope''s fitted slope;
-          resolution: one packing meshed at several lattice spacings per diameter: E, sigma_Y, the contact
-          forces and the crack against the finest mesh, and against the cost; models_failure: the LEM''s
-          crack and peak against the beam-particle model''s (sec. 7)'
+          edges: Fig. 3''s size effect split into edges and bulk: E of the rectangle, the cell wrapped
+          along x between the grips and the periodic cell against N, and their gaps with fitted power
+          laws (vary lattice.periodic); resolution: one packing meshed at several lattice spacings per
+          diameter: E, sigma_Y, the contact forces and the crack against the finest mesh, and against
+          the cost; models_failure: the LEM''s crack and peak against the beam-particle model''s (sec.
+          7)'
       vary: {$ref: '#/$defs/vary'}
       lattice: {$ref: '#/$defs/scene_lattice', description: overrides of the scene's lattice keys}
       element: {$ref: '#/$defs/scene_element', description: overrides of the scene's element keys}

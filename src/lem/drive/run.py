@@ -13,6 +13,7 @@ from ..elements import FAMILIES
 from ..geometry.packing import Packing
 from ..scene import MODEL_TYPES, Scene
 from .auto import choose_method, choose_ordering
+from .cell import CellRecord, simulate_cell
 from .checkpoint import DEFAULT_EVERY, Checkpoint, run_identity
 from .driver import Driver
 from .events import run_events
@@ -32,13 +33,17 @@ def load_sign(scene: Scene) -> float:
 
 def simulate(scene: Scene, progress=None, packing: Packing | None = None,
              samples: SampleCache | None = None, checkpoint: str | Path | None = None,
-             checkpoint_every: float = DEFAULT_EVERY, resume: bool = False) -> RunRecord:
-    """Run the load path of a scene: steps or events, equilibria, failure rule (sec. 4.3).
+             checkpoint_every: float = DEFAULT_EVERY,
+             resume: bool = False) -> RunRecord | CellRecord:
+    """Run the load path of a scene: steps or events, equilibria, failure rule (sec. 4.3);
+    a periodic cell (lattice.periodic) is measured elastically instead (lem.drive.cell).
     ``samples``: what the points of one process share (a network, a factor's analysis);
     ``checkpoint``: a file to write the run's state to every ``checkpoint_every`` seconds
     and, with ``resume``, to go on from (lem.drive.checkpoint; the caller removes it)."""
     if resume and checkpoint is None:
         raise ValueError("simulate(resume=True) needs the checkpoint file")
+    if scene.lattice.periodic != "none":  # a cell's elastic response: one factor, no path
+        return simulate_cell(scene)
     start = time.perf_counter()
     method, reason = choose_method(scene)
     saver = state = None

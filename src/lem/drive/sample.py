@@ -13,6 +13,7 @@ from ..geometry.bonds import bond_network
 from ..geometry.lattice import build_lattice
 from ..geometry.network import Network
 from ..geometry.packing import Packing, PackingError, pack, packing_spec
+from ..geometry.periodic import periodic_lattice
 from ..geometry.phases import PHASES, mesh_phases
 from ..scene import MODEL_TYPES, Scene, phase_keys
 from ..streams import stream
@@ -37,6 +38,9 @@ def scene_packing(scene: Scene, packing: Packing | None = None) -> Packing | Non
 def lattice_network(scene: Scene, packing: Packing | None) -> Network:
     """The lattice (sec. 2, 5.2) and, with particles, its phases on the packing (sec. 5.3)."""
     s = scene.lattice
+    if s.periodic != "none":  # a cell: no packing, no cut (scene._check_periodic)
+        return periodic_lattice(s.nx, s.ny, s.spacing, s.alpha, s.beta, s.notch, s.seed,
+                                s.periodic)
     network = build_lattice(s.nx, s.ny, s.spacing, s.alpha, s.beta, s.notch, s.seed)
     if s.shape == "disk":
         network = cut_disk(network, scene.loading.contact)

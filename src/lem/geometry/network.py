@@ -37,6 +37,7 @@ class Network:
     triangles: np.ndarray | None = None  # (T, 3) corner nodes of the generator's cells
     node_labels: dict = field(default_factory=dict)  # per-node labels (phase, particle, owner)
     particles: dict | None = None  # the meshed particles: "x", "y", "radius" (P,) arrays
+    images: "Images | None" = None  # a periodic cell's image nodes (lem.geometry.periodic)
 
     @property
     def n_nodes(self) -> int:
@@ -70,6 +71,20 @@ class Network:
     @functools.cached_property
     def pattern(self) -> "Pattern":
         return Pattern(*node_pattern(self.n_nodes, self.node_i, self.node_j))
+
+
+@dataclass(frozen=True)
+class Images:
+    """A periodic cell's nodes: the masters first, then the images that wrapped elements end
+    on, each at its master's position plus a whole number of periods."""
+
+    master: np.ndarray  # (N,) int64: the master of every node (a master its own)
+    shift: np.ndarray  # (N, 2): position minus the master's (0 for a master)
+    period: tuple[float, float]  # (L_x, L_y) of the wrapped directions, 0 where not wrapped
+
+    @property
+    def n_masters(self) -> int:
+        return int(np.count_nonzero(self.master == np.arange(self.master.size)))
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,7 @@ import numpy as np
 
 from .granular import crack_distances, failure_comparison, model_comparison
 from .confinement import confinement_envelope
+from .edges import edge_split
 from .resolution import resolution_metrics
 from .size_effect import size_effect_fit
 
@@ -76,6 +77,10 @@ FIGURES = {
                           "pressure, per alpha, with the strength envelope's fitted slope",
                           "lem.studies.confinement_plots:plot_confinement",
                           collect=confinement_envelope),
+    "edges": Figure("Fig. 3's size effect split into edges and bulk: E of the rectangle, the "
+                    "cell wrapped along x between the grips and the periodic cell against N, "
+                    "and their gaps with fitted power laws (vary lattice.periodic)",
+                    "lem.studies.edges_plots:plot_edges", collect=edge_split),
     "resolution": Figure("one packing meshed at several lattice spacings per diameter: E, "
                          "sigma_Y, the contact forces and the crack against the finest mesh, "
                          "and against the cost", "lem.studies.resolution_plots:plot_resolution",

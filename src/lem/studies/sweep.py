@@ -43,9 +43,11 @@ SCALARS = {"mechanical": ("young_modulus", "failure_stress", "poisson_ratio", "f
            "brazilian": ("disk_stiffness", "peak_load", "tensile_strength",
                          "failure_platen_strain"),
            "bending": ("bending_stiffness", "peak_bending_load", "flexural_strength",
-                       "failure_deflection_ratio")}
+                       "failure_deflection_ratio"),
+           "periodic": ("young_modulus", "poisson_ratio", "shear_modulus", "bulk_modulus")}
 # the scalar that tells each kind of run (the first found, in this order), else mechanical
-KIND_MARKS = (("conductivity", "electrical"), ("shear_modulus", "shear"),
+KIND_MARKS = (("bulk_modulus", "periodic"), ("conductivity", "electrical"),
+              ("shear_modulus", "shear"),
               ("tensile_strength", "brazilian"), ("flexural_strength", "bending"))
 
 
@@ -406,19 +408,26 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict):
              for ix in np.ndindex(shape)}
     first = runs[point[(0,) * len(shape)]]
     kind = next((k for mark, k in KIND_MARKS if mark in first), "mechanical")
-    scalars = SCALARS[kind] + (GRANULAR_SCALARS if "weak_fraction_compression" in first else ())
+    # a sweep over lattice.periodic mixes runs and cells: the scalars of either, NaN where a
+    # run has none (a cell has no strength, a rectangle no bulk modulus); cells have no path
+    if any("bulk_modulus" in ds for ds in runs.values()) and kind != "periodic":
+        scalars = SCALARS[kind] + SCALARS["periodic"][2:]
+    else:
+        scalars = SCALARS[kind]
+    scalars += GRANULAR_SCALARS if "weak_fraction_compression" in first else ()
     names = list(scalars) + ["wall_time", "iterations", "converged", "n_broken", "dofs"]
     arrays = {n: np.full(shape, np.nan) for n in names}
     attrs = {}
     for index in np.ndindex(shape):
         ds = runs[point[index]]
         for n in scalars:
-            arrays[n][index] = float(ds[n])
-            attrs.setdefault(n, dict(ds[n].attrs))
+            if n in ds:
+                arrays[n][index] = float(ds[n])
+                attrs.setdefault(n, dict(ds[n].attrs))
         arrays["wall_time"][index] = float(ds.attrs["wall_time_s"])
-        arrays["iterations"][index] = float(ds["iterations"].sum())
+        arrays["iterations"][index] = float(ds["iterations"].sum()) if "iterations" in ds else 0
         arrays["converged"][index] = float(ds.attrs["converged"])
-        arrays["n_broken"][index] = float(ds["n_broken"][-1])
+        arrays["n_broken"][index] = float(ds["n_broken"][-1]) if "n_broken" in ds else 0
         arrays["dofs"][index] = float(ds.attrs["n_nodes"] * ds.attrs["dofs_per_node"])
     out = xr.Dataset(coords=coords)
     for n in scalars:
