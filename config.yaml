@@ -6,9 +6,9 @@
 # {element.threshold_spread: [0, 0.3]}; named without the section unless two sections share the
 # name: matrix.fraction -> matrix_fraction); figure (lem.studies.figures): curves | cracks |
 # beam | fuse | bursts | spring_vs_beam | granular | force_network | granular_cracks | models |
-# size_effect | confinement | edges | resolution | models_failure; and any scene keys to override
-# for that sweep, in the scene's nested form (a sweep varying element.type gives each family
-# its own element keys). A point's lattice.seed is its seed value, and so is its packing.seed
+# size_effect | confinement | brazilian | edges | resolution | models_failure; and any scene
+# keys to override for that sweep, in the scene's nested form (a sweep varying element.type
+# gives each family its own element keys). A point's lattice.seed is its seed value, and so is its packing.seed
 # unless the sweep sets one (each seed a new packing; its alphas share it). Validated against
 # workflow/schemas/config.schema.yaml before any job runs.
 defaults:
@@ -133,6 +133,16 @@ sweeps:
     figure: confinement
     loading: {mode: compression, max_strain: 0.04, steps: 100}
     solver: {method: cg}   # the exact model: right at every pressure on the stability map
+  brazilian:       # splitting against direct tensile strength, the same lattice (disk cut)
+    nx: [40]
+    alpha: [0.0, 0.3]
+    seeds: [1, 2, 3]
+    vary: {loading.mode: [tension, brazilian], loading.axis: [y, x], packing.particles: [0, 12]}
+    figure: brazilian
+    matrix: {fraction: 0.3}
+    loading: {contact: 6.0, strip: 4.0, max_strain: 0.05}   # bearing strips: no platen breaks
+    failure: {rule: most-critical}
+    solver: {method: event}
   edges:           # Fig. 3 split: E of the rectangle, the x-wrapped strip and the periodic cell
     nx: [10, 20, 40, 80, 160]
     alpha: [0.0, 0.3]

@@ -90,3 +90,61 @@ def test_bearing_strips_keep_the_contact_whole():
     broken = strips.broken_step.values >= 0
     unbreakable = ~np.isfinite(strips.threshold.values)  # the strips' elements
     assert unbreakable.sum() > 20 and not np.any(broken & unbreakable)
+
+
+def test_element_strains_give_the_centre_first_ratio_one_third():
+    """The splitting ratio if the centre fails first (docs/running.md): at the centre
+    sigma_xx = s = 2P/(pi D), sigma_yy = -3 s, so the horizontal springs stretch by
+    (s - nu sigma_yy)/E = 2 s / E (nu = 1/3), while direct tension along y stretches the
+    inclined ones by (3/4 - nu/4) sigma/E = (2/3) sigma/E: with one strain threshold the
+    ratio is (1/2) / (3/2) = 1/3. Read from the springs' forces of elastic runs (k = a = 1)."""
+    ds = run_scene(load_scene(None, ["lattice.nx=121", "lattice.ny=141",
+                                     "loading.contact=3", *ELASTIC]))
+    x, y = ds.x.values, ds.y.values
+    i, j = ds.node_i.values, ds.node_j.values
+    mid = 0.5 * np.column_stack([x[i] + x[j], y[i] + y[j]])
+    centre = np.array([0.5 * (x.min() + x.max()), 0.5 * (y.min() + y.max())])
+    near = (np.hypot(*(mid - centre).T) < 2.5) & (ds.axis.values == 0)
+    s = 2 * -float(ds["platen_load"][-1]) / (np.pi * ds.attrs["disk_diameter"])
+    young = 2 / np.sqrt(3)
+    split = ds.force.values[near].mean() / (2 * s / young)
+    assert split == pytest.approx(1.0, rel=0.01)  # measured 0.9973 (Hondros' 0.3 % at 3 a)
+    direct = run_scene(load_scene(None, ["lattice.nx=121", "lattice.ny=121",
+                                         "element.threshold=.inf", "loading.max_strain=0.001",
+                                         "loading.steps=1", "solver.method=linear"]))
+    sigma = float(direct.stress[-1])
+    inclined = direct.axis.values > 0
+    xd, yd = direct.x.values, direct.y.values
+    bulk = ((np.abs(xd[direct.node_i.values] - 60) < 10) & (np.abs(yd[direct.node_i.values] - 52)
+                                                             < 10) & inclined)
+    assert direct.force.values[bulk].mean() / (sigma / young) == pytest.approx(2 / 3, rel=0.02)  # 0.6736
+
+
+@pytest.mark.slow
+def test_study_numbers_the_docs_quote():
+    """docs/running.md's brazilian study, re-measured on the default config's sweep (40^2, 3
+    seeds): the ratio's mean (+- SE) per alpha, axis and particles, to the digits quoted."""
+    from pathlib import Path
+
+    import yaml
+
+    from lem.studies.sweep import point_scene, points
+
+    config = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
+    sweep = config["sweeps"]["brazilian"]
+    runs = {p: run_scene(point_scene(config["defaults"], sweep, p)) for p in points(sweep)}
+    quoted = {(0.0, "y", 0): (0.39, None), (0.0, "x", 0): (1.05, None),
+              (0.3, "y", 0): (0.37, 0.03), (0.3, "x", 0): (0.55, 0.03),
+              (0.0, "y", 12): (0.68, 0.11), (0.0, "x", 12): (2.0, 0.2),
+              (0.3, "y", 12): (0.63, 0.12), (0.3, "x", 12): (1.3, 0.4)}
+    for (alpha, axis, particles), (mean, se) in quoted.items():
+        r = np.array([float(runs[(40, alpha, 0.0, "brazilian", axis, particles, s)]
+                            .tensile_strength)
+                      / abs(float(runs[(40, alpha, 0.0, "tension", axis, particles, s)]
+                                  .failure_stress)) for s in sweep["seeds"]])
+        got_se = r.std(ddof=1) / np.sqrt(r.size)
+        print(alpha, axis, particles, r.round(3), f"{r.mean():.3f} +- {got_se:.3f}")
+        digits = 1 if mean >= 1.25 else 2
+        assert abs(r.mean() - mean) <= 0.5 * 10.0 ** -digits + 1e-12
+        if se is not None:
+            assert abs(got_se - se) <= 0.5 * 10.0 ** -(2 if se < 0.15 else 1) + 1e-12

@@ -53,6 +53,9 @@ TINY = {
         "confinement": {"nx": [8], "alpha": [0.3], "seeds": [1],
                         "vary": {"loading.confinement": [0.0, 0.002, 0.004]}},
         "edges": {"nx": [6, 12], "alpha": [0.0], "seeds": [1]},
+        "brazilian": {"nx": [16], "seeds": [1],
+                      "vary": {"loading.mode": ["tension", "brazilian"], "loading.axis": ["y"],
+                               "packing.particles": [0]}},
     },
     "speed_accuracy": {
         "nx": [8], "seeds": [1],
@@ -64,7 +67,7 @@ TINY = {
     },
     "stability_map": False,  # its modes are tested in test_stability
 }
-N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 3 + 2 + 4 + 2 + 3 + 6  # sweep points
+N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 3 + 2 + 4 + 2 + 3 + 6 + 2  # sweep points
 N_RUNS = N_POINTS + 7  # then the speed cases and the two references (spring, beam)
 
 
@@ -272,6 +275,19 @@ def test_edges_sweep(tiny_run):
     assert float(ds.grip_gap_exponent) == pytest.approx(1.0, abs=0.2)
     assert np.isnan(ds.failure_stress.sel(periodic="xy")).all()  # a cell has no strength
     assert (tiny_run / "results" / "figures" / "edges.png").stat().st_size > 5000
+
+
+def test_brazilian_sweep(tiny_run):
+    """brazilian: the disk and the rectangle of one lattice, their ratio, the figure."""
+    ds = xr.open_dataset(tiny_run / "results/brazilian.nc")
+    ratio = float(ds.splitting_ratio.squeeze())
+    assert 0.05 < ratio < 3 and int(ds.converged.min()) == 1
+    files = sorted((tiny_run / "results/runs/brazilian").rglob("*.nc"))
+    disk, tension = (xr.open_dataset(next(f for f in files if f"mode~{m}" in str(f)))
+                     for m in ("brazilian", "tension"))
+    assert ratio == pytest.approx(float(disk.tensile_strength)
+                                  / abs(float(tension.failure_stress)), rel=1e-12)
+    assert (tiny_run / "results" / "figures" / "brazilian.png").stat().st_size > 5000
 
 
 def test_resolution_sweep(tiny_run):

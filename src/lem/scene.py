@@ -149,6 +149,10 @@ SECTIONS: dict[str, dict[str, Key]] = {
         "strip": Key("float", 0.0, "brazilian: elements within this many spacings of a "
                      "platen's nodes do not break (bearing strips: the split starts inside, "
                      "not at the contact); 0: none", low=0),
+        "strip_stiffness": Key("float", 1.0, "brazilian: the bearing strips' stiffness (k, "
+                               "E_b) as a fraction of the element's: below 1 a soft strip "
+                               "spreads the platen's load as a laboratory's packing does",
+                               low=0, low_open=True),
         "span": Key("float", 0.8, "bending: support span S as a fraction of the node span "
                     "across the load", low=0, high=1, low_open=True),
         "path": Key("path", None, "null (monotonic to max_strain), or strain targets to go "
@@ -340,6 +344,7 @@ class LoadingScene:
     steps: int
     contact: float
     strip: float
+    strip_stiffness: float
     confinement: float
     span: float
     path: tuple[float, ...]  # () for monotonic loading

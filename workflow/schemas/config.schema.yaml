@@ -275,6 +275,9 @@ $defs:
       strip: {type: number, minimum: 0, description: 'brazilian: elements within this many spacings of
           a platen''s nodes do not break (bearing strips: the split starts inside, not at the contact);
           0: none', default: 0.0}
+      strip_stiffness: {type: number, exclusiveMinimum: 0, description: 'brazilian: the bearing strips''
+          stiffness (k, E_b) as a fraction of the element''s: below 1 a soft strip spreads the platen''s
+          load as a laboratory''s packing does', default: 1.0}
       span: {type: number, exclusiveMinimum: 0, maximum: 1, description: 'bending: support span S as a
           fraction of the node span across the load', default: 0.8}
       path:
@@ -613,6 +616,12 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of loading.strip: the dataset''s dim ''strip'''
+      loading.strip_stiffness:
+        type: array
+        items: {$ref: '#/$defs/scene_loading/properties/strip_stiffness'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of loading.strip_stiffness: the dataset''s dim ''strip_stiffness'''
       loading.span:
         type: array
         items: {$ref: '#/$defs/scene_loading/properties/span'}
@@ -729,7 +738,7 @@ $defs:
       figure:
         type: string
         enum: [curves, cracks, beam, fuse, bursts, spring_vs_beam, granular, force_network, granular_cracks,
-          models, size_effect, confinement, edges, resolution, models_failure]
+          models, size_effect, confinement, brazilian, edges, resolution, models_failure]
         default: curves
         description: 'curves: E and sigma_Y (fuses: conductivity, failure current) against the first varied
           dim, mean, std and min-max over seeds, with the theory lines (Figs. 3, 6, 7); cracks: the lattice
@@ -744,12 +753,14 @@ $defs:
           strength of geometrically similar notched beams against their depth, log-log, with Bazant''s
           size-effect law fitted (three-point bending); confinement: the peak axial stress of compression
           tests against the confining pressure, per alpha, with the strength envelope''s fitted slope;
-          edges: Fig. 3''s size effect split into edges and bulk: E of the rectangle, the cell wrapped
-          along x between the grips and the periodic cell against N, and their gaps with fitted power
-          laws (vary lattice.periodic); resolution: one packing meshed at several lattice spacings per
-          diameter: E, sigma_Y, the contact forces and the crack against the finest mesh, and against
-          the cost; models_failure: the LEM''s crack and peak against the beam-particle model''s (sec.
-          7)'
+          brazilian: the Brazilian disk''s splitting strength over the direct tensile strength of the
+          same lattice (vary loading.mode over tension and brazilian), per seed and mean +- SE, the disks''
+          load curves and cracks; edges: Fig. 3''s size effect split into edges and bulk: E of the rectangle,
+          the cell wrapped along x between the grips and the periodic cell against N, and their gaps with
+          fitted power laws (vary lattice.periodic); resolution: one packing meshed at several lattice
+          spacings per diameter: E, sigma_Y, the contact forces and the crack against the finest mesh,
+          and against the cost; models_failure: the LEM''s crack and peak against the beam-particle model''s
+          (sec. 7)'
       vary: {$ref: '#/$defs/vary'}
       lattice: {$ref: '#/$defs/scene_lattice', description: overrides of the scene's lattice keys}
       element: {$ref: '#/$defs/scene_element', description: overrides of the scene's element keys}

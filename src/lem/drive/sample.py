@@ -119,6 +119,7 @@ def build_model(scene: Scene, network: Network, linear: bool) -> ElementModel:
     if scene.loading.mode == "brazilian" and scene.loading.strip > 0:
         strips = bearing_strips(network, scene.loading.strip, scene.loading.axis)
         threshold = np.where(strips, np.inf, threshold)
+        value = np.where(strips, scene.loading.strip_stiffness * value, value)
     residual = scene.solver.residual_stiffness if linear else 0.0
     return FAMILIES[scene.element.type].from_scene(scene.element, network, threshold, value,
                                                    linear, residual)

@@ -15,6 +15,7 @@ from typing import Callable
 import numpy as np
 
 from .granular import crack_distances, failure_comparison, model_comparison
+from .brazilian import splitting_ratio
 from .confinement import confinement_envelope
 from .edges import edge_split
 from .resolution import resolution_metrics
@@ -77,6 +78,11 @@ FIGURES = {
                           "pressure, per alpha, with the strength envelope's fitted slope",
                           "lem.studies.confinement_plots:plot_confinement",
                           collect=confinement_envelope),
+    "brazilian": Figure("the Brazilian disk's splitting strength over the direct tensile "
+                        "strength of the same lattice (vary loading.mode over tension and "
+                        "brazilian), per seed and mean +- SE, the disks' load curves and "
+                        "cracks", "lem.studies.brazilian_plots:plot_brazilian", runs=True,
+                        collect=splitting_ratio),
     "edges": Figure("Fig. 3's size effect split into edges and bulk: E of the rectangle, the "
                     "cell wrapped along x between the grips and the periodic cell against N, "
                     "and their gaps with fitted power laws (vary lattice.periodic)",
