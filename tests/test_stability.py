@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from lem import load_scene, run_scene
+from lem import SceneError, load_scene, run_scene
 from lem.studies.stability import classify, run_mode
 
 # Expected outcome of every cell, per mode (values: the mode's, or the subset tested here to keep
@@ -43,6 +43,12 @@ EXPECTED = {
     "confinement": ((0.0, 0.001, 0.002, 0.004), {
         "linear": (N, R, N, F), "cg": (R, R, R, R), "newton": (R, R, F, R),
         "dynamic": (F, F, F, F)}),
+    # the Brazilian disk between rigid platens: the small-displacement model cannot follow the
+    # elements turning next to a narrow contact (0.18 of the exact strength at 2 a, noted);
+    # FIRE cannot settle the first step
+    "platens": ((2.0, 12.0), {
+        "linear": (N, N), "event": (N, N), "cg": (R, R), "newton": (R, R),
+        "dynamic": (F, F)}),
 }
 
 
@@ -62,6 +68,19 @@ def test_every_cell_has_its_expected_outcome(mode):
     failed = ds.outcome.values == F
     assert all(str(s).startswith("not converged") for s in ds.status.values[failed])
     assert np.all(np.isnan(ds.measured.values[failed]))
+
+
+def test_one_node_frictionless_platens_are_refused():
+    """One rim node per platen, free to slide: the disk turns about the contacts and carries no
+    load (every method measured ~1e-11), so it is refused by name; clamped, it is a point
+    load."""
+    base = ["lattice.nx=40", "lattice.ny=48", "lattice.alpha=0.3", "loading.mode=brazilian",
+            "loading.contact=1", "element.threshold=.inf", "loading.steps=1",
+            "loading.max_strain=0.001", "solver.method=linear"]
+    with pytest.raises(SceneError, match="loading.contact.*2 or more"):
+        run_scene(load_scene(None, base))
+    ds = run_scene(load_scene(None, [*base, "loading.grips=clamped"]))
+    assert float(ds.disk_stiffness) > 0.01
 
 
 @pytest.mark.slow

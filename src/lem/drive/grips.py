@@ -17,6 +17,7 @@ import numpy as np
 from ..elements.base import ElementModel
 from ..geometry.lattice import node_span
 from ..geometry.network import connected_components
+from ..scene import SceneError
 from ..solve.constraints import Constraints
 
 
@@ -77,6 +78,14 @@ def make_grips(model: ElementModel, axis: str, grips: str, mode: str = "tension"
     fixed[low, column] = fixed[high, column] = True
     if mode == "brazilian":
         width = 1.0  # the response is the platen force per unit thickness, P
+        if grips == "frictionless" and min(low.size, high.size) < 2:
+            # one node per platen, free to slide: the disk turns about the contacts (a rigid
+            # rotation accommodates the platens' approach; both models carry no load)
+            raise SceneError(
+                f"scene key 'loading.contact': the frictionless platens hold {low.size} and "
+                f"{high.size} rim nodes; allowed: a contact holding 2 or more on each (wider "
+                "loading.contact), or loading.grips: clamped (a point load that cannot turn "
+                "the disk)")
     if mode == "shear":
         column = 1 - load_axis  # the grip moves, and its reaction is read, across the load
         fixed[low, :] = fixed[high, :] = True

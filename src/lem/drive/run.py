@@ -79,6 +79,12 @@ def sample_notes(scene: Scene, linear: bool) -> list[str]:
         notes.append("the small-displacement model cannot buckle: under compression its "
                      "stresses hold only below the buckling strain of the sample; "
                      "solver.method: cg follows the buckled branch (docs/solvers.md)")
+    if linear and scene.loading.mode == "brazilian":
+        notes.append("the small-displacement model at rigid platens: the elements next to the "
+                     "contacts turn, which it cannot follow; the exact model's splitting "
+                     "strength is 0.18 of the event method's at a 2 a contact on a 34 a disk, "
+                     "0.94 at 6 a, 0.95 at 12 a (stability map, docs/solvers.md); "
+                     "solver.method cg or newton follows them")
     return notes
 
 

@@ -15,7 +15,8 @@ def cut_disk(net: Network, contact: float) -> Network:
     """The largest disk inscribed in the node span, centred in it. Its platens (the network's
     sides along x and y, where the grips attach) are the nodes within one spacing of the
     circle and within ``contact / 2`` spacings of the diameter across the load: the contact
-    arcs of two rigid platens. ``size`` is (D, D): the platen strain is displacement / D."""
+    arcs of two rigid platens (at least the rim node nearest the diameter: a point load).
+    ``size`` is (D, D): the platen strain is displacement / D."""
     pos, a = net.positions, net.spacing
     low, high = pos.min(axis=0), pos.max(axis=0)
     centre = 0.5 * (low + high)
@@ -29,9 +30,16 @@ def cut_disk(net: Network, contact: float) -> Network:
     rim = np.linalg.norm(kept - centre, axis=1) >= radius - a
     sides = {}
     for axis, name in ((1, "y"), (0, "x")):
-        across = np.abs(kept[:, 1 - axis] - centre[1 - axis]) <= 0.5 * contact * a
+        off = np.abs(kept[:, 1 - axis] - centre[1 - axis])
         below = kept[:, axis] < centre[axis]
-        sides[name] = (np.flatnonzero(rim & across & below), np.flatnonzero(rim & across & ~below))
+        platens = []
+        for half in (rim & below, rim & ~below):
+            nodes = np.flatnonzero(half & (off <= 0.5 * contact * a))
+            if not nodes.size:  # a contact narrower than the spacing: the rim node nearest
+                candidates = np.flatnonzero(half)
+                nodes = candidates[[np.argmin(off[candidates])]]
+            platens.append(nodes)
+        sides[name] = tuple(platens)
     triangles = None
     if net.triangles is not None:
         whole = inside[net.triangles].all(axis=1)

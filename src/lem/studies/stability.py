@@ -42,6 +42,10 @@ _FRAGMENTS = ["lattice.nx=24", "lattice.ny=28", "packing.particles=6", "phases.p
 _CONFINED = ["lattice.nx=16", "lattice.ny=16", "lattice.alpha=0.3", "loading.mode=compression",
              "loading.max_strain=0.04", "loading.steps=100", "solver.max_iter=5000"]
 
+_PLATENS = ["lattice.nx=40", "lattice.ny=48", "lattice.alpha=0.3", "loading.mode=brazilian",
+            "loading.max_strain=0.03", "loading.steps=100", "failure.rule=most-critical",
+            "solver.max_iter=20000"]
+
 # mode -> parameter, values, scene overrides for a value, measured quantity, relative
 # tolerance, methods, and the reference: a method exact for the cell's question, per model
 # (linear-model methods against ``reference``, exact-model ones against ``exact_reference``
@@ -103,6 +107,14 @@ MODES = {
         base=lambda v: list(_CONFINED), quantity="failure_stress", tol=1e-2,
         methods=("linear", "cg", "newton", "dynamic"), explains={"cannot buckle": None},
         reference=["solver.method=newton", "solver.tol=1e-10", "solver.max_iter=20000"]),
+    # the Brazilian disk between rigid platens (D = 34 a, alpha 0.3): at a narrow contact the
+    # elements next to it turn and break early in the exact model, which the small-
+    # displacement model cannot follow (noted); the exact model is the question
+    "platens": dict(
+        parameter="loading.contact", values=(2.0, 3.0, 6.0, 12.0),
+        base=lambda v: list(_PLATENS), quantity="tensile_strength", tol=1e-2,
+        methods=METHODS, explains={"at rigid platens": None},
+        reference=["solver.method=newton", "solver.tol=1e-10"]),
 }
 EXACT = ("cg", "newton", "dynamic")  # methods on the geometrically exact energy (eq. 15)
 
