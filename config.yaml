@@ -6,10 +6,11 @@
 # {element.threshold_spread: [0, 0.3]}; named without the section unless two sections share the
 # name: matrix.fraction -> matrix_fraction); figure (lem.studies.figures): curves | cracks |
 # beam | fuse | bursts | spring_vs_beam | granular | force_network | granular_cracks | models |
-# size_effect | confinement | brazilian | edges | resolution | models_failure; and any scene
-# keys to override for that sweep, in the scene's nested form (a sweep varying element.type
-# gives each family its own element keys). A point's lattice.seed is its seed value, and so is its packing.seed
-# unless the sweep sets one (each seed a new packing; its alphas share it). Validated against
+# size_effect | confinement | brazilian | edges | lattices | resolution | models_failure; and
+# any scene keys to override for that sweep, in the scene's nested form (a sweep varying
+# element.type gives each family its own element keys). A point's lattice.seed is its seed
+# value, and so is its packing.seed unless the sweep sets one (each seed a new packing; its
+# alphas share it). Validated against
 # workflow/schemas/config.schema.yaml before any job runs.
 defaults:
   lattice: {spacing: 1.0}
@@ -151,6 +152,13 @@ sweeps:
     figure: edges
     loading: {max_strain: 1.0e-4, steps: 1}   # E only: one elastic step, nothing breaks
     solver: {method: linear}
+  lattices:        # Fig. 3 on the triangular and random lattices, uniform and Voronoi springs
+    nx: [10, 20, 40, 80]
+    seeds: [1, 2, 3]
+    vary: {lattice.kind: [triangular, random], element.stiffness_scaling: [uniform, voronoi]}
+    figure: lattices
+    failure: {rule: most-critical}
+    solver: {method: event}
   resolution:      # the resolution a granular scene needs: one packing, d/a = 4 ... 24
     nx: [2]          # unused: packing.lattice fit sizes the lattice to the packing at each d/a
     seeds: [1]

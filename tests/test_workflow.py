@@ -53,6 +53,7 @@ TINY = {
         "confinement": {"nx": [8], "alpha": [0.3], "seeds": [1],
                         "vary": {"loading.confinement": [0.0, 0.002, 0.004]}},
         "edges": {"nx": [6, 12], "alpha": [0.0], "seeds": [1]},
+        "lattices": {"nx": [8, 12], "seeds": [1]},
         "brazilian": {"nx": [16], "seeds": [1],
                       "vary": {"loading.mode": ["tension", "brazilian"], "loading.axis": ["y"],
                                "packing.particles": [0]}},
@@ -67,7 +68,7 @@ TINY = {
     },
     "stability_map": False,  # its modes are tested in test_stability
 }
-N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 3 + 2 + 4 + 2 + 3 + 6 + 2  # sweep points
+N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 3 + 2 + 4 + 2 + 3 + 6 + 2 + 8  # sweep points
 N_RUNS = N_POINTS + 7  # then the speed cases and the two references (spring, beam)
 
 
@@ -288,6 +289,17 @@ def test_brazilian_sweep(tiny_run):
     assert ratio == pytest.approx(float(disk.tensile_strength)
                                   / abs(float(tension.failure_stress)), rel=1e-12)
     assert (tiny_run / "results" / "figures" / "brazilian.png").stat().st_size > 5000
+
+
+def test_lattices_sweep(tiny_run):
+    """lattices: Fig. 3 on both lattice kinds and both scalings, the figure."""
+    ds = xr.open_dataset(tiny_run / "results/lattices.nc")
+    assert {"kind", "stiffness_scaling"} <= set(ds.young_modulus.dims)
+    assert int(ds.converged.min()) == 1 and np.isfinite(ds.failure_stress).all()
+    regular = ds.young_modulus.sel(kind="triangular", stiffness_scaling="voronoi").squeeze()
+    assert regular.values == pytest.approx(2 / np.sqrt(3) * (ds.nx.values - 1.5)
+                                           / (ds.nx.values - 1), rel=1e-6)
+    assert (tiny_run / "results" / "figures" / "lattices.png").stat().st_size > 5000
 
 
 def test_resolution_sweep(tiny_run):

@@ -74,6 +74,15 @@ SECTIONS: dict[str, dict[str, Key]] = {
                      "brazilian; the cut's counts are in the run's notes), or auto: the disk "
                      "for a Brazilian test, else the rectangle",
                      choices=("auto", "rectangle", "disk")),
+        "kind": Key("choice", "triangular", "triangular: the regular lattice of sec. 2 (moved by "
+                    "alpha); random: the Delaunay triangulation of a hard-core random point "
+                    "set with the triangular lattice's density and sides "
+                    "(lem.geometry.random_lattice; alpha 0, no particles, not periodic); "
+                    "named kind, not type: element.type keeps the dim name type",
+                    choices=("triangular", "random")),
+        "min_distance": Key("float", 0.6, "random lattice: no two nodes closer than this, in "
+                            "spacings (random sequential adsorption jams above about 0.78 at "
+                            "this density)", low=0, high=1, low_open=True),
         "periodic": Key("choice", "none", "none, or a periodic cell measured elastically "
                         "(lem.drive.cell, no load path): x wraps the rows (every row nx "
                         "nodes) between the loading's grips on the y sides, the lateral "
@@ -275,6 +284,8 @@ class LatticeScene:
     seed: int
     notch: tuple[tuple[float, float, float, float], ...]
     shape: str
+    kind: str
+    min_distance: float
     periodic: str
 
 
@@ -532,6 +543,7 @@ def scene_from_dict(data: dict | None) -> Scene:
         sections["lattice"] = replace(sections["lattice"], shape=shape)
     _check_shape(sections["lattice"], sections["loading"], sections["model"].type, element.type)
     _check_periodic(sections, element.type)
+    _check_random(sections)
     _check_confinement(sections["loading"], sections["solver"].method, sections["model"].type,
                        element.type)
     sections["loading"] = _shear_grips(sections["loading"], data.get("loading") or {},
@@ -563,6 +575,23 @@ def _check_shape(lattice: LatticeScene, loading: LoadingScene, model: str,
     if lattice.shape == "disk" and model != "lattice":
         raise SceneError(f"scene key 'lattice.shape': disk with model.type {model}; allowed: "
                          "rectangle (the bonded models have no lattice to cut)")
+
+
+def _check_random(sections: dict) -> None:
+    """A random lattice is its own disorder, on its own (no packing, no period)."""
+    lattice = sections["lattice"]
+    if lattice.kind != "random":
+        return
+    for key, value, allowed in (("lattice.alpha", lattice.alpha, 0.0),
+                                ("packing.particles", sections["packing"].particles, 0)):
+        if value != allowed:
+            raise SceneError(f"scene key '{key}': {value} with lattice.kind random; allowed: "
+                             f"{allowed} (the random points are the disorder; particles on a "
+                             "random lattice are not built)")
+    if lattice.periodic != "none" or sections["model"].type != "lattice":
+        raise SceneError(f"scene key 'lattice.kind': random with lattice.periodic "
+                         f"{lattice.periodic}, model.type {sections['model'].type}; allowed: "
+                         "triangular (periodic cells and the bonded models are built on it)")
 
 
 def _check_periodic(sections: dict, family: str) -> None:

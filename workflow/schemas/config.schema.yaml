@@ -84,6 +84,17 @@ $defs:
           inscribed, for loading.mode brazilian; the cut''s counts are in the run''s notes), or auto:
           the disk for a Brazilian test, else the rectangle'
         default: auto
+      kind:
+        type: string
+        enum: [triangular, random]
+        description: 'triangular: the regular lattice of sec. 2 (moved by alpha); random: the Delaunay
+          triangulation of a hard-core random point set with the triangular lattice''s density and sides
+          (lem.geometry.random_lattice; alpha 0, no particles, not periodic); named kind, not type: element.type
+          keeps the dim name type'
+        default: triangular
+      min_distance: {type: number, exclusiveMinimum: 0, maximum: 1, description: 'random lattice: no two
+          nodes closer than this, in spacings (random sequential adsorption jams above about 0.78 at this
+          density)', default: 0.6}
       periodic:
         type: string
         enum: [none, x, xy]
@@ -107,9 +118,11 @@ $defs:
           eq. 4', default: 1.0}
       stiffness_scaling:
         type: string
-        enum: [uniform, inverse_length]
+        enum: [uniform, inverse_length, voronoi]
         description: 'uniform: every element has stiffness k; inverse_length: k a / l0, an element of
-          fixed section and modulus (k = EA/l) on a disordered mesh'
+          fixed section and modulus (k = EA/l) on a disordered mesh; voronoi: k sqrt3 h/l0, h the element''s
+          Voronoi facet (k where the regular lattice''s interior is; Bolander & Saito''s elastically uniform
+          network, lem.geometry.dual)'
         default: uniform
       modulus: {type: number, exclusiveMinimum: 0, description: 'beam Young modulus E_b (force/length^2),
           eq. 7-9', default: 1.0}
@@ -400,6 +413,18 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of lattice.shape: the dataset''s dim ''shape'''
+      lattice.kind:
+        type: array
+        items: {$ref: '#/$defs/scene_lattice/properties/kind'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of lattice.kind: the dataset''s dim ''kind'''
+      lattice.min_distance:
+        type: array
+        items: {$ref: '#/$defs/scene_lattice/properties/min_distance'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of lattice.min_distance: the dataset''s dim ''min_distance'''
       lattice.periodic:
         type: array
         items: {$ref: '#/$defs/scene_lattice/properties/periodic'}
@@ -738,7 +763,7 @@ $defs:
       figure:
         type: string
         enum: [curves, cracks, beam, fuse, bursts, spring_vs_beam, granular, force_network, granular_cracks,
-          models, size_effect, confinement, brazilian, edges, resolution, models_failure]
+          models, size_effect, confinement, brazilian, edges, lattices, resolution, models_failure]
         default: curves
         description: 'curves: E and sigma_Y (fuses: conductivity, failure current) against the first varied
           dim, mean, std and min-max over seeds, with the theory lines (Figs. 3, 6, 7); cracks: the lattice
@@ -757,10 +782,11 @@ $defs:
           same lattice (vary loading.mode over tension and brazilian), per seed and mean +- SE, the disks''
           load curves and cracks; edges: Fig. 3''s size effect split into edges and bulk: E of the rectangle,
           the cell wrapped along x between the grips and the periodic cell against N, and their gaps with
-          fitted power laws (vary lattice.periodic); resolution: one packing meshed at several lattice
-          spacings per diameter: E, sigma_Y, the contact forces and the crack against the finest mesh,
-          and against the cost; models_failure: the LEM''s crack and peak against the beam-particle model''s
-          (sec. 7)'
+          fitted power laws (vary lattice.periodic); lattices: E and sigma_Y against N_x (Fig. 3) for
+          every value of the sweep''s other dims, e.g. lattice.kind and element.stiffness_scaling; resolution:
+          one packing meshed at several lattice spacings per diameter: E, sigma_Y, the contact forces
+          and the crack against the finest mesh, and against the cost; models_failure: the LEM''s crack
+          and peak against the beam-particle model''s (sec. 7)'
       vary: {$ref: '#/$defs/vary'}
       lattice: {$ref: '#/$defs/scene_lattice', description: overrides of the scene's lattice keys}
       element: {$ref: '#/$defs/scene_element', description: overrides of the scene's element keys}

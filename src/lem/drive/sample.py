@@ -15,6 +15,7 @@ from ..geometry.network import Network
 from ..geometry.packing import Packing, PackingError, pack, packing_spec
 from ..geometry.periodic import periodic_lattice
 from ..geometry.phases import PHASES, mesh_phases
+from ..geometry.random_lattice import random_lattice
 from ..scene import MODEL_TYPES, Scene, phase_keys
 from ..streams import stream
 from ..geometry.shapes import cut_disk
@@ -41,7 +42,10 @@ def lattice_network(scene: Scene, packing: Packing | None) -> Network:
     if s.periodic != "none":  # a cell: no packing, no cut (scene._check_periodic)
         return periodic_lattice(s.nx, s.ny, s.spacing, s.alpha, s.beta, s.notch, s.seed,
                                 s.periodic)
-    network = build_lattice(s.nx, s.ny, s.spacing, s.alpha, s.beta, s.notch, s.seed)
+    if s.kind == "random":
+        network = random_lattice(s.nx, s.ny, s.spacing, s.min_distance, s.beta, s.notch, s.seed)
+    else:
+        network = build_lattice(s.nx, s.ny, s.spacing, s.alpha, s.beta, s.notch, s.seed)
     if s.shape == "disk":
         network = cut_disk(network, scene.loading.contact)
     return network if packing is None else mesh_phases(network, packing, scene.matrix.fraction)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..geometry.dual import facet_ratio
 from ..keys import Key
 from .assembly import scatter
 from .base import MECHANICAL, ElementModel
@@ -169,8 +170,11 @@ class SpringModel(ElementModel):
                          low_open=True, unit="force / length", per_phase=True),
         "stiffness_scaling": Key("choice", "uniform", "uniform: every element has stiffness "
                                  "k; inverse_length: k a / l0, an element of fixed section and "
-                                 "modulus (k = EA/l) on a disordered mesh",
-                                 choices=("uniform", "inverse_length")),
+                                 "modulus (k = EA/l) on a disordered mesh; voronoi: k sqrt3 h/l0, "
+                                 "h the element's Voronoi facet (k where the regular lattice's "
+                                 "interior is; Bolander & Saito's elastically uniform network, "
+                                 "lem.geometry.dual)",
+                                 choices=("uniform", "inverse_length", "voronoi")),
     }
     property_key = "stiffness"
     threshold_units = "force"
@@ -193,6 +197,8 @@ class SpringModel(ElementModel):
     def scene_arguments(cls, element, network, value):
         if element.stiffness_scaling == "inverse_length":
             value = value * network.spacing / network.lengths
+        elif element.stiffness_scaling == "voronoi":
+            value = value * np.sqrt(3.0) * np.clip(facet_ratio(network), 0.0, None)
         return {"stiffness": value}
 
     @classmethod

@@ -87,6 +87,9 @@ FIGURES = {
                     "cell wrapped along x between the grips and the periodic cell against N, "
                     "and their gaps with fitted power laws (vary lattice.periodic)",
                     "lem.studies.edges_plots:plot_edges", collect=edge_split),
+    "lattices": Figure("E and sigma_Y against N_x (Fig. 3) for every value of the sweep's other "
+                       "dims, e.g. lattice.kind and element.stiffness_scaling",
+                       "lem.studies.lattices_plots:plot_lattices"),
     "resolution": Figure("one packing meshed at several lattice spacings per diameter: E, "
                          "sigma_Y, the contact forces and the crack against the finest mesh, "
                          "and against the cost", "lem.studies.resolution_plots:plot_resolution",
