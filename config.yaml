@@ -159,6 +159,17 @@ sweeps:
     figure: lattices
     failure: {rule: most-critical}
     solver: {method: event}
+  grains_image:    # phases from a labelled image: scenes/grains.png's seven non-disk grains
+    nx: [2]          # unused: packing.lattice fit sizes the lattice to the image
+    alpha: [0.2]
+    seeds: [1]
+    figure: force_network
+    packing: {image: scenes/grains.png, pixel_size: 0.55, lattice: fit}
+    element: {threshold: 0.002, threshold_spread: 0.3}
+    phases: {particle: {stiffness: 10.0, threshold: 0.02}, particle_matrix: {threshold: 0.001}}
+    loading: {max_strain: 0.05}
+    failure: {rule: most-critical}
+    solver: {method: event}
   resolution:      # the resolution a granular scene needs: one packing, d/a = 4 ... 24
     nx: [2]          # unused: packing.lattice fit sizes the lattice to the packing at each d/a
     seeds: [1]

@@ -54,6 +54,7 @@ TINY = {
                         "vary": {"loading.confinement": [0.0, 0.002, 0.004]}},
         "edges": {"nx": [6, 12], "alpha": [0.0], "seeds": [1]},
         "lattices": {"nx": [8, 12], "seeds": [1]},
+        "grains_image": {"nx": [2], "seeds": [1]},
         "brazilian": {"nx": [16], "seeds": [1],
                       "vary": {"loading.mode": ["tension", "brazilian"], "loading.axis": ["y"],
                                "packing.particles": [0]}},
@@ -68,7 +69,7 @@ TINY = {
     },
     "stability_map": False,  # its modes are tested in test_stability
 }
-N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 3 + 2 + 4 + 2 + 3 + 6 + 2 + 8  # sweep points
+N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 3 + 2 + 4 + 2 + 3 + 6 + 2 + 8 + 1  # sweep points
 N_RUNS = N_POINTS + 7  # then the speed cases and the two references (spring, beam)
 
 
@@ -302,6 +303,15 @@ def test_lattices_sweep(tiny_run):
     assert (tiny_run / "results" / "figures" / "lattices.png").stat().st_size > 5000
 
 
+def test_grains_image_sweep(tiny_run):
+    """grains_image: the shipped image's seven grains as particles, their force network."""
+    ds = xr.open_dataset(tiny_run / "results/grains_image.nc")
+    assert int(ds.converged.min()) == 1 and float(ds.young_modulus.squeeze()) > 0.1
+    run = xr.open_dataset(next((tiny_run / "results/runs/grains_image").rglob("*.nc")))
+    assert run.attrs["particles"] == 7 and run.attrs["image"].endswith("scenes/grains.png")
+    assert (tiny_run / "results" / "figures" / "grains_image.png").stat().st_size > 5000
+
+
 def test_resolution_sweep(tiny_run):
     """resolution: the shipped packing at two d/a, each against the finer, the figure."""
     ds = xr.open_dataset(tiny_run / "results/resolution.nc").squeeze()
@@ -426,7 +436,7 @@ def test_config_override_adds_only_the_new_points(tiny_run):
     out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(tiny_run / "tiny.yaml"),
                     "--config", "defaults={'element': {'threshold': 0.02}}")
     n = int(re.search(r"link_point\s+(\d+)", out.stdout + out.stderr).group(1))
-    assert n == N_POINTS - (4 + 2 + 2 + 4 + 2 + 1 + 3 + 2)  # the sweeps with their own threshold
+    assert n == N_POINTS - (4 + 2 + 2 + 4 + 2 + 1 + 3 + 2 + 1)  # the sweeps with their own threshold
 
 
 def test_a_new_seed_computes_only_its_points(tiny_run, tmp_path):

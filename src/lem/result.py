@@ -204,7 +204,11 @@ ATTRIBUTES = (
     Attribute("image_nodes", "image nodes the wrapped elements end on", "periodic"),
     Attribute("disk_diameter", "diameter D of the disk cut from the lattice (lattice.shape disk)",
               "brazilian"),
-    Attribute("particles", "particles of the packing", "granular"),
+    Attribute("particles", "particles of the packing (or of the image)", "granular"),
+    Attribute("image", "packing.image: the labelled image the phases came from", "image"),
+    Attribute("image_pixels", "packing.image: its width x height in pixels", "image"),
+    Attribute("pixel_size", "packing.image: a pixel's width in lengths", "image"),
+    Attribute("random_nodes", "nodes of the random lattice (lattice.kind random)", "random"),
     Attribute("packing_fraction", "area fraction of the disks in their box", "granular"),
     Attribute("packing_status", "why the packer stopped", "granular"),
 )
@@ -318,7 +322,8 @@ HAS_TEXT = {"all": "every run", "mechanical": "springs, beams",
             "granular": "with particles", "contacts": "springs, beams with particles",
             "phase_stress": "springs, beams with particles on the lattice",
             "first_contacts": "springs, beams with particles (first equilibrium)",
-            "periodic": "periodic cells (lattice.periodic)"}
+            "periodic": "periodic cells (lattice.periodic)",
+            "image": "with phases from an image", "random": "on a random lattice"}
 
 
 def contract_rows() -> list[tuple[str, str, str, str, str]]:

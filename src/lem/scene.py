@@ -118,9 +118,21 @@ SECTIONS: dict[str, dict[str, Key]] = {
                     "packing.particles (docs/granular.md)"),
         "diameter_nodes": Key("float", 8.0, "packing.file: lattice spacings per mean diameter "
                               "(the file's unit is scaled to it)", low=0, low_open=True),
-        "lattice": Key("choice", "given", "packing.file: given (lattice.nx, ny as set, which must "
-                       "hold the box) or fit (the smallest lattice that holds it: a resolution "
-                       "sweep varies diameter_nodes alone)", choices=("given", "fit")),
+        "lattice": Key("choice", "given", "packing.file, packing.image: given (lattice.nx, ny as "
+                       "set, which must hold the box or image) or fit (the smallest lattice "
+                       "that holds it: a resolution sweep varies diameter_nodes or pixel_size "
+                       "alone)", choices=("given", "fit")),
+        "image": Key("file", None, "null, or phases from a labelled image: .png, .tif (imageio) "
+                     "or .npy, one integer label per pixel (label_pore, label_matrix, "
+                     "label_particle); its particles are the particle label's connected "
+                     "components, any shape; matrix.fraction is not read "
+                     "(lem.geometry.images, docs/granular.md)"),
+        "pixel_size": Key("float", 0.25, "packing.image: a pixel's width in lattice lengths (the "
+                          "lattice samples the image at its nodes)", low=0, low_open=True,
+                          unit="length"),
+        "label_pore": Key("int", 0, "packing.image: the pores' label", low=0),
+        "label_matrix": Key("int", 1, "packing.image: the matrix's label", low=0),
+        "label_particle": Key("int", 2, "packing.image: the particles' label", low=0),
     },
     "matrix": {
         "fraction": Key("float", 0.2, "fraction of the pore space filled with binding matrix, "
@@ -325,6 +337,11 @@ class PackingScene:
     file: str | None
     diameter_nodes: float
     lattice: str
+    image: str | None
+    pixel_size: float
+    label_pore: int
+    label_matrix: int
+    label_particle: int
 
 
 @dataclass(frozen=True)
@@ -538,6 +555,8 @@ def scene_from_dict(data: dict | None) -> Scene:
     if sections["packing"].file is not None:
         sections["packing"], sections["lattice"] = _file_packing(
             sections["packing"], sections["lattice"], data.get("packing") or {})
+    if sections["packing"].image is not None:
+        sections["lattice"] = _image_lattice(sections, element.type)
     if sections["lattice"].shape == "auto":
         shape = "disk" if sections["loading"].mode == "brazilian" else "rectangle"
         sections["lattice"] = replace(sections["lattice"], shape=shape)
@@ -687,6 +706,40 @@ def _file_packing(packing: PackingScene, lattice: LatticeScene,
                          f"packing.diameter_nodes {packing.diameter_nodes:g}; allowed: nx >= "
                          f"{need_x} and ny >= {need_y}")
     return replace(packing, particles=int(radii.size)), lattice
+
+
+def _image_lattice(sections: dict, family: str) -> LatticeScene:
+    """Phases from an image: read and validated here (its errors name the file and pixel),
+    on the triangular lattice without packing, the lattice fitted to it or checked to hold
+    it."""
+    from .geometry.images import ImageError, image_cached
+
+    packing, lattice = sections["packing"], sections["lattice"]
+    if packing.file is not None or packing.particles or lattice.kind != "triangular" \
+            or lattice.periodic != "none" or sections["model"].type != "lattice" \
+            or family == "fuse":
+        raise SceneError("scene key 'packing.image' with packing.file, packing.particles, "
+                         "lattice.kind, lattice.periodic, model.type or element.type fuse; "
+                         "allowed: an image alone on the triangular lattice of springs or "
+                         "beams (packing.file null, particles 0, kind triangular, periodic "
+                         "none, model.type lattice)")
+    try:
+        image = image_cached(packing.image, packing.pixel_size, packing.label_pore,
+                             packing.label_matrix, packing.label_particle)
+    except ImageError as exc:
+        raise SceneError(f"scene key 'packing.image': {exc}") from None
+    a = lattice.spacing
+    width, height = image.size
+    need_x = max(2, math.ceil(width / a - 1e-9) + 1)
+    need_y = max(2, math.ceil(height / (math.sqrt(3) / 2 * a) - 1e-9) + 1)
+    if packing.lattice == "fit":
+        lattice = replace(lattice, nx=need_x, ny=need_y)
+    if lattice.nx < need_x or lattice.ny < need_y:
+        raise SceneError(f"scene keys 'lattice.nx', 'lattice.ny': {lattice.nx} x {lattice.ny}; "
+                         f"the image is {width:.4g} x {height:.4g} lengths at packing.pixel_size "
+                         f"{packing.pixel_size:g}; allowed: nx >= {need_x} and ny >= {need_y} "
+                         "(or packing.lattice: fit)")
+    return lattice
 
 
 def _check_path_range(loading: LoadingScene) -> None:

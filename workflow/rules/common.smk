@@ -41,7 +41,8 @@ for _name in SWEEPS:
         for _path in _paths:
             POINT_CHUNK[_path] = f"results/chunks/{_name}/{_chunk}.txt"
 SCENE_DICTS = {path: scene.to_dict() for path, scene in SCENES.items()}
-CACHED = {path: lem.studies.batch.cache_path(CACHE, scene, SOURCE_HASH)
+CACHED = {path: lem.studies.batch.cache_path(CACHE, lem.studies.batch.point_task(scene),
+                                             SOURCE_HASH)
           for path, scene in SCENE_DICTS.items()}
 
 

@@ -208,9 +208,24 @@ $defs:
       lattice:
         type: string
         enum: [given, fit]
-        description: 'packing.file: given (lattice.nx, ny as set, which must hold the box) or fit (the
-          smallest lattice that holds it: a resolution sweep varies diameter_nodes alone)'
+        description: 'packing.file, packing.image: given (lattice.nx, ny as set, which must hold the box
+          or image) or fit (the smallest lattice that holds it: a resolution sweep varies diameter_nodes
+          or pixel_size alone)'
         default: given
+      image:
+        anyOf:
+        - {type: 'null'}
+        - {type: string, minLength: 1}
+        description: 'null, or phases from a labelled image: .png, .tif (imageio) or .npy, one integer
+          label per pixel (label_pore, label_matrix, label_particle); its particles are the particle label''s
+          connected components, any shape; matrix.fraction is not read (lem.geometry.images, docs/granular.md)'
+        default: null
+      pixel_size: {type: number, exclusiveMinimum: 0, description: 'packing.image: a pixel''s width in
+          lattice lengths (the lattice samples the image at its nodes)', default: 0.25}
+      label_pore: {type: integer, minimum: 0, description: 'packing.image: the pores'' label', default: 0}
+      label_matrix: {type: integer, minimum: 0, description: 'packing.image: the matrix''s label', default: 1}
+      label_particle: {type: integer, minimum: 0, description: 'packing.image: the particles'' label',
+        default: 2}
     additionalProperties: false
     default: {}
   scene_matrix:
@@ -587,6 +602,36 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of packing.lattice: the dataset''s dim ''lattice'''
+      packing.image:
+        type: array
+        items: {$ref: '#/$defs/scene_packing/properties/image'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of packing.image: the dataset''s dim ''image'''
+      packing.pixel_size:
+        type: array
+        items: {$ref: '#/$defs/scene_packing/properties/pixel_size'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of packing.pixel_size: the dataset''s dim ''pixel_size'''
+      packing.label_pore:
+        type: array
+        items: {$ref: '#/$defs/scene_packing/properties/label_pore'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of packing.label_pore: the dataset''s dim ''label_pore'''
+      packing.label_matrix:
+        type: array
+        items: {$ref: '#/$defs/scene_packing/properties/label_matrix'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of packing.label_matrix: the dataset''s dim ''label_matrix'''
+      packing.label_particle:
+        type: array
+        items: {$ref: '#/$defs/scene_packing/properties/label_particle'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of packing.label_particle: the dataset''s dim ''label_particle'''
       matrix.fraction:
         type: array
         items: {$ref: '#/$defs/scene_matrix/properties/fraction'}

@@ -70,7 +70,8 @@ def sample_notes(scene: Scene, linear: bool) -> list[str]:
     """What the scene asks for that the model will not do as the user may think."""
     notes = []
     model = MODEL_TYPES[scene.model.type]
-    if (scene.packing.particles == 0 or not model.phases) and any(scene.phases.given().values()):
+    grains = scene.packing.particles or scene.packing.image
+    if (not grains or not model.phases) and any(scene.phases.given().values()):
         notes.append("phases.* unused: without particles, or in the beam-particle model "
                      "(every bond is a particle-particle contact), every element takes "
                      "the element section's keys")
@@ -112,7 +113,8 @@ def resolution_notes(network, scene: Scene) -> list[str]:
             f"value below d/a = {RESOLUTION_E:g} {forces}; at d/a = {RESOLUTION_E:g} this "
             f"scene would have about {network.n_nodes * grow ** 2:.3g} nodes and cost about "
             f"{grow ** 3:.2g} times this run (a larger lattice.nx, ny with the same "
-            "packing.particles, or packing.diameter_nodes for a packing.file)"]
+            "packing.particles, packing.diameter_nodes for a packing.file, a larger "
+            "packing.pixel_size for a packing.image)"]
 
 
 def self_check_notes(hist: History, linear: bool, method: str, overshoot: float,

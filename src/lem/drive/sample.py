@@ -13,6 +13,7 @@ from ..geometry.bonds import bond_network
 from ..geometry.lattice import build_lattice
 from ..geometry.network import Network
 from ..geometry.packing import Packing, PackingError, pack, packing_spec
+from ..geometry.images import image_cached, mesh_image
 from ..geometry.periodic import periodic_lattice
 from ..geometry.phases import PHASES, mesh_phases
 from ..geometry.random_lattice import random_lattice
@@ -48,6 +49,11 @@ def lattice_network(scene: Scene, packing: Packing | None) -> Network:
         network = build_lattice(s.nx, s.ny, s.spacing, s.alpha, s.beta, s.notch, s.seed)
     if s.shape == "disk":
         network = cut_disk(network, scene.loading.contact)
+    p = scene.packing
+    if p.image is not None:
+        image = image_cached(p.image, p.pixel_size, p.label_pore, p.label_matrix,
+                             p.label_particle)
+        return mesh_image(network, image, p.image)
     return network if packing is None else mesh_phases(network, packing, scene.matrix.fraction)
 
 

@@ -102,16 +102,26 @@ def mesh_phases(network: Network, packing: Packing, matrix_fraction: float) -> N
     """The network of a granular sample: the generator's network with its nodes labelled, its
     elements in pores left out and the rest labelled by phase."""
     phase, particle, owner = node_phases(network.positions, packing, matrix_fraction)
+    return phased_network(network, phase, particle, owner, packing.centres, packing.radii,
+                          {"particles": packing.n_particles, "packing_fraction": packing.fraction,
+                           "packing_status": packing.status})
+
+
+def phased_network(network: Network, phase: np.ndarray, particle: np.ndarray,
+                   owner: np.ndarray, centres: np.ndarray, radii: np.ndarray,
+                   attrs: dict) -> Network:
+    """``network`` with its nodes labelled (phase, particle, owner), its elements in pores
+    left out and the rest labelled by phase; the particles' centres and radii; its mesh counts
+    in the attributes (with ``attrs``, the source's)."""
     eph = element_phases(phase, particle, network.node_i, network.node_j)
     keep = eph >= 0
     labels = {k: v[keep] for k, v in network.labels.items()}
     labels["phase"] = eph[keep]
     n_pore_space = int((phase != PARTICLE).sum())
     fractions = area_fractions(network, phase, particle)
-    attrs = dict(network.attrs)
-    attrs.update(
-        particles=packing.n_particles, packing_fraction=packing.fraction,
-        packing_status=packing.status,
+    out_attrs = dict(network.attrs)
+    out_attrs.update(
+        **attrs,
         **{f"area_fraction_{name}": f for name, f in fractions.items()},
         matrix_fraction_nodes=float((phase == MATRIX).sum() / n_pore_space)
         if n_pore_space else 0.0,
@@ -119,15 +129,14 @@ def mesh_phases(network: Network, packing: Packing, matrix_fraction: float) -> N
         **{f"elements_{name}": int((eph[keep] == code).sum())
            for code, name in enumerate(PHASES)})
     notes = list(network.notes)
-    loose = np.setdiff1d(np.arange(packing.n_particles),
+    loose = np.setdiff1d(np.arange(radii.size),
                          np.unique(owner[np.concatenate([network.node_i[keep],
                                                          network.node_j[keep]])]))
     if loose.size:
         notes.append(f"{loose.size} particles have no element left (smaller than the lattice "
                      "can resolve at this spacing)")
     return replace(network, node_i=network.node_i[keep], node_j=network.node_j[keep],
-                   key=network.key[keep], labels=labels, attrs=attrs, notes=notes,
+                   key=network.key[keep], labels=labels, attrs=out_attrs, notes=notes,
                    node_labels={**network.node_labels, "phase": phase, "particle": particle,
                                 "owner": owner},
-                   particles={"x": packing.centres[:, 0], "y": packing.centres[:, 1],
-                              "radius": packing.radii})
+                   particles={"x": centres[:, 0], "y": centres[:, 1], "radius": radii})

@@ -35,6 +35,18 @@ def cache_path(root: str | Path, task: dict, code: str | None = None) -> str:
     return str(Path(root) / f"{digest(task, code)}.nc")
 
 
+def point_task(scene: dict) -> dict:
+    """What a point's result depends on beyond the code: its scene, and the content of an
+    image it reads (edited in place, the image reruns its points; a packing file's content
+    reaches them through its packing's name, rule pack_disks)."""
+    image = (scene.get("packing") or {}).get("image")
+    if image is None:
+        return scene
+    from ..geometry.images import image_digest
+
+    return {**scene, "image_digest": image_digest(image)}
+
+
 def run_missing(tasks: list[dict], run_one, log=print) -> int:
     """Run ``run_one(task)`` for each task whose cache file is missing (it writes the file and
     returns its log line); returns how many ran."""

@@ -18,6 +18,12 @@ from .plotting import draw_lattice, draw_spread, finish_sweep_figure, save_figur
 
 
 def _particles(ax, run, color="0.85"):
+    """The particles: disks, or for grains from an image (any shape) their nodes."""
+    if "image" in run.attrs:
+        inside = run.particle.values >= 0
+        ax.scatter(run.x.values[inside], run.y.values[inside], s=9, c="0.7", marker="s",
+                   edgecolors="none")
+        return
     patches = [plt.Circle((x, y), r) for x, y, r in zip(run.particle_x.values,
                                                         run.particle_y.values,
                                                         run.particle_radius.values)]

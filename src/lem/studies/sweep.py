@@ -295,12 +295,13 @@ def check_sweep(name: str, sweep: dict) -> None:
 
 
 def anchor_files(sweep: dict, base: str) -> None:
-    """A sweep's relative ``packing.file`` made absolute against ``base`` (the workflow's
+    """A sweep's relative ``packing.file`` and ``packing.image`` made absolute against ``base`` (the workflow's
     directory), in place: the same file wherever the workflow runs."""
     packing = sweep.get("packing") or {}
-    path = packing.get("file")
-    if path and not Path(path).is_absolute():
-        packing["file"] = str(Path(base) / path)
+    for key in ("file", "image"):
+        path = packing.get(key)
+        if path and not Path(path).is_absolute():
+            packing[key] = str(Path(base) / path)
 
 
 def point_scene(defaults: dict, sweep: dict, point: tuple) -> Scene:
