@@ -145,7 +145,7 @@ sweeps:
     failure: {rule: most-critical}
     solver: {method: event}
   edges:           # Fig. 3 split: E of the rectangle, the x-wrapped strip and the periodic cell
-    nx: [10, 20, 40, 80, 160]
+    nx: [10, 20, 40, 80]
     alpha: [0.0, 0.3]
     seeds: [1, 2, 3]
     vary: {lattice.periodic: [none, x, xy]}

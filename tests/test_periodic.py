@@ -157,3 +157,19 @@ def test_fig3_split_numbers_the_docs_quote():
     assert rect[160] / bulk - 1 == pytest.approx(-0.00037, abs=0.000005)
     assert strip[10] / bulk - 1 == pytest.approx(0.124, abs=0.0005)
     assert strip[160] / bulk - 1 == pytest.approx(0.0070, abs=0.00005)
+    # the power laws of the sweep's sizes, N = 10 ... 80 (lem.studies.edges.power_law)
+    from lem.studies.edges import power_law
+
+    ns = np.array([10, 20, 40, 80])
+    rect = [float(run_scene(cell(n, n, "loading.max_strain=1e-4", "loading.steps=1",
+                                 "solver.method=linear")).young_modulus) / bulk - 1 for n in ns]
+    strip = [cell_moduli(simulate_cell(cell(n, n, "lattice.periodic=x")))["young_modulus"]
+             / bulk - 1 for n in ns]
+    for gaps, (p, c) in ((rect, (1.17, 0.128)), (strip, (1.044, 1.354))):
+        got_p, got_c = power_law(ns, np.array(gaps))
+        assert abs(got_p - p) <= 0.005 and abs(got_c - c) <= 0.0005, (got_p, got_c)
+    # alpha 0.3: the cell's E and its spread over seeds 1-3 at N = 10 and 80
+    for n, mean, spread in ((10, 1.049, 0.0056), (80, 1.051, 0.0015)):
+        e = [cell_young(n, 0.3, s) for s in (1, 2, 3)]
+        assert np.mean(e) == pytest.approx(mean, abs=0.0005)
+        assert np.std(e) == pytest.approx(spread, abs=0.00005)

@@ -16,6 +16,9 @@ rule run_speed_chart:
         tasks=lambda w: list(SPEED_TASKS.values()),
         code=SOURCE_HASH,
     threads: 2
+    # first, on a quiet machine: its timings are the chart, and a two-core job left to the end
+    # waits for every one-core job to drain (the stability map's among them)
+    priority: 50
     resources:
         mem_mb=lambda w: max(mem_mb_of(t["scene"]["lattice"]["nx"]) for t in SPEED_TASKS.values()),
         runtime=lambda w: 10 + int(sum(2e-5 * t["scene"]["loading"]["steps"]
