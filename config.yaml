@@ -150,7 +150,8 @@ sweeps:
     seeds: [1, 2, 3]
     vary: {lattice.periodic: [none, x, xy]}
     figure: edges
-    loading: {max_strain: 1.0e-4, steps: 1}   # E only: one elastic step, nothing breaks
+    element: {threshold: .inf}                 # E only: the cells' and rectangles' elastic step
+    loading: {max_strain: 1.0e-4, steps: 1}
     solver: {method: linear}
   lattices:        # Fig. 3 on the triangular and random lattices, uniform and Voronoi springs
     nx: [10, 20, 40, 80]

@@ -19,7 +19,9 @@ SQ3 = np.sqrt(3.0)
 
 
 def cell(nx, ny, *extra):
-    return load_scene(None, [f"lattice.nx={nx}", f"lattice.ny={ny}", *extra])
+    """A scene of nx x ny, elastic (threshold .inf: a cell would also break) unless told."""
+    return load_scene(None, [f"lattice.nx={nx}", f"lattice.ny={ny}", "element.threshold=.inf",
+                             *extra])
 
 
 @pytest.mark.parametrize("n", [6, 16])
@@ -173,3 +175,51 @@ def test_fig3_split_numbers_the_docs_quote():
         e = [cell_young(n, 0.3, s) for s in (1, 2, 3)]
         assert np.mean(e) == pytest.approx(mean, abs=0.0005)
         assert np.std(e) == pytest.approx(spread, abs=0.00005)
+
+
+def test_regular_cell_breaks_at_the_homogeneous_strength():
+    """Uniaxial stress along y on the regular spring cell: every inclined spring carries
+    (2/3) eps k a (the stretch across free, docs/derivations.md), so all reach f_c = 0.01 k a
+    together at eps = 0.015 and the strength is E eps = sqrt3 f_c / a, at every size: the
+    rectangle's lower strength (Fig. 3) is its edges'."""
+    for n in (8, 16):
+        ds = run_scene(cell(n, n, "lattice.periodic=xy", "element.threshold=0.01"))
+        assert float(ds.failure_stress) == pytest.approx(SQ3 * 0.01, rel=1e-12)
+        assert float(ds.failure_strain) == pytest.approx(0.015, rel=1e-12)
+        assert int(ds.n_broken[-1]) > 0 and ds.attrs["status"].startswith("sample failed")
+
+
+def test_cell_unit_uniaxial_solve_is_the_tensor_young_modulus():
+    """The fracture's unit solve (images moved along y, the stretch across free, the mean
+    shear strain held) gives C_22 - C_12^2 / C_11 of the stiffness tensor on a disordered cell
+    (two formulations of one state; 1/S_22 would free the shear too: 1.5e-4 apart here)."""
+    ds = run_scene(cell(14, 14, "lattice.periodic=xy", "lattice.alpha=0.3",
+                        "element.threshold=0.01"))
+    first = float(ds.stress[1]) / float(ds.strain[1])  # the first break's row: still elastic
+    c = ds.stiffness.values
+    assert first == pytest.approx(c[1, 1] - c[0, 1] ** 2 / c[0, 0], rel=1e-10)
+
+
+def test_disordered_cell_fractures_and_says_how_it_ended():
+    frac = ["element.threshold=0.01", "loading.max_strain=0.1"]
+    ds = run_scene(cell(16, 16, "lattice.periodic=xy", "lattice.alpha=0.3", *frac))
+    assert 0 < float(ds.failure_stress) < SQ3 * 0.01
+    assert ds.attrs["status"].startswith("sample failed") and int(ds.n_broken[-1]) > 10
+    assert (ds.broken_step.values >= 0).sum() == int(ds.n_broken[-1])
+    strip = run_scene(cell(16, 16, "lattice.periodic=x", "lattice.alpha=0.3", *frac))
+    assert float(strip.failure_stress) > 0 and int(strip.n_broken[-1]) > 0
+    elastic = run_scene(cell(8, 8, "lattice.periodic=xy"))
+    assert np.isnan(float(elastic.failure_stress))
+    assert elastic.attrs["status"].startswith("no element is loaded")
+
+
+@pytest.mark.slow
+def test_disordered_cell_strength_numbers_the_docs_quote():
+    """docs/derivations.md: alpha 0.3 cells, seeds 1-3, max_strain 0.1: the mean strength
+    0.01004, 0.01012, 0.00951 at N = 10, 20, 40."""
+    for n, want in ((10, 0.01004), (20, 0.01012), (40, 0.00951)):
+        got = np.mean([float(run_scene(cell(n, n, "lattice.periodic=xy", "lattice.alpha=0.3",
+                                            f"lattice.seed={s}", "element.threshold=0.01",
+                                            "loading.max_strain=0.1")).failure_stress)
+                       for s in (1, 2, 3)])
+        assert abs(got - want) <= 0.5e-5 + 1e-12, (n, got)

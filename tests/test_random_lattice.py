@@ -104,7 +104,7 @@ def test_voronoi_bulk_modulus_does_not_depend_on_disorder():
     2 %; at alpha 0.5 (13 % of the weights negative, clipped) it is lost too."""
     for seed in (1, 2, 3):
         cell = ["lattice.nx=30", "lattice.ny=30", "lattice.periodic=xy", "lattice.alpha=0.1",
-                f"lattice.seed={seed}"]
+                f"lattice.seed={seed}", "element.threshold=.inf"]
         k_vor = cell_moduli(simulate_cell(load_scene(None, [
             *cell, "element.stiffness_scaling=voronoi"])))["bulk_modulus"]
         k_uni = cell_moduli(simulate_cell(load_scene(None, cell)))["bulk_modulus"]
@@ -112,7 +112,7 @@ def test_voronoi_bulk_modulus_does_not_depend_on_disorder():
         assert k_uni < 0.99 * SQ3 / 2
     folded = cell_moduli(simulate_cell(load_scene(None, [
         "lattice.nx=30", "lattice.ny=30", "lattice.periodic=xy", "lattice.alpha=0.5",
-        "element.stiffness_scaling=voronoi"])))["bulk_modulus"]
+        "element.stiffness_scaling=voronoi", "element.threshold=.inf"])))["bulk_modulus"]
     assert folded < 0.85 * SQ3 / 2
 
 
@@ -180,7 +180,8 @@ def test_fig6_under_each_scaling_numbers_the_docs_quote():
     def cells(alpha, scaling, seeds):
         return [cell_moduli(simulate_cell(load_scene(None, [
             "lattice.nx=30", "lattice.ny=30", "lattice.periodic=xy", f"lattice.alpha={alpha}",
-            f"lattice.seed={s}", f"element.stiffness_scaling={scaling}"]))) for s in seeds]
+            f"lattice.seed={s}", f"element.stiffness_scaling={scaling}",
+            "element.threshold=.inf"]))) for s in seeds]
     young = {("uniform", 0.1): 0.990, ("uniform", 0.3): 0.910, ("uniform", 0.5): 0.700,
              ("inverse_length", 0.3): 0.910, ("inverse_length", 0.5): 0.694,
              ("voronoi", 0.1): 0.984, ("voronoi", 0.3): 0.826, ("voronoi", 0.5): 0.542}

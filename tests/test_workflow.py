@@ -55,7 +55,7 @@ TINY = {
         "edges": {"nx": [6, 12], "alpha": [0.0], "seeds": [1]},
         "lattices": {"nx": [8, 12], "seeds": [1]},
         "grains_image": {"nx": [2], "seeds": [1]},
-        "brazilian": {"nx": [16], "seeds": [1],
+        "brazilian": {"nx": [16], "alpha": [0.0], "seeds": [1],
                       "vary": {"loading.mode": ["tension", "brazilian"], "loading.axis": ["y"],
                                "packing.particles": [0]}},
     },
@@ -275,7 +275,7 @@ def test_edges_sweep(tiny_run):
     for gap in (ds.edge_gap, ds.grip_gap):
         assert abs(float(gap.sel(nx=12))) < abs(float(gap.sel(nx=6)))
     assert float(ds.grip_gap_exponent) == pytest.approx(1.0, abs=0.2)
-    assert np.isnan(ds.failure_stress.sel(periodic="xy")).all()  # a cell has no strength
+    assert np.isnan(ds.failure_stress.sel(periodic="xy")).all()  # nothing breaks: .inf
     assert (tiny_run / "results" / "figures" / "edges.png").stat().st_size > 5000
 
 
@@ -436,7 +436,7 @@ def test_config_override_adds_only_the_new_points(tiny_run):
     out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(tiny_run / "tiny.yaml"),
                     "--config", "defaults={'element': {'threshold': 0.02}}")
     n = int(re.search(r"link_point\s+(\d+)", out.stdout + out.stderr).group(1))
-    assert n == N_POINTS - (4 + 2 + 2 + 4 + 2 + 1 + 3 + 2 + 1)  # the sweeps with their own threshold
+    assert n == N_POINTS - (4 + 2 + 2 + 4 + 2 + 1 + 3 + 2 + 1 + 6)  # the sweeps with their own threshold
 
 
 def test_a_new_seed_computes_only_its_points(tiny_run, tmp_path):

@@ -101,7 +101,8 @@ def main(argv=None) -> int:
         return 3
     for note in filter(None, attrs["notes"].split(" | ")):
         print(f"lem: note: {note}", file=sys.stderr)
-    names = (["young_modulus", "shear_modulus", "bulk_modulus"] if "stiffness" in variables
+    names = (["young_modulus", "shear_modulus", "bulk_modulus", "failure_stress"]
+             if "stiffness" in variables
              else [run.quantities[role][0] for role in ("modulus", "strength")])
     shown = [f"{n} = {float(variables[n][1]):.6g}" for n in names]
     if "poisson_ratio" in variables:

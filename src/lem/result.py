@@ -171,6 +171,20 @@ CELL_CONTRACT = (
     Variable("node_i", ("element",), "1", "first node of the element", "periodic"),
     Variable("node_j", ("element",), "1", "second node (an image where the element leaves "
              "the cell)", "periodic"),
+    Variable("step", ("step",), "1", "row of the cell's fracture (0 unloaded; two per break)",
+             "periodic", coord=True),
+    Variable("strain", ("step",), "1", "mean strain along the load under uniaxial stress "
+             "(wrapped both ways; between the grips, theirs)", "periodic"),
+    Variable("stress", ("step",), FORCE_PER_LENGTH, "mean stress along the load: just "
+             "before, then just after each break", "periodic"),
+    Variable("n_broken", ("step",), "1", "elements broken so far", "periodic"),
+    Variable("failure_stress", (), FORCE_PER_LENGTH, "peak mean stress of the cell's fracture "
+             "(signed; NaN if nothing broke)", "periodic"),
+    Variable("failure_strain", (), "1", "strain at that peak", "periodic"),
+    Variable("break_element", ("break",), "1", "element broken, in order of breaking",
+             "periodic"),
+    Variable("broken_step", ("element",), "1", "row just before the element broke, -1 if "
+             "intact", "periodic"),
 )
 
 ATTRIBUTES = (
@@ -252,7 +266,16 @@ def cell_parts(run: CellRecord) -> tuple[dict, set, dict]:
     """:func:`result_parts` of a periodic cell."""
     moduli = cell_moduli(run)
     net = run.network
-    values = {**moduli, "voigt": np.array(VOIGT), "voigt_strain": np.array(VOIGT),
+    fr = run.fracture
+    broken_step = np.full(net.n_elements, -1, dtype=np.int64)
+    broken_step[fr.breaks] = 2 * np.arange(1, fr.breaks.size + 1) - 1
+    peak = int(np.argmax(np.abs(fr.stress))) if fr.breaks.size else None
+    values = {**moduli, "step": np.arange(fr.strain.size), "strain": fr.strain,
+              "stress": fr.stress, "n_broken": fr.n_broken,
+              "failure_stress": fr.stress[peak] if peak is not None else np.nan,
+              "failure_strain": fr.strain[peak] if peak is not None else np.nan,
+              "break_element": fr.breaks, "broken_step": broken_step,
+              "voigt": np.array(VOIGT), "voigt_strain": np.array(VOIGT),
               "load_case": np.array(run.cases), "cell_ux": run.u[:, :, 0],
               "cell_uy": run.u[:, :, 1], "x": net.positions[:, 0], "y": net.positions[:, 1],
               "master": net.images.master, "node_i": net.node_i, "node_j": net.node_j}
@@ -263,8 +286,9 @@ def cell_parts(run: CellRecord) -> tuple[dict, set, dict]:
     attrs = {"title": "lem: lattice element method run (periodic cell)", **provenance(),
              "scene": json.dumps(run.scene.to_dict()), "element_family": run.family,
              "dofs_per_node": run.dofs, "solver_method": "periodic cell",
-             "solver_method_reason": "lattice.periodic: one factor of the tied stiffness, "
-             "no load path (lem.drive.cell)", "status": "completed", "converged": 1,
+             "solver_method_reason": "lattice.periodic: the tied stiffness's factor, the "
+             "elastic moduli, then events under uniaxial stress (lem.drive.cell)",
+             "status": fr.status, "converged": 1,
              "notes": " | ".join(run.notes), "wall_time_s": run.wall_time,
              "L_x": net.size[0], "L_y": net.size[1], "n_nodes": net.n_nodes,
              "n_elements": net.n_elements, **{k: v for k, v in net.attrs.items()}}

@@ -83,11 +83,12 @@ SECTIONS: dict[str, dict[str, Key]] = {
         "min_distance": Key("float", 0.6, "random lattice: no two nodes closer than this, in "
                             "spacings (random sequential adsorption jams above about 0.78 at "
                             "this density)", low=0, high=1, low_open=True),
-        "periodic": Key("choice", "none", "none, or a periodic cell measured elastically "
-                        "(lem.drive.cell, no load path): x wraps the rows (every row nx "
-                        "nodes) between the loading's grips on the y sides, the lateral "
-                        "strain free; xy wraps the rows too (ny even) and imposes mean "
-                        "strains: E, nu, G, K and the stiffness tensor, no edges at all",
+        "periodic": Key("choice", "none", "none, or a periodic cell (lem.drive.cell): its "
+                        "moduli, then its fracture event by event under uniaxial stress; x "
+                        "wraps the rows (every row nx nodes) between the loading's grips on "
+                        "the y sides, the lateral strain free; xy wraps the rows too (ny "
+                        "even) and imposes mean strains: E, nu, G, K and the stiffness "
+                        "tensor, no edges at all",
                         choices=("none", "x", "xy")),
     },
     "model": {
@@ -634,7 +635,7 @@ def _check_periodic(sections: dict, family: str) -> None:
         raise SceneError(f"{name} with loading.mode {loading.mode}, confinement "
                          f"{loading.confinement:g}, path {loading.path}; allowed: none (a "
                          "cell is measured in tension or compression without confinement or "
-                         "path: the elastic moduli, lem.drive.cell)")
+                         "path, lem.drive.cell)")
     if lattice.periodic == "x" and loading.axis != "y":
         raise SceneError(f"{name} with loading.axis {loading.axis}; allowed: y (the grips "
                          "hold the rows' ends of a cell wrapped along x)")

@@ -8,5 +8,6 @@ sweeps:
     seeds: [1, 2, 3, 4, 5, 6, 7, 8]
     vary: {lattice.periodic: [none, x, xy]}
     figure: edges
+    element: {threshold: .inf}
     loading: {max_strain: 1.0e-4, steps: 1}
     solver: {method: linear}

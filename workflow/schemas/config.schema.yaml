@@ -98,10 +98,10 @@ $defs:
       periodic:
         type: string
         enum: [none, x, xy]
-        description: 'none, or a periodic cell measured elastically (lem.drive.cell, no load path): x
-          wraps the rows (every row nx nodes) between the loading''s grips on the y sides, the lateral
-          strain free; xy wraps the rows too (ny even) and imposes mean strains: E, nu, G, K and the stiffness
-          tensor, no edges at all'
+        description: 'none, or a periodic cell (lem.drive.cell): its moduli, then its fracture event by
+          event under uniaxial stress; x wraps the rows (every row nx nodes) between the loading''s grips
+          on the y sides, the lateral strain free; xy wraps the rows too (ny even) and imposes mean strains:
+          E, nu, G, K and the stiffness tensor, no edges at all'
         default: none
     additionalProperties: false
     default: {}

@@ -39,11 +39,12 @@ class CellSystem:
         return u, self.stiffness @ u, float(v[self.stretch]) if self.stretch >= 0 else 0.0
 
 
-def tie_matrix(master: np.ndarray, shift_x: np.ndarray, dofs: int, held: np.ndarray,
-               stretch: bool) -> tuple[sp.csr_matrix, int]:
+def tie_matrix(master: np.ndarray, periods: np.ndarray, dofs: int, held: np.ndarray,
+               stretch: int | None) -> tuple[sp.csr_matrix, int]:
     """``T`` of a cell: each node's dof ``c`` takes its master's unknown (none where the
-    master's dof is held), an image's x dof also ``shift_x`` (periods) times the stretch's
-    unknown (the last column) when ``stretch``."""
+    master's dof is held); with ``stretch`` an axis (0 x, 1 y), an image's dof along it also
+    takes its shift along it in periods (``periods`` (N, 2)) times the stretch's unknown (the
+    last column: the displacement across one period)."""
     n = master.size
     held = held.reshape(-1, dofs)
     column = np.full((n, dofs), -1, dtype=np.int64)
@@ -57,21 +58,21 @@ def tie_matrix(master: np.ndarray, shift_x: np.ndarray, dofs: int, held: np.ndar
     vals = np.ones(r.size)
     count = int(free_master.sum())
     index = -1
-    if stretch:
+    if stretch is not None:
         index = count
-        images = np.flatnonzero(shift_x != 0)
-        r = np.concatenate([r, images * dofs])
+        images = np.flatnonzero(periods[:, stretch] != 0)
+        r = np.concatenate([r, images * dofs + stretch])
         c = np.concatenate([c, np.full(images.size, index)])
-        vals = np.concatenate([vals, shift_x[images]])
+        vals = np.concatenate([vals, periods[images, stretch]])
         count += 1
     return sp.csr_matrix((vals, (r, c)), shape=(n * dofs, count)), index
 
 
-def cell_system(stiffness: sp.csr_matrix, master: np.ndarray, shift_x: np.ndarray, dofs: int,
-                held: np.ndarray, stretch: bool) -> CellSystem:
+def cell_system(stiffness: sp.csr_matrix, master: np.ndarray, periods: np.ndarray, dofs: int,
+                held: np.ndarray, stretch: int | None) -> CellSystem:
     """Factor ``T^T K T`` of a cell whose dofs ``held`` (flat, per node; the masters' are
-    read) are imposed."""
-    tie, index = tie_matrix(master, shift_x, dofs, held, stretch)
+    read) are imposed, its stretch along axis ``stretch`` free (None: none)."""
+    tie, index = tie_matrix(master, periods, dofs, held, stretch)
     reduced = sp.csr_matrix(tie.T @ stiffness @ tie)
     reduced.sum_duplicates()
     reduced.sort_indices()

@@ -44,7 +44,8 @@ SCALARS = {"mechanical": ("young_modulus", "failure_stress", "poisson_ratio", "f
                          "failure_platen_strain"),
            "bending": ("bending_stiffness", "peak_bending_load", "flexural_strength",
                        "failure_deflection_ratio"),
-           "periodic": ("young_modulus", "poisson_ratio", "shear_modulus", "bulk_modulus")}
+           "periodic": ("young_modulus", "failure_stress", "poisson_ratio", "shear_modulus",
+                        "bulk_modulus")}
 # the scalar that tells each kind of run (the first found, in this order), else mechanical
 KIND_MARKS = (("bulk_modulus", "periodic"), ("conductivity", "electrical"),
               ("shear_modulus", "shear"),
@@ -412,7 +413,7 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict):
     # a sweep over lattice.periodic mixes runs and cells: the scalars of either, NaN where a
     # run has none (a cell has no strength, a rectangle no bulk modulus); cells have no path
     if any("bulk_modulus" in ds for ds in runs.values()) and kind != "periodic":
-        scalars = SCALARS[kind] + SCALARS["periodic"][2:]
+        scalars = SCALARS[kind] + SCALARS["periodic"][3:]
     else:
         scalars = SCALARS[kind]
     scalars += GRANULAR_SCALARS if "weak_fraction_compression" in first else ()
