@@ -23,6 +23,7 @@ from lem.geometry.dual import facet_ratio
 from lem.geometry.lattice import node_count
 from lem.geometry.network import signed_areas
 from lem.post.cell import cell_moduli
+from lem.post.theory import beam_lattice_moduli
 
 SQ3 = np.sqrt(3.0)
 
@@ -197,3 +198,20 @@ def test_fig6_under_each_scaling_numbers_the_docs_quote():
         k = np.mean([m["bulk_modulus"] for m in cells(alpha, scaling, range(1, 4))]) / (SQ3 / 2)
         digits = 3 if want > 0.99 else 2
         assert abs(k - want) <= 0.5 * 10.0 ** -digits + 1e-12, (scaling, alpha, k)
+
+
+def test_voronoi_beams_keep_the_bulk_modulus_too():
+    """Beams under the Voronoi scaling (E_b also times a/l, so that E_b A / l follows h/l):
+    under an isotropic strain chords do not turn and nodes do not rotate, so the springs'
+    argument holds for their axial forces: K of cells at alpha 0.1 is the regular beam
+    lattice's E / 2(1 - nu) (eq. 10, corrected eq. 11) to 1e-10; uniform beams lose 3 %."""
+    young, poisson = beam_lattice_moduli(0.3)
+    regular = float(young) / (2 * (1 - float(poisson)))
+    for seed in (1, 2, 3):
+        base = ["lattice.nx=20", "lattice.ny=20", "lattice.periodic=xy", "lattice.alpha=0.1",
+                f"lattice.seed={seed}", "element.type=beam", "element.threshold=.inf"]
+        k_vor = cell_moduli(simulate_cell(load_scene(None, [
+            *base, "element.stiffness_scaling=voronoi"])))["bulk_modulus"]
+        k_uni = cell_moduli(simulate_cell(load_scene(None, base)))["bulk_modulus"]
+        assert k_vor == pytest.approx(regular, rel=1e-10)
+        assert k_uni < 0.98 * regular

@@ -119,10 +119,11 @@ $defs:
       stiffness_scaling:
         type: string
         enum: [uniform, inverse_length, voronoi]
-        description: 'uniform: every element has stiffness k; inverse_length: k a / l0, an element of
-          fixed section and modulus (k = EA/l) on a disordered mesh; voronoi: k sqrt3 h/l0, h the element''s
-          Voronoi facet (k where the regular lattice''s interior is; Bolander & Saito''s elastically uniform
-          network, lem.geometry.dual)'
+        description: 'the element property (a spring''s k, a beam''s E_b) per element: uniform; inverse_length:
+          times a / l0 (a spring of fixed section and modulus, k = EA/l, on a disordered mesh); voronoi:
+          times sqrt3 h/l0, h the element''s Voronoi facet, and a beam''s E_b also by a / l0, so that
+          its E_b A / l follows h / l0 (the regular lattice''s interior keeps its value; Bolander & Saito''s
+          elastically uniform network, lem.geometry.dual)'
         default: uniform
       modulus: {type: number, exclusiveMinimum: 0, description: 'beam Young modulus E_b (force/length^2),
           eq. 7-9', default: 1.0}

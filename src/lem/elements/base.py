@@ -22,6 +22,7 @@ from typing import ClassVar
 import numpy as np
 import scipy.sparse as sp
 
+from ..geometry.dual import facet_ratio
 from ..geometry.network import Network
 from ..keys import Key
 from .assembly import free_matrix
@@ -115,6 +116,28 @@ COMMON_KEYS = {
                             "times a factor uniform in [1 - w, 1 + w] (0: none)", low=0,
                             high=1, high_open=True, per_phase=True),
 }
+
+
+STIFFNESS_SCALING = Key(
+    "choice", "uniform", "the element property (a spring's k, a beam's E_b) per element: "
+    "uniform; inverse_length: times a / l0 (a spring of fixed section and modulus, k = EA/l, "
+    "on a disordered mesh); voronoi: times sqrt3 h/l0, h the element's Voronoi facet, and a "
+    "beam's E_b also by a / l0, so that its E_b A / l follows h / l0 (the regular lattice's "
+    "interior keeps its value; Bolander & Saito's elastically uniform network, "
+    "lem.geometry.dual)", choices=("uniform", "inverse_length", "voronoi"))
+
+
+def scaled(scaling: str, network, value: np.ndarray, section: bool = False) -> np.ndarray:
+    """``value`` (per element) under ``element.stiffness_scaling``; negative Voronoi facets
+    (a non-Delaunay mesh) are clipped to 0. ``section``: the element's own stiffness already
+    grows with its length (a beam's E_b A / l with A = (C_r l)^2), so the Voronoi scaling also
+    takes a / l off: its axial stiffness then follows h / l as a spring's does."""
+    if scaling == "inverse_length":
+        return value * network.spacing / network.lengths
+    if scaling == "voronoi":
+        value = value * np.sqrt(3.0) * np.clip(facet_ratio(network), 0.0, None)
+        return value * network.spacing / network.lengths if section else value
+    return value
 
 
 class ElementModel(ABC):

@@ -30,7 +30,7 @@ from numba import njit
 
 from ..keys import Key
 from .assembly import scatter
-from .base import MECHANICAL, ElementModel
+from .base import MECHANICAL, STIFFNESS_SCALING, ElementModel, scaled
 
 
 def cowper(poisson: float) -> float:
@@ -220,6 +220,9 @@ class BeamModel(ElementModel):
                       choices=("euler-bernoulli", "timoshenko")),
         "poisson": Key("float", 0.2, "beam material Poisson ratio nu_b (G = E_b / (2 (1 + "
                        "nu_b)), Timoshenko only)", low=0, high=0.5),
+        # one definition for both families (the union table takes one): springs' stiffness,
+        # beams' modulus E_b
+        "stiffness_scaling": STIFFNESS_SCALING,
     }
     property_key = "modulus"
     threshold_units = "force"
@@ -254,6 +257,7 @@ class BeamModel(ElementModel):
 
     @classmethod
     def scene_arguments(cls, element, network, value):
+        value = scaled(element.stiffness_scaling, network, value, section=True)
         return {"modulus": value, "ratio": element.ratio,
                 "shear": shear_parameter(element.ratio, element.poisson, element.theory)}
 

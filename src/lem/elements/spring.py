@@ -12,10 +12,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..geometry.dual import facet_ratio
 from ..keys import Key
 from .assembly import scatter
-from .base import MECHANICAL, ElementModel
+from .base import MECHANICAL, STIFFNESS_SCALING, ElementModel, scaled
 
 
 @njit(cache=True)
@@ -168,13 +167,7 @@ class SpringModel(ElementModel):
     keys = {
         "stiffness": Key("float", 1.0, "spring stiffness k (force/length), eq. 4", low=0,
                          low_open=True, unit="force / length", per_phase=True),
-        "stiffness_scaling": Key("choice", "uniform", "uniform: every element has stiffness "
-                                 "k; inverse_length: k a / l0, an element of fixed section and "
-                                 "modulus (k = EA/l) on a disordered mesh; voronoi: k sqrt3 h/l0, "
-                                 "h the element's Voronoi facet (k where the regular lattice's "
-                                 "interior is; Bolander & Saito's elastically uniform network, "
-                                 "lem.geometry.dual)",
-                                 choices=("uniform", "inverse_length", "voronoi")),
+        "stiffness_scaling": STIFFNESS_SCALING,
     }
     property_key = "stiffness"
     threshold_units = "force"
@@ -195,11 +188,7 @@ class SpringModel(ElementModel):
 
     @classmethod
     def scene_arguments(cls, element, network, value):
-        if element.stiffness_scaling == "inverse_length":
-            value = value * network.spacing / network.lengths
-        elif element.stiffness_scaling == "voronoi":
-            value = value * np.sqrt(3.0) * np.clip(facet_ratio(network), 0.0, None)
-        return {"stiffness": value}
+        return {"stiffness": scaled(element.stiffness_scaling, network, value)}
 
     @classmethod
     def scene_stiffness(cls, element, spacing):
