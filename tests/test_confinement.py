@@ -70,3 +70,18 @@ def test_unconfined_runs_keep_their_lateral_strain_and_no_pressure():
 def test_bad_combinations_are_refused_by_name(keys, message):
     with pytest.raises(SceneError, match=message):
         load_scene(None, keys)
+
+
+def test_confined_poisson_ratio_is_the_strain_steps_not_the_pressures():
+    """The pressure's lateral strain is in the first state (it gave nu = 214 on a 16^2
+    compression at p = 0.002): under confinement nu is the free sides' strain increment over
+    the first strain step, which the small-displacement model's superposition makes the
+    unconfined run's own increment, to round-off."""
+    base = ["lattice.nx=16", "lattice.ny=16", "lattice.alpha=0.3", "element.threshold=.inf",
+            "loading.mode=compression", "loading.max_strain=0.001", "loading.steps=2",
+            "solver.method=linear"]
+    free = run_scene(load_scene(None, base))
+    confined = run_scene(load_scene(None, [*base, "loading.confinement=0.002"]))
+    want = -float(free.lateral_strain[1]) / float(free.strain[1])
+    assert float(confined.poisson_ratio) == pytest.approx(want, rel=1e-9)
+    assert 0.2 < float(confined.poisson_ratio) < 0.4

@@ -63,7 +63,8 @@ CONTRACT = (
     Variable("flexural_strength", (), FORCE_PER_LENGTH, "flexural strength 3 P_max S / (2 h^2), "
              "h the net section's depth (less the mid-span notch)", "bending"),
     Variable("poisson_ratio", (), "1", "Poisson ratio (homogeneous strain fitted to the "
-             "load-carrying nodes' displacements)", "uniaxial"),
+             "load-carrying nodes' displacements; confined: the free sides' strain increment "
+             "over the first strain step)", "uniaxial"),
     Variable("n_broken", ("step",), "1", "elements broken so far", "all"),
     Variable("iterations", ("step",), "1", "solver iterations in the row (all relaxation "
              "cycles)", "all"),

@@ -5,7 +5,9 @@ from eq. 2 (lem.drive.grips). The Young modulus is the initial slope, taken as t
 first step's elastic equilibrium (before any break in that step): its geometric nonlinearity is
 of the order of that strain. The Poisson ratio comes from the homogeneous strain fitted by least
 squares to the same displacement field, over the nodes that carry load (a dangling node or a
-loose fragment is held where it is and would bias the fit). The failure stress sigma_Y is one
+loose fragment is held where it is and would bias the fit); under a confining pressure, whose
+own lateral strain is in that field, from the free sides' strain increment over the first
+strain step instead. The failure stress sigma_Y is one
 thing for every method: the peak of the stress the sample carried, i.e. of the elastic stress
 just before a break (``History.elastic_stress``: a step's first equilibrium, or an event's
 pre-break state).
@@ -56,7 +58,12 @@ def measure(run) -> Measures:
     young = (elastic[k] - elastic[k - 1]) / (strain[k] - strain[k - 1])
     carrying = run.elastic_carrying
     poisson = nan
-    if run.length_dofs and carrying.sum() >= 3:  # fuses have no Poisson ratio
+    if run.length_dofs and run.scene.loading.confinement > 0:
+        # the pressure's own lateral strain is in the first state: the increment of the free
+        # sides' strain over the first strain step (superposition: the unconfined response)
+        lateral = np.asarray(hist.lateral_strain)
+        poisson = -(lateral[k] - lateral[k - 1]) / (strain[k] - strain[k - 1])
+    elif run.length_dofs and carrying.sum() >= 3:  # fuses have no Poisson ratio
         eps = fitted_strain(run.network.positions[carrying], run.u_elastic[carrying][:, :2])
         a = run.grips.load_axis
         poisson = -eps[1 - a, 1 - a] / eps[a, a] if eps[a, a] != 0 else nan
