@@ -1,0 +1,19 @@
+# The strength envelope of a cemented granular sample (issue 22): 24^2, 6 particles 10x
+# stiffer than the cement, weak interfaces, matrix fraction 0.6, four pressures, 3 seeds, the
+# exact model (cg with its Newton hand-over) at 2000 steps (1200 left a 1.7 % step overshoot).
+# About 50 s a point: a preset, not the default pipeline (measured: p = 0.002, seed 1, 1200
+# steps, 46 s, peak -0.00958 at step 213).
+#   snakemake --cores 2 results/figures/confinement_granular.png --configfile workflow/presets/confinement_granular.yaml
+sweeps:
+  confinement_granular:
+    nx: [24]
+    alpha: [0.2]
+    seeds: [1, 2, 3]
+    vary: {loading.confinement: [0.0, 0.001, 0.002, 0.004]}
+    figure: confinement
+    packing: {particles: 6}
+    matrix: {fraction: 0.6}
+    phases: {particle: {stiffness: 10.0}, particle_matrix: {threshold: 0.005}}
+    loading: {mode: compression, max_strain: 0.04, steps: 2000}
+    failure: {rule: most-critical}
+    solver: {method: cg, max_iter: 5000}
