@@ -11,7 +11,7 @@ from lem import SceneError, load_scene, run_scene
 from lem.drive.sample import build_network
 from lem.geometry.images import phase_image
 from lem.geometry.packing import Packing
-from lem.geometry.phases import MATRIX, PARTICLE, surface_distances
+from lem.geometry.phases import MATRIX, surface_distances
 
 ROOT = Path(__file__).resolve().parents[1]
 COMMON = ["lattice.nx=25", "lattice.ny=20", "loading.axis=x", "phases.particle.stiffness=10",

@@ -158,7 +158,7 @@ def test_random_refusals_name_the_key(extra, key):
 def test_mesh_size_numbers_the_docs_quote():
     """docs/derivations.md: the lattices sweep of config.yaml (event method, 3 seeds), the
     seeds' mean sigma_Y at N_x = 10 and 80 for each lattice and scaling."""
-    from lem.studies.sweep import point_scene, points
+    from lem.studies.sweep import point_scene
 
     config = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
     sweep = config["sweeps"]["lattices"]

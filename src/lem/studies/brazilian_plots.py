@@ -6,7 +6,6 @@ import json
 
 import numpy as np
 
-from .brazilian import DIM
 from .plotting import draw_lattice, save_figure
 
 # the regular spring lattice's ratio when the disk's centre fails first (strain criterion,

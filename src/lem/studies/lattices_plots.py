@@ -5,10 +5,8 @@ from __future__ import annotations
 
 import itertools
 
-import numpy as np
-
-from .plotting import draw_spread, save_figure
 from ..post.theory import E_SPRING
+from .plotting import draw_spread, save_figure
 
 
 def plot_lattices(ds, runs, path_png, path_pdf, title):
