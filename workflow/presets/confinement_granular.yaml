@@ -1,8 +1,8 @@
 # The strength envelope of a cemented granular sample (issue 22): 24^2, 6 particles 10x
 # stiffer than the cement, weak interfaces, matrix fraction 0.6, four pressures, 3 seeds, the
 # exact model (cg with its Newton hand-over) at 2000 steps (1200 left a 1.7 % step overshoot).
-# About 50 s a point: a preset, not the default pipeline (measured: p = 0.002, seed 1, 1200
-# steps, 46 s, peak -0.00958 at step 213).
+# Run once: 17.5 min (one network: its 12 points in one process), 11 of 12 converged, slope
+# 0.85 +- 0.36 (docs/running.md).
 #   snakemake --cores 2 results/figures/confinement_granular.png --configfile workflow/presets/confinement_granular.yaml
 sweeps:
   confinement_granular:
