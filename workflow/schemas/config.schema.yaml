@@ -822,17 +822,18 @@ $defs:
           cracks on two meshes with and without particles, their distance over seeds (Fig. 8); models:
           the LEM against the beam-particle model and the LAMMPS DEM (sec. 6-7); size_effect: the flexural
           strength of geometrically similar notched beams against their depth, log-log, with Bazant''s
-          size-effect law fitted (three-point bending); confinement: the peak axial stress of compression
-          tests against the confining pressure, per alpha, with the strength envelope''s fitted slope;
-          brazilian: the Brazilian disk''s splitting strength over the direct tensile strength of the
-          same lattice (vary loading.mode over tension and brazilian), per seed and mean +- SE, the disks''
-          load curves and cracks; edges: Fig. 3''s size effect split into edges and bulk: E of the rectangle,
-          the cell wrapped along x between the grips and the periodic cell against N, and their gaps with
-          fitted power laws (vary lattice.periodic); lattices: E and sigma_Y against N_x (Fig. 3) for
-          every value of the sweep''s other dims, e.g. lattice.kind and element.stiffness_scaling; resolution:
-          one packing meshed at several lattice spacings per diameter: E, sigma_Y, the contact forces
-          and the crack against the finest mesh, and against the cost; models_failure: the LEM''s crack
-          and peak against the beam-particle model''s (sec. 7)'
+          size-effect law fitted (three-point bending), the load-deflection curves and a crack; confinement:
+          the peak axial stress of compression tests against the confining pressure, per alpha, with the
+          strength envelope''s fitted slope, the stress-strain curves and a crack; brazilian: the Brazilian
+          disk''s splitting strength over the direct tensile strength of the same lattice (vary loading.mode
+          over tension and brazilian), per seed and mean +- SE, the disks'' load curves and cracks; edges:
+          Fig. 3''s size effect split into edges and bulk: E of the rectangle, the cell wrapped along
+          x between the grips and the periodic cell against N, and their gaps with fitted power laws (vary
+          lattice.periodic); lattices: E and sigma_Y against N_x (Fig. 3) for every value of the sweep''s
+          other dims, e.g. lattice.kind and element.stiffness_scaling; resolution: one packing meshed
+          at several lattice spacings per diameter: E, sigma_Y, the contact forces and the crack against
+          the finest mesh, and against the cost; models_failure: the LEM''s crack and peak against the
+          beam-particle model''s (sec. 7)'
       vary: {$ref: '#/$defs/vary'}
       lattice: {$ref: '#/$defs/scene_lattice', description: overrides of the scene's lattice keys}
       element: {$ref: '#/$defs/scene_element', description: overrides of the scene's element keys}

@@ -71,12 +71,13 @@ FIGURES = {
                      f"{GRANULAR}:plot_models", runs=True, collect=model_comparison),
     "size_effect": Figure("the flexural strength of geometrically similar notched beams "
                           "against their depth, log-log, with Bazant's size-effect law fitted "
-                          "(three-point bending)",
-                          "lem.studies.size_effect_plots:plot_size_effect",
+                          "(three-point bending), the load-deflection curves and a crack",
+                          "lem.studies.size_effect_plots:plot_size_effect", runs=True,
                           collect=size_effect_fit),
     "confinement": Figure("the peak axial stress of compression tests against the confining "
-                          "pressure, per alpha, with the strength envelope's fitted slope",
-                          "lem.studies.confinement_plots:plot_confinement",
+                          "pressure, per alpha, with the strength envelope's fitted slope, the "
+                          "stress-strain curves and a crack",
+                          "lem.studies.confinement_plots:plot_confinement", runs=True,
                           collect=confinement_envelope),
     "brazilian": Figure("the Brazilian disk's splitting strength over the direct tensile "
                         "strength of the same lattice (vary loading.mode over tension and "

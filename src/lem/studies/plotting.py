@@ -235,6 +235,23 @@ def draw_lattice(ax, run, title):
     ax.set_title(title, fontsize=9)
 
 
+def first_seed(ds, runs) -> list:
+    """The runs of a sweep's first seed, in the sweep's point order."""
+    seed = int(ds.seed.values[0])
+    return [r for r in runs if json.loads(r.attrs["scene"])["lattice"]["seed"] == seed]
+
+
+def draw_curves(ax, runs, x: str, y: str, label) -> None:
+    """Each run's response against its load (the full path: events' saw-teeth, unloading),
+    |values|, one line per run labelled by ``label(scene)``."""
+    for k, run in enumerate(runs):
+        ax.plot(np.abs(run[x].values), np.abs(run[y].values), lw=0.8, color=f"C{k % 10}",
+                label=label(json.loads(run.attrs["scene"])))
+    ax.set_xlabel(f"|{x}|")
+    ax.set_ylabel(f"|{y}|")
+    ax.legend(fontsize=6)
+
+
 def crack_label(run) -> str:
     """Panel title of one run: its lattice parameters and how many elements broke."""
     lat = json.loads(run.attrs["scene"])["lattice"]
