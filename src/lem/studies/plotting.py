@@ -236,9 +236,9 @@ def draw_lattice(ax, run, title):
 
 
 def first_seed(ds, runs) -> list:
-    """The runs of a sweep's first seed, in the sweep's point order."""
+    """The runs of a sweep's first seed, in the sweep's point order (none without runs)."""
     seed = int(ds.seed.values[0])
-    return [r for r in runs if json.loads(r.attrs["scene"])["lattice"]["seed"] == seed]
+    return [r for r in runs or () if json.loads(r.attrs["scene"])["lattice"]["seed"] == seed]
 
 
 def draw_curves(ax, runs, x: str, y: str, label) -> None:
@@ -249,7 +249,8 @@ def draw_curves(ax, runs, x: str, y: str, label) -> None:
                 label=label(json.loads(run.attrs["scene"])))
     ax.set_xlabel(f"|{x}|")
     ax.set_ylabel(f"|{y}|")
-    ax.legend(fontsize=6)
+    if runs:
+        ax.legend(fontsize=6)
 
 
 def crack_label(run) -> str:
