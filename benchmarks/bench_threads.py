@@ -14,18 +14,12 @@ import time
 
 import numpy as np
 
-from lem import load_scene
-from lem.drive.grips import stabilise
-from lem.drive.sample import build_sample
+from bench_updates import lattice_system  # the same lattice, one way to build it
 from lem.solve.factor import SERIAL_BELOW, Factor
 
 
 def timings(n, rounds):
-    scene = load_scene(None, [f"lattice.nx={n}", f"lattice.ny={n}", "lattice.alpha=0.3",
-                              "solver.method=linear"])
-    model, grips = build_sample(scene, True)
-    c = stabilise(model, grips, model.zeros(), 0.0)
-    matrix, rhs = model.stiffness_matrix(c.free_index, c.template)
+    matrix, rhs = lattice_system(n)
     solves = max(10, int(2e6 / matrix.shape[0]))  # a few ms of solves at every size
     times = {1: ([], []), 0: ([], [])}
     for _ in range(rounds):

@@ -20,12 +20,18 @@ from lem.drive.sample import build_sample
 from lem.solve.factor import Factor
 
 
-def ratio(n, rounds):
+def lattice_system(n):
+    """The free-dof stiffness and load of an n x n alpha = 0.3 spring lattice between its
+    grips (bench_threads.py reads it too)."""
     scene = load_scene(None, [f"lattice.nx={n}", f"lattice.ny={n}", "lattice.alpha=0.3",
                               "solver.method=linear"])
     model, grips = build_sample(scene, True)
     c = stabilise(model, grips, model.zeros(), 0.0)
-    matrix, rhs = model.stiffness_matrix(c.free_index, c.template)
+    return model.stiffness_matrix(c.free_index, c.template)
+
+
+def ratio(n, rounds):
+    matrix, rhs = lattice_system(n)
     factor = Factor(matrix, 0, fixed_pattern=True)
     refactor, solve = [], []
     for _ in range(rounds):

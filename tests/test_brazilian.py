@@ -92,6 +92,27 @@ def test_bearing_strips_keep_the_contact_whole():
     assert unbreakable.sum() > 20 and not np.any(broken & unbreakable)
 
 
+@pytest.mark.slow
+def test_strip_numbers_the_docs_quote():
+    """docs/running.md: on the 60 a disk above, strips of 4 a give 0.00260 and soft 8 a strips
+    (0.1 of the stiffness) 0.00191; over the direct strength of the same 61^2 lattice
+    (0.00913), the plain strips' ratios are 0.29 (4 a) and 0.31 (8 a), the soft ones' 0.21."""
+    keys = ["lattice.nx=61", "lattice.ny=71", "lattice.alpha=0.3", "loading.mode=brazilian",
+            "loading.contact=6", "loading.max_strain=0.05", "solver.method=event",
+            "failure.rule=most-critical"]
+    split = {name: float(run_scene(load_scene(None, [*keys, *extra])).tensile_strength)
+             for name, extra in (("4", ["loading.strip=4"]), ("8", ["loading.strip=8"]),
+                                 ("soft", ["loading.strip=8", "loading.strip_stiffness=0.1"]))}
+    direct = abs(float(run_scene(load_scene(None, [
+        "lattice.nx=61", "lattice.ny=61", "lattice.alpha=0.3", "loading.max_strain=0.05",
+        "solver.method=event", "failure.rule=most-critical"])).failure_stress))
+    assert split["4"] == pytest.approx(0.00260, abs=5e-6)
+    assert split["soft"] == pytest.approx(0.00191, abs=5e-6)
+    assert direct == pytest.approx(0.00913, abs=5e-6)
+    for name, ratio in (("4", 0.29), ("8", 0.31), ("soft", 0.21)):
+        assert split[name] / direct == pytest.approx(ratio, abs=0.005)
+
+
 def test_element_strains_give_the_centre_first_ratio_one_third():
     """The splitting ratio if the centre fails first (docs/running.md): at the centre
     sigma_xx = s = 2P/(pi D), sigma_yy = -3 s, so the horizontal springs stretch by

@@ -133,15 +133,24 @@ def test_voronoi_regular_rectangle_is_affine_and_its_e_is_the_convention():
 
 def test_random_lattice_is_isotropic():
     """E along x and along y of the same random lattices (40^2, 3 seeds): within 2 %
-    (measured 0.6 %)."""
-    ex, ey = [], []
+    (measured 0.6 %); and the E and nu the docs quote for them."""
+    ex, ey, nu, e_vor, nu_vor = [], [], [], [], []
     for seed in (1, 2, 3):
         base = ["lattice.kind=random", "lattice.nx=40", "lattice.ny=40", f"lattice.seed={seed}",
                 "loading.max_strain=1e-4", "loading.steps=1", "solver.method=linear"]
-        ey.append(float(run_scene(load_scene(None, base)).young_modulus))
+        along_y = run_scene(load_scene(None, base))
+        ey.append(float(along_y.young_modulus))
+        nu.append(float(along_y.poisson_ratio))
         ex.append(float(run_scene(load_scene(None, [*base, "loading.axis=x"])).young_modulus))
+        voronoi = run_scene(load_scene(None, [*base, "element.stiffness_scaling=voronoi"]))
+        e_vor.append(float(voronoi.young_modulus))
+        nu_vor.append(float(voronoi.poisson_ratio))
     assert np.mean(ex) == pytest.approx(np.mean(ey), rel=0.02)
-    assert np.mean(ey) / (2 / SQ3) == pytest.approx(0.978, abs=0.0005)  # docs/derivations.md
+    # docs/derivations.md: E over the regular lattice's and nu, one stiffness and Voronoi
+    assert np.mean(ey) / (2 / SQ3) == pytest.approx(0.978, abs=0.0005)
+    assert np.mean(nu) == pytest.approx(0.28, abs=0.005)
+    assert np.mean(e_vor) / (2 / SQ3) == pytest.approx(0.74, abs=0.005)
+    assert np.mean(nu_vor) == pytest.approx(0.50, abs=0.005)
 
 
 @pytest.mark.parametrize("extra, key", [

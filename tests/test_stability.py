@@ -46,9 +46,9 @@ EXPECTED = {
     # the Brazilian disk between rigid platens: the small-displacement model cannot follow the
     # elements turning next to a narrow contact (0.18 of the exact strength at 2 a, noted);
     # FIRE cannot settle the first step
-    "platens": ((2.0, 12.0), {
-        "linear": (N, N), "event": (N, N), "cg": (R, R), "newton": (R, R),
-        "dynamic": (F, F)}),
+    "platens": ((2.0, 6.0, 12.0), {
+        "linear": (N, N, N), "event": (N, N, N), "cg": (R, R, R), "newton": (R, R, R),
+        "dynamic": (F, F, F)}),
 }
 
 
@@ -68,6 +68,16 @@ def test_every_cell_has_its_expected_outcome(mode):
     failed = ds.outcome.values == F
     assert all(str(s).startswith("not converged") for s in ds.status.values[failed])
     assert np.all(np.isnan(ds.measured.values[failed]))
+
+
+@pytest.mark.slow
+def test_platen_gaps_the_note_quotes():
+    """The note every small-displacement Brazilian run carries (lem.drive.run.sample_notes)
+    and docs/solvers.md: the exact splitting strength over the event method's, 0.18 at a 2 a
+    contact, 0.94 at 6 a, 0.95 at 12 a."""
+    ds = mode_map("platens")
+    ratio = ds.reference.sel(solver="event") / ds.measured.sel(solver="event")
+    assert ratio.values == pytest.approx([0.18, 0.94, 0.95], abs=0.005)
 
 
 def test_one_node_frictionless_platens_are_refused():

@@ -88,6 +88,7 @@ def main(argv=None) -> int:
     except SceneError as exc:
         print(f"lem: error: {exc}", file=sys.stderr)
         return 2
+    from .drive.cell import CellRecord
     from .result import write_result
 
     try:
@@ -102,7 +103,7 @@ def main(argv=None) -> int:
     for note in filter(None, attrs["notes"].split(" | ")):
         print(f"lem: note: {note}", file=sys.stderr)
     names = (["young_modulus", "shear_modulus", "bulk_modulus", "failure_stress"]
-             if "stiffness" in variables
+             if isinstance(run, CellRecord)
              else [run.quantities[role][0] for role in ("modulus", "strength")])
     shown = [f"{n} = {float(variables[n][1]):.6g}" for n in names]
     if "poisson_ratio" in variables:

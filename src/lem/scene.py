@@ -696,17 +696,27 @@ def _file_packing(packing: PackingScene, lattice: LatticeScene,
         raise SceneError(f"scene key 'packing.particles': {given['particles']} with "
                          f"packing.file ({radii.size} disks); allowed: unset (the file's count)")
     # the box, a spacing beyond the node box on each side, within the lattice's (eq. 1)
+    lattice = _fitted(lattice, packing.lattice, box[0] - 2 * lattice.spacing,
+                      box[1] - 2 * lattice.spacing,
+                      f"the packing's box is {box[0]:.4g} x {box[1]:.4g} spacings at "
+                      f"packing.diameter_nodes {packing.diameter_nodes:g}")
+    return replace(packing, particles=int(radii.size)), lattice
+
+
+def _fitted(lattice: LatticeScene, mode: str, width: float, height: float,
+            what: str) -> LatticeScene:
+    """The lattice whose node span holds ``width`` x ``height`` (lengths): fitted to it
+    (``packing.lattice: fit``) or checked to hold it (``given``), refused by name if not."""
     a = lattice.spacing
-    need_x = max(2, math.ceil(box[0] / a - 1e-9) - 1)
-    need_y = max(2, math.ceil((box[1] - 2 * a) / (math.sqrt(3) / 2 * a) - 1e-9) + 1)
-    if packing.lattice == "fit":
+    need_x = max(2, math.ceil(width / a - 1e-9) + 1)
+    need_y = max(2, math.ceil(height / (math.sqrt(3) / 2 * a) - 1e-9) + 1)
+    if mode == "fit":
         lattice = replace(lattice, nx=need_x, ny=need_y)
     if lattice.nx < need_x or lattice.ny < need_y:
         raise SceneError(f"scene keys 'lattice.nx', 'lattice.ny': {lattice.nx} x {lattice.ny}; "
-                         f"the packing's box is {box[0]:.4g} x {box[1]:.4g} spacings at "
-                         f"packing.diameter_nodes {packing.diameter_nodes:g}; allowed: nx >= "
-                         f"{need_x} and ny >= {need_y}")
-    return replace(packing, particles=int(radii.size)), lattice
+                         f"{what}; allowed: nx >= {need_x} and ny >= {need_y} (or "
+                         "packing.lattice: fit)")
+    return lattice
 
 
 def _image_lattice(sections: dict, family: str) -> LatticeScene:
@@ -729,18 +739,10 @@ def _image_lattice(sections: dict, family: str) -> LatticeScene:
                              packing.label_matrix, packing.label_particle)
     except ImageError as exc:
         raise SceneError(f"scene key 'packing.image': {exc}") from None
-    a = lattice.spacing
     width, height = image.size
-    need_x = max(2, math.ceil(width / a - 1e-9) + 1)
-    need_y = max(2, math.ceil(height / (math.sqrt(3) / 2 * a) - 1e-9) + 1)
-    if packing.lattice == "fit":
-        lattice = replace(lattice, nx=need_x, ny=need_y)
-    if lattice.nx < need_x or lattice.ny < need_y:
-        raise SceneError(f"scene keys 'lattice.nx', 'lattice.ny': {lattice.nx} x {lattice.ny}; "
-                         f"the image is {width:.4g} x {height:.4g} lengths at packing.pixel_size "
-                         f"{packing.pixel_size:g}; allowed: nx >= {need_x} and ny >= {need_y} "
-                         "(or packing.lattice: fit)")
-    return lattice
+    return _fitted(lattice, packing.lattice, width, height,
+                   f"the image is {width:.4g} x {height:.4g} lengths at packing.pixel_size "
+                   f"{packing.pixel_size:g}")
 
 
 def _check_path_range(loading: LoadingScene) -> None:

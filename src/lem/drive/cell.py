@@ -20,7 +20,7 @@ import numpy as np
 
 from ..geometry.network import Network
 from ..scene import Scene
-from ..solve.periodic import cell_system
+from ..solve.periodic import cell_system, tie_matrix
 from .grips import make_grips
 from .sample import build_model, build_network
 
@@ -75,6 +75,7 @@ class Cell:
         period = np.where(np.array(images.period) > 0, images.period, 1.0)
         self.periods = images.shift / period
         self.d = model.dofs
+        self._ties: dict = {}
         if scene.lattice.periodic == "xy":
             self.held = np.zeros((network.n_nodes, self.d), dtype=bool)
             self.held[0, :2] = True  # the rigid translation; the mean strain holds the rest
@@ -85,8 +86,12 @@ class Cell:
             self.area = None
 
     def system(self, stretch: int | None):
-        return cell_system(self.model.full_stiffness(), self.network.images.master,
-                           self.periods, self.d, self.held, stretch)
+        """The tied system on the model's current state (the ties made once per stretch:
+        events change the stiffness, not the cell)."""
+        if stretch not in self._ties:
+            self._ties[stretch] = tie_matrix(self.network.images.master, self.periods, self.d,
+                                             self.held, stretch)
+        return cell_system(self.model.full_stiffness(), *self._ties[stretch])
 
     def response(self, forces: np.ndarray) -> np.ndarray:
         """Mean (sigma_xx, sigma_yy, sigma_xy) wrapped both ways; between the grips the

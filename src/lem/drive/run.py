@@ -36,13 +36,14 @@ def simulate(scene: Scene, progress=None, packing: Packing | None = None,
              checkpoint_every: float = DEFAULT_EVERY,
              resume: bool = False) -> RunRecord | CellRecord:
     """Run the load path of a scene: steps or events, equilibria, failure rule (sec. 4.3);
-    a periodic cell (lattice.periodic) is measured elastically instead (lem.drive.cell).
+    a periodic cell (lattice.periodic) takes its own path: its moduli, then its fracture
+    event by event (lem.drive.cell).
     ``samples``: what the points of one process share (a network, a factor's analysis);
     ``checkpoint``: a file to write the run's state to every ``checkpoint_every`` seconds
     and, with ``resume``, to go on from (lem.drive.checkpoint; the caller removes it)."""
     if resume and checkpoint is None:
         raise ValueError("simulate(resume=True) needs the checkpoint file")
-    if scene.lattice.periodic != "none":  # a cell's elastic response: one factor, no path
+    if scene.lattice.periodic != "none":  # a cell: its moduli, then events (no checkpoint)
         return simulate_cell(scene)
     start = time.perf_counter()
     method, reason = choose_method(scene)

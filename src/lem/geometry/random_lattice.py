@@ -48,7 +48,7 @@ def hard_core_points(fixed: np.ndarray, count: int, span: np.ndarray, distance: 
     cell = distance
     shape = (int(np.ceil(span[0] / cell)) + 1, int(np.ceil(span[1] / cell)) + 1)
     grid: dict = {}
-    for k, p in enumerate(fixed):
+    for p in fixed:
         grid.setdefault((int(p[0] // cell), int(p[1] // cell)), []).append(p)
     kept = []
     candidates = rng.uniform(0.0, 1.0, size=(CANDIDATES_PER_NODE * max(count, 1), 2)) * span

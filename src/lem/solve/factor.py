@@ -222,7 +222,7 @@ SHIFT_MAX = 1e-3
 _PARDISO = []
 
 # Unknowns below which a factor runs on one thread. Measured (benchmarks/bench_threads.py,
-# docs/performance.md): with the two-level factorisation a solve on two threads costs a
+# docs/throughput.md): with the two-level factorisation a solve on two threads costs a
 # wake-up of ~0.3 ms, 3.5x one thread's at 32^2 springs; the two break even near 80^2.
 SERIAL_BELOW = 10_000
 

@@ -68,11 +68,9 @@ def tie_matrix(master: np.ndarray, periods: np.ndarray, dofs: int, held: np.ndar
     return sp.csr_matrix((vals, (r, c)), shape=(n * dofs, count)), index
 
 
-def cell_system(stiffness: sp.csr_matrix, master: np.ndarray, periods: np.ndarray, dofs: int,
-                held: np.ndarray, stretch: int | None) -> CellSystem:
-    """Factor ``T^T K T`` of a cell whose dofs ``held`` (flat, per node; the masters' are
-    read) are imposed, its stretch along axis ``stretch`` free (None: none)."""
-    tie, index = tie_matrix(master, periods, dofs, held, stretch)
+def cell_system(stiffness: sp.csr_matrix, tie: sp.csr_matrix, index: int) -> CellSystem:
+    """Factor ``T^T K T`` of a cell (``tie, index`` from :func:`tie_matrix`: it depends on
+    the cell alone, the stiffness on its state)."""
     reduced = sp.csr_matrix(tie.T @ stiffness @ tie)
     reduced.sum_duplicates()
     reduced.sort_indices()

@@ -6,7 +6,7 @@ import json
 
 import numpy as np
 
-from .plotting import draw_lattice, save_figure
+from .plotting import draw_curves, draw_lattice, first_seed, save_figure
 
 # the regular spring lattice's ratio when the disk's centre fails first (strain criterion,
 # load along y; docs/running.md): 2P/(pi D) = E eps_c / 2 against the direct 3 E eps_c / 2
@@ -39,21 +39,15 @@ def plot_brazilian(ds, runs, path_png, path_pdf, title):
     ax.set_xticks(pos, labels, rotation=30, ha="right", fontsize=7)
     ax.set_ylabel("splitting / direct tensile strength")
     ax.legend(fontsize=7)
-    disks = [r for r in runs if "tensile_strength" in r]
-    first = [r for r in disks if json.loads(r.attrs["scene"])["lattice"]["seed"]
-             == int(ds.seed.values[0])]
-    for k, run in enumerate(first):
-        sc = json.loads(run.attrs["scene"])
-        label = (f"alpha {sc['lattice']['alpha']:g}, axis {sc['loading']['axis']}, "
-                 f"particles {sc['packing']['particles']}")
-        cx.plot(np.abs(run.platen_strain), np.abs(run.platen_load), lw=0.8, label=label)
-    cx.set_xlabel("|platen strain|")
-    cx.set_ylabel("|platen load P|")
-    cx.legend(fontsize=6)
+    first = [r for r in first_seed(ds, runs) if "tensile_strength" in r]  # the disks
+
+    def label(sc):
+        return (f"alpha {sc['lattice']['alpha']:g}, axis {sc['loading']['axis']}, "
+                f"particles {sc['packing']['particles']}")
+
+    draw_curves(cx, first, "platen_strain", "platen_load", label)
     for k, run in enumerate(first[:3]):
-        sc = json.loads(run.attrs["scene"])
         draw_lattice(fig.add_subplot(grid[1, k]), run,
-                     f"alpha {sc['lattice']['alpha']:g}, axis {sc['loading']['axis']}, "
-                     f"particles {sc['packing']['particles']}: "
+                     f"{label(json.loads(run.attrs['scene']))}: "
                      f"{int((run.broken_step >= 0).sum())} broken")
     save_figure(fig, path_png, path_pdf, title)

@@ -2,35 +2,22 @@
 
 from __future__ import annotations
 
-import json
-
 import numpy as np
 
 from .confinement import DIM
-from .plotting import draw_curves, draw_lattice, first_seed, save_figure
+from .plotting import save_figure, study_figure
 
 
 def plot_confinement(ds, runs, path_png, path_pdf, title):
     """(a) |sigma_peak| against the confining pressure, every seed and the mean, per alpha,
     with the fitted envelope; (b) the first seed's stress-strain curves; (c) the crack at the
     highest pressure."""
-    import matplotlib.pyplot as plt
-
     peak = np.abs(ds.failure_stress)
     p = ds[DIM].values
-    fig = plt.figure(figsize=(14, 4.2), layout="constrained")
-    grid_spec = fig.add_gridspec(1, 3, width_ratios=(1, 1, 1))
-    ax = fig.add_subplot(grid_spec[0])
-    tests = first_seed(ds, runs)
-    draw_curves(fig.add_subplot(grid_spec[1]), tests, "strain", "stress",
-                lambda sc: f"alpha {sc['lattice']['alpha']:g}, p = {sc['loading']['confinement']:g}")
-    if tests:
-        top = max(tests, key=lambda r: (json.loads(r.attrs["scene"])["loading"]["confinement"],
-                                        json.loads(r.attrs["scene"])["lattice"]["alpha"]))
-        sc = json.loads(top.attrs["scene"])
-        draw_lattice(fig.add_subplot(grid_spec[2]), top,
-                     f"alpha {sc['lattice']['alpha']:g}, p = {sc['loading']['confinement']:g}: "
-                     f"{int((top.broken_step >= 0).sum())} broken")
+    fig, ax = study_figure(
+        ds, runs, "strain", "stress",
+        lambda sc: f"alpha {sc['lattice']['alpha']:g}, p = {sc['loading']['confinement']:g}",
+        lambda sc: (sc["loading"]["confinement"], sc["lattice"]["alpha"]))
     for k, alpha in enumerate(ds.alpha.values):
         one = peak.sel(alpha=alpha)
         one = one.squeeze([d for d in one.dims if d not in (DIM, "seed")

@@ -2,33 +2,22 @@
 
 from __future__ import annotations
 
-import json
-
 import numpy as np
 
-from .plotting import draw_curves, draw_lattice, first_seed, save_figure
+from .plotting import save_figure, study_figure
 
 
 def plot_size_effect(ds, runs, path_png, path_pdf, title):
     """(a) sigma_N against D on log-log axes: every seed, the means, Bazant's law and its two
     asymptotes (strength: sigma0; LEFM: slope -1/2); (b) the first seed's load against
     deflection at every depth; (c) the largest beam's crack."""
-    import matplotlib.pyplot as plt
-
     sigma = ds.flexural_strength
     sigma = sigma.squeeze([d for d in sigma.dims if d not in ("nx", "seed")
                            and sigma.sizes[d] == 1], drop=True)  # one seed keeps its dim
     depth = ds.depth.values
-    fig = plt.figure(figsize=(14, 4.2), layout="constrained")
-    grid_spec = fig.add_gridspec(1, 3, width_ratios=(1, 1, 1.4))
-    ax = fig.add_subplot(grid_spec[0])
-    beams = first_seed(ds, runs)
-    draw_curves(fig.add_subplot(grid_spec[1]), beams, "deflection_ratio", "bending_load",
-                lambda sc: f"N_x = {sc['lattice']['nx']}")
-    if beams:
-        largest = max(beams, key=lambda r: json.loads(r.attrs["scene"])["lattice"]["nx"])
-        draw_lattice(fig.add_subplot(grid_spec[2]), largest,
-                     f"largest beam: {int((largest.broken_step >= 0).sum())} broken")
+    fig, ax = study_figure(ds, runs, "deflection_ratio", "bending_load",
+                           lambda sc: f"N_x = {sc['lattice']['nx']}",
+                           lambda sc: sc["lattice"]["nx"], width_ratios=(1, 1, 1.4))
     for seed in sigma.seed.values:
         ax.plot(depth, sigma.sel(seed=seed).values, "o", color="0.6", ms=3)
     ax.plot(depth, sigma.mean("seed").values, "s", color="k", label="mean over seeds")

@@ -46,6 +46,7 @@ SCALARS = {"mechanical": ("young_modulus", "failure_stress", "poisson_ratio", "f
                        "failure_deflection_ratio"),
            "periodic": ("young_modulus", "failure_stress", "poisson_ratio", "shear_modulus",
                         "bulk_modulus")}
+CELL_ONLY = ("shear_modulus", "bulk_modulus")  # a cell's moduli a mechanical run has not
 # the scalar that tells each kind of run (the first found, in this order), else mechanical
 KIND_MARKS = (("bulk_modulus", "periodic"), ("conductivity", "electrical"),
               ("shear_modulus", "shear"),
@@ -411,9 +412,9 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict):
     first = runs[point[(0,) * len(shape)]]
     kind = next((k for mark, k in KIND_MARKS if mark in first), "mechanical")
     # a sweep over lattice.periodic mixes runs and cells: the scalars of either, NaN where a
-    # run has none (a cell has no strength, a rectangle no bulk modulus); cells have no path
+    # run has none (a rectangle has no bulk modulus; a cell has no iterations)
     if any("bulk_modulus" in ds for ds in runs.values()) and kind != "periodic":
-        scalars = SCALARS[kind] + SCALARS["periodic"][3:]
+        scalars = SCALARS[kind] + CELL_ONLY
     else:
         scalars = SCALARS[kind]
     scalars += GRANULAR_SCALARS if "weak_fraction_compression" in first else ()
@@ -429,7 +430,7 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict):
         arrays["wall_time"][index] = float(ds.attrs["wall_time_s"])
         arrays["iterations"][index] = float(ds["iterations"].sum()) if "iterations" in ds else 0
         arrays["converged"][index] = float(ds.attrs["converged"])
-        arrays["n_broken"][index] = float(ds["n_broken"][-1]) if "n_broken" in ds else 0
+        arrays["n_broken"][index] = float(ds["n_broken"][-1])
         arrays["dofs"][index] = float(ds.attrs["n_nodes"] * ds.attrs["dofs_per_node"])
     out = xr.Dataset(coords=coords)
     for n in scalars:
