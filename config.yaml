@@ -6,7 +6,8 @@
 # {element.threshold_spread: [0, 0.3]}; named without the section unless two sections share the
 # name: matrix.fraction -> matrix_fraction); figure (lem.studies.figures): curves | cracks |
 # beam | fuse | bursts | spring_vs_beam | granular | force_network | granular_cracks | models |
-# size_effect | confinement | brazilian | edges | lattices | resolution | models_failure; and
+# dem_variants | size_effect | confinement | brazilian | edges | lattices | resolution |
+# models_failure; and
 # any scene keys to override for that sweep, in the scene's nested form (a sweep varying
 # element.type gives each family its own element keys). A point's lattice.seed is its seed
 # value, and so is its packing.seed unless the sweep sets one (each seed a new packing; its
@@ -104,16 +105,25 @@ sweeps:
     matrix: {fraction: 1.0}
     element: {threshold_spread: 0.2}
     phases: {particle: {stiffness: 10.0, threshold: 0.1}}
-  models:          # sec. 6-7: the LEM against the beam-particle model and LAMMPS's DEM
+  models:          # sec. 6-7: the LEM against the beam-particle model and LAMMPS's two DEMs
     nx: [60]
     seeds: [1, 2]
     # element.modulus is the binder's and the bonds' (particles 10): k_p / k_m = 10 and 1
     vary: {matrix.fraction: [0.05, 0.2, 0.5, 1.0], element.modulus: [1.0, 10.0],
-           model.type: [lattice, beam-particle, dem]}
+           model.type: [lattice, beam-particle, dem, cohesive-dem]}
     figure: models
     packing: {particles: 40}
     # beams everywhere: the LEM's lattice beams (particles of modulus 10), the bonds' beams
     element: {type: beam, ratio: 0.3, poisson: 0.0, threshold: .inf}
+    phases: {particle: {modulus: 10.0}}
+    loading: {mode: compression, max_strain: 1.0e-4, steps: 1}
+  dem_variants:    # sec. 6: which DEM the paper's Pearson 0.9 and 60 % weak forces describe
+    nx: [60]
+    seeds: [1, 2, 3, 4, 5, 6]
+    vary: {matrix.fraction: [0.05, 0.2], model.type: [lattice, dem, cohesive-dem]}
+    figure: dem_variants
+    packing: {particles: 40}
+    element: {type: beam, ratio: 0.3, poisson: 0.0, threshold: .inf}   # as models (k_p/k_m 10)
     phases: {particle: {modulus: 10.0}}
     loading: {mode: compression, max_strain: 1.0e-4, steps: 1}
   size_effect:     # three-point bending of geometrically similar notched beams (docs/running.md)
@@ -134,6 +144,18 @@ sweeps:
     figure: confinement
     loading: {mode: compression, max_strain: 0.04, steps: 100}
     solver: {method: cg}   # the exact model: right at every pressure on the stability map
+  confinement_granular:   # the envelope of a cemented granular sample (paper scale: preset
+    nx: [16]              # workflow/presets/confinement_granular.yaml, 24^2, 6 particles)
+    alpha: [0.2]
+    seeds: [1, 2]
+    vary: {loading.confinement: [0.0, 0.002, 0.004]}
+    figure: confinement
+    packing: {particles: 4}
+    matrix: {fraction: 0.6}
+    phases: {particle: {stiffness: 10.0}, particle_matrix: {threshold: 0.005}}
+    loading: {mode: compression, max_strain: 0.04, steps: 1000}
+    failure: {rule: most-critical}
+    solver: {method: cg, max_iter: 5000}
   brazilian:       # splitting against direct tensile strength, the same lattice (disk cut)
     nx: [40]
     alpha: [0.0, 0.3]

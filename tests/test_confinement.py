@@ -85,3 +85,62 @@ def test_confined_poisson_ratio_is_the_strain_steps_not_the_pressures():
     want = -float(free.lateral_strain[1]) / float(free.strain[1])
     assert float(confined.poisson_ratio) == pytest.approx(want, rel=1e-9)
     assert 0.2 < float(confined.poisson_ratio) < 0.4
+
+
+def confined_bulk(n: int, *extra: str, mode: str = "compression") -> float:
+    ds = run_scene(load_scene(None, [f"lattice.nx={n}", f"lattice.ny={n}",
+                                     "element.threshold=.inf", f"loading.mode={mode}",
+                                     f"loading.confinement={PRESSURE}",
+                                     "loading.max_strain=0.001", "loading.steps=2",
+                                     "solver.method=linear", *extra]))
+    return float(ds.bulk_modulus)
+
+
+def cell_bulk(n: int, *extra: str) -> float:
+    return float(run_scene(load_scene(None, [f"lattice.nx={n}", f"lattice.ny={n}",
+                                             "lattice.periodic=xy", "element.threshold=.inf",
+                                             "solver.method=linear", *extra])).bulk_modulus)
+
+
+def test_bulk_modulus_under_hydrostatic_confinement():
+    """K at the hydrostatic state of the biaxial path (axial stress = -p, docs/running.md):
+    the regular spring lattice's sqrt(3)k/2 with a 1/N edge error (measured +1.51 %, +0.74 %
+    at N = 40, 80; ratio 2.03), Richardson within 2.1e-4 of it. Tension reaches the same
+    state (the first step extrapolated back): the same K to round-off."""
+    k40, k80 = confined_bulk(40), confined_bulk(80)
+    assert k40 / K - 1 == pytest.approx(0.0151, abs=5e-5)
+    assert k80 / K - 1 == pytest.approx(0.0074, abs=5e-5)
+    assert (2 * k80 - k40) == pytest.approx(K, rel=5e-4)
+    assert confined_bulk(40, mode="tension") == pytest.approx(k40, rel=1e-10)
+
+
+def test_beam_bulk_modulus_is_the_cells():
+    """Beams (C_r 0.3 default): the cell's K (eq. 10 and the corrected eq. 11, exact to 1e-12
+    in tests/test_periodic.py) with the same 1/N edge error (+1.53 %, +0.76 % at 40, 80;
+    Richardson -2.2e-4)."""
+    beam = "element.type=beam"
+    cell = cell_bulk(8, beam)
+    k40, k80 = confined_bulk(40, beam), confined_bulk(80, beam)
+    assert k40 / cell - 1 == pytest.approx(0.0153, abs=5e-5)
+    assert (2 * k80 - k40) == pytest.approx(cell, rel=5e-4)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_disordered_bulk_modulus_is_the_cells_with_the_regular_edge(seed):
+    """alpha 0.3, 40^2: the free sample's K over the periodic cell's (same seed, same size) is
+    the regular lattice's edge factor 1.0151 within 0.4 % (measured 1.0157, 1.0188, 1.0140):
+    the disorder softens K in the bulk (0.713-0.714 against 0.866) and the edges add theirs."""
+    extra = ("lattice.alpha=0.3", f"lattice.seed={seed}")
+    edge = confined_bulk(40) / K
+    ratio = confined_bulk(40, *extra) / cell_bulk(40, *extra)
+    assert ratio == pytest.approx(edge, abs=0.004)
+
+
+def test_moduli_are_nan_when_the_first_step_breaks():
+    """A first strain step that breaks elements has no elastic increment: nu and K are NaN,
+    not a secant through a crack."""
+    ds = run_scene(load_scene(None, ["lattice.nx=12", "lattice.ny=12", "loading.mode=tension",
+                                     f"loading.confinement={PRESSURE}", "loading.steps=1",
+                                     "loading.max_strain=0.05", "solver.method=linear"]))
+    assert int(ds.n_broken[-1]) > 0
+    assert np.isnan(float(ds.bulk_modulus)) and np.isnan(float(ds.poisson_ratio))

@@ -55,7 +55,7 @@ MODELS = {  # (matrix fraction, element.modulus): mean Pearson over the 2 seeds,
 def test_beam_particle_against_lem_pearson():
     """docs/beam-particle.md's table: the normal forces of the beam-particle model against the
     LEM's by particle pair (40 disks, 60^2, 2 seeds), k_p/k_m = 10 (modulus 1) and 1 (10)."""
-    runs = sweep_runs("models", skip=lambda p: p[-2] == "dem")
+    runs = sweep_runs("models", skip=lambda p: p[-2] in ("dem", "cohesive-dem"))
     for (fraction, modulus), quoted in MODELS.items():
         r = [pearson(pair_forces(runs[(60, 0.0, 0.0, fraction, modulus, "beam-particle", s)]),
                      pair_forces(runs[(60, 0.0, 0.0, fraction, modulus, "lattice", s)]))[0]
@@ -95,3 +95,49 @@ def test_fig8_crack_distances_are_bimodal_with_particles():
     assert int((with_particles < radius / 2).sum()) == 4
     assert np.all(with_particles[with_particles >= radius / 2] > radius)  # another interface
     assert int((dist[0] < radius / 2).sum()) == 3
+
+
+DEM_VARIANTS = {  # matrix fraction -> (bonded, pair-wise) Pearson against the LEM per seed 1-6
+    0.05: ((0.8294, 0.8497, 0.8631, 0.8249, 0.7891, 0.7393),
+           (0.9357, 0.8817, 0.9073, 0.8595, 0.7921, 0.8304)),
+    0.2: ((0.8306, 0.7979, 0.8499, 0.8151, 0.7852, 0.7416),
+          (0.9339, 0.7961, 0.8818, 0.8402, 0.7833, 0.8151))}
+WEAK = {  # (model, sign) -> weak fraction per seed 1-6 at matrix fraction 0.05
+    ("lattice", "compression"): (0.582, 0.577, 0.586, 0.508, 0.500, 0.500),
+    ("dem", "compression"): (0.490, 0.636, 0.605, 0.477, 0.604, 0.652),
+    ("cohesive-dem", "compression"): (0.549, 0.628, 0.600, 0.614, 0.562, 0.583),
+    ("lattice", "tension"): (0.688, 0.688, 0.615, 0.600, 0.467, 0.647),
+    ("dem", "tension"): (0.467, 0.667, 0.556, 0.526, 0.583, 0.533),
+    ("cohesive-dem", "tension"): (0.600, 0.615, 0.562, 0.526, 0.583, 0.692)}
+
+
+@pytest.mark.slow
+def test_dem_variants_against_the_lem():
+    """docs/granular.md, "Which DEM": the dem_variants sweep (40 disks, 60^2, 6 packings). The
+    pair-wise cohesive DEM's contact forces correlate better with the LEM's than the
+    bonded-particle DEM's in every packing at matrix fraction 0.05 (mean 0.868 +- 0.021 against
+    0.816 +- 0.019; 2 of 6 at 0.9 or above, none of the bonded); the weak fractions, quoted."""
+    from lem.reference import lammps_bpm
+
+    reason = lammps_bpm.unavailable()
+    if reason:
+        pytest.skip(reason)
+    runs = sweep_runs("dem_variants")
+    seeds = CONFIG["sweeps"]["dem_variants"]["seeds"]
+    for fraction, (bonded, pair) in DEM_VARIANTS.items():
+        got = {kind: [pearson(pair_forces(runs[(60, 0.0, 0.0, fraction, kind, s)]),
+                              pair_forces(runs[(60, 0.0, 0.0, fraction, "lattice", s)]))[0]
+                      for s in seeds] for kind in ("dem", "cohesive-dem")}
+        for kind, values in got.items():
+            print(f"matrix {fraction}, {kind}: Pearson {np.round(values, 4)}, mean "
+                  f"{mean_se(values)[0]:.4f} +- {mean_se(values)[1]:.4f}")
+        assert all(close(g, q, 3) for g, q in zip(got["dem"], bonded)), got["dem"]
+        assert all(close(g, q, 3) for g, q in zip(got["cohesive-dem"], pair)), got
+    better = np.array(DEM_VARIANTS[0.05][1]) - np.array(DEM_VARIANTS[0.05][0])
+    assert np.all(better > 0) and close(mean_se(DEM_VARIANTS[0.05][1])[0], 0.868, 3)
+    for (kind, sign), quoted in WEAK.items():
+        values = [float(runs[(60, 0.0, 0.0, 0.05, kind, s)][f"weak_fraction_{sign}"])
+                  for s in seeds]
+        print(f"{kind} {sign}: weak {np.round(values, 3)}, mean {mean_se(values)[0]:.3f} +- "
+              f"{mean_se(values)[1]:.3f}")
+        assert all(close(g, q, 3) for g, q in zip(values, quoted)), (kind, sign, values)

@@ -46,12 +46,18 @@ TINY = {
         "models": {"nx": [30], "seeds": [1], "packing": {"particles": 12},
                    # vary merges with config.yaml's: every key of it is set here
                    "vary": {"matrix.fraction": [0.2], "element.modulus": [1.0],
-                            "model.type": ["lattice", "beam-particle", "dem"]}},
+                            "model.type": ["lattice", "beam-particle", "dem",
+                                           "cohesive-dem"]}},
         "models_failure": {"nx": [30], "seeds": [1], "packing": {"particles": 12}},
+        "dem_variants": {"nx": [30], "seeds": [1], "packing": {"particles": 12},
+                         "vary": {"matrix.fraction": [0.2],
+                                  "model.type": ["lattice", "dem", "cohesive-dem"]}},
         "size_effect": {"nx": [35, 70], "seeds": [1, 2]},  # beams: N_y = 0.231 N_x
         "resolution": {"nx": [2], "seeds": [1], "vary": {"packing.diameter_nodes": [4, 6]}},
         "confinement": {"nx": [8], "alpha": [0.3], "seeds": [1],
                         "vary": {"loading.confinement": [0.0, 0.002, 0.004]}},
+        "confinement_granular": {"nx": [14], "seeds": [1], "loading": {"steps": 200},
+                                 "vary": {"loading.confinement": [0.0, 0.002]}},
         "edges": {"nx": [6, 12], "alpha": [0.0], "seeds": [1]},
         "lattices": {"nx": [8, 12], "seeds": [1]},
         "grains_image": {"nx": [2], "seeds": [1]},
@@ -69,7 +75,7 @@ TINY = {
     },
     "stability_map": False,  # its modes are tested in test_stability
 }
-N_POINTS = 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 3 + 2 + 4 + 2 + 3 + 6 + 2 + 8 + 1  # sweep points
+N_POINTS = 3 + 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 4 + 2 + 2 + 4 + 2 + 3 + 6 + 2 + 8 + 1  # sweep points
 N_RUNS = N_POINTS + 7  # then the speed cases and the two references (spring, beam)
 
 
@@ -263,6 +269,10 @@ def test_confinement_sweep(tiny_run):
     assert "confinement" in ds.failure_stress.dims and int(ds.converged.min()) == 1
     assert float(ds.envelope_slope.squeeze()) > 0  # confinement strengthens
     assert (tiny_run / "results" / "figures" / "confinement.png").stat().st_size > 5000
+    granular = xr.open_dataset(tiny_run / "results/confinement_granular.nc")
+    assert "weak_fraction_compression" in granular and int(granular.converged.min()) == 1
+    bulk = granular.bulk_modulus.squeeze()  # NaN unconfined, the hydrostatic K confined
+    assert np.isnan(float(bulk[0])) and float(bulk[1]) > 0
 
 
 def test_edges_sweep(tiny_run):
@@ -340,13 +350,19 @@ def test_granular_sweeps(tiny_run):
     assert np.isfinite(notch.crack_distance).all()
     # one packing per spec: granular's two points share one, notch_granular's two alphas too,
     # and models' three model types use granular's (the same spec: 12 disks, 30^2, seed 1);
-    # resolution's file is one spec per diameter_nodes (its scaling)
-    assert len(list((tiny_run / "results" / "packings").glob("*.nc"))) == 3 + 2
+    # resolution's file is one spec per diameter_nodes (its scaling); confinement_granular
+    # has its own (4 disks, 14^2)
+    assert len(list((tiny_run / "results" / "packings").glob("*.nc"))) == 3 + 2 + 1
     models = xr.open_dataset(tiny_run / "results/models.nc").squeeze()
-    assert list(models.compared_model.values) == ["beam-particle", "dem"]
+    assert list(models.compared_model.values) == ["beam-particle", "dem", "cohesive-dem"]
     assert 0.3 < float(models.pearson.sel(compared_model="beam-particle")) < 1.0
     # LAMMPS's DEM and the beam-particle model: the same bonds, the same forces
     assert float(models.pearson_dem_vs_beam_particle) > 0.99
+    variants = xr.open_dataset(tiny_run / "results/dem_variants.nc").squeeze()
+    assert list(variants.compared_model.values) == ["beam-particle", "dem", "cohesive-dem"]
+    assert np.isnan(float(variants.pearson.sel(compared_model="beam-particle")))  # not run
+    assert 0.3 < float(variants.pearson.sel(compared_model="cohesive-dem")) < 1.0
+    assert (tiny_run / "results/figures/dem_variants.png").stat().st_size > 20000
     failure = xr.open_dataset(tiny_run / "results/models_failure.nc")
     for name in ("model_crack_distance", "failure_stress_ratio", "failure_strain_ratio"):
         assert np.isfinite(failure[name]).all() and float(failure[name].min()) > 0, name
@@ -436,7 +452,7 @@ def test_config_override_adds_only_the_new_points(tiny_run):
     out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(tiny_run / "tiny.yaml"),
                     "--config", "defaults={'element': {'threshold': 0.02}}")
     n = int(re.search(r"link_point\s+(\d+)", out.stdout + out.stderr).group(1))
-    assert n == N_POINTS - (4 + 2 + 2 + 4 + 2 + 1 + 3 + 2 + 1 + 6)  # the sweeps with their own threshold
+    assert n == N_POINTS - (4 + 2 + 2 + 4 + 2 + 1 + 3 + 2 + 1 + 6 + 3 + 1)  # the sweeps with their own threshold
 
 
 def test_a_new_seed_computes_only_its_points(tiny_run, tmp_path):

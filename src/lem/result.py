@@ -58,6 +58,9 @@ CONTRACT = (
              "(their mean displacement apart over eq. 2's length)", "uniaxial"),
     Variable("confining_pressure", (), FORCE_PER_LENGTH, "pressure on the free sides "
              "(loading.confinement), applied before the axial strain", "confined"),
+    Variable("bulk_modulus", (), FORCE_PER_LENGTH, "2D bulk modulus p / (-volumetric strain) "
+             "at the hydrostatic state (axial stress -p) of the pressure row and the first "
+             "strain step superposed; NaN if that step broke elements", "confined"),
     Variable("tensile_strength", (), FORCE_PER_LENGTH, "splitting tensile strength 2 P_max / "
              "(pi D) of the Brazilian test", "brazilian"),
     Variable("flexural_strength", (), FORCE_PER_LENGTH, "flexural strength 3 P_max S / (2 h^2), "
@@ -226,6 +229,8 @@ ATTRIBUTES = (
     Attribute("random_nodes", "nodes of the random lattice (lattice.kind random)", "random"),
     Attribute("packing_fraction", "area fraction of the disks in their box", "granular"),
     Attribute("packing_status", "why the packer stopped", "granular"),
+    Attribute("contact_friction", "Coulomb friction of particles touching without a bond "
+              "(model.friction; cohesive-dem only)", "granular"),
 )
 GRANULAR_LATTICE_ATTRIBUTES = ("area_fraction_particle", "area_fraction_matrix",
                                "area_fraction_pore", "matrix_fraction_nodes",
@@ -400,8 +405,8 @@ def contract_markdown() -> str:
     lines += [f"| `{a.name}` | {a.meaning} | {HAS_TEXT[a.has]} |" for a in ATTRIBUTES]
     lines += [f"| `{a}` | mesh counts of a granular lattice (docs/granular.md) | with particles "
               "on the lattice |" for a in GRANULAR_LATTICE_ATTRIBUTES]
-    lines += [f"| `{a}` | the contact graph (docs/beam-particle.md) | beam-particle, dem |"
-              for a in BOND_ATTRIBUTES]
+    lines += [f"| `{a}` | the contact graph (docs/beam-particle.md) | beam-particle, dem, "
+              "cohesive-dem |" for a in BOND_ATTRIBUTES]
     return "\n".join(lines) + "\n"
 
 

@@ -39,6 +39,9 @@ class ModelType:
     method: str | None = None  # the one solver it runs on (drive/methods.py), else solver.method
     exact: bool = False  # its forced solver is geometrically exact (can buckle)
     fixed: tuple = ()  # (dotted key, value, allowed in words): keys it needs at one value
+    theory: str | None = None  # the bonds' element.theory, set whatever was given (a sweep's
+    # element section is its lattice's too)
+    contacts: bool = False  # particles touching without a bond repel (model.friction)
 
 
 MODEL_TYPES = {
@@ -46,14 +49,27 @@ MODEL_TYPES = {
                          "lattice", True),
     "beam-particle": ModelType("one beam between the centres of each bonded pair of particles "
                                "of the packing (sec. 7; element.type beam)", "bonds", False),
-    "dem": ModelType("that network solved by LAMMPS bpm/rotational, the cohesive DEM reference "
-                     "(one elastic step; lem.reference.lammps_bpm)", "bonds", False,
+    "dem": ModelType("that network solved by LAMMPS bpm/rotational, the bonded-particle DEM "
+                     "reference (one elastic step; lem.reference.lammps_bpm)", "bonds", False,
                      method="lammps", exact=True,
                      fixed=(("loading.steps", 1, "1 (one elastic equilibrium)"),
                             ("element.threshold", float("inf"),
                              ".inf (LAMMPS bonds do not break here)"),
                             ("loading.grips", "frictionless", "frictionless"),
                             ("solver.method", "auto", "auto (LAMMPS solves it)"))),
+    "cohesive-dem": ModelType("the pair-wise cohesive DEM of sec. 6 on that contact graph: "
+                              "each bond a normal and a tangential spring at the contact, "
+                              "no bending (element.theory set to pair), particles touching "
+                              "without a bond repel with friction (LAMMPS bpm/rotational "
+                              "without bending or twisting stiffness, pair granular; one "
+                              "elastic step; lem.reference.lammps_bpm)", "bonds", False,
+                              method="lammps", exact=True,
+                              fixed=(("loading.steps", 1, "1 (one elastic equilibrium)"),
+                                     ("element.threshold", float("inf"),
+                                      ".inf (LAMMPS bonds do not break here)"),
+                                     ("loading.grips", "frictionless", "frictionless"),
+                                     ("solver.method", "auto", "auto (LAMMPS solves it)")),
+                              theory="pair", contacts=True),
 }
 
 SECTIONS: dict[str, dict[str, Key]] = {
@@ -98,6 +114,9 @@ SECTIONS: dict[str, dict[str, Key]] = {
         "bond_gap": Key("float", 0.05, "beam-particle: particles within this gap (a fraction "
                         "of the mean radius) of contact are bonded; also which touch a wall",
                         low=0),
+        "friction": Key("float", 0.5, "cohesive-dem: Coulomb friction coefficient of "
+                        "particles that touch without a bond (pair granular: Hooke normal and "
+                        "tangential springs of the bonds' median stiffnesses)", low=0),
     },
     "packing": {
         "particles": Key("int", 0, "number of disks packed in the lattice's box (sec. 5.3, 6); "
@@ -228,6 +247,9 @@ SECTIONS: dict[str, dict[str, Key]] = {
                          "step 2/omega_max (unit nodal masses)", low=0, low_open=True),
         "damping": Key("float", 0.1, "dynamic: FIRE velocity mixing alpha_start", low=0,
                        high=1, low_open=True, high_open=True),
+        "processes": Key("int", 1, "model.type dem, cohesive-dem: MPI processes LAMMPS runs "
+                         "on (mpirun -np N lmp: its own domain decomposition); 1: the "
+                         "library in this process", low=1),
     },
 }
 
@@ -325,6 +347,7 @@ class ElementScene:
 class ModelScene:
     type: str
     bond_gap: float
+    friction: float
 
 
 @dataclass(frozen=True)
@@ -397,6 +420,7 @@ class SolverScene:
     preconditioner: str
     time_step: float
     damping: float
+    processes: int
 
 
 @dataclass(frozen=True)
@@ -541,11 +565,15 @@ def scene_from_dict(data: dict | None) -> Scene:
     _check_laws("element", dict(threshold_spread=element.threshold_spread,
                                 weibull_modulus=element.weibull_modulus))
     model = MODEL_TYPES[sections["model"].type]
-    if model.mesh == "bonds" and (element.type != "beam" or sections["packing"].particles == 0):
-        raise SceneError(f"scene key 'model.type': {sections['model'].type} needs element.type "
-                         "beam and packing.particles > 0 (the bonds join the packing's "
-                         f"particles); got element.type {element.type!r}, packing.particles "
-                         f"{sections['packing'].particles}")
+    if model.theory is not None:
+        element = sections["element"] = ElementScene(element.type, tuple(
+            (name, model.theory if name == "theory" else value)
+            for name, value in element.values))
+    if element.type == "beam" and element.theory == "pair" and \
+            element.criterion == "beam-particle":
+        raise SceneError("scene key 'element.criterion': beam-particle with element.theory "
+                         "pair; allowed: axial, absolute, combined (eq. 30 reads end "
+                         "rotations from moments, and a pair bond carries none)")
     for dotted, want, allowed in model.fixed:
         section, _, name = dotted.partition(".")
         got = getattr(sections[section], name)
@@ -558,6 +586,11 @@ def scene_from_dict(data: dict | None) -> Scene:
             sections["packing"], sections["lattice"], data.get("packing") or {})
     if sections["packing"].image is not None:
         sections["lattice"] = _image_lattice(sections, element.type)
+    if model.mesh == "bonds" and (element.type != "beam" or sections["packing"].particles == 0):
+        raise SceneError(f"scene key 'model.type': {sections['model'].type} needs element.type "
+                         "beam and packing.particles > 0 or a packing.file (the bonds join the packing's "
+                         f"particles); got element.type {element.type!r}, packing.particles "
+                         f"{sections['packing'].particles}")
     if sections["lattice"].shape == "auto":
         shape = "disk" if sections["loading"].mode == "brazilian" else "rectangle"
         sections["lattice"] = replace(sections["lattice"], shape=shape)

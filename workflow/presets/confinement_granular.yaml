@@ -1,4 +1,5 @@
-# The strength envelope of a cemented granular sample (issue 22): 24^2, 6 particles 10x
+# The strength envelope of a cemented granular sample at paper scale (the default pipeline's
+# sweep of the same name is 16^2, 4 particles, 2 seeds, three pressures): 24^2, 6 particles 10x
 # stiffer than the cement, weak interfaces, matrix fraction 0.6, four pressures, 3 seeds, the
 # exact model (cg with its Newton hand-over) at 2000 steps (1200 left a 1.7 % step overshoot).
 # Run once: 17.5 min (one network: its 12 points in one process), 11 of 12 converged, slope

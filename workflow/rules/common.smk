@@ -3,6 +3,7 @@
 
 import lem.geometry.packing
 import lem.provenance
+from lem.scene import MODEL_TYPES
 import lem.studies.batch
 import lem.studies.speed
 import lem.studies.sweep
@@ -102,6 +103,12 @@ def mem_mb_of(nx):
 def chunk_mem_mb(wildcards):
     """The largest point of the chunk (one runs at a time)."""
     return max(mem_mb_of(SCENES[p].lattice.nx) for p in _chunk(wildcards))
+
+
+def chunk_threads(wildcards):
+    """One, or the MPI processes a LAMMPS point of the chunk runs on (solver.processes)."""
+    return max(SCENES[p].solver.processes if MODEL_TYPES[SCENES[p].model.type].method ==
+               "lammps" else 1 for p in _chunk(wildcards))
 
 
 def chunk_runtime(wildcards):

@@ -33,7 +33,7 @@ rule run_chunk:
     params:
         tasks=chunk_tasks,
         code=SOURCE_HASH,
-    threads: 1
+    threads: chunk_threads
     resources:
         mem_mb=chunk_mem_mb,
         runtime=chunk_runtime,

@@ -1,11 +1,12 @@
 # The figures shipped in docs/figures/ (README and docs show them), regenerated from a run's
 # results by one command: `snakemake --cores 2 ship_figures` (then commit docs/figures/).
 # The default sweeps' figures, the chart and the map; docs/figures/speed_accuracy_beam.png
-# comes from workflow/presets/beam_speed.yaml.
+# comes from workflow/presets/beam_speed.yaml, docs/figures/confinement_granular.png from
+# workflow/presets/confinement_granular.yaml (the default sweep of that name is its small version).
 
 SHIPPED = [s for s in ("size", "notch", "disorder", "removal", "beam", "fuse", "bursts",
                        "spring_vs_beam", "granular", "force_network", "notch_granular",
-                       "models", "models_failure", "size_effect", "confinement", "edges",
+                       "models", "dem_variants", "models_failure", "size_effect", "confinement", "edges",
                        "lattices", "brazilian", "grains_image", "resolution") if s in SWEEPS]
 SHIPPED += ["speed_accuracy"] if SPEED else []
 SHIPPED += ["stability_map"] if config.get("stability_map", True) else []

@@ -131,9 +131,10 @@ $defs:
           / l (square section b = C_r l, A = b^2, I = b^4 / 12), eq. 20', default: 0.3}
       theory:
         type: string
-        enum: [euler-bernoulli, timoshenko]
+        enum: [euler-bernoulli, timoshenko, pair]
         description: 'beam theory: euler-bernoulli, or timoshenko (shear deformation, Cowper''s k_c =
-          (10 + 10 nu) / (12 + 11 nu)), eq. 18'
+          (10 + 10 nu) / (12 + 11 nu)), eq. 18; pair: no bending, a normal spring E_b A / l and a tangential
+          spring k_c G_b A / l at the midpoint (a cohesive DEM contact)'
         default: timoshenko
       poisson: {type: number, minimum: 0, maximum: 0.5, description: 'beam material Poisson ratio nu_b
           (G = E_b / (2 (1 + nu_b)), Timoshenko only)', default: 0.2}
@@ -167,14 +168,20 @@ $defs:
     properties:
       type:
         type: string
-        enum: [lattice, beam-particle, dem]
+        enum: [lattice, beam-particle, dem, cohesive-dem]
         description: 'lattice: the LEM, a lattice meshing particles and matrix (sec. 2-6); beam-particle:
           one beam between the centres of each bonded pair of particles of the packing (sec. 7; element.type
-          beam); dem: that network solved by LAMMPS bpm/rotational, the cohesive DEM reference (one elastic
-          step; lem.reference.lammps_bpm)'
+          beam); dem: that network solved by LAMMPS bpm/rotational, the bonded-particle DEM reference
+          (one elastic step; lem.reference.lammps_bpm); cohesive-dem: the pair-wise cohesive DEM of sec.
+          6 on that contact graph: each bond a normal and a tangential spring at the contact, no bending
+          (element.theory set to pair), particles touching without a bond repel with friction (LAMMPS
+          bpm/rotational without bending or twisting stiffness, pair granular; one elastic step; lem.reference.lammps_bpm)'
         default: lattice
       bond_gap: {type: number, minimum: 0, description: 'beam-particle: particles within this gap (a fraction
           of the mean radius) of contact are bonded; also which touch a wall', default: 0.05}
+      friction: {type: number, minimum: 0, description: 'cohesive-dem: Coulomb friction coefficient of
+          particles that touch without a bond (pair granular: Hooke normal and tangential springs of the
+          bonds'' median stiffnesses)', default: 0.5}
     additionalProperties: false
     default: {}
   scene_packing:
@@ -377,6 +384,9 @@ $defs:
           of the critical step 2/omega_max (unit nodal masses)', default: 0.5}
       damping: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: 'dynamic: FIRE velocity
           mixing alpha_start', default: 0.1}
+      processes: {type: integer, minimum: 1, description: 'model.type dem, cohesive-dem: MPI processes
+          LAMMPS runs on (mpirun -np N lmp: its own domain decomposition); 1: the library in this process',
+        default: 1}
     additionalProperties: false
     default: {}
   phase:
@@ -549,6 +559,12 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of model.bond_gap: the dataset''s dim ''bond_gap'''
+      model.friction:
+        type: array
+        items: {$ref: '#/$defs/scene_model/properties/friction'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of model.friction: the dataset''s dim ''friction'''
       packing.particles:
         type: array
         items: {$ref: '#/$defs/scene_packing/properties/particles'}
@@ -771,6 +787,12 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of solver.damping: the dataset''s dim ''damping'''
+      solver.processes:
+        type: array
+        items: {$ref: '#/$defs/scene_solver/properties/processes'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of solver.processes: the dataset''s dim ''processes'''
     additionalProperties: false
     default: {}
     description: other scene keys to sweep (dotted) -> values; each becomes a dim of the dataset, named
@@ -809,7 +831,7 @@ $defs:
       figure:
         type: string
         enum: [curves, cracks, beam, fuse, bursts, spring_vs_beam, granular, force_network, granular_cracks,
-          models, size_effect, confinement, brazilian, edges, lattices, resolution, models_failure]
+          models, dem_variants, size_effect, confinement, brazilian, edges, lattices, resolution, models_failure]
         default: curves
         description: 'curves: E and sigma_Y (fuses: conductivity, failure current) against the first varied
           dim, mean, std and min-max over seeds, with the theory lines (Figs. 3, 6, 7); cracks: the lattice
@@ -820,7 +842,9 @@ $defs:
           key; granular: E, sigma_Y and the contact-force statistics against the matrix fraction (sec.
           5.3-6); force_network: the normal force network and the force densities (Figs. 10-11); granular_cracks:
           cracks on two meshes with and without particles, their distance over seeds (Fig. 8); models:
-          the LEM against the beam-particle model and the LAMMPS DEM (sec. 6-7); size_effect: the flexural
+          the LEM against the beam-particle model and the LAMMPS DEMs (sec. 6-7); dem_variants: the bonded-particle
+          and the pair-wise cohesive DEM against the LEM (sec. 6): Pearson and weak fractions per seed
+          with the paper''s 0.9 and 60 %, the force densities of Fig. 11, the cost; size_effect: the flexural
           strength of geometrically similar notched beams against their depth, log-log, with Bazant''s
           size-effect law fitted (three-point bending), the load-deflection curves and a crack; confinement:
           the peak axial stress of compression tests against the confining pressure, per alpha, with the

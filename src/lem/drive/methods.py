@@ -116,23 +116,36 @@ class FIRESolve:
 
 
 class LammpsSolve(LinearSolve):
-    """The cohesive DEM reference: LAMMPS's damped dynamics to rest (lem.reference.lammps_bpm).
+    """The DEM references (bonded-particle, pair-wise cohesive): LAMMPS's damped dynamics to rest (lem.reference.lammps_bpm).
     Converged means LAMMPS's own residual met ``tol``; the gradient is our element's at
     LAMMPS's state (the grip reaction of the same bonds). Damped dynamics creeps below
-    ``TOL_FLOOR`` (1e-7: 3e5 steps on 30 disks, 1e-8: 2e6): solver.tol is raised to it."""
+    ``TOL_FLOOR`` (1e-7: 3e5 steps on 30 disks, 1e-8: 2e6; pair-wise bonds 1e-6): solver.tol
+    is raised to it. ``solver.processes`` above 1 runs LAMMPS on MPI (mpirun)."""
+
+    def __init__(self, options, ordering: str = "metis"):
+        super().__init__(options, ordering)
+        self.processes = options.processes
 
     def __call__(self, model, system, constraints, u, tol, force_scale) -> Equilibrium:
-        from ..reference.lammps_bpm import TOL_FLOOR, run_bpm, unavailable
+        from ..reference.lammps_bpm import run_bpm, tol_floor, unavailable
 
         reason = unavailable()
         if reason:
-            raise SceneError(f"scene key 'model.type': dem needs LAMMPS: {reason}")
-        ref = run_bpm(model, constraints, tol=max(tol, TOL_FLOOR))
+            raise SceneError(f"scene key 'model.type': dem and cohesive-dem need LAMMPS: "
+                             f"{reason}")
+        ref = run_bpm(model, constraints, tol=max(tol, tol_floor(model)),
+                      processes=self.processes)
         grad = np.empty_like(ref.u)
         energy = model.energy_gradient(ref.u, grad)
-        msg = (f"LAMMPS: {ref.steps} steps, residual {ref.residual:.2g}, {ref.bad_rows} bad "
-               "bond/local rows" if ref.converged else
-               f"LAMMPS did not come to rest in {ref.steps} steps (residual {ref.residual:.2g})")
+        if ref.closed_contacts:
+            msg = (f"LAMMPS: {ref.closed_contacts} particle pairs without a bond came into "
+                   "contact: their forces are LAMMPS's, not the bonds' (the reaction and the "
+                   "contact forces would miss them)")
+        elif ref.converged:
+            msg = (f"LAMMPS: {ref.steps} steps, residual {ref.residual:.2g}, {ref.bad_rows} "
+                   "bad bond/local rows")
+        else:
+            msg = f"LAMMPS did not come to rest in {ref.steps} steps (residual {ref.residual:.2g})"
         return Equilibrium(ref.u, grad, energy, ref.steps, ref.residual, ref.converged, msg)
 
 
@@ -153,5 +166,5 @@ METHODS = {
     "cg": Method(False, NCGSolve, "steps"),
     "newton": Method(False, NewtonSolve, "steps"),
     "dynamic": Method(False, FIRESolve, "steps"),
-    "lammps": Method(True, LammpsSolve, "steps"),  # model.type dem only (scene.MODEL_TYPES)
+    "lammps": Method(True, LammpsSolve, "steps"),  # model.type dem, cohesive-dem (scene.MODEL_TYPES)
 }

@@ -72,6 +72,9 @@ def sample_notes(scene: Scene, linear: bool) -> list[str]:
     notes = []
     model = MODEL_TYPES[scene.model.type]
     grains = scene.packing.particles or scene.packing.image
+    if scene.solver.processes > 1 and model.method != "lammps":
+        notes.append(f"solver.processes {scene.solver.processes} unused: MPI processes are "
+                     "LAMMPS's (model.type dem, cohesive-dem); this model runs in one process")
     if (not grains or not model.phases) and any(scene.phases.given().values()):
         notes.append("phases.* unused: without particles, or in the beam-particle model "
                      "(every bond is a particle-particle contact), every element takes "

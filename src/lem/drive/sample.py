@@ -58,8 +58,10 @@ def lattice_network(scene: Scene, packing: Packing | None) -> Network:
 
 
 def bonds_network(scene: Scene, packing: Packing | None) -> Network:
-    """The packing's contact graph (sec. 7); the lattice keys only size its box."""
-    return bond_network(packing, scene.model.bond_gap, scene.lattice.notch)
+    """The packing's contact graph (sec. 7); the lattice keys only size its box. A model
+    with bare contacts (cohesive-dem) carries their friction on the network."""
+    friction = scene.model.friction if MODEL_TYPES[scene.model.type].contacts else None
+    return bond_network(packing, scene.model.bond_gap, scene.lattice.notch, friction)
 
 
 # the mesh of each model type (scene.MODEL_TYPES)

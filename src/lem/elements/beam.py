@@ -15,6 +15,13 @@ extension ``e``, and the end rotations relative to the chord, ``psi_i = phi_i - 
 Timoshenko frame stiffness (tests/test_beam.py). End moments ``M_i = dU/dphi_i``, shear
 ``V = (M_i + M_j) / l``, axial force ``N = k_a e``.
 
+``theory: pair`` keeps the shear and drops the bending: a normal spring ``k_a`` and a tangential
+spring ``k_t = k_c G A / l`` (the bond's shear stiffness alone, no bending in series with it)
+on the relative tangential displacement at the bond's midpoint, ``delta_t = l beta - (phi_i +
+phi_j) l / 2``, and no moment for a relative rotation: ``U_t = 1/2 k_t delta_t^2`` is the energy
+above with ``c4 = c2 = k_t l^2 / 4`` (``psi_i + psi_j = -2 delta_t / l``). It is the pair-wise
+contact of a cohesive DEM (docs/beam-particle.md, "Pair-wise bonds").
+
 ``linear=True`` takes the chord at its reference direction (``e = n . u_ij``,
 ``beta = m . u_ij / l``): the small-displacement frame element. ``linear=False`` is the
 co-rotational (geometrically exact) energy: ``e = |x_ij| - l``, ``beta`` the exact angle of the
@@ -39,8 +46,9 @@ def cowper(poisson: float) -> float:
 
 
 def shear_parameter(ratio: float, poisson: float, theory: str) -> float:
-    """``Phi = 12 E I / (k_c G A l^2) = 2 (1 + nu) C_r^2 / k_c`` (0 for Euler-Bernoulli)."""
-    if theory == "euler-bernoulli":
+    """``Phi = 12 E I / (k_c G A l^2) = 2 (1 + nu) C_r^2 / k_c`` (0 for Euler-Bernoulli and
+    for pair bonds, which have no bending to compare the shear with)."""
+    if theory in ("euler-bernoulli", "pair"):
         return 0.0
     return 2.0 * (1.0 + poisson) * ratio * ratio / cowper(poisson)
 
@@ -216,8 +224,10 @@ class BeamModel(ElementModel):
         "ratio": Key("float", 0.3, "beam section ratio C_r = b / l (square section b = C_r l, "
                      "A = b^2, I = b^4 / 12), eq. 20", low=0, high=1, low_open=True),
         "theory": Key("choice", "timoshenko", "beam theory: euler-bernoulli, or timoshenko "
-                      "(shear deformation, Cowper's k_c = (10 + 10 nu) / (12 + 11 nu)), eq. 18",
-                      choices=("euler-bernoulli", "timoshenko")),
+                      "(shear deformation, Cowper's k_c = (10 + 10 nu) / (12 + 11 nu)), eq. 18; "
+                      "pair: no bending, a normal spring E_b A / l and a tangential spring "
+                      "k_c G_b A / l at the midpoint (a cohesive DEM contact)",
+                      choices=("euler-bernoulli", "timoshenko", "pair")),
         "poisson": Key("float", 0.2, "beam material Poisson ratio nu_b (G = E_b / (2 (1 + "
                        "nu_b)), Timoshenko only)", low=0, high=0.5),
         # one definition for both families (the union table takes one): springs' stiffness,
@@ -239,18 +249,23 @@ class BeamModel(ElementModel):
 
     def __init__(self, network, modulus: np.ndarray, ratio: float, shear: float,
                  threshold: np.ndarray, linear: bool, residual: float = 0.0,
-                 criterion: str | None = None, **criterion_keys):
-        """``shear`` is Phi (shear_parameter)."""
+                 criterion: str | None = None, tangential: float | None = None,
+                 **criterion_keys):
+        """``shear`` is Phi (shear_parameter); ``tangential`` (pair bonds) is k_t / k_a =
+        k_c G / E: no bending, c4 = c2 = k_t l^2 / 4 (module docstring)."""
         length = network.lengths
         b = ratio * length
         area = b * b
         inertia = b ** 4 / 12.0
         self.modulus = np.asarray(modulus, dtype=float) * np.ones(length.size)
         self.axial_stiffness = self.modulus * area / length
-        bend = self.modulus * inertia / (length * (1.0 + shear))
-        # full-strength bending blocks M = [[c4, c2], [c2, c4]] psi (module docstring)
-        self.c4 = bend * (4.0 + shear)
-        self.c2 = bend * (2.0 - shear)
+        if tangential is None:
+            bend = self.modulus * inertia / (length * (1.0 + shear))
+            # full-strength bending blocks M = [[c4, c2], [c2, c4]] psi (module docstring)
+            self.c4 = bend * (4.0 + shear)
+            self.c2 = bend * (2.0 - shear)
+        else:
+            self.c4 = self.c2 = tangential * self.axial_stiffness * length ** 2 / 4.0
         self.ratio = ratio
         self.shear = shear
         super().__init__(network, threshold, linear, residual, criterion, **criterion_keys)
@@ -258,8 +273,11 @@ class BeamModel(ElementModel):
     @classmethod
     def scene_arguments(cls, element, network, value):
         value = scaled(element.stiffness_scaling, network, value, section=True)
+        pair = element.theory == "pair"  # k_t / k_a = k_c G / E
         return {"modulus": value, "ratio": element.ratio,
-                "shear": shear_parameter(element.ratio, element.poisson, element.theory)}
+                "shear": shear_parameter(element.ratio, element.poisson, element.theory),
+                "tangential": (cowper(element.poisson) / (2.0 * (1.0 + element.poisson))
+                               if pair else None)}
 
     @classmethod
     def scene_stiffness(cls, element, spacing):

@@ -34,11 +34,13 @@ def bonded_pairs(packing: Packing, gap: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def bond_network(packing: Packing, gap: float,
-                 notches: tuple[tuple[float, float, float, float], ...] = ()) -> Network:
+                 notches: tuple[tuple[float, float, float, float], ...] = (),
+                 contact_friction: float | None = None) -> Network:
     """The beam-particle model's network on ``packing`` (walls from its spec). ``notches``:
     the lattice's notch segments, in fractions of the lattice's node span (the box less one
     spacing on each side); a bond whose centre-to-centre segment crosses one is left out, as
-    the lattice's elements are."""
+    the lattice's elements are. ``contact_friction``: particles touching without a bond repel
+    with this friction (the cohesive DEM's bare contacts; an attribute the solver reads)."""
     spec = packing.spec
     c, r = packing.centres, packing.radii
     a = spec["spacing"]
@@ -63,6 +65,11 @@ def bond_network(packing: Packing, gap: float,
     lengths = np.linalg.norm(c[node_j] - c[node_i], axis=1)
     code = PHASES.index("particle_particle")
     notes = []
+    attrs = {"particles": n_p, "packing_fraction": packing.fraction,
+             "packing_status": packing.status, "bonds": int(node_i.size), "bond_gap": gap,
+             "mean_coordination": 2.0 * node_i.size / n_p}
+    if contact_friction is not None:
+        attrs["contact_friction"] = float(contact_friction)
     loose = n_p - np.unique(np.concatenate([node_i, node_j])).size
     if loose:
         notes.append(f"{loose} particles have no bond within packing gap {gap:g} (rattlers): "
@@ -72,9 +79,7 @@ def bond_network(packing: Packing, gap: float,
         n_keys=int(node_i.size), size=(size[0], size[1]),
         spacing=float(lengths.mean()) if lengths.size else float(2 * r.mean()),
         sides=sides, labels={"phase": np.full(node_i.size, code, dtype=np.int8)},
-        attrs={"particles": n_p, "packing_fraction": packing.fraction,
-               "packing_status": packing.status, "bonds": int(node_i.size),
-               "bond_gap": gap, "mean_coordination": 2.0 * node_i.size / n_p},
+        attrs=attrs,
         notes=notes,
         node_labels={"phase": np.full(n_p, PARTICLE, dtype=np.int8),
                      "particle": np.arange(n_p), "owner": np.arange(n_p)},

@@ -53,11 +53,13 @@ def packing_spec(scene) -> dict:
     node box (``(nx - 1) a`` by ``(ny - 1) sqrt(3)/2 a``) with a margin of one spacing a on each
     side (origin at ``(-a, -a)``); alpha, beta and the lattice seed play no part."""
     p, lat = scene.packing, scene.lattice
-    if p.file is not None:  # one's own packing: the file's content and its scaling
-        from .packing_files import file_digest
+    if p.file is not None:  # one's own packing: the file's content, its scaling and box
+        from .packing_files import file_digest, file_packing
 
+        box = file_packing(p.file, p.diameter_nodes, lat.spacing)[2]
         return {"file": p.file, "digest": file_digest(p.file),
-                "diameter_nodes": p.diameter_nodes, "spacing": lat.spacing}
+                "diameter_nodes": p.diameter_nodes, "spacing": lat.spacing,
+                "box_x": float(box[0]), "box_y": float(box[1])}
     return {"particles": p.particles, "size_ratio": p.size_ratio,
             "small_fraction": p.small_fraction, "distribution": p.distribution,
             "fraction": p.fraction, "seed": p.seed,

@@ -7,7 +7,11 @@ of the order of that strain. The Poisson ratio comes from the homogeneous strain
 squares to the same displacement field, over the nodes that carry load (a dangling node or a
 loose fragment is held where it is and would bias the fit); under a confining pressure, whose
 own lateral strain is in that field, from the free sides' strain increment over the first
-strain step instead. The failure stress sigma_Y is one
+strain step instead. A confined run also gives the 2D bulk modulus K: the pressure's state at
+zero strain and the first strain step's increment, superposed (linear elasticity before any
+break), reach the hydrostatic state sigma_axial = -p on a path of the biaxial test, and
+K = p / (-eps_volumetric) there (docs/running.md, "Confinement"). Both are NaN if the first
+strain step broke elements (its increment is then not elastic). The failure stress sigma_Y is one
 thing for every method: the peak of the stress the sample carried, i.e. of the elastic stress
 just before a break (``History.elastic_stress``: a step's first equilibrium, or an event's
 pre-break state).
@@ -27,6 +31,7 @@ class Measures:
     poisson_ratio: float
     failure_stress: float
     failure_strain: float
+    bulk_modulus: float = math.nan  # confined runs only
 
 
 def fitted_strain(positions: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -57,15 +62,31 @@ def measure(run) -> Measures:
     k = int(np.flatnonzero(strain != 0)[0]) if np.any(strain != 0) else 1
     young = (elastic[k] - elastic[k - 1]) / (strain[k] - strain[k - 1])
     carrying = run.elastic_carrying
-    poisson = nan
-    if run.length_dofs and run.scene.loading.confinement > 0:
-        # the pressure's own lateral strain is in the first state: the increment of the free
-        # sides' strain over the first strain step (superposition: the unconfined response)
-        lateral = np.asarray(hist.lateral_strain)
-        poisson = -(lateral[k] - lateral[k - 1]) / (strain[k] - strain[k - 1])
+    poisson = bulk = nan
+    pressure = run.scene.loading.confinement
+    if run.length_dofs and pressure > 0:
+        if hist.n_broken[k] == 0:
+            poisson, bulk = confined_moduli(pressure, strain[k - 1:k + 1],
+                                            elastic[k - 1:k + 1], hist.lateral_strain[k - 1:k + 1])
     elif run.length_dofs and carrying.sum() >= 3:  # fuses have no Poisson ratio
         eps = fitted_strain(run.network.positions[carrying], run.u_elastic[carrying][:, :2])
         a = run.grips.load_axis
         poisson = -eps[1 - a, 1 - a] / eps[a, a] if eps[a, a] != 0 else nan
     peak = int(np.nanargmax(np.abs(elastic)))
-    return Measures(float(young), float(poisson), float(elastic[peak]), float(strain[peak]))
+    return Measures(float(young), float(poisson), float(elastic[peak]), float(strain[peak]),
+                    float(bulk))
+
+
+def confined_moduli(pressure: float, strain, stress, lateral) -> tuple[float, float]:
+    """Poisson ratio and 2D bulk modulus of a confined run from its pressure row (strain 0:
+    the sides loaded, the grips held) and its first strain step (two elastic states).
+    The pressure's own lateral strain is in the first state: nu is the increment of the free
+    sides' strain over the step (superposition: the unconfined response). Superposed, the two
+    states reach the hydrostatic one where the axial stress is -p too, at the strain
+    e* = (-p - sigma_0) / E; there the volumetric strain is e* + lateral(e*), K = -p / it."""
+    d_strain = strain[1] - strain[0]
+    young = (stress[1] - stress[0]) / d_strain
+    slope = (lateral[1] - lateral[0]) / d_strain  # -nu
+    axial = strain[0] + (-pressure - stress[0]) / young
+    volumetric = axial + lateral[0] + slope * (axial - strain[0])
+    return float(-slope), float(-pressure / volumetric)

@@ -91,6 +91,7 @@ def run_quantities(run: RunRecord) -> Quantities:
         out["lateral_strain"] = h.lateral_strain
     if APPLIES["confined"](run):
         out["confining_pressure"] = run.scene.loading.confinement
+        out["bulk_modulus"] = m.bulk_modulus
     if APPLIES["brazilian"](run):  # the splitting strength 2 P_max / (pi D)
         out["tensile_strength"] = 2 * abs(m.failure_stress) / (np.pi * run.network.size[0])
     if APPLIES["bending"](run):  # 3 P S / (2 h^2) over the net section

@@ -67,8 +67,13 @@ FIGURES = {
     "granular_cracks": Figure("cracks on two meshes with and without particles, their "
                               "distance over seeds (Fig. 8)", f"{GRANULAR}:plot_granular_cracks",
                               runs=True, collect=crack_distances),
-    "models": Figure("the LEM against the beam-particle model and the LAMMPS DEM (sec. 6-7)",
+    "models": Figure("the LEM against the beam-particle model and the LAMMPS DEMs (sec. 6-7)",
                      f"{GRANULAR}:plot_models", runs=True, collect=model_comparison),
+    "dem_variants": Figure("the bonded-particle and the pair-wise cohesive DEM against the LEM "
+                           "(sec. 6): Pearson and weak fractions per seed with the paper's 0.9 "
+                           "and 60 %, the force densities of Fig. 11, the cost",
+                           "lem.studies.dem_variants_plots:plot_dem_variants", runs=True,
+                           collect=model_comparison),
     "size_effect": Figure("the flexural strength of geometrically similar notched beams "
                           "against their depth, log-log, with Bazant's size-effect law fitted "
                           "(three-point bending), the load-deflection curves and a crack",

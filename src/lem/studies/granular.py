@@ -77,7 +77,7 @@ def crack_distances(dims, shape, coords, runs, point):
         f"{coords['alpha'][0]:g} and {coords['alpha'][-1]:g} (Fig. 8)"})}, {}
 
 
-COMPARED = ("beam-particle", "dem")  # the pair-wise models, each against the LEM (lattice)
+COMPARED = ("beam-particle", "dem", "cohesive-dem")  # the pair-wise models, each against the LEM
 
 
 def pair_forces(run) -> dict:

@@ -162,7 +162,8 @@ def plot_granular(ds, runs, path_png, path_pdf, title):
 
 
 MODEL_STYLE = {"lattice": ("k", "LEM (lattice)"), "beam-particle": ("tab:blue", "beam-particle"),
-               "dem": ("tab:orange", "DEM (LAMMPS)")}
+               "dem": ("tab:orange", "bonded-particle DEM (LAMMPS)"),
+               "cohesive-dem": ("tab:green", "pair-wise cohesive DEM (LAMMPS)")}
 
 
 def plot_models(ds, runs, path_png, path_pdf, title):
@@ -175,7 +176,10 @@ def plot_models(ds, runs, path_png, path_pdf, title):
         by.setdefault((scene["model"]["type"], scene["matrix"]["fraction"]), []).append(run)
     kinds = [k for k in MODEL_STYLE if any(key[0] == k for key in by)]
     fracs = sorted({key[1] for key in by})
-    fig, axes = plt.subplots(2, 3, figsize=(16, 10), constrained_layout=True)
+    ncols = max(3, len(kinds))  # a force network per model on top
+    fig, axes = plt.subplots(2, ncols, figsize=(5.3 * ncols, 10), constrained_layout=True)
+    for ax in axes[1, 3:]:
+        ax.axis("off")
     for ax, kind in zip(axes[0], kinds):
         draw_force_network(ax, by[kind, fracs[0]][0], f"{MODEL_STYLE[kind][1]}, matrix fraction "
                            f"{fracs[0]:g}")

@@ -46,9 +46,11 @@ SCALARS = {"mechanical": ("young_modulus", "failure_stress", "poisson_ratio", "f
                        "failure_deflection_ratio"),
            "periodic": ("young_modulus", "failure_stress", "poisson_ratio", "shear_modulus",
                         "bulk_modulus")}
-CELL_ONLY = ("shear_modulus", "bulk_modulus")  # a cell's moduli a mechanical run has not
-# the scalar that tells each kind of run (the first found, in this order), else mechanical
-KIND_MARKS = (("bulk_modulus", "periodic"), ("conductivity", "electrical"),
+# moduli some runs of a kind have (a cell's, a confined run's bulk modulus), collected where
+# any run of the sweep has them
+EXTRA_SCALARS = ("shear_modulus", "bulk_modulus")
+# the variable that tells each kind of run (the first found, in this order), else mechanical
+KIND_MARKS = (("stiffness", "periodic"), ("conductivity", "electrical"),
               ("shear_modulus", "shear"),
               ("tensile_strength", "brazilian"), ("flexural_strength", "bending"))
 
@@ -411,12 +413,11 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict):
              for ix in np.ndindex(shape)}
     first = runs[point[(0,) * len(shape)]]
     kind = next((k for mark, k in KIND_MARKS if mark in first), "mechanical")
-    # a sweep over lattice.periodic mixes runs and cells: the scalars of either, NaN where a
-    # run has none (a rectangle has no bulk modulus; a cell has no iterations)
-    if any("bulk_modulus" in ds for ds in runs.values()) and kind != "periodic":
-        scalars = SCALARS[kind] + CELL_ONLY
-    else:
-        scalars = SCALARS[kind]
+    # a sweep over lattice.periodic mixes runs and cells, one over loading.confinement free
+    # and confined runs: the scalars of either, NaN where a run has none (a rectangle has no
+    # bulk modulus; a cell has no iterations)
+    scalars = SCALARS[kind] + tuple(n for n in EXTRA_SCALARS if n not in SCALARS[kind]
+                                    and any(n in ds for ds in runs.values()))
     scalars += GRANULAR_SCALARS if "weak_fraction_compression" in first else ()
     names = list(scalars) + ["wall_time", "iterations", "converged", "n_broken", "dofs"]
     arrays = {n: np.full(shape, np.nan) for n in names}

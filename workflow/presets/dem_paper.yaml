@@ -1,0 +1,17 @@
+# The two DEMs against the LEM at the paper's scale (sec. 6: "about 5000 particles"): one
+# packing of 5000 disks, matrix fraction 0.05, the LEM (about 1.2 M dofs, linear solve), the
+# bonded-particle and the pair-wise cohesive DEM, each LAMMPS run on MPI on both cores
+# (solver.processes 2: mpirun -np 2 lmp; the LEM notes the key unused). The sweep's name is the
+# default pipeline's, so these keys replace its small ones.
+#   snakemake --cores 2 results/figures/dem_variants.png --configfile workflow/presets/dem_paper.yaml
+sweeps:
+  dem_variants:
+    nx: [640]
+    seeds: [1]
+    vary: {matrix.fraction: [0.05], model.type: [lattice, dem, cohesive-dem]}
+    figure: dem_variants
+    packing: {particles: 5000}
+    element: {type: beam, ratio: 0.3, poisson: 0.0, threshold: .inf}
+    phases: {particle: {modulus: 10.0}}
+    loading: {mode: compression, max_strain: 1.0e-4, steps: 1}
+    solver: {method: auto, processes: 2}
