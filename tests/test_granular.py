@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from lem import run_scene
+from lem import load_scene, run_scene
 from lem.cli import main
 from lem import simulate
 from lem.drive.sample import build_network
@@ -319,3 +319,25 @@ def test_packing_file_through_the_cli(tmp_path):
     assert main(["run", str(scene), "--packing", str(tmp_path / "p.nc"), "--set",
                  "packing.particles=21", "-o", str(tmp_path / "c.nc")]) == 2
     assert not (tmp_path / "c.nc").exists()
+
+
+def test_a_sweep_with_an_unconverged_granular_point_collects_nan():
+    """A point whose solver did not converge has no contact forces (no state to read them
+    from): the sweep's force densities and model comparison take NaN there and go on (the
+    paper-scale bonded DEM stopped the collection with an AttributeError before)."""
+    from lem.studies.granular import force_densities, model_comparison
+
+    base = ["lattice.nx=24", "lattice.ny=24", "packing.particles=6", "element.type=beam",
+            "element.threshold=.inf", "loading.steps=1", "loading.max_strain=1e-4"]
+    lem = run_scene(load_scene(None, [*base, "model.type=lattice"]))
+    bp = run_scene(load_scene(None, [*base, "model.type=beam-particle"]))
+    failed = bp.drop_vars([v for v in bp.variables if v.startswith("elastic_")])
+    dims, shape = ("model_type",), (2,)
+    coords = {"model_type": np.array(["lattice", "beam-particle"])}
+    for other, finite in ((bp, True), (failed, False)):
+        runs = {"lattice": lem, "beam-particle": other}
+        point = {(0,): "lattice", (1,): "beam-particle"}
+        dens = force_densities(dims, shape, coords, runs, point)[0]["force_density"][1]
+        assert np.isfinite(dens[1]).any() == finite
+        r = model_comparison(dims, shape, coords, runs, point)[0]["pearson"][1]
+        assert np.isfinite(r[0]) == finite

@@ -514,6 +514,10 @@ def test_a_target_naming_no_sweep_lists_the_sweeps(tmp_path):
     assert out.returncode != 0
     assert "no sweep named 'nosuch' in this config; the sweeps are: size, disorder" in text
     assert not (tmp_path / "results").exists()
+    # a real sweep's target does not wake the refusal (it once matched every target and
+    # printed its error, discarded, before every real one)
+    out = snakemake(tmp_path, "-n", "results/figures/size.png", "results/size_effect.nc")
+    assert "no sweep named" not in out.stdout + out.stderr
 
 
 def test_run_sweeps_runs_only_the_named_sweeps(tmp_path):

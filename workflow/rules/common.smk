@@ -111,11 +111,19 @@ def chunk_threads(wildcards):
                "lammps" else 1 for p in _chunk(wildcards))
 
 
+def point_seconds(scene):
+    """A bound on a point's run time. The lattice: ~3e-7 s per step and node measured (18.8 s
+    for N_x = 250 with 1000 steps to failure, 5.3 s for 160 with 200), taken 20 times over.
+    LAMMPS (dem, cohesive-dem): at most 2e6 damped steps at 6e-7 s per particle and step on one
+    process (measured 4e-7 on 400 disks; 3e-7 on each of 2 processes on 5000)."""
+    if MODEL_TYPES[scene.model.type].method == "lammps":
+        return 2e6 * 6e-7 * scene.packing.particles / scene.solver.processes
+    return 20 * 3e-7 * scene.loading.steps * scene.lattice.nx ** 2
+
+
 def chunk_runtime(wildcards):
-    """Minutes. Measured: 18.8 s for N_x = 250 with 1000 steps to failure, 5.3 s for 160 with
-    200: ~3e-7 s per step and node; 5 min plus 20 times that, over the chunk's points."""
-    return 5 + int(sum(1e-7 * SCENES[p].loading.steps * SCENES[p].lattice.nx ** 2
-                       for p in _chunk(wildcards)))
+    """Minutes: 5 plus the bound of each of the chunk's points (point_seconds)."""
+    return 5 + int(sum(point_seconds(SCENES[p]) for p in _chunk(wildcards)) / 60)
 
 
 def point_chunk(wildcards):

@@ -17,7 +17,10 @@ rule unknown_target:
     benchmark:
         "results/benchmarks/unknown_target/{name}.tsv"
     wildcard_constraints:
-        name=rf"(?!(?:{KNOWN})$)[^/]+",
+        # a known name followed by its file's suffix (the pattern goes on after the wildcard,
+        # so "$" would never follow it: every target matched, and Snakemake printed this
+        # rule's error for every real one before discarding it)
+        name=rf"(?!(?:{KNOWN})(?:\.|$))[^/]+",
     conda:
         "../envs/lem.yaml"
     shell:

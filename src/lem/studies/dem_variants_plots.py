@@ -15,6 +15,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from ..post.forces import PDF_EDGES, normalised  # noqa: E402
+from .granular import first_forces  # noqa: E402
 from .granular_plots import MODEL_STYLE  # noqa: E402
 from .plotting import save_figure  # noqa: E402
 
@@ -77,7 +78,7 @@ def plot_dem_variants(ds, runs, path_png, path_pdf, title):
     centres = 0.5 * (PDF_EDGES[1:] + PDF_EDGES[:-1])
     for ax, sign, letter in ((axes[1, 0], "compression", "d"), (axes[1, 1], "tension", "e")):
         for kind in kinds:
-            pooled = np.concatenate([normalised(r.elastic_normal_force.values, sign)
+            pooled = np.concatenate([normalised(first_forces(r), sign)
                                      for r in by.get((kind, float(x[0])), [])] or [[]])
             if not pooled.size:
                 continue

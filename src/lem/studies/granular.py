@@ -47,7 +47,7 @@ def force_densities(dims, shape, coords, runs, point):
     """Per point, the density of |f_n| / <|f_n|> of each sign at the first step (Fig. 11)."""
     dens = np.full(shape + (len(SIGNS), PDF_EDGES.size - 1), np.nan)
     for ix in np.ndindex(shape):
-        f = runs[point[ix]].elastic_normal_force.values
+        f = first_forces(runs[point[ix]])
         for s, sign in enumerate(SIGNS):
             if normalised(f, sign).size:
                 dens[ix][s] = force_density(f, sign)
@@ -80,8 +80,17 @@ def crack_distances(dims, shape, coords, runs, point):
 COMPARED = ("beam-particle", "dem", "cohesive-dem")  # the pair-wise models, each against the LEM
 
 
+def first_forces(run) -> np.ndarray:
+    """The contacts' normal forces at the first equilibrium; empty for a run that has none
+    (its solver did not converge: there is no state to read them from, and a sweep's
+    statistics take NaN for it rather than stop)."""
+    return run.elastic_normal_force.values if "elastic_normal_force" in run else np.zeros(0)
+
+
 def pair_forces(run) -> dict:
-    """(particle_i, particle_j) -> normal force at the first step."""
+    """(particle_i, particle_j) -> normal force at the first step ({} without one)."""
+    if "elastic_normal_force" not in run:
+        return {}
     return dict(zip(zip(run.particle_i.values.tolist(), run.particle_j.values.tolist()),
                     run.elastic_normal_force.values.tolist()))
 
@@ -128,13 +137,12 @@ def model_comparison(dims, shape, coords, runs, point):
 
         lem = run_of("lattice")
         ref = pair_forces(lem)
-        f_lem = normalised(lem.elastic_normal_force.values, "compression")
+        f_lem = normalised(first_forces(lem), "compression")
         for c, kind in enumerate(COMPARED):
             if kind in kinds:
                 other = run_of(kind)
                 r[ix][c], common[ix][c] = pearson(ref, pair_forces(other))
-                ks[ix][c] = ks_distance(f_lem, normalised(other.elastic_normal_force.values,
-                                                          "compression"))
+                ks[ix][c] = ks_distance(f_lem, normalised(first_forces(other), "compression"))
         if all(kind in kinds for kind in COMPARED):
             cross[ix] = pearson(pair_forces(run_of("beam-particle")),
                                 pair_forces(run_of("dem")))[0]

@@ -14,6 +14,7 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import LineCollection, PatchCollection  # noqa: E402
 
 from ..post.forces import PDF_EDGES, normalised  # noqa: E402
+from .granular import first_forces  # noqa: E402
 from .plotting import draw_lattice, draw_spread, finish_sweep_figure, save_figure  # noqa: E402
 
 
@@ -34,7 +35,11 @@ def draw_force_network(ax, run, title):
     """Fig. 10: particles, and a line between the centres of each contact, width ~ |f_n|
     (first step), compression black and tension red."""
     _particles(ax, run)
-    f = run.elastic_normal_force.values
+    f = first_forces(run)
+    if not f.size:  # not converged: no forces to draw
+        ax.set_aspect("equal")
+        ax.set_title(f"{title}: not converged ({run.attrs['status'][:60]})", fontsize=8)
+        return
     i, j = run.particle_i.values, run.particle_j.values
     cx, cy = run.particle_x.values, run.particle_y.values
     seg = np.stack([np.column_stack([cx[i], cy[i]]), np.column_stack([cx[j], cy[j]])], axis=1)
@@ -81,7 +86,7 @@ def plot_force_network(ds, runs, path_png, path_pdf, title):
     first = runs[0]
     draw_force_network(axes[0], first, f"(a) normal forces, {first.sizes['particle']} "
                        "particles (first step)")
-    forces = [run.elastic_normal_force.values for run in runs]
+    forces = [first_forces(run) for run in runs]
     for ax, sign, tag in ((axes[1], "compression", "(b)"), (axes[2], "tension", "(c)")):
         draw_force_density(ax, forces, sign)
         ax.set_title(f"{tag} {ax.get_title()}", fontsize=9)
@@ -185,8 +190,10 @@ def plot_models(ds, runs, path_png, path_pdf, title):
                            f"{fracs[0]:g}")
     ax = axes[1, 0]
     for kind in kinds:
-        pooled = np.concatenate([normalised(r.elastic_normal_force.values, "compression")
+        pooled = np.concatenate([normalised(first_forces(r), "compression")
                                  for r in by[kind, fracs[0]]])
+        if not pooled.size:  # no converged run of this model
+            continue
         counts, _ = np.histogram(pooled, bins=PDF_EDGES)
         dens = counts / (pooled.size * np.diff(PDF_EDGES))
         c = 0.5 * (PDF_EDGES[1:] + PDF_EDGES[:-1])
