@@ -2,7 +2,9 @@
 # results by one command: `snakemake --cores 2 ship_figures` (then commit docs/figures/).
 # The default sweeps' figures, the chart and the map; docs/figures/speed_accuracy_beam.png
 # comes from workflow/presets/beam_speed.yaml, docs/figures/confinement_granular.png from
-# workflow/presets/confinement_granular.yaml (the default sweep of that name is its small version).
+# workflow/presets/confinement_granular.yaml (the default sweep of that name is its small version),
+# docs/figures/dem_variants_paper.png from workflow/presets/dem_paper.yaml (results/figures/
+# dem_variants.png of that run, copied under this name).
 
 SHIPPED = [s for s in ("size", "notch", "disorder", "removal", "beam", "fuse", "bursts",
                        "spring_vs_beam", "granular", "force_network", "notch_granular",
