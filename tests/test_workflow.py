@@ -49,7 +49,9 @@ TINY = {
                             "model.type": ["lattice", "beam-particle", "dem",
                                            "cohesive-dem"]}},
         "models_failure": {"nx": [30], "seeds": [1], "packing": {"particles": 12}},
-        "dem_variants": {"nx": [30], "seeds": [1], "packing": {"particles": 12},
+        # force_network's packing: on granular's 12 disks the pair-wise DEM does not come to
+        # rest (residual 3.2e-6 after 2e6 steps; reported, NaN in the sweep)
+        "dem_variants": {"nx": [40], "seeds": [1], "packing": {"particles": 20},
                          "vary": {"matrix.fraction": [0.2],
                                   "model.type": ["lattice", "dem", "cohesive-dem"]}},
         "size_effect": {"nx": [35, 70], "seeds": [1, 2]},  # beams: N_y = 0.231 N_x
