@@ -105,7 +105,8 @@ def test_pair_bonds_in_lammps_are_ours():
     print(f"LAMMPS: {ref.steps} steps, residual {ref.residual:.2e}, {ref.wall_time:.1f} s")
     assert eq.converged and ref.converged and ref.bad_rows == 0 and ref.closed_contacts == 0
     ours = model.end_forces(eq.u)
-    assert np.abs(ref.end_force - ours).max() < 5e-4 * np.abs(ours).max()
+    assert np.abs(ref.end_force - ours).max() < 1e-4 * np.abs(ours).max()  # measured 8.9e-5
+    assert np.abs(ref.u - eq.u).max() < 2.5e-4 * np.abs(eq.u).max()  # measured 2.0e-4
 
 
 def column_packing(path):

@@ -110,7 +110,7 @@ def test_bulk_modulus_under_hydrostatic_confinement():
     k40, k80 = confined_bulk(40), confined_bulk(80)
     assert k40 / K - 1 == pytest.approx(0.0151, abs=5e-5)
     assert k80 / K - 1 == pytest.approx(0.0074, abs=5e-5)
-    assert (2 * k80 - k40) == pytest.approx(K, rel=5e-4)
+    assert (2 * k80 - k40) / K - 1 == pytest.approx(-2.06e-4, abs=5e-6)  # the docs' 2.1e-4
     assert confined_bulk(40, mode="tension") == pytest.approx(k40, rel=1e-10)
 
 
@@ -122,7 +122,8 @@ def test_beam_bulk_modulus_is_the_cells():
     cell = cell_bulk(8, beam)
     k40, k80 = confined_bulk(40, beam), confined_bulk(80, beam)
     assert k40 / cell - 1 == pytest.approx(0.0153, abs=5e-5)
-    assert (2 * k80 - k40) == pytest.approx(cell, rel=5e-4)
+    assert k80 / cell - 1 == pytest.approx(0.0076, abs=5e-5)
+    assert (2 * k80 - k40) / cell - 1 == pytest.approx(-2.18e-4, abs=5e-6)  # docs: -2.2e-4
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])

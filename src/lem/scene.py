@@ -44,6 +44,12 @@ class ModelType:
     contacts: bool = False  # particles touching without a bond repel (model.friction)
 
 
+# the keys LAMMPS's one elastic equilibrium needs at one value (model.type dem, cohesive-dem)
+LAMMPS_FIXED = (("loading.steps", 1, "1 (one elastic equilibrium)"),
+                ("element.threshold", float("inf"), ".inf (LAMMPS bonds do not break here)"),
+                ("loading.grips", "frictionless", "frictionless"),
+                ("solver.method", "auto", "auto (LAMMPS solves it)"))
+
 MODEL_TYPES = {
     "lattice": ModelType("the LEM, a lattice meshing particles and matrix (sec. 2-6)",
                          "lattice", True),
@@ -51,24 +57,14 @@ MODEL_TYPES = {
                                "of the packing (sec. 7; element.type beam)", "bonds", False),
     "dem": ModelType("that network solved by LAMMPS bpm/rotational, the bonded-particle DEM "
                      "reference (one elastic step; lem.reference.lammps_bpm)", "bonds", False,
-                     method="lammps", exact=True,
-                     fixed=(("loading.steps", 1, "1 (one elastic equilibrium)"),
-                            ("element.threshold", float("inf"),
-                             ".inf (LAMMPS bonds do not break here)"),
-                            ("loading.grips", "frictionless", "frictionless"),
-                            ("solver.method", "auto", "auto (LAMMPS solves it)"))),
+                     method="lammps", exact=True, fixed=LAMMPS_FIXED),
     "cohesive-dem": ModelType("the pair-wise cohesive DEM of sec. 6 on that contact graph: "
                               "each bond a normal and a tangential spring at the contact, "
                               "no bending (element.theory set to pair), particles touching "
                               "without a bond repel with friction (LAMMPS bpm/rotational "
                               "without bending or twisting stiffness, pair granular; one "
                               "elastic step; lem.reference.lammps_bpm)", "bonds", False,
-                              method="lammps", exact=True,
-                              fixed=(("loading.steps", 1, "1 (one elastic equilibrium)"),
-                                     ("element.threshold", float("inf"),
-                                      ".inf (LAMMPS bonds do not break here)"),
-                                     ("loading.grips", "frictionless", "frictionless"),
-                                     ("solver.method", "auto", "auto (LAMMPS solves it)")),
+                              method="lammps", exact=True, fixed=LAMMPS_FIXED,
                               theory="pair", contacts=True),
 }
 
@@ -588,9 +584,9 @@ def scene_from_dict(data: dict | None) -> Scene:
         sections["lattice"] = _image_lattice(sections, element.type)
     if model.mesh == "bonds" and (element.type != "beam" or sections["packing"].particles == 0):
         raise SceneError(f"scene key 'model.type': {sections['model'].type} needs element.type "
-                         "beam and packing.particles > 0 or a packing.file (the bonds join the packing's "
-                         f"particles); got element.type {element.type!r}, packing.particles "
-                         f"{sections['packing'].particles}")
+                         "beam and packing.particles > 0 or a packing.file (the bonds join the "
+                         f"packing's particles); got element.type {element.type!r}, "
+                         f"packing.particles {sections['packing'].particles}")
     if sections["lattice"].shape == "auto":
         shape = "disk" if sections["loading"].mode == "brazilian" else "rectangle"
         sections["lattice"] = replace(sections["lattice"], shape=shape)

@@ -116,7 +116,8 @@ class FIRESolve:
 
 
 class LammpsSolve(LinearSolve):
-    """The DEM references (bonded-particle, pair-wise cohesive): LAMMPS's damped dynamics to rest (lem.reference.lammps_bpm).
+    """The DEM references (bonded-particle, pair-wise cohesive): LAMMPS's damped dynamics to
+    rest (lem.reference.lammps_bpm).
     Converged means LAMMPS's own residual met ``tol``; the gradient is our element's at
     LAMMPS's state (the grip reaction of the same bonds). Damped dynamics creeps below
     ``TOL_FLOOR`` (1e-7: 3e5 steps on 30 disks, 1e-8: 2e6; pair-wise bonds 1e-6): solver.tol
@@ -166,5 +167,5 @@ METHODS = {
     "cg": Method(False, NCGSolve, "steps"),
     "newton": Method(False, NewtonSolve, "steps"),
     "dynamic": Method(False, FIRESolve, "steps"),
-    "lammps": Method(True, LammpsSolve, "steps"),  # model.type dem, cohesive-dem (scene.MODEL_TYPES)
+    "lammps": Method(True, LammpsSolve, "steps"),  # dem, cohesive-dem (scene.MODEL_TYPES)
 }

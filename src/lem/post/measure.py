@@ -66,8 +66,9 @@ def measure(run) -> Measures:
     pressure = run.scene.loading.confinement
     if run.length_dofs and pressure > 0:
         if hist.n_broken[k] == 0:
-            poisson, bulk = confined_moduli(pressure, strain[k - 1:k + 1],
-                                            elastic[k - 1:k + 1], hist.lateral_strain[k - 1:k + 1])
+            rows = slice(k - 1, k + 1)  # the pressure's row and the first strain step
+            poisson, bulk = confined_moduli(pressure, strain[rows], elastic[rows],
+                                            hist.lateral_strain[rows])
     elif run.length_dofs and carrying.sum() >= 3:  # fuses have no Poisson ratio
         eps = fitted_strain(run.network.positions[carrying], run.u_elastic[carrying][:, :2])
         a = run.grips.load_axis

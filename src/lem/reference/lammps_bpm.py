@@ -15,15 +15,18 @@ cohesive DEM adds ``pair granular`` between particles that touch without a bond 
 and linear-history tangential springs of the bonds' median stiffnesses, Coulomb friction
 ``model.friction``; ``special_bonds lj 0`` keeps it off bonded pairs). Such a contact's force
 is LAMMPS's alone, not in our element's gradient: a state with any closed is reported as not
-converged, never returned as the bonds' equilibrium. The particles are ``bpm/sphere`` discs of unit mass; the
-grips hold the constrained dofs by zero force and zero velocity; the sample relaxes by damped
-dynamics (``fix viscous`` on the velocities and ``fix viscous/sphere`` on the spins, at the
-same rate: without the second the rotations ring for millions of steps) in chunks until the largest free force and torque
-are below ``tol`` of the typical bond force, or the step budget is spent (then ``converged`` is
-False and says so). Known traps, handled here: the bonds' reference state is stored at the
-first run, so the data file is read and ``run 0`` done *before* the grips move; ``compute
-bond/local`` rows are matched to bonds by their atom ids, de-duplicated and checked against
-the forces recomputed from the final state by our own element, and rows that disagree are
+converged, never returned as the bonds' equilibrium.
+
+The particles are ``bpm/sphere`` discs of unit mass; the grips hold the constrained dofs by
+zero force and zero velocity; only the active bonds are written (a dormant one carries nothing
+in our model); the sample relaxes by damped dynamics (``fix viscous`` on the velocities and
+``fix viscous/sphere`` on the spins, at the same rate: without the second the rotations ring
+for millions of steps) in chunks until the largest free force and torque are below ``tol`` of
+the typical bond force, or the step budget is spent (then ``converged`` is False and says so).
+Known traps, handled here: the bonds' reference state is stored at the first run, so the data
+file is read and ``run 0`` done *before* the grips move; ``compute bond/local`` rows are matched
+to bonds by their atom ids, de-duplicated and checked against the forces recomputed from the
+final state by our own element, and rows that disagree are
 counted (``bad_rows``), never used silently.
 
 LAMMPS comes from the PyPI ``lammps`` wheel with the ``mpich`` wheel's MPI library, loaded from

@@ -16,19 +16,14 @@ import numpy as np  # noqa: E402
 
 from ..post.forces import PDF_EDGES, normalised  # noqa: E402
 from .granular import first_forces  # noqa: E402
-from .granular_plots import MODEL_STYLE  # noqa: E402
+from .granular_plots import MODEL_STYLE, by_fraction  # noqa: E402
 from .plotting import save_figure  # noqa: E402
 
 PAPER_PEARSON = 0.9  # sec. 6, Fig. 10
 PAPER_WEAK = 0.6  # sec. 6, Fig. 11: "around 60 % of the contacts"
 
 
-def _first(v):
-    """The values at the first value of every dim but the matrix fraction and the seed."""
-    return v.isel({d: 0 for d in v.dims if d not in ("matrix_fraction", "seed")})
-
-
-def _by_fraction(ax, x, values, color, label, offset):
+def _draw_per_fraction(ax, x, values, color, label, offset):
     """Every seed's value and the mean +- SE over the seeds, at each matrix fraction."""
     for k, xv in enumerate(x):
         v = values[k][np.isfinite(values[k])]
@@ -55,18 +50,19 @@ def plot_dem_variants(ds, runs, path_png, path_pdf, title):
         kind = str(kind)
         if kind not in kinds:
             continue
-        v = _first(ds.pearson.sel(compared_model=kind)).transpose("matrix_fraction", "seed")
-        _by_fraction(ax, x, v.values, MODEL_STYLE[kind][0], MODEL_STYLE[kind][1], offsets[kind])
+        v = by_fraction(ds.pearson.sel(compared_model=kind)).transpose("matrix_fraction", "seed")
+        _draw_per_fraction(ax, x, v.values, MODEL_STYLE[kind][0], MODEL_STYLE[kind][1],
+                           offsets[kind])
     ax.axhline(PAPER_PEARSON, color="0.4", ls="--", lw=1, label="paper: 0.9")
     ax.set_ylabel("Pearson correlation of f_n by particle pair, against the LEM")
     ax.legend(fontsize=7)
     ax.set_title("(a) agreement with the LEM's contact forces", fontsize=9)
     for ax, sign, letter in ((axes[0, 1], "compression", "b"), (axes[0, 2], "tension", "c")):
         for kind in kinds:
-            v = _first(ds[f"weak_fraction_{sign}"].sel(model_type=kind)).transpose(
+            v = by_fraction(ds[f"weak_fraction_{sign}"].sel(model_type=kind)).transpose(
                 "matrix_fraction", "seed")
-            _by_fraction(ax, x, v.values, MODEL_STYLE[kind][0], MODEL_STYLE[kind][1],
-                         offsets[kind])
+            _draw_per_fraction(ax, x, v.values, MODEL_STYLE[kind][0], MODEL_STYLE[kind][1],
+                               offsets[kind])
         ax.axhline(PAPER_WEAK, color="0.4", ls="--", lw=1, label="paper: around 60 %")
         ax.set_ylabel(f"fraction of {sign} contacts below the mean force")
         ax.legend(fontsize=7)
@@ -95,7 +91,7 @@ def plot_dem_variants(ds, runs, path_png, path_pdf, title):
                      f"matrix fraction {x[0]:g}, seeds pooled", fontsize=9)
     ax = axes[1, 2]
     for k, kind in enumerate(kinds):
-        t = _first(ds.wall_time.sel(model_type=kind)).values.ravel()
+        t = by_fraction(ds.wall_time.sel(model_type=kind)).values.ravel()
         ax.semilogy(np.full(t.size, k), t, "o", color=MODEL_STYLE[kind][0], alpha=0.6)
     ax.set_xticks(range(len(kinds)), [MODEL_STYLE[k][1] for k in kinds], fontsize=7,
                   rotation=15)

@@ -89,10 +89,11 @@ def first_forces(run) -> np.ndarray:
 
 def pair_forces(run) -> dict:
     """(particle_i, particle_j) -> normal force at the first step ({} without one)."""
-    if "elastic_normal_force" not in run:
+    forces = first_forces(run)
+    if not forces.size:
         return {}
     return dict(zip(zip(run.particle_i.values.tolist(), run.particle_j.values.tolist()),
-                    run.elastic_normal_force.values.tolist()))
+                    forces.tolist()))
 
 
 def pearson(a: dict, b: dict) -> tuple[float, int]:

@@ -166,6 +166,11 @@ def plot_granular(ds, runs, path_png, path_pdf, title):
     finish_sweep_figure(fig, ds, other, sub, path_png, path_pdf)
 
 
+def by_fraction(v):
+    """``v`` at the first value of every dim but the matrix fraction and the seed."""
+    return v.isel({d: 0 for d in v.dims if d not in ("matrix_fraction", "seed")})
+
+
 MODEL_STYLE = {"lattice": ("k", "LEM (lattice)"), "beam-particle": ("tab:blue", "beam-particle"),
                "dem": ("tab:orange", "bonded-particle DEM (LAMMPS)"),
                "cohesive-dem": ("tab:green", "pair-wise cohesive DEM (LAMMPS)")}
@@ -205,11 +210,8 @@ def plot_models(ds, runs, path_png, path_pdf, title):
     ax.set_title(f"(d) force densities, matrix fraction {fracs[0]:g}", fontsize=9)
     ax = axes[1, 1]
     x = ds.matrix_fraction.values
-    def keep(v):  # the first value of every dim but the matrix fraction and the seed
-        return v.isel({d: 0 for d in v.dims if d not in ("matrix_fraction", "seed")})
-
     for kind in ds.compared_model.values:
-        v = keep(ds.pearson.sel(compared_model=kind))
+        v = by_fraction(ds.pearson.sel(compared_model=kind))
         ax.errorbar(x, v.mean("seed"), yerr=v.std("seed"), marker="o", capsize=3,
                     color=MODEL_STYLE[str(kind)][0], label=f"{MODEL_STYLE[str(kind)][1]} vs LEM")
     ax.axhline(0.9, color="0.5", ls=":", lw=1, label="paper: 0.9 (low matrix content)")
@@ -219,11 +221,11 @@ def plot_models(ds, runs, path_png, path_pdf, title):
     ax.set_title("(e) agreement with the LEM", fontsize=9)
     ax = axes[1, 2]
     for kind in ds.model_type.values:
-        t = keep(ds.wall_time.sel(model_type=kind))
+        t = by_fraction(ds.wall_time.sel(model_type=kind))
         if str(kind) == "lattice":
             err = np.full(t.shape, 1e-3)
         else:
-            err = np.maximum(1.0 - keep(ds.pearson.sel(compared_model=kind)).values, 1e-3)
+            err = np.maximum(1.0 - by_fraction(ds.pearson.sel(compared_model=kind)).values, 1e-3)
         ax.loglog(t.values.ravel(), np.ravel(err), "o", color=MODEL_STYLE[str(kind)][0],
                   label=MODEL_STYLE[str(kind)][1])
     ax.set_xlabel("wall time of the run [s]")
