@@ -24,3 +24,17 @@ def pytest_collection_modifyitems(items):
     for item in items:
         if "tiny_run" in getattr(item, "fixturenames", ()):
             item.add_marker(pytest.mark.slow)
+
+
+def drawn(path, least: int = 500) -> bool:
+    """A figure with data on it: a PNG holding at least ``least`` pixels of colour (data are
+    drawn in colour; axes, ticks and text in black and grey, so an empty or failed figure
+    has none). Its PDF twin, if there, is a PDF."""
+    import imageio.v3 as iio
+
+    image = np.asarray(iio.imread(path))[..., :3].astype(int)
+    coloured = int(np.count_nonzero(image.max(axis=-1) - image.min(axis=-1) > 60))
+    pdf = path.with_suffix(".pdf") if hasattr(path, "with_suffix") else None
+    if pdf is not None and pdf.exists() and not pdf.read_bytes().startswith(b"%PDF"):
+        return False
+    return coloured >= least

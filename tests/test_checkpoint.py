@@ -122,7 +122,9 @@ def test_a_fresh_factor_would_not_be_bit_for_bit(tmp_path, monkeypatch):
     original = LinearSystem.restore
 
     def fresh(system, state, break_to):
-        state = dict(state, replay=state["replay"][-1:])  # one factorisation, as things are now
+        # the replay from its last count alone: a fresh factorisation of the damaged network
+        # instead of the run's last factorisation and its updates since (other round-off)
+        state = dict(state, replay=state["replay"][-1:])
         original(system, state, break_to)
 
     monkeypatch.setattr(LinearSystem, "restore", fresh)

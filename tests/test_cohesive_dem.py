@@ -157,9 +157,10 @@ def test_processes_are_lammps_only():
 
 def test_dormant_bonds_stay_out_of_lammps():
     """A particle held by one bond is pruned (grips.stabilise: its bond dormant, the particle
-    held where it is). LAMMPS must not see that bond, or the held particle pulls its neighbour:
-    with it, the bonded DEM against the beam-particle model of the same bonds was 0.982 on this
-    packing (60^2, 40 disks, seed 2); without it 0.9999999."""
+    held where it is). LAMMPS must not see that bond, or the held particle pulls its neighbour
+    out of the equilibrium our model solves: on this packing (60^2, 40 disks, seed 2), where a
+    dormant bond exists, the bonded DEM and the beam-particle model of the same active bonds
+    agree to Pearson 0.9999999 (0.982 with the dormant bond given to LAMMPS)."""
     needs_lammps()
     from lem.studies.granular import pair_forces, pearson
 

@@ -1,7 +1,8 @@
-"""The code is as easy to extend as the physics: a new element family and a new failure
-criterion, each written here, outside the package, against the declared interfaces
-(lem.elements.base.ElementModel, lem.elements.criteria.Criterion) and made known by one
-registry line; then the result contract, which names every quantity a run can hold."""
+"""The code is as easy to extend as the physics: a new element family, a new failure
+criterion and a new loading, each written here, outside the package, against the declared
+interfaces (lem.elements.base.ElementModel, lem.elements.criteria.Criterion,
+lem.loading.base.Loading) and made known by one registry line; then the result contract,
+which names every quantity a run can hold."""
 
 from __future__ import annotations
 
@@ -17,6 +18,8 @@ from lem.elements import FAMILIES, ElementModel, register_criterion, register_fa
 from lem.elements.assembly import scatter
 from lem.elements.criteria import Criterion
 from lem.keys import Key
+from lem.loading import LOADINGS, Loading, PeriodicCell, Requires, end_grips, register_loading
+from lem.variables import Variable
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -201,6 +204,116 @@ def test_the_registry_refuses_an_incomplete_family():
     with pytest.raises(TypeError, match="does not implement"):
         register_family(Half)
     assert "half" not in FAMILIES
+
+
+class Pull(Loading):
+    """A test's toy loading: uniaxial tension read as the grips' force over ``pull_width``
+    (1: the force itself), with its own names, key and derived scalar."""
+
+    name = "pull"
+    help = "pull: a test's toy mode, tension read as the grip force"
+    keys = {"pull_width": Key("float", 1.0, "pull: the width the grip force is divided by",
+                              low=0, low_open=True)}
+    requires = Requires(length_dofs=2, dofs_why="the toy pull reads a grip's force: it needs "
+                        "two displacement dofs per node")
+    buckles = False
+    roles = {"modulus": ("pull_stiffness", "force", "initial slope of the pull force"),
+             "strength": ("peak_pull", "force", "peak pull force"),
+             "peak_load": ("pull_strain_at_peak", "1", "strain at the peak pull"),
+             "load": ("pull_strain", "1", "imposed strain"),
+             "response": ("pull_force", "force", "grip force after the row"),
+             "elastic": ("elastic_pull_force", "force", "grip force before the row's breaks")}
+    variables = (Variable("pull_strength", (), "force / length",
+                          "peak pull over the sample's width", "all"),)
+
+    def grips(self, model, loading):
+        return end_grips(model, loading.axis, loading.grips, width=loading.pull_width)
+
+    def derived(self, run, measures):
+        return {"pull_strength": measures.failure_stress * run.scene.loading.pull_width
+                / run.network.size[0]}
+
+
+@pytest.fixture
+def pull():
+    """The one registry line (and its undoing: the registry is the package's)."""
+    register_loading(Pull())
+    yield
+    LOADINGS.pop("pull")
+
+
+def test_a_new_loading_is_one_class_and_one_registry_line(pull, tmp_path):
+    """The toy mode runs every way a built-in one does: the scene knows its mode and key, the
+    event method and strain steps run it, the result names its quantities and scalar, a sweep
+    collects them. Physics: its peak force over the width is tension's sigma_Y exactly, and it
+    breaks the same elements in the same order."""
+    from lem.studies.sweep import collect, config_schema, point_scene, points
+
+    base = {"lattice": {"nx": 12, "ny": 12, "alpha": 0.3}, "loading": {"max_strain": 0.03},
+            "failure": {"rule": "most-critical"}, "solver": {"method": "event"}}
+    tension = lem.run_scene(lem.scene_from_dict(base))
+    scene = lem.scene_from_dict({**base, "loading": {"mode": "pull", "max_strain": 0.03}})
+    assert scene.mode is LOADINGS["pull"] and scene.loading.pull_width == 1.0
+    ds = lem.run_scene(scene)
+    width = ds.attrs["L_x"]
+    assert float(ds.peak_pull) == pytest.approx(width * float(tension.failure_stress),
+                                                rel=1e-12)
+    assert float(ds.pull_strength) == pytest.approx(float(tension.failure_stress), rel=1e-12)
+    assert np.array_equal(ds.break_element.values, tension.break_element.values)
+    assert ds.pull_force.attrs["units"] == "force" and "break_pull_force" in ds
+    assert "young_modulus" not in ds and "poisson_ratio" not in ds
+    stepped = lem.run_scene(lem.scene_from_dict({**base, "loading": {
+        "mode": "pull", "max_strain": 0.03, "steps": 3000, "pull_width": width},
+        "solver": {"method": "linear"}}))
+    assert float(stepped.pull_strength) == pytest.approx(float(tension.failure_stress),
+                                                         rel=2e-3)
+    assert "pull" in lem.scene.spec_text() and "pull_width [pull]" in lem.scene.spec_text()
+    assert "pull" in config_schema()["$defs"]["scene_loading"]["properties"]["mode"]["enum"]
+    sweep = {"nx": [8, 10], "seeds": [1, 2], "loading": {"mode": "pull", "steps": 20},
+             "solver": {"method": "linear"}}
+    runs = {p: lem.run_scene(point_scene({}, sweep, p)) for p in points(sweep)}
+    out = collect("toy", sweep, {}, runs)
+    assert out.attrs["quantities"] == "pull"
+    for name in ("pull_stiffness", "peak_pull", "pull_strength", "pull_strain_at_peak"):
+        assert out[name].dims == ("nx", "alpha", "beta", "seed") and np.isfinite(out[name]).all()
+    with pytest.raises(lem.SceneError, match="the toy pull reads a grip's force"):
+        lem.scene_from_dict({"element": {"type": "fuse"}, "loading": {"mode": "pull"}})
+
+
+def test_a_one_dof_family_is_refused_by_every_test_that_needs_displacements(toys, pull):
+    """Guards by capability: the toy thermal family (1 dof, no displacement) is refused by
+    every registered mode that needs two displacement dofs, each in its own words, and by the
+    periodic cell and the confining pressure; tension takes it."""
+    thermal = {"element": {"type": "thermal"}}
+    needing = [m for m in LOADINGS.values() if m.requires.length_dofs >= 2]
+    assert {"shear", "brazilian", "bending", "four-point", "pull"} <= {m.name for m in needing}
+    for mode in needing:
+        shape = {"shape": "disk"} if mode.shape == "disk" else {}
+        with pytest.raises(lem.SceneError) as err:
+            lem.scene_from_dict({**thermal, "lattice": shape, "loading": {"mode": mode.name}})
+        assert mode.requires.dofs_why in str(err.value) and "thermal" in str(err.value)
+        assert "allowed: tension, compression" in str(err.value)
+    with pytest.raises(lem.SceneError, match=PeriodicCell.requires.dofs_why):
+        lem.scene_from_dict({**thermal, "lattice": {"periodic": "xy"}})
+    with pytest.raises(lem.SceneError, match="loading.confinement.*thermal"):
+        lem.scene_from_dict({**thermal, "loading": {"confinement": 0.001}})
+    assert lem.scene_from_dict(thermal).mode is LOADINGS["tension"]
+
+
+def test_the_loading_registry_refuses_what_it_cannot_run():
+    class Half(Loading):
+        name, help = "half", "half: no grips"
+
+    with pytest.raises(TypeError, match="does not implement grips"):
+        register_loading(Half())
+
+    class Clash(Pull):
+        name = "clash"
+        keys = {"span": Key("float", 2.0, "another span")}
+
+    with pytest.raises(TypeError, match="differs from"):
+        register_loading(Clash())
+    assert "half" not in LOADINGS and "clash" not in LOADINGS
 
 
 RUNS = {

@@ -267,7 +267,8 @@ def test_phases_without_particles_are_noted():
     run = simulate(scene_from_dict({"lattice": {"nx": 8, "ny": 8},
                                     "phases": {"matrix": {"stiffness": 2.0}},
                                     "loading": {"steps": 2}}))
-    assert any("phases.* unused" in note for note in run.notes)
+    assert [note.name for note in run.notes if "phases.* unused" in note.text] == \
+        ["phases_unused"]
     assert np.all(run.properties["stiffness"] == 1.0)
 
 

@@ -106,9 +106,14 @@ def test_event_path_reloads_to_new_events_and_reports_the_end():
     assert record.status.startswith("reached the end of loading.path after")
     for target in (PARTIAL, 0.002, 0.008, 0.0, 0.03):
         assert target in h.strain
-    # events happen only at strains above every strain reached before them
-    seen = 0.0
+    # events happen only at strains above every strain reached before them, on the reloading
+    # legs too (breaks after the unloading to 0)
+    seen, after_unloading, unloaded = 0.0, 0, False
+    assert np.count_nonzero(h.cycles) > 0
     for strain, cycles in zip(h.strain, h.cycles):
+        unloaded |= strain == 0.0 and seen > 0
         if cycles:  # the row just after a break
             assert strain >= seen
+            after_unloading += unloaded
         seen = max(seen, strain)
+    assert after_unloading > 0

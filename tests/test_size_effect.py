@@ -30,21 +30,42 @@ def test_beams_far_above_d0_give_the_lefm_slope_and_no_law():
     rng = np.random.default_rng(3)
     sigma = 0.04 / np.sqrt(depth) * (1 + 0.02 * rng.standard_normal(depth.size))
     fit = fit_size_effect(depth, sigma)
-    if np.isfinite(fit["sigma0"]):  # a tiny positive intercept: D0 far below the depths
-        assert fit["d0"] < 8.0 / 5
+    assert np.isnan(fit["sigma0"]) and np.isnan(fit["d0"])  # this seed's intercept is < 0
     assert fit["slope"] == pytest.approx(-0.5, abs=3 * fit["slope_se"])
     assert fit["lefm_coefficient"] == pytest.approx(0.04, rel=0.03)
 
 
-def test_the_figure_draws_one_seed_and_many(tmp_path):
-    """plot_size_effect on a dataset of one seed (a cluster test's tiny sweep) and of three."""
+def test_a_tiny_positive_intercept_puts_d0_far_below_the_depths():
+    """Near the LEFM asymptote the law is still determined when the intercept is positive:
+    exact data of D0 = 0.5 (16 times below the smallest depth) give it back."""
+    depth = np.array([8.0, 16.0, 32.0, 64.0])
+    fit = fit_size_effect(depth, law(depth, 0.05, 0.5))
+    assert fit["d0"] == pytest.approx(0.5, rel=1e-9) and fit["d0"] < 8.0 / 16 * 1.001
+    assert fit["slope"] > -0.5
+
+
+def test_the_figure_draws_one_seed_and_many(tmp_path, monkeypatch):
+    """plot_size_effect on a dataset of one seed (a cluster test's tiny sweep) and of three:
+    every seed's point, the means, the LEFM asymptote and no law (these data have none), and
+    the law's curve where the dataset has one."""
     import xarray as xr
 
-    from lem.studies.size_effect_plots import plot_size_effect
+    from lem.studies import size_effect_plots
 
-    for seeds in ([1], [1, 2, 3]):
-        depth = np.array([8.0, 16.0, 32.0])
-        sigma = 0.04 / np.sqrt(depth)[:, None] * (1 + 0.01 * np.arange(len(seeds)))
+    figures = []
+    saved = size_effect_plots.save_figure
+
+    def keep(fig, *args, **kw):
+        figures.append([(line.get_label(), len(line.get_xdata())) for line in
+                        fig.axes[0].get_lines()])
+        saved(fig, *args, **kw)
+
+    monkeypatch.setattr(size_effect_plots, "save_figure", keep)
+    depth = np.array([8.0, 16.0, 32.0])
+    for seeds, law_sigma in (([1], None), ([1, 2, 3], None), ([1, 2], law(depth, 0.02, 20.0))):
+        # no law: 1/sigma^2 = D / 0.04^2 - 500, a negative intercept (past LEFM)
+        base = 1 / np.sqrt(depth / 0.04 ** 2 - 500) if law_sigma is None else law_sigma
+        sigma = base[:, None] * (1 + 0.01 * np.arange(len(seeds)))
         fit = fit_size_effect(np.repeat(depth, len(seeds)), sigma.ravel())
         ds = xr.Dataset({"flexural_strength": (("nx", "alpha", "beta", "seed"),
                                                sigma[:, None, None, :]),
@@ -55,5 +76,10 @@ def test_the_figure_draws_one_seed_and_many(tmp_path):
             name = {"lefm_coefficient": "lefm"}.get(k, k)
             ds[f"size_effect_{name}"] = v
         png = tmp_path / f"s{len(seeds)}.png"
-        plot_size_effect(ds, None, png, tmp_path / f"s{len(seeds)}.pdf", "t")
-        assert png.stat().st_size > 5000
+        size_effect_plots.plot_size_effect(ds, None, png, tmp_path / f"s{len(seeds)}.pdf",
+                                           "t")
+        lines = dict(figures[-1][len(seeds):])  # after one line of points per seed
+        assert all(n == 3 for _, n in figures[-1][:len(seeds)])
+        assert lines["mean over seeds"] == 3 and lines["LEFM asymptote: D^-1/2"] == 100
+        assert any(label.startswith("Bazant") for label in lines) == (law_sigma is not None)
+        assert png.is_file()

@@ -135,27 +135,32 @@ def test_event_that_broke_compressed_elements_is_a_wrong_cell(monkeypatch):
 
 
 def test_classification_of_every_outcome():
-    def run(value, converged=1, status="completed", notes=""):
+    """Every class can be produced, each from the run's named outcome and note names (never
+    from their sentences: a note's text that happens to say 'strain steps too large' under
+    another name explains nothing)."""
+    def run(value, converged=1, reason="reached_end", names="", notes=""):
         return xr.Dataset({"young_modulus": value},
-                          attrs={"converged": converged, "status": status, "notes": notes})
+                          attrs={"converged": converged, "reason": reason, "status": "...",
+                                 "note_names": names, "notes": notes})
 
-    steps = {"strain steps too large": None}
-    buckle = {"cannot buckle": "buckling"}
+    steps = {"strain_steps_too_large": None}
+    buckle = {"linear_cannot_buckle": "buckled"}
     assert classify(run(1.0 + 1e-3), 1.0, "young_modulus", 1e-2, steps) == "right"
     assert classify(run(2.0), 1.0, "young_modulus", 1e-2, steps) == "wrong"
-    assert classify(run(2.0, notes="strain steps too large: ..."), 1.0, "young_modulus", 1e-2,
-                    steps) == "noted"
+    assert classify(run(2.0, names="sample strain_steps_too_large"), 1.0, "young_modulus",
+                    1e-2, steps) == "noted"
     # a note that does not name the cause of this mode's gap explains nothing
-    assert classify(run(2.0, notes="folded mesh: ..."), 1.0, "young_modulus", 1e-2,
-                    steps) == "wrong"
-    # 'cannot buckle' explains a gap only where the reference did buckle
-    noted = run(2.0, notes="the small-displacement model cannot buckle: ...")
-    assert classify(noted, 1.0, "young_modulus", 1e-2, buckle, "buckling: ...") == "noted"
+    assert classify(run(2.0, names="sample", notes="strain steps too large"), 1.0,
+                    "young_modulus", 1e-2, steps) == "wrong"
+    # linear_cannot_buckle explains a gap only where the reference did buckle
+    noted = run(2.0, names="linear_cannot_buckle")
+    assert classify(noted, 1.0, "young_modulus", 1e-2, buckle, "buckled") == "noted"
     assert classify(noted, 1.0, "young_modulus", 1e-2, buckle, "") == "wrong"
-    # unconverged: failed only when the status says so
-    assert classify(run(np.nan, 0, "not converged at step 3: ..."), 1.0, "young_modulus",
-                    1e-2, steps) == "failed"
-    assert classify(run(np.nan, 0, "completed"), 1.0, "young_modulus", 1e-2, steps) == "wrong"
+    # unconverged: failed only when the reason is a failure
+    for reason in ("iteration_limit", "unstable_equilibrium", "max_cycles", "no_load_path"):
+        assert classify(run(np.nan, 0, reason), 1.0, "young_modulus", 1e-2, steps) == "failed"
+    assert classify(run(np.nan, 0, "reached_end"), 1.0, "young_modulus", 1e-2,
+                    steps) == "wrong"
     assert classify(run(1.0), np.nan, "young_modulus", 1e-2, steps) == "unchecked"
 
 

@@ -13,6 +13,7 @@ import pytest
 import xarray as xr
 import yaml
 
+from conftest import drawn
 from lem.studies.sweep import schema_yaml
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -156,10 +157,18 @@ def test_every_preset_is_a_valid_config_whose_points_resolve(preset):
     config = merge_nested(yaml.safe_load((ROOT / "config.yaml").read_text()),
                           yaml.safe_load(preset.read_text()))
     validate_config(config)
-    for name, sweep in yaml.safe_load(preset.read_text()).get("sweeps", {}).items():
+    own = yaml.safe_load(preset.read_text())
+    resolved = 0
+    for name, sweep in own.get("sweeps", {}).items():
         sweep = merge_nested(config["sweeps"].get(name, {}), sweep)
         for point in points(sweep):
-            point_scene(config["defaults"], sweep, point)
+            scene = point_scene(config["defaults"], sweep, point)
+            # the point's own values (nx is the lattice's unless a packing fits it)
+            lattice = (scene.lattice.alpha, scene.lattice.beta, scene.lattice.seed)
+            assert lattice == (point[1], point[2], point[-1]), name
+            resolved += 1
+    # a preset sets sweeps (each with points) or the speed chart
+    assert resolved > 0 or own.get("speed_accuracy"), preset.name
 
 
 def test_lint_is_clean():
@@ -251,7 +260,7 @@ def test_element_family_sweeps(tiny_run):
     assert set(svb.young_modulus.dims) == {"type", "threshold_spread"}
     assert np.all(svb.young_modulus.sel(type="beam") > svb.young_modulus.sel(type="spring"))
     for name in ("beam", "fuse", "bursts", "spring_vs_beam"):
-        assert (tiny_run / "results" / "figures" / f"{name}.png").stat().st_size > 5000
+        assert drawn(tiny_run / "results" / "figures" / f"{name}.png")
 
 
 def test_size_effect_sweep(tiny_run):
@@ -262,7 +271,7 @@ def test_size_effect_sweep(tiny_run):
     assert np.allclose(ds.depth.values, np.sqrt(3) / 2 * np.round(ds.nx.values * 0.231))
     assert (ds.flexural_strength.mean("seed").diff("nx") < 0).all()  # the larger, the weaker
     assert np.isfinite(float(ds.size_effect_slope)) and float(ds.size_effect_slope) < 0
-    assert (tiny_run / "results" / "figures" / "size_effect.png").stat().st_size > 5000
+    assert drawn(tiny_run / "results" / "figures" / "size_effect.png")
 
 
 def test_confinement_sweep(tiny_run):
@@ -270,7 +279,7 @@ def test_confinement_sweep(tiny_run):
     ds = xr.open_dataset(tiny_run / "results/confinement.nc")
     assert "confinement" in ds.failure_stress.dims and int(ds.converged.min()) == 1
     assert float(ds.envelope_slope.squeeze()) > 0  # confinement strengthens
-    assert (tiny_run / "results" / "figures" / "confinement.png").stat().st_size > 5000
+    assert drawn(tiny_run / "results" / "figures" / "confinement.png")
     granular = xr.open_dataset(tiny_run / "results/confinement_granular.nc")
     assert "weak_fraction_compression" in granular and int(granular.converged.min()) == 1
     bulk = granular.bulk_modulus.squeeze()  # NaN unconfined, the hydrostatic K confined
@@ -288,7 +297,7 @@ def test_edges_sweep(tiny_run):
         assert abs(float(gap.sel(nx=12))) < abs(float(gap.sel(nx=6)))
     assert float(ds.grip_gap_exponent) == pytest.approx(1.0, abs=0.2)
     assert np.isnan(ds.failure_stress.sel(periodic="xy")).all()  # nothing breaks: .inf
-    assert (tiny_run / "results" / "figures" / "edges.png").stat().st_size > 5000
+    assert drawn(tiny_run / "results" / "figures" / "edges.png")
 
 
 def test_brazilian_sweep(tiny_run):
@@ -301,7 +310,7 @@ def test_brazilian_sweep(tiny_run):
                      for m in ("brazilian", "tension"))
     assert ratio == pytest.approx(float(disk.tensile_strength)
                                   / abs(float(tension.failure_stress)), rel=1e-12)
-    assert (tiny_run / "results" / "figures" / "brazilian.png").stat().st_size > 5000
+    assert drawn(tiny_run / "results" / "figures" / "brazilian.png")
 
 
 def test_lattices_sweep(tiny_run):
@@ -312,7 +321,7 @@ def test_lattices_sweep(tiny_run):
     regular = ds.young_modulus.sel(kind="triangular", stiffness_scaling="voronoi").squeeze()
     assert regular.values == pytest.approx(2 / np.sqrt(3) * (ds.nx.values - 1.5)
                                            / (ds.nx.values - 1), rel=1e-6)
-    assert (tiny_run / "results" / "figures" / "lattices.png").stat().st_size > 5000
+    assert drawn(tiny_run / "results" / "figures" / "lattices.png")
 
 
 def test_grains_image_sweep(tiny_run):
@@ -321,7 +330,7 @@ def test_grains_image_sweep(tiny_run):
     assert int(ds.converged.min()) == 1 and float(ds.young_modulus.squeeze()) > 0.1
     run = xr.open_dataset(next((tiny_run / "results/runs/grains_image").rglob("*.nc")))
     assert run.attrs["particles"] == 7 and run.attrs["image"].endswith("scenes/grains.png")
-    assert (tiny_run / "results" / "figures" / "grains_image.png").stat().st_size > 5000
+    assert drawn(tiny_run / "results" / "figures" / "grains_image.png")
 
 
 def test_resolution_sweep(tiny_run):
@@ -331,7 +340,7 @@ def test_resolution_sweep(tiny_run):
     assert float(ds.force_pearson.sel(diameter_nodes=6.0)) == pytest.approx(1.0)
     assert 0.3 < float(ds.force_pearson.sel(diameter_nodes=4.0)) < 1.0
     assert float(ds.young_modulus_error.sel(diameter_nodes=6.0)) == 0.0
-    assert (tiny_run / "results" / "figures" / "resolution.png").stat().st_size > 5000
+    assert drawn(tiny_run / "results" / "figures" / "resolution.png")
 
 
 def test_granular_sweeps(tiny_run):
@@ -364,20 +373,19 @@ def test_granular_sweeps(tiny_run):
     assert list(variants.compared_model.values) == ["beam-particle", "dem", "cohesive-dem"]
     assert np.isnan(float(variants.pearson.sel(compared_model="beam-particle")))  # not run
     assert 0.3 < float(variants.pearson.sel(compared_model="cohesive-dem")) < 1.0
-    assert (tiny_run / "results/figures/dem_variants.png").stat().st_size > 20000
+    assert drawn(tiny_run / "results/figures/dem_variants.png")
     failure = xr.open_dataset(tiny_run / "results/models_failure.nc")
     for name in ("model_crack_distance", "failure_stress_ratio", "failure_strain_ratio"):
         assert np.isfinite(failure[name]).all() and float(failure[name].min()) > 0, name
     for name in ("granular", "force_network", "notch_granular", "models", "models_failure"):
-        assert (tiny_run / "results" / "figures" / f"{name}.png").stat().st_size > 5000
+        assert drawn(tiny_run / "results" / "figures" / f"{name}.png")
 
 
 def test_figures_exist(tiny_run):
-    assert (tiny_run / "results/figures/speed_accuracy.png").stat().st_size > 5000
-    for name in SWEEPS:
-        for ext in ("png", "pdf"):
-            f = tiny_run / "results" / "figures" / f"{name}.{ext}"
-            assert f.stat().st_size > 5000
+    assert drawn(tiny_run / "results/figures/speed_accuracy.png")
+    for name in SWEEPS:  # each a PNG with data drawn and its PDF
+        assert drawn(tiny_run / "results" / "figures" / f"{name}.png"), name
+        assert (tiny_run / "results" / "figures" / f"{name}.pdf").is_file(), name
 
 
 def test_a_code_change_reruns_what_the_code_produced(tiny_run, tmp_path):
@@ -636,7 +644,7 @@ def test_a_sweep_varies_any_scene_key(tiny_run):
     assert run.threshold.values.std() > 0  # the spread is real
     flat = ds.sel(threshold_spread=0.0).squeeze()
     assert np.all(flat.failure_stress != ds.sel(threshold_spread=0.4).squeeze().failure_stress)
-    assert (tiny_run / "results/figures/spread.png").stat().st_size > 5000
+    assert drawn(tiny_run / "results/figures/spread.png")
 
 
 @pytest.mark.parametrize("vary, key", [

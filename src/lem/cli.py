@@ -9,6 +9,7 @@ import time
 from ._version import __version__
 from .drive.checkpoint import DEFAULT_EVERY, checkpoint_path
 from .errors import SceneError
+from .loading import LOADINGS
 from .result import contract_text
 from .scene import load_scene, spec_text
 
@@ -17,7 +18,8 @@ def _parser() -> argparse.ArgumentParser:
         prog="lem", formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Lattice element method: fracture of 2D lattices of fuses, springs or "
                     "beams, homogeneous or meshing the particles and matrix of a cemented "
-                    "granular sample, under uniaxial load (Topin, Delenne & Radjai).",
+                    "granular sample, under the tests of loading.mode (" + ", ".join(LOADINGS)
+                    + ") or as periodic cells (Topin, Delenne & Radjai).",
         epilog="scene keys (YAML; any key may be omitted):\n" + spec_text() + "\n\n"
         + contract_text())
     p.add_argument("--version", action="version", version=f"lem {__version__}")

@@ -24,6 +24,7 @@ class Key:
     allow_inf: bool = False
     unit: str = "1"  # netCDF units of the key's value (a sweep dim); "1": a number or a name
     families: tuple[str, ...] = ()  # element types the key belongs to (empty: all)
+    modes: tuple[str, ...] = ()  # loading modes the key belongs to (empty: all)
     per_phase: bool = False  # an element key each phase may set (phases.<phase>.<key>)
 
 
@@ -71,3 +72,15 @@ def check(name: str, key: Key, value: Any) -> Any:
     if key.high is not None and (value > key.high or (key.high_open and value == key.high)):
         raise SceneError(f"scene key '{name}': {value!r} is out of range; allowed: {allowed}")
     return value
+
+
+def check_owned_keys(owner: str, keys: dict, reserved, others: dict) -> None:
+    """A registry's check of a new entry's own keys (a family's, a loading's): none may be a
+    key every entry has (``reserved``), and a key another entry also declares (``others``:
+    name -> its keys) must be the same Key. TypeError names the first that is not."""
+    for name, key in keys.items():
+        if name in reserved:
+            raise TypeError(f"{owner}: key '{name}' is every one's")
+        for other, theirs in others.items():
+            if name in theirs and theirs[name] != key:
+                raise TypeError(f"{owner}: key '{name}' differs from {other}'s key of that name")

@@ -15,35 +15,19 @@ unit length (unit thickness).
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from .drive.cell import CellRecord
 from .drive.record import RunRecord
-from .elements.base import FORCE_PER_LENGTH, LOADING_QUANTITIES, ROLES
+from .elements.base import FORCE_PER_LENGTH, ROLES
 from .geometry.phases import NODE_PHASES, PHASES
+from .loading import CELL_CONTRACT, LOADINGS
+from .outcomes import flag_attrs
 from .post.cell import VOIGT, cell_moduli
-from .post.quantities import APPLIES, run_quantities
+from .post.quantities import run_quantities
 from .provenance import provenance
-
-
-@dataclass(frozen=True)
-class Variable:
-    name: str
-    dims: tuple  # () for a scalar
-    units: str
-    long_name: str
-    has: str  # the runs that have it: a key of lem.post.quantities.APPLIES
-    extra: dict = field(default_factory=dict)  # further attrs (flag_values, flag_meanings)
-    coord: bool = False  # a coordinate of the Dataset
-
-
-@dataclass(frozen=True)
-class Attribute:
-    name: str
-    meaning: str
-    has: str = "all"
+from .variables import Attribute, Variable
 
 
 PHASE_STRESS = "area-weighted mean sigma_{} of the phase's nodes"
@@ -54,20 +38,6 @@ ROLE_DIMS = {"modulus": (), "strength": (), "peak_load": (), "load": ("step",),
 
 CONTRACT = (
     Variable("step", ("step",), "1", "load row (0 = unloaded)", "all", coord=True),
-    Variable("lateral_strain", ("step",), "1", "strain of the free sides across the load "
-             "(their mean displacement apart over eq. 2's length)", "uniaxial"),
-    Variable("confining_pressure", (), FORCE_PER_LENGTH, "pressure on the free sides "
-             "(loading.confinement), applied before the axial strain", "confined"),
-    Variable("bulk_modulus", (), FORCE_PER_LENGTH, "2D bulk modulus p / (-volumetric strain) "
-             "at the hydrostatic state (axial stress -p) of the pressure row and the first "
-             "strain step superposed; NaN if that step broke elements", "confined"),
-    Variable("tensile_strength", (), FORCE_PER_LENGTH, "splitting tensile strength 2 P_max / "
-             "(pi D) of the Brazilian test", "brazilian"),
-    Variable("flexural_strength", (), FORCE_PER_LENGTH, "flexural strength 3 P_max S / (2 h^2), "
-             "h the net section's depth (less the mid-span notch)", "bending"),
-    Variable("poisson_ratio", (), "1", "Poisson ratio (homogeneous strain fitted to the "
-             "load-carrying nodes' displacements; confined: the free sides' strain increment "
-             "over the first strain step)", "uniaxial"),
     Variable("n_broken", ("step",), "1", "elements broken so far", "all"),
     Variable("iterations", ("step",), "1", "solver iterations in the row (all relaxation "
              "cycles)", "all"),
@@ -77,6 +47,8 @@ CONTRACT = (
              "all"),
     Variable("converged", ("step",), "1", "1 if every equilibrium of the row met the "
              "tolerance", "all"),
+    Variable("outcome", ("step",), "1", "how the row's equilibria ended: converged, or why "
+             "the last did not (lem.outcomes)", "all", flag_attrs()),
     Variable("step_wall_time", ("step",), "s", "wall time of the row", "all"),
     Variable("x", ("node",), "length", "reference x position", "all"),
     Variable("y", ("node",), "length", "reference y position", "all"),
@@ -144,53 +116,6 @@ CONTRACT = (
     Variable("particle_radius", ("particle",), "length", "particle radius", "granular"),
 )
 
-# A periodic cell's result (lattice.periodic; lem.drive.cell, lem.post.cell): its own rows.
-CELL_CONTRACT = (
-    Variable("young_modulus", (), FORCE_PER_LENGTH, "Young modulus of the cell along the load "
-             "axis: 1/S_aa (wrapped both ways), the loaded grip's stress per unit strain "
-             "(wrapped along x)", "periodic"),
-    Variable("poisson_ratio", (), "1", "Poisson ratio -S_ab/S_aa (both ways), the rows' "
-             "stretch per unit strain (along x)", "periodic"),
-    Variable("shear_modulus", (), FORCE_PER_LENGTH, "shear modulus 1/S_33 (wrapped both ways; "
-             "NaN along x)", "periodic"),
-    Variable("bulk_modulus", (), FORCE_PER_LENGTH, "2D bulk modulus 1/(S_11 + S_22 + 2 S_12) "
-             "(wrapped both ways; NaN along x)", "periodic"),
-    Variable("voigt", ("voigt",), "1", "Voigt component: xx, yy, xy (engineering shear)",
-             "periodic", coord=True),
-    Variable("voigt_strain", ("voigt_strain",), "1", "the unit mean strain of a column",
-             "periodic", coord=True),
-    Variable("stiffness", ("voigt", "voigt_strain"), FORCE_PER_LENGTH, "stiffness tensor C: "
-             "mean stress per unit mean strain (wrapped both ways; NaN along x)", "periodic"),
-    Variable("load_case", ("load_case",), "1", "unit load: a mean strain xx, yy, xy (both "
-             "ways) or the grips' strain y (along x)", "periodic", coord=True),
-    Variable("cell_ux", ("load_case", "node"), "length", "x displacement per unit load",
-             "periodic"),
-    Variable("cell_uy", ("load_case", "node"), "length", "y displacement per unit load",
-             "periodic"),
-    Variable("x", ("node",), "length", "reference x position (images: their master's plus "
-             "the period)", "periodic"),
-    Variable("y", ("node",), "length", "reference y position", "periodic"),
-    Variable("master", ("node",), "1", "the node an image repeats (a master itself)",
-             "periodic"),
-    Variable("node_i", ("element",), "1", "first node of the element", "periodic"),
-    Variable("node_j", ("element",), "1", "second node (an image where the element leaves "
-             "the cell)", "periodic"),
-    Variable("step", ("step",), "1", "row of the cell's fracture (0 unloaded; two per break)",
-             "periodic", coord=True),
-    Variable("strain", ("step",), "1", "mean strain along the load under uniaxial stress "
-             "(wrapped both ways; between the grips, theirs)", "periodic"),
-    Variable("stress", ("step",), FORCE_PER_LENGTH, "mean stress along the load: just "
-             "before, then just after each break", "periodic"),
-    Variable("n_broken", ("step",), "1", "elements broken so far", "periodic"),
-    Variable("failure_stress", (), FORCE_PER_LENGTH, "peak mean stress of the cell's fracture "
-             "(signed; NaN if nothing broke)", "periodic"),
-    Variable("failure_strain", (), "1", "strain at that peak", "periodic"),
-    Variable("break_element", ("break",), "1", "element broken, in order of breaking",
-             "periodic"),
-    Variable("broken_step", ("element",), "1", "row just before the element broke, -1 if "
-             "intact", "periodic"),
-)
-
 ATTRIBUTES = (
     Attribute("title", "lem: lattice element method run"),
     Attribute("lem_version", "the package version"),
@@ -201,10 +126,14 @@ ATTRIBUTES = (
     Attribute("solver_method", "the method that ran (auto resolved)"),
     Attribute("solver_method_reason", "why that method"),
     Attribute("solver_ordering", "the elimination order of the factor (auto resolved)"),
-    Attribute("status", "how the run ended (not converged: why)"),
+    Attribute("status", "how the run ended, in words (not converged: why)"),
+    Attribute("reason", "how the run ended, by name: one of the outcome variable's "
+              "flag_meanings (lem.outcomes)"),
     Attribute("converged", "1 if every equilibrium converged"),
     Attribute("notes", "what a user must read, ' | '-separated (strain steps too large, "
               "buckling, folded mesh, ...)"),
+    Attribute("note_names", "the notes by name, space-separated, in the order of notes "
+              "(strain_steps_too_large, buckled, ...)"),
     Attribute("strain_step_overshoot", "largest failure index - 1 found at a step's first "
               "check"),
     Attribute("factorisations", "sparse factorisations made"),
@@ -220,8 +149,7 @@ ATTRIBUTES = (
     Attribute("short_elements", "elements shorter than a/10", "lattice"),
     Attribute("periodic", "lattice.periodic of a cell: x or xy", "periodic"),
     Attribute("image_nodes", "image nodes the wrapped elements end on", "periodic"),
-    Attribute("disk_diameter", "diameter D of the disk cut from the lattice (lattice.shape disk)",
-              "brazilian"),
+    Attribute("disk_diameter", "diameter D of the disk cut from the lattice", "disk"),
     Attribute("particles", "particles of the packing (or of the image)", "granular"),
     Attribute("image", "packing.image: the labelled image the phases came from", "image"),
     Attribute("image_pixels", "packing.image: its width x height in pixels", "image"),
@@ -249,16 +177,21 @@ def family_rows(quantities: dict, node_variables: tuple, force_variables: tuple,
     rows += [Variable(n, ("element",), u, ln, "all") for n, u, ln in force_variables]
     rows.append(Variable("threshold", ("element",), threshold_units,
                          "rupture threshold of the element (drawn where disordered)", "all"))
-    name, units, _ = quantities["response"]
-    rows.append(Variable("break_" + name, ("break",), units,
-                         f"macroscopic {name} of the state it broke from", "all"))
+    rows.append(break_row(quantities["response"], "all"))
     return tuple(rows)
+
+
+def break_row(response: tuple, has: str) -> Variable:
+    """The break log's row of a response role (name, units, long_name)."""
+    name, units, _ = response
+    return Variable("break_" + name, ("break",), units,
+                    f"macroscopic {name} of the state it broke from", has)
 
 
 def contract(run: RunRecord) -> dict[str, Variable]:
     """name -> row of every variable a run's result may hold (the family's rows with it)."""
     rows = family_rows(run.quantities, run.node_variables, run.force_variables,
-                       run.threshold_units) + CONTRACT
+                       run.threshold_units) + CONTRACT + run.scene.mode.variables
     energy = run.quantities["energy"][1]
     table = {}
     for row in rows:
@@ -294,8 +227,9 @@ def cell_parts(run: CellRecord) -> tuple[dict, set, dict]:
              "dofs_per_node": run.dofs, "solver_method": "periodic cell",
              "solver_method_reason": "lattice.periodic: the tied stiffness's factor, the "
              "elastic moduli, then events under uniaxial stress (lem.drive.cell)",
-             "status": fr.status, "converged": 1,
-             "notes": " | ".join(run.notes), "wall_time_s": run.wall_time,
+             "status": fr.status, "reason": fr.reason.name.lower(), "converged": 1,
+             "notes": " | ".join(n.text for n in run.notes),
+             "note_names": " ".join(n.name for n in run.notes), "wall_time_s": run.wall_time,
              "L_x": net.size[0], "L_y": net.size[1], "n_nodes": net.n_nodes,
              "n_elements": net.n_elements, **{k: v for k, v in net.attrs.items()}}
     return variables, coords, attrs
@@ -345,14 +279,13 @@ def write_result(run: RunRecord, path, keep_existing: bool = False) -> tuple[dic
 
 # the runs of each APPLIES group, in words (the generated tables)
 HAS_TEXT = {"all": "every run", "mechanical": "springs, beams",
-            "uniaxial": "springs, beams in tension or compression",
-            "brazilian": "Brazilian tests", "bending": "three-point bending",
-            "confined": "confined tension or compression",
+            "confined": "with loading.confinement > 0",
             "lattice": "on the triangular lattice", "cells": "springs, beams on the lattice",
             "granular": "with particles", "contacts": "springs, beams with particles",
             "phase_stress": "springs, beams with particles on the lattice",
             "first_contacts": "springs, beams with particles (first equilibrium)",
             "periodic": "periodic cells (lattice.periodic)",
+            "disk": "disks (lattice.shape disk)",
             "image": "with phases from an image", "random": "on a random lattice"}
 
 
@@ -373,16 +306,34 @@ def contract_rows() -> list[tuple[str, str, str, str, str]]:
             else next(iter(units))
         owners = sorted({f for fams in units.values() for f in fams}, key=list(FAMILIES).index)
         out.append((row.name, _dims(row.dims), text, row.long_name, ", ".join(owners)))
-    for mode, names in LOADING_QUANTITIES.items():  # shear and platens name their own roles
-        for row in family_rows(names, (), (), ""):
-            if row.name not in merged and row.name not in {o[0] for o in out}:
-                out.append((row.name, _dims(row.dims), row.units, row.long_name,
-                            f"springs, beams: loading.mode {mode}"))
     energy = "; ".join(sorted({f"{fam.quantities['energy'][1]}" for fam in FAMILIES.values()}))
-    for row in CONTRACT + CELL_CONTRACT:
+    for row in CONTRACT:
         units = energy if row.units == "energy" else row.units
         out.append((row.name, _dims(row.dims), units, row.long_name, HAS_TEXT[row.has]))
+    out += loading_rows({o[0] for o in out})
+    out += [(row.name, _dims(row.dims), row.units, row.long_name, HAS_TEXT[row.has])
+            for row in CELL_CONTRACT]
     return out
+
+
+def loading_rows(known: set) -> list[tuple[str, str, str, str, str]]:
+    """The rows the registered loadings add: the roles a test names itself (shear, platens,
+    bending) and its own variables, each with the modes that have it."""
+    owners: dict[tuple, list] = {}
+    for mode, loading in LOADINGS.items():
+        roles = loading.roles or {}
+        rows = [Variable(name, ROLE_DIMS[role], units, long_name, "mechanical")
+                for role, (name, units, long_name) in roles.items()]
+        if "response" in roles:
+            rows.append(break_row(roles["response"], "mechanical"))
+        for row in (*rows, *loading.variables):
+            if row.name in known:
+                continue
+            key = (row.name, _dims(row.dims), row.units, row.long_name, row.has)
+            owners.setdefault(key, []).append(mode)
+    return [(name, dims, units, long_name, f"loading.mode {', '.join(modes)}"
+             + ("" if has == "all" else f": {HAS_TEXT[has]}"))
+            for (name, dims, units, long_name, has), modes in owners.items()]
 
 
 def _dims(dims: tuple) -> str:

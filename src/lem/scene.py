@@ -2,10 +2,13 @@
 
 One table (``SPEC``) holds every key with its type, default, allowed values and meaning: the
 generic sections here, the ``element`` section from the registered element families and their
-failure criteria (lem.elements, each family declaring its own keys). It drives validation, the
-defaults, ``lem --help`` and the JSON schema of the workflow, so they cannot drift apart. Any
-key may be omitted. A bad value raises :class:`SceneError` naming the key and what is allowed.
-``MODEL_TYPES`` is the one table of what each ``model.type`` is.
+failure criteria (lem.elements, each family declaring its own keys), the ``loading`` section
+from the registered loadings (lem.loading), the solver methods from lem.solve.methods. It
+drives validation, the defaults, the sections' dataclasses, ``lem --help`` and the JSON schema
+of the workflow, so they cannot drift apart. Any key may be omitted. A bad value raises
+:class:`SceneError` naming the key and what is allowed. ``MODEL_TYPES`` is the one table of
+what each ``model.type`` is. ``loading.mode`` is resolved here, once, into its loading
+(``Scene.mode``).
 """
 
 from __future__ import annotations
@@ -13,16 +16,19 @@ from __future__ import annotations
 import math
 import sys
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass, field, make_dataclass, replace
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
 import yaml
 
-from .elements import COMMON_KEYS, CRITERIA, FAMILIES, criteria_of
+from .elements import COMMON_KEYS, CRITERIA, FAMILIES
 from .errors import SceneError
 from .geometry.phases import PHASES
 from .keys import Key, check, describe
+from .loading import LOADINGS, Loading, PeriodicCell, loading_table, refusal
+from .solve.methods import CHOSEN, METHODS
 
 __all__ = ["SPEC", "MODEL_TYPES", "Key", "Scene", "SceneError", "scene_from_dict", "load_scene",
            "element_keys", "phase_keys", "json_schema", "spec_text", "apply_overrides",
@@ -36,7 +42,7 @@ class ModelType:
     help: str
     mesh: str  # "lattice": the lattice meshes particles and matrix; "bonds": the contact graph
     phases: bool  # phases.* apply (a lattice meshing the phases)
-    method: str | None = None  # the one solver it runs on (drive/methods.py), else solver.method
+    method: str | None = None  # the one solver it runs on (solve/methods.py), else solver.method
     exact: bool = False  # its forced solver is geometrically exact (can buckle)
     fixed: tuple = ()  # (dotted key, value, allowed in words): keys it needs at one value
     theory: str | None = None  # the bonds' element.theory, set whatever was given (a sweep's
@@ -89,8 +95,7 @@ SECTIONS: dict[str, dict[str, Key]] = {
         "kind": Key("choice", "triangular", "triangular: the regular lattice of sec. 2 (moved by "
                     "alpha); random: the Delaunay triangulation of a hard-core random point "
                     "set with the triangular lattice's density and sides "
-                    "(lem.geometry.random_lattice; alpha 0, no particles, not periodic); "
-                    "named kind, not type: element.type keeps the dim name type",
+                    "(lem.geometry.random_lattice; alpha 0, no particles, not periodic)",
                     choices=("triangular", "random")),
         "min_distance": Key("float", 0.6, "random lattice: no two nodes closer than this, in "
                             "spacings (random sequential adsorption jams above about 0.78 at "
@@ -161,42 +166,6 @@ SECTIONS: dict[str, dict[str, Key]] = {
                   "mapping of per-phase element keys; unset keys: the element section's)")
         for name in PHASES
     },
-    "loading": {
-        "mode": Key("choice", "tension", "uniaxial tension or compression (sec. 4.3); simple "
-                    "shear: the loaded grip moved across the load by strain x L, both grips "
-                    "clamped (springs, beams); brazilian: a disk (lattice.shape) between two "
-                    "rigid platens along the axis; bending: three-point bending, supports on "
-                    "the low side, the load on the high side's middle (docs/running.md)",
-                    choices=("tension", "compression", "shear", "brazilian", "bending")),
-        "axis": Key("choice", "y", "loading direction", choices=("x", "y")),
-        "grips": Key("choice", "frictionless", "frictionless: grip nodes slide freely across the "
-                     "load, one node pinned; clamped: grip nodes fixed across the load",
-                     choices=("frictionless", "clamped")),
-        "max_strain": Key("float", 0.02, "imposed strain at the last step", low=0, high=0.5,
-                          low_open=True),
-        "steps": Key("int", 100, "number of equal strain steps", low=1),
-        "contact": Key("float", 3.0, "brazilian: width of each platen's contact, in "
-                       "spacings: the rim nodes within half of it of the diameter across the "
-                       "load; bending: width of the loaded patch at mid-span", low=0,
-                       low_open=True),
-        "confinement": Key("float", 0.0, "tension, compression: a pressure on the free sides "
-                           "(dead loads on their nodes by tributary length), applied first at "
-                           "zero strain, then the axial strain (a biaxial test); 0: none",
-                           low=0, unit="force / length"),
-        "strip": Key("float", 0.0, "brazilian: elements within this many spacings of a "
-                     "platen's nodes do not break (bearing strips: the split starts inside, "
-                     "not at the contact); 0: none", low=0),
-        "strip_stiffness": Key("float", 1.0, "brazilian: the bearing strips' stiffness (k, "
-                               "E_b) as a fraction of the element's: below 1 a soft strip "
-                               "spreads the platen's load as a laboratory's packing does",
-                               low=0, low_open=True),
-        "span": Key("float", 0.8, "bending: support span S as a fraction of the node span "
-                    "across the load", low=0, high=1, low_open=True),
-        "path": Key("path", None, "null (monotonic to max_strain), or strain targets to go "
-                    "to in turn, each in [0, max_strain] along the mode (unload-reload cycles: "
-                    "[0.01, 0, 0.02]); the steps keep the size max_strain / steps, each leg "
-                    "ending on its target"),
-    },
     "failure": {
         "rule": Key("choice", "all-above", "all-above: break every element over its threshold; "
                     "most-critical: break only the one with the largest f/f_c; either way with "
@@ -208,16 +177,9 @@ SECTIONS: dict[str, dict[str, Key]] = {
                                  high=1, high_open=True),
     },
     "solver": {
-        "method": Key("choice", "auto", "cg: geometrically exact energy minimisation by "
-                      "nonlinear conjugate gradient (sec. 4.1); linear: small-displacement sparse "
-                      "solve; event: exact event-driven failure of linear springs (one break "
-                      "per event at its exact strain; loading.steps unused, failure.max_cycles "
-                      "caps the events); dynamic: damped explicit dynamics to rest (FIRE) on the "
-                      "exact energy; newton: Newton's method on the exact energy, its tangent "
-                      "shifted until positive definite (converges where NCG stalls: "
-                      "compression, fragments; cg falls back to it); auto: chosen for the "
-                      "scene, reason in the result",
-                      choices=("auto", "cg", "newton", "linear", "event", "dynamic")),
+        "method": Key("choice", "auto", "; ".join(
+            f"{name}: {METHODS[name].help}" for name in CHOSEN) + "; auto: chosen for the "
+            "scene, reason in the result", choices=("auto", *CHOSEN)),
         "tol": Key("float", 1.0e-8, "equilibrium tolerance: largest free-dof force over the "
                    "typical element force k a |strain|", low=0, high=1, low_open=True,
                    high_open=True),
@@ -286,14 +248,16 @@ def _unit(key: Key, name: str, family) -> Key:
 
 
 class _Spec(Mapping):
-    """The scene table: section -> key -> Key, the element section built from the registry
-    at each look-up (a family registered later is in it)."""
+    """The scene table: section -> key -> Key, the element and loading sections built from
+    their registries at each look-up (a family or loading registered later is in it)."""
 
     order = ("lattice", "element", "model", "packing", "matrix", "phases", "loading", "failure",
              "solver")
 
     def __getitem__(self, section):
-        return element_table() if section == "element" else SECTIONS[section]
+        if section == "element":
+            return element_table()
+        return loading_table() if section == "loading" else SECTIONS[section]
 
     def __iter__(self):
         return iter(self.order)
@@ -303,21 +267,6 @@ class _Spec(Mapping):
 
 
 SPEC = _Spec()
-
-
-@dataclass(frozen=True)
-class LatticeScene:
-    nx: int
-    ny: int
-    spacing: float
-    alpha: float
-    beta: float
-    seed: int
-    notch: tuple[tuple[float, float, float, float], ...]
-    shape: str
-    kind: str
-    min_distance: float
-    periodic: str
 
 
 @dataclass(frozen=True)
@@ -339,97 +288,44 @@ class ElementScene:
         return {"type": self.type, **dict(self.values)}
 
 
-@dataclass(frozen=True)
-class ModelScene:
-    type: str
-    bond_gap: float
-    friction: float
-
-
-@dataclass(frozen=True)
-class PackingScene:
-    particles: int
-    size_ratio: float
-    small_fraction: float
-    distribution: str
-    fraction: float
-    seed: int
-    file: str | None
-    diameter_nodes: float
-    lattice: str
-    image: str | None
-    pixel_size: float
-    label_pore: int
-    label_matrix: int
-    label_particle: int
-
-
-@dataclass(frozen=True)
-class MatrixScene:
-    fraction: float
-
-
-@dataclass(frozen=True)
-class PhasesScene:
-    """Per phase, the element keys it sets (a tuple of (key, value) pairs; empty: none)."""
-
-    particle: tuple
-    matrix: tuple
-    particle_matrix: tuple
-    particle_particle: tuple
+class _Phases:
+    """What the phases section adds to its fields (one per phase: a tuple of (key, value)
+    pairs; empty: none)."""
 
     def given(self) -> dict:
         """phase -> {key: value} of the keys set."""
         return {name: dict(getattr(self, name)) for name in PHASES}
 
 
-@dataclass(frozen=True)
-class LoadingScene:
-    mode: str
-    axis: str
-    grips: str
-    max_strain: float
-    steps: int
-    contact: float
-    strip: float
-    strip_stiffness: float
-    confinement: float
-    span: float
-    path: tuple[float, ...]  # () for monotonic loading
-
-
-@dataclass(frozen=True)
-class FailureScene:
-    rule: str
-    max_cycles: int
-    stop_stress_ratio: float
-
-
-@dataclass(frozen=True)
-class SolverScene:
-    method: str
-    tol: float
-    accuracy: float
-    max_iter: int
-    residual_stiffness: float
-    ordering: str
-    preconditioner: str
-    time_step: float
-    damping: float
-    processes: int
+@lru_cache(maxsize=None)
+def section_class(section: str, names: tuple) -> type:
+    """The frozen dataclass of a scene section with the keys ``names`` (its table's, in
+    order): one field a key, so the table is the one list of them."""
+    return make_dataclass(f"{section.capitalize()}Scene", names, frozen=True,
+                          bases=(_Phases,) if section == "phases" else ())
 
 
 @dataclass(frozen=True)
 class Scene:
-    lattice: LatticeScene
+    lattice: Any
     element: ElementScene
-    model: ModelScene
-    packing: PackingScene
-    matrix: MatrixScene
-    phases: PhasesScene
-    loading: LoadingScene
-    failure: FailureScene
-    solver: SolverScene
+    model: Any
+    packing: Any
+    matrix: Any
+    phases: Any
+    loading: Any
+    failure: Any
+    solver: Any
+    # loading.mode resolved (lem.loading; a PeriodicCell for lattice.periodic): not a key
+    mode: Loading = field(compare=False)
+
+    def __post_init__(self):
+        # a scene changed by dataclasses.replace keeps its mode only if it is still its own
+        cell = self.lattice.periodic != "none"
+        if self.mode.name != self.loading.mode or isinstance(self.mode, PeriodicCell) != cell:
+            raise ValueError(f"Scene.mode {self.mode!r} is not loading.mode "
+                             f"{self.loading.mode!r} (lattice.periodic {self.lattice.periodic})"
+                             ": make scenes with scene_from_dict")
 
     def to_dict(self) -> dict:
         """Plain nested dict (lists, not tuples) that ``scene_from_dict`` reads back; the
@@ -441,11 +337,6 @@ class Scene:
         d["element"] = self.element.to_dict()
         d["phases"] = {k: dict(v) or None for k, v in self.phases.given().items()}
         return {name: d[name] for name in SPEC}
-
-
-_SECTIONS = {"lattice": LatticeScene, "model": ModelScene, "packing": PackingScene,
-             "matrix": MatrixScene, "phases": PhasesScene, "loading": LoadingScene,
-             "failure": FailureScene, "solver": SolverScene}
 
 
 def _describe(key: Key) -> str:
@@ -553,11 +444,14 @@ def scene_from_dict(data: dict | None) -> Scene:
         raise SceneError(f"unknown scene section '{unknown[0]}'; allowed: {', '.join(SPEC)}")
     element = _element(data)
     sections = {"element": element}
-    for section, keys in SECTIONS.items():
+    for section in SPEC:
+        if section == "element":
+            continue
+        keys = SPEC[section]
         given = _section(data, section, keys)
         values = {name: _check(f"{section}.{name}", key, given.get(name, key.default),
                                element.type) for name, key in keys.items()}
-        sections[section] = _SECTIONS[section](**values)
+        sections[section] = section_class(section, tuple(keys))(**values)
     _check_laws("element", dict(threshold_spread=element.threshold_spread,
                                 weibull_modulus=element.weibull_modulus))
     model = MODEL_TYPES[sections["model"].type]
@@ -565,11 +459,8 @@ def scene_from_dict(data: dict | None) -> Scene:
         element = sections["element"] = ElementScene(element.type, tuple(
             (name, model.theory if name == "theory" else value)
             for name, value in element.values))
-    if element.type == "beam" and element.theory == "pair" and \
-            element.criterion == "beam-particle":
-        raise SceneError("scene key 'element.criterion': beam-particle with element.theory "
-                         "pair; allowed: axial, absolute, combined (eq. 30 reads end "
-                         "rotations from moments, and a pair bond carries none)")
+    family = FAMILIES[element.type]
+    family.check_scene(element)
     for dotted, want, allowed in model.fixed:
         section, _, name = dotted.partition(".")
         got = getattr(sections[section], name)
@@ -581,49 +472,48 @@ def scene_from_dict(data: dict | None) -> Scene:
         sections["packing"], sections["lattice"] = _file_packing(
             sections["packing"], sections["lattice"], data.get("packing") or {})
     if sections["packing"].image is not None:
-        sections["lattice"] = _image_lattice(sections, element.type)
-    if model.mesh == "bonds" and (element.type != "beam" or sections["packing"].particles == 0):
-        raise SceneError(f"scene key 'model.type': {sections['model'].type} needs element.type "
-                         "beam and packing.particles > 0 or a packing.file (the bonds join the "
-                         f"packing's particles); got element.type {element.type!r}, "
-                         f"packing.particles {sections['packing'].particles}")
+        sections["lattice"] = _image_lattice(sections, family)
+    if model.mesh == "bonds" and (family.dofs <= family.length_dofs
+                                  or sections["packing"].particles == 0):
+        beams = [f for f, cls in FAMILIES.items() if cls.dofs > cls.length_dofs]
+        raise SceneError(f"scene key 'model.type': {sections['model'].type} needs a family "
+                         f"whose elements carry a moment (element.type {', '.join(beams)}: "
+                         "each bond a beam) and packing.particles > 0 or a packing.file (the "
+                         "bonds join the packing's particles); got element.type "
+                         f"{element.type!r}, packing.particles {sections['packing'].particles}")
+    mode = LOADINGS[sections["loading"].mode]
     if sections["lattice"].shape == "auto":
-        shape = "disk" if sections["loading"].mode == "brazilian" else "rectangle"
-        sections["lattice"] = replace(sections["lattice"], shape=shape)
-    _check_shape(sections["lattice"], sections["loading"], sections["model"].type, element.type)
-    _check_periodic(sections, element.type)
+        sections["lattice"] = replace(sections["lattice"], shape=mode.shape)
+    _check_loading(mode, sections, family, model)
+    if sections["lattice"].periodic != "none":
+        mode = PeriodicCell(mode)
+    sections = mode.check(sections, family, model, data.get("loading") or {})
     _check_random(sections)
-    _check_confinement(sections["loading"], sections["solver"].method, sections["model"].type,
-                       element.type)
-    sections["loading"] = _shear_grips(sections["loading"], data.get("loading") or {},
-                                       element.type, sections["model"].type)
+    _check_confinement(mode, sections, family, model)
     for phase, keys in sections["phases"].given().items():
         _check_laws(f"phases.{phase}", {**dict(threshold_spread=element.threshold_spread,
                                                weibull_modulus=element.weibull_modulus), **keys})
-    return Scene(**sections)
+    return Scene(**sections, mode=mode)
 
 
-def _check_shape(lattice: LatticeScene, loading: LoadingScene, model: str,
-                 family: str) -> None:
-    """A Brazilian test needs its disk, and a disk has no grips but the platens."""
-    if loading.mode == "brazilian" and family == "fuse":
-        raise SceneError("scene key 'loading.mode': brazilian with element.type fuse; allowed: "
-                         "tension (platens press; a fuse network carries a current)")
-    if loading.mode == "brazilian" and lattice.shape != "disk":
+def _check_loading(mode: Loading, sections: dict, family, model: ModelType) -> None:
+    """What the test needs of the family, the lattice's shape and the model (capabilities:
+    lem.loading.base.Requires), refused in the test's own words."""
+    lattice, name = sections["lattice"], sections["model"].type
+    if family.length_dofs < mode.requires.length_dofs:
+        raise SceneError(refusal(mode, family, name, model.mesh))
+    disks = [n for n, loading in LOADINGS.items() if loading.shape == "disk"]
+    if mode.shape == "disk" and lattice.shape != "disk":
         raise SceneError(f"scene key 'lattice.shape': {lattice.shape} with loading.mode "
-                         "brazilian; allowed: disk (the test splits a disk between platens)")
-    if lattice.shape == "disk" and loading.mode != "brazilian":
-        raise SceneError(f"scene key 'loading.mode': {loading.mode} with lattice.shape disk; "
-                         "allowed: brazilian (a disk is loaded between two platens)")
-    if loading.mode == "bending" and family == "fuse":
-        raise SceneError("scene key 'loading.mode': bending with element.type fuse; allowed: "
-                         "tension (a fuse network carries a current, it does not bend)")
-    if loading.mode == "bending" and model != "lattice":
-        raise SceneError(f"scene key 'loading.mode': bending with model.type {model}; allowed: "
-                         "tension, compression, shear (the bonded models have no beam to bend)")
-    if lattice.shape == "disk" and model != "lattice":
-        raise SceneError(f"scene key 'lattice.shape': disk with model.type {model}; allowed: "
+                         f"{mode.name}; allowed: disk (the test splits a disk between platens)")
+    if lattice.shape == "disk" and mode.shape != "disk":
+        raise SceneError(f"scene key 'loading.mode': {mode.name} with lattice.shape disk; "
+                         f"allowed: {', '.join(disks)} (a disk is loaded between two platens)")
+    if lattice.shape == "disk" and model.mesh != "lattice":
+        raise SceneError(f"scene key 'lattice.shape': disk with model.type {name}; allowed: "
                          "rectangle (the bonded models have no lattice to cut)")
+    if model.mesh not in mode.requires.meshes:
+        raise SceneError(refusal(mode, family, name, model.mesh))
 
 
 def _check_random(sections: dict) -> None:
@@ -643,75 +533,30 @@ def _check_random(sections: dict) -> None:
                          "triangular (periodic cells and the bonded models are built on it)")
 
 
-def _check_periodic(sections: dict, family: str) -> None:
-    """A periodic cell is measured elastically on the lattice: what it cannot be is refused."""
-    lattice, loading = sections["lattice"], sections["loading"]
-    if lattice.periodic == "none":
-        return
-    name = f"scene key 'lattice.periodic': {lattice.periodic}"
-    if family == "fuse":
-        raise SceneError(f"{name} with element.type fuse; allowed: none (periodic cells of "
-                         "springs and beams)")
-    if sections["model"].type != "lattice" or sections["packing"].particles:
-        raise SceneError(f"{name} with model.type {sections['model'].type} and "
-                         f"packing.particles {sections['packing'].particles}; allowed: none "
-                         "(a packing is not periodic: a periodic cell is a lattice without "
-                         "particles)")
-    if lattice.shape != "rectangle":
-        raise SceneError(f"{name} with lattice.shape {lattice.shape}; allowed: none (a cell "
-                         "is the whole rectangle)")
-    if loading.mode not in ("tension", "compression") or loading.confinement or loading.path:
-        raise SceneError(f"{name} with loading.mode {loading.mode}, confinement "
-                         f"{loading.confinement:g}, path {loading.path}; allowed: none (a "
-                         "cell is measured in tension or compression without confinement or "
-                         "path, lem.drive.cell)")
-    if lattice.periodic == "x" and loading.axis != "y":
-        raise SceneError(f"{name} with loading.axis {loading.axis}; allowed: y (the grips "
-                         "hold the rows' ends of a cell wrapped along x)")
-    if lattice.periodic == "xy" and lattice.ny % 2:
-        raise SceneError(f"scene key 'lattice.ny': {lattice.ny} with lattice.periodic xy; "
-                         "allowed: an even number (rows alternate their offset, so a cell "
-                         "wraps after an even number of them)")
-    if lattice.nx < 3 or (lattice.periodic == "xy" and lattice.ny < 4):
-        raise SceneError(f"scene key 'lattice.nx': {lattice.nx}, ny {lattice.ny} with "
-                         f"lattice.periodic {lattice.periodic}; allowed: nx >= 3 (and ny >= 4 "
-                         "for xy): a wrapped element must not double another")
-
-
-def _check_confinement(loading: LoadingScene, solver_method: str, model: str,
-                       family: str) -> None:
-    """Dead loads and a strain: the response is no longer proportional to one load."""
+def _check_confinement(mode: Loading, sections: dict, family, model: ModelType) -> None:
+    """A pressure on the free sides: a test that takes one, a method that need not be
+    proportional to one load (dead loads and a strain), a lattice that has the sides."""
+    loading, method = sections["loading"], sections["solver"].method
     if not loading.confinement:
         return
-    if loading.mode not in ("tension", "compression"):
+    if not mode.pressure:
+        takes = [n for n, m in LOADINGS.items() if m.pressure]
         raise SceneError(f"scene key 'loading.confinement': {loading.confinement:g} with "
-                         f"loading.mode {loading.mode}; allowed: 0, or a tension or "
-                         "compression test")
-    if solver_method == "event":
-        raise SceneError("scene key 'solver.method': event with loading.confinement > 0; "
-                         "allowed: linear, cg, newton, dynamic (the event method needs a "
+                         f"loading.mode {mode.name}; allowed: 0, or loading.mode "
+                         f"{' or '.join(takes)}")
+    if method in METHODS and METHODS[method].proportional:
+        allowed = [m for m in CHOSEN if not METHODS[m].proportional]
+        raise SceneError(f"scene key 'solver.method': {method} with loading.confinement > 0; "
+                         f"allowed: auto, {', '.join(allowed)} (the {method} method needs a "
                          "response proportional to one load)")
-    if family == "fuse" or model != "lattice":
+    if family.length_dofs < 2 or model.mesh != "lattice":
         raise SceneError(f"scene key 'loading.confinement': {loading.confinement:g} with "
-                         f"element.type {family}, model.type {model}; allowed: 0 (a pressure "
-                         "acts on springs and beams of a lattice)")
+                         f"element.type {family.family}, model.type {sections['model'].type}; "
+                         "allowed: 0 (a pressure pushes the nodes of a lattice's sides: it "
+                         "needs two displacement dofs per node and a lattice)")
 
 
-def _shear_grips(loading: LoadingScene, given: dict, family: str, model: str) -> LoadingScene:
-    """Simple shear holds both grips along the load: clamped, whatever the default says."""
-    if loading.mode != "shear":
-        return loading
-    if family == "fuse":
-        raise SceneError("scene key 'loading.mode': shear with element.type fuse; allowed: "
-                         "tension (a fuse network has one potential per node, no shear)")
-    if given.get("grips") == "frictionless":
-        raise SceneError("scene key 'loading.grips': frictionless with loading.mode shear; "
-                         "allowed: clamped (simple shear holds both grips along the load)")
-    return replace(loading, grips="clamped")
-
-
-def _file_packing(packing: PackingScene, lattice: LatticeScene,
-                  given: dict) -> tuple[PackingScene, LatticeScene]:
+def _file_packing(packing, lattice, given: dict) -> tuple:
     """A packing of one's own: read and validated here (its errors name the file and row), its
     scaled box checked against the lattice (or the lattice fitted to it), packing.particles
     set from it."""
@@ -732,8 +577,7 @@ def _file_packing(packing: PackingScene, lattice: LatticeScene,
     return replace(packing, particles=int(radii.size)), lattice
 
 
-def _fitted(lattice: LatticeScene, mode: str, width: float, height: float,
-            what: str) -> LatticeScene:
+def _fitted(lattice, mode: str, width: float, height: float, what: str):
     """The lattice whose node span holds ``width`` x ``height`` (lengths): fitted to it
     (``packing.lattice: fit``) or checked to hold it (``given``), refused by name if not."""
     a = lattice.spacing
@@ -748,7 +592,7 @@ def _fitted(lattice: LatticeScene, mode: str, width: float, height: float,
     return lattice
 
 
-def _image_lattice(sections: dict, family: str) -> LatticeScene:
+def _image_lattice(sections: dict, family) -> Any:
     """Phases from an image: read and validated here (its errors name the file and pixel),
     on the triangular lattice without packing, the lattice fitted to it or checked to hold
     it."""
@@ -757,11 +601,13 @@ def _image_lattice(sections: dict, family: str) -> LatticeScene:
     packing, lattice = sections["packing"], sections["lattice"]
     if packing.file is not None or packing.particles or lattice.kind != "triangular" \
             or lattice.periodic != "none" or sections["model"].type != "lattice" \
-            or family == "fuse":
+            or family.length_dofs < 2:
+        mechanical = [f for f, cls in FAMILIES.items() if cls.length_dofs >= 2]
         raise SceneError("scene key 'packing.image' with packing.file, packing.particles, "
-                         "lattice.kind, lattice.periodic, model.type or element.type fuse; "
-                         "allowed: an image alone on the triangular lattice of springs or "
-                         "beams (packing.file null, particles 0, kind triangular, periodic "
+                         "lattice.kind, lattice.periodic, model.type or an element.type "
+                         "without displacements; allowed: an image alone on the triangular "
+                         f"lattice of element.type {', '.join(mechanical)} (packing.file null, "
+                         "particles 0, kind triangular, periodic "
                          "none, model.type lattice)")
     try:
         image = image_cached(packing.image, packing.pixel_size, packing.label_pore,
@@ -774,7 +620,7 @@ def _image_lattice(sections: dict, family: str) -> LatticeScene:
                    f"{packing.pixel_size:g}")
 
 
-def _check_path_range(loading: LoadingScene) -> None:
+def _check_path_range(loading) -> None:
     previous = 0.0
     for k, target in enumerate(loading.path):
         if not 0 <= target <= loading.max_strain:
@@ -925,6 +771,7 @@ def spec_text() -> str:
         lines.append(f"  {section}:")
         for name, key in keys.items():
             default = "null" if key.default is None else key.default
-            owner = f" [{', '.join(key.families)}]" if key.families else ""
+            owners = key.families or key.modes
+            owner = f" [{', '.join(owners)}]" if owners else ""
             lines.append(f"    {name}{owner} (default {default}; {_describe(key)}): {key.help}")
     return "\n".join(lines)

@@ -17,9 +17,8 @@ rule unknown_target:
     benchmark:
         "results/benchmarks/unknown_target/{name}.tsv"
     wildcard_constraints:
-        # a known name followed by its file's suffix (the pattern goes on after the wildcard,
-        # so "$" would never follow it: every target matched, and Snakemake printed this
-        # rule's error for every real one before discarding it)
+        # any name but a known one followed by its file's suffix: the pattern goes on after
+        # the wildcard (".png"), so the lookahead tests the suffix, not the end of the string
         name=rf"(?!(?:{KNOWN})(?:\.|$))[^/]+",
     conda:
         "../envs/lem.yaml"

@@ -89,8 +89,7 @@ $defs:
         enum: [triangular, random]
         description: 'triangular: the regular lattice of sec. 2 (moved by alpha); random: the Delaunay
           triangulation of a hard-core random point set with the triangular lattice''s density and sides
-          (lem.geometry.random_lattice; alpha 0, no particles, not periodic); named kind, not type: element.type
-          keeps the dim name type'
+          (lem.geometry.random_lattice; alpha 0, no particles, not periodic)'
         default: triangular
       min_distance: {type: number, exclusiveMinimum: 0, maximum: 1, description: 'random lattice: no two
           nodes closer than this, in spacings (random sequential adsorption jams above about 0.78 at this
@@ -282,11 +281,13 @@ $defs:
     properties:
       mode:
         type: string
-        enum: [tension, compression, shear, brazilian, bending]
-        description: 'uniaxial tension or compression (sec. 4.3); simple shear: the loaded grip moved
-          across the load by strain x L, both grips clamped (springs, beams); brazilian: a disk (lattice.shape)
-          between two rigid platens along the axis; bending: three-point bending, supports on the low
-          side, the load on the high side''s middle (docs/running.md)'
+        enum: [tension, compression, shear, brazilian, bending, four-point]
+        description: 'uniaxial tension (sec. 4.3); uniaxial compression; simple shear: the loaded grip
+          moved across the load by strain x L, both grips clamped (springs, beams); brazilian: a disk
+          (lattice.shape) between two rigid platens along the axis; bending: three-point bending, supports
+          on the low side, the load on the high side''s middle (docs/running.md); four-point: two loads
+          loading.load_span x S apart about the middle, the supports of bending (a constant moment between
+          the loads)'
         default: tension
       axis:
         type: string
@@ -302,12 +303,12 @@ $defs:
       max_strain: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: imposed strain at the
           last step, default: 0.02}
       steps: {type: integer, minimum: 1, description: number of equal strain steps, default: 100}
+      confinement: {type: number, minimum: 0, description: 'a pressure on the free sides (dead loads on
+          their nodes by tributary length), applied first at zero strain, then the axial strain (a biaxial
+          test); 0: none; tests that take one: tension, compression', default: 0.0}
       contact: {type: number, exclusiveMinimum: 0, description: 'brazilian: width of each platen''s contact,
           in spacings: the rim nodes within half of it of the diameter across the load; bending: width
           of the loaded patch at mid-span', default: 3.0}
-      confinement: {type: number, minimum: 0, description: 'tension, compression: a pressure on the free
-          sides (dead loads on their nodes by tributary length), applied first at zero strain, then the
-          axial strain (a biaxial test); 0: none', default: 0.0}
       strip: {type: number, minimum: 0, description: 'brazilian: elements within this many spacings of
           a platen''s nodes do not break (bearing strips: the split starts inside, not at the contact);
           0: none', default: 0.0}
@@ -316,6 +317,9 @@ $defs:
           load as a laboratory''s packing does', default: 1.0}
       span: {type: number, exclusiveMinimum: 0, maximum: 1, description: 'bending: support span S as a
           fraction of the node span across the load', default: 0.8}
+      load_span: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: 'four-point: distance
+          between the two load points as a fraction of the support span S (third-point loading: 1/3)',
+        default: 0.3333333333333333}
       path:
         anyOf:
         - {type: 'null'}
@@ -348,14 +352,13 @@ $defs:
     properties:
       method:
         type: string
-        enum: [auto, cg, newton, linear, event, dynamic]
-        description: 'cg: geometrically exact energy minimisation by nonlinear conjugate gradient (sec.
-          4.1); linear: small-displacement sparse solve; event: exact event-driven failure of linear springs
-          (one break per event at its exact strain; loading.steps unused, failure.max_cycles caps the
-          events); dynamic: damped explicit dynamics to rest (FIRE) on the exact energy; newton: Newton''s
-          method on the exact energy, its tangent shifted until positive definite (converges where NCG
-          stalls: compression, fragments; cg falls back to it); auto: chosen for the scene, reason in
-          the result'
+        enum: [auto, linear, event, cg, newton, dynamic]
+        description: 'linear: small-displacement sparse solve; event: exact event-driven failure of linear
+          springs (one break per event at its exact strain; loading.steps unused, failure.max_cycles caps
+          the events); cg: geometrically exact energy minimisation by nonlinear conjugate gradient (sec.
+          4.1); newton: Newton''s method on the exact energy, its tangent shifted until positive definite
+          (converges where NCG stalls: compression, fragments; cg falls back to it); dynamic: damped explicit
+          dynamics to rest (FIRE) on the exact energy; auto: chosen for the scene, reason in the result'
         default: auto
       tol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: 'equilibrium tolerance:
           largest free-dof force over the typical element force k a |strain|', default: 1.0e-08}
@@ -685,18 +688,18 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of loading.steps: the dataset''s dim ''steps'''
-      loading.contact:
-        type: array
-        items: {$ref: '#/$defs/scene_loading/properties/contact'}
-        minItems: 1
-        uniqueItems: true
-        description: 'values of loading.contact: the dataset''s dim ''contact'''
       loading.confinement:
         type: array
         items: {$ref: '#/$defs/scene_loading/properties/confinement'}
         minItems: 1
         uniqueItems: true
         description: 'values of loading.confinement: the dataset''s dim ''confinement'''
+      loading.contact:
+        type: array
+        items: {$ref: '#/$defs/scene_loading/properties/contact'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of loading.contact: the dataset''s dim ''contact'''
       loading.strip:
         type: array
         items: {$ref: '#/$defs/scene_loading/properties/strip'}
@@ -715,6 +718,12 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of loading.span: the dataset''s dim ''span'''
+      loading.load_span:
+        type: array
+        items: {$ref: '#/$defs/scene_loading/properties/load_span'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of loading.load_span: the dataset''s dim ''load_span'''
       failure.rule:
         type: array
         items: {$ref: '#/$defs/scene_failure/properties/rule'}
@@ -877,14 +886,13 @@ $defs:
     properties:
       method:
         type: string
-        enum: [cg, newton, linear, event, dynamic]
-        description: 'cg: geometrically exact energy minimisation by nonlinear conjugate gradient (sec.
-          4.1); linear: small-displacement sparse solve; event: exact event-driven failure of linear springs
-          (one break per event at its exact strain; loading.steps unused, failure.max_cycles caps the
-          events); dynamic: damped explicit dynamics to rest (FIRE) on the exact energy; newton: Newton''s
-          method on the exact energy, its tangent shifted until positive definite (converges where NCG
-          stalls: compression, fragments; cg falls back to it); auto: chosen for the scene, reason in
-          the result'
+        enum: [linear, event, cg, newton, dynamic]
+        description: 'linear: small-displacement sparse solve; event: exact event-driven failure of linear
+          springs (one break per event at its exact strain; loading.steps unused, failure.max_cycles caps
+          the events); cg: geometrically exact energy minimisation by nonlinear conjugate gradient (sec.
+          4.1); newton: Newton''s method on the exact energy, its tangent shifted until positive definite
+          (converges where NCG stalls: compression, fragments; cg falls back to it); dynamic: damped explicit
+          dynamics to rest (FIRE) on the exact energy; auto: chosen for the scene, reason in the result'
       steps: {$ref: '#/$defs/scene_loading/properties/steps'}
       tol: {$ref: '#/$defs/scene_solver/properties/tol'}
       time_step: {$ref: '#/$defs/scene_solver/properties/time_step'}

@@ -36,10 +36,8 @@ def choose_method(scene: Scene) -> tuple[str, str]:
     if scene.solver.method != "auto":
         return scene.solver.method, "requested in the scene"
     linear_family = FAMILIES[scene.element.type].scene_stiffness(scene.element, 1.0) is None
-    if scene.loading.mode == "compression" and not linear_family:
-        return "newton", ("auto: compression; only the geometrically exact model (eq. 15) can "
-                          "buckle, and Newton on its tangent settles the near-mechanisms of a "
-                          "compressed, cracking sample where NCG stalls")
+    if scene.mode.exact_auto and not linear_family:
+        return "newton", f"auto: {scene.mode.name}; {scene.mode.exact_auto}"
     err = expected_linear_error(scene)
     if err > scene.solver.accuracy:
         return "cg", (f"auto: the small-displacement model's expected sigma_Y error "

@@ -21,7 +21,8 @@ import numpy as np
 from ..geometry.network import Network
 from ..scene import Scene
 from ..solve.periodic import cell_system, tie_matrix
-from .grips import make_grips
+from ..loading import end_grips
+from ..outcomes import Note, Outcome
 from .sample import build_model, build_network
 
 # the unit mean strains of a cell wrapped both ways, Voigt order; gamma_xy = 2 eps_xy
@@ -40,6 +41,7 @@ class Fracture:
     n_broken: np.ndarray  # (rows,)
     breaks: np.ndarray  # (B,) elements in the order they broke
     status: str
+    reason: Outcome
 
 
 @dataclass(frozen=True)
@@ -57,7 +59,7 @@ class CellRecord:
     stretch: np.ndarray  # (cases,) the rows' stretch over one period (x only; 0 otherwise)
     fracture: Fracture
     wall_time: float
-    notes: tuple
+    notes: tuple  # lem.outcomes.Note
 
 
 def mean_stress(forces: np.ndarray, positions: np.ndarray, area: float) -> np.ndarray:
@@ -81,7 +83,7 @@ class Cell:
             self.held[0, :2] = True  # the rigid translation; the mean strain holds the rest
             self.area = images.period[0] * images.period[1]
         else:
-            self.grips = make_grips(model, "y", scene.loading.grips)
+            self.grips = end_grips(model, "y", scene.loading.grips)
             self.held = self.grips.constraints.fixed
             self.area = None
 
@@ -137,6 +139,7 @@ def fracture_cell(cell: Cell, sign: float) -> Fracture:
             if ratio > 0 and abs(s1 * eps) <= ratio * peak:
                 status = (f"sample failed: stress fell below {ratio:g} of its peak at event "
                           f"{len(breaks)}")
+                reason = Outcome.SAMPLE_FAILED
                 break
         factors = model.load_factors(u.reshape(-1, cell.d))
         factors[~model.intact] = np.inf
@@ -144,15 +147,18 @@ def fracture_cell(cell: Cell, sign: float) -> Fracture:
         next_event = float(factors[best]) if factors.size else np.inf
         if not np.isfinite(next_event):
             status = f"no element is loaded towards its threshold after {len(breaks)} events"
+            reason = Outcome.NOTHING_LOADED
             break
         if max(eps, next_event) > scene.loading.max_strain:
             strain.append(sign * scene.loading.max_strain)
             stress.append(s1 * scene.loading.max_strain)
             broken.append(len(breaks))
             status = f"reached max_strain after {len(breaks)} events"
+            reason = Outcome.REACHED_END
             break
         if len(breaks) >= scene.failure.max_cycles:
             status = f"stopped after {len(breaks)} events (failure.max_cycles)"
+            reason = Outcome.MAX_EVENTS
             break
         eps = max(eps, next_event)
         strain.append(sign * eps)
@@ -162,7 +168,7 @@ def fracture_cell(cell: Cell, sign: float) -> Fracture:
         model.break_elements(np.array([best]))
         breaks.append(best)
     return Fracture(np.array(strain), np.array(stress), np.array(broken, dtype=np.int64),
-                    np.array(breaks, dtype=np.int64), status)
+                    np.array(breaks, dtype=np.int64), status, reason)
 
 
 def simulate_cell(scene: Scene) -> CellRecord:
@@ -191,8 +197,8 @@ def simulate_cell(scene: Scene) -> CellRecord:
         us.append(u)
         fs.append(f)
         stretches.append(stretch)
-    sign = -1.0 if scene.loading.mode == "compression" else 1.0
-    fracture = fracture_cell(cell, sign)
+    fracture = fracture_cell(cell, scene.mode.sign)
     return CellRecord(scene, network, scene.element.type, d, tuple(templates), np.array(us),
                       np.array(fs), np.array(stresses), np.array(stretches), fracture,
-                      time.perf_counter() - start, tuple(network.notes))
+                      time.perf_counter() - start,
+                      tuple(Note("sample", text) for text in network.notes))

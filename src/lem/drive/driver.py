@@ -10,15 +10,16 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..elements.base import LOADING_QUANTITIES, ElementModel
+from ..elements.base import ElementModel
+from ..loading import Grips
+from ..outcomes import Note, Outcome
 from ..scene import Scene
 from ..solve.constraints import Constraints, Equilibrium
 from ..solve.factor import StiffnessCache
 from ..solve.loads import DeadLoaded
+from ..solve.methods import METHODS
 from ..solve.updates import broken_count
-from .grips import (Grips, firm_nodes, held_by_grips, lateral_strain, reaction,
-                    side_pressure, stabilise)
-from .methods import METHODS
+from .grips import firm_nodes, held_by_grips, lateral_strain, reaction, stabilise
 from .record import HISTORY_COLUMNS, Breaks, History, Progress, RunRecord
 
 # the exact energy's forces carry a round-off of ~eps k a per element, a residual floor of
@@ -52,9 +53,8 @@ class Driver:
             analysis = samples.take_factor(self.structure)
         self.system = self.solver.system(model, self.constraints, analysis)
         # what the solvers minimise: the model's energy, less a confining pressure's work
-        pressure = scene.loading.confinement
-        self._pressure = side_pressure(model, scene.loading.axis, pressure) if pressure else None
-        self.loaded = DeadLoaded(model, self._pressure) if pressure else model
+        self._pressure = scene.mode.dead_loads(model, scene.loading)
+        self.loaded = model if self._pressure is None else DeadLoaded(model, self._pressure)
         self._shed_pressure()
         self.factorisations = 0
         self.unit_force = model.unit_force()
@@ -64,8 +64,9 @@ class Driver:
         self.u_elastic = None
         self.elastic_end_forces = None
         self.carrying = np.zeros(model.n_nodes, dtype=bool)
-        self.status = "completed"
-        self.notes: list[str] = []  # what a user must read: only through note()
+        self.status = "completed"  # how the run ended, for people
+        self.reason = Outcome.REACHED_END  # and by name (lem.outcomes)
+        self.notes: list[Note] = []  # what a user must read: only through note()
         self._said: set[str] = set()
         self.peak = 0.0
         self.n_broken = 0
@@ -83,10 +84,14 @@ class Driver:
             held = held_by_grips(self.model, self.grips) & firm_nodes(self.model)
             self.loaded.dead_load = np.where(held[:, None], self._pressure, 0.0)
 
-    def note(self, text: str) -> None:
+    def note(self, name: str, text: str) -> None:
         """Add a note for the user (each text once): the one way notes enter a run."""
-        if text not in self.notes:
-            self.notes.append(text)
+        if all(n.text != text for n in self.notes):
+            self.notes.append(Note(name, text))
+
+    def end(self, reason: Outcome, status: str) -> None:
+        """How the run ended: by name and in words."""
+        self.reason, self.status = reason, status
 
     # ---- equilibrium -----------------------------------------------------------------------
     def equilibrium(self, constraints: Constraints, u: np.ndarray,
@@ -99,16 +104,15 @@ class Driver:
                 if not self._floor_noted:
                     self._floor_noted = True
                     self.note(
-                        f"solver.tol {self.scene.solver.tol:g} is below the round-off floor of "
+                        "tol_floor", f"solver.tol {self.scene.solver.tol:g} is below the round-off floor of "
                         f"the exact energy at strain {constraints.scale:.3g} ({floor:.2g} = 64 "
                         "eps / |strain|): such equilibria converged to the floor")
         eq = self.solver(self.loaded, self.system, constraints, u, tol, force_scale)
         if self.loaded is not self.model:  # record the elastic energy stored, not U - f.u
             eq = replace(eq, energy=eq.energy + float(np.vdot(self.loaded.dead_load, eq.u)))
-        kind = eq.message.split(" (")[0]  # e.g. "Newton took over after NCG stalled"
-        if eq.converged and kind != "converged" and kind not in self._said:
-            self._said.add(kind)  # said once, with its first occurrence
-            self.note(f"from strain {constraints.scale:.4g} on: {eq.message}")
+        if eq.converged and eq.remark and eq.remark not in self._said:
+            self._said.add(eq.remark)  # said once, with its first occurrence
+            self.note("solver_remark", f"from strain {constraints.scale:.4g} on: {eq.message}")
         return eq
 
     def report(self, unit: str, done: int, total: int | None, strain: float,
@@ -202,7 +206,8 @@ class Driver:
             "breaks.pending": list(b.pending), "broken_step": self.broken_step,
             "carrying": self.carrying, "dormant": self.model.dormant,
             "constraints.fixed": c.fixed, "constraints.template": c.template,
-            "constraints.scale": c.scale, "status": self.status, "notes": list(self.notes),
+            "constraints.scale": c.scale, "status": self.status, "reason": int(self.reason),
+            "notes": [n.text for n in self.notes], "note_names": [n.name for n in self.notes],
             "said": sorted(self._said), "peak": self.peak, "n_broken": self.n_broken,
             "floor_noted": self._floor_noted, "factorisations": self.factorisations,
             "elapsed": self._elapsed_before + time.perf_counter() - self._started})
@@ -250,7 +255,8 @@ class Driver:
         self.carrying = np.asarray(state["carrying"], dtype=bool).copy()
         self.u_elastic = state.get("u_elastic")
         self.elastic_end_forces = state.get("elastic_end_forces")
-        self.status, self.notes = state["status"], list(state["notes"])
+        self.status, self.reason = state["status"], Outcome(int(state["reason"]))
+        self.notes = [Note(n, t) for n, t in zip(state["note_names"], state["notes"])]
         self._said, self._floor_noted = set(state["said"]), bool(state["floor_noted"])
         self.peak, self.n_broken = float(state["peak"]), int(state["n_broken"])
         self.factorisations = int(state["factorisations"])
@@ -259,9 +265,12 @@ class Driver:
         return {k[5:]: v for k, v in state.items() if k.startswith("loop.")}
 
     # ---- records ---------------------------------------------------------------------------
-    def record(self, strain, stress, elastic, energy, iterations, cycles, residual, converged,
-               t0, lateral=np.nan) -> None:
+    def record(self, strain, stress, elastic, energy, iterations, cycles, residual,
+               outcome: Outcome, t0, lateral=np.nan) -> None:
+        """One row of the history; ``outcome``: how its equilibria ended (CONVERGED, or why
+        the last did not)."""
         h = self.history
+        h.outcome.append(int(outcome))
         h.lateral_strain.append(lateral)
         h.strain.append(strain)
         h.stress.append(stress)
@@ -271,7 +280,7 @@ class Driver:
         h.iterations.append(iterations)
         h.cycles.append(cycles)
         h.residual.append(residual)
-        h.converged.append(converged)
+        h.converged.append(outcome is Outcome.CONVERGED)
         h.wall_time.append(time.perf_counter() - t0)
 
     def stop(self, stress: float, where: str) -> bool:
@@ -280,7 +289,8 @@ class Driver:
         ratio = self.scene.failure.stop_stress_ratio
         if (ratio > 0 and self.peak > 0 and self.n_broken > 0
                 and abs(stress) <= ratio * self.peak):
-            self.status = f"sample failed: stress fell below {ratio:g} of its peak at {where}"
+            self.end(Outcome.SAMPLE_FAILED,
+                     f"sample failed: stress fell below {ratio:g} of its peak at {where}")
             return True
         return False
 
@@ -298,7 +308,7 @@ class Driver:
         return RunRecord(
             scene=self.scene, network=model.network, grips=self.grips, family=model.family,
             dofs=model.dofs, length_dofs=model.length_dofs, linear=model.linear,
-            quantities=dict(LOADING_QUANTITIES.get(self.scene.loading.mode, model.quantities)),
+            quantities=dict(self.scene.mode.quantities(model.quantities)),
             node_variables=model.node_variables,
             force_variables=model.force_variables, threshold_units=model.threshold_units,
             threshold=model.threshold,
@@ -310,6 +320,6 @@ class Driver:
             u_elastic=u_elastic, elastic_carrying=self.carrying,
             elastic_end_forces=self.elastic_end_forces, method=method, method_reason=reason,
             ordering=self.ordering if self.fixed_pattern else "metis",
-            status=self.status, notes=tuple(self.notes),
+            status=self.status, reason=self.reason, notes=tuple(self.notes),
             factorisations=self.factorisations + self.system.factorisations,
             updates=self.system.updates, wall_time=wall_time, step_overshoot=overshoot)

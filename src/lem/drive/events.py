@@ -21,6 +21,7 @@ import time
 
 import numpy as np
 
+from ..outcomes import Outcome
 from ..solve.constraints import Constraints
 from .driver import Driver
 
@@ -52,8 +53,9 @@ def run_events(driver: Driver, sign: float,
         eq = driver.equilibrium(unit, u1, driver.unit_force)
         u1 = eq.u
         if not eq.converged:
-            driver.status = f"not converged after event {events}: {eq.message}"
+            driver.end(eq.reason, f"not converged after event {events}: {eq.message}")
             h.converged[-1] = False
+            h.outcome[-1] = int(eq.reason)
             break
         sigma1 = driver.stress(eq)  # stress at unit strain (signed)
         lateral1 = driver.lateral(u1)  # lateral strain at unit strain
@@ -80,35 +82,36 @@ def run_events(driver: Driver, sign: float,
             while True:
                 eps = targets[leg]
                 driver.record(sign * eps, sigma1 * eps, sigma1 * eps, eq.energy * eps ** 2,
-                              eq.iterations, 0, eq.residual, True, t0, lateral1 * eps)
+                              eq.iterations, 0, eq.residual, Outcome.CONVERGED, t0,
+                              lateral1 * eps)
                 leg += 1
                 if leg == len(targets) or targets[leg] > eps:
                     break
             if leg == len(targets):
                 if not np.isfinite(next_event):
-                    driver.status = ("no element is loaded towards its threshold after "
-                                     f"{events} events")
+                    driver.end(Outcome.NOTHING_LOADED, "no element is loaded towards its "
+                               f"threshold after {events} events")
                 else:
                     end = "the end of loading.path" if scene.loading.path else "max_strain"
-                    driver.status = f"reached {end} after {events} events"
+                    driver.end(Outcome.REACHED_END, f"reached {end} after {events} events")
                 break
             driver.checkpoint({"u1": u1, "eps": eps, "events": events, "leg": leg,
                                "after_break": after_break})
             continue
         if events >= scene.failure.max_cycles:
-            driver.status = f"stopped after {events} events (failure.max_cycles)"
+            driver.end(Outcome.MAX_EVENTS, f"stopped after {events} events (failure.max_cycles)")
             break
         events += 1
         eps = max(eps, next_event)
         stress = sigma1 * eps
         energy = eq.energy * eps * eps
-        driver.record(sign * eps, stress, stress, energy, eq.iterations, 0, eq.residual, True,
-                      t0, lateral1 * eps)  # just before the break
+        driver.record(sign * eps, stress, stress, energy, eq.iterations, 0, eq.residual,
+                      Outcome.CONVERGED, t0, lateral1 * eps)  # just before the break
         driver.peak = max(driver.peak, abs(stress))
         driver.break_elements(np.array([best]), events, u1, sign, stress, energy)
         # just after: stress and energy filled by the next solve
-        driver.record(sign * eps, np.nan, np.nan, np.nan, eq.iterations, 1, eq.residual, True,
-                      time.perf_counter())
+        driver.record(sign * eps, np.nan, np.nan, np.nan, eq.iterations, 1, eq.residual,
+                      Outcome.CONVERGED, time.perf_counter())
         after_break = True
         driver.report("event", events, None, eps, stress)
         driver.checkpoint({"u1": u1, "eps": eps, "events": events, "leg": leg,

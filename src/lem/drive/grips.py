@@ -1,124 +1,15 @@
-"""Grips and the constraints that keep every equilibrium well posed (sec. 4.3).
-
-The loaded grip (the network's high side along the load) moves by ``strain * L`` (L from eq. 2
-along the load); the opposite grip is held along the load. For springs and beams, frictionless
-grips leave the grip nodes free across the load, with one node pinned against rigid
-translation, and clamped grips fix them; beam rotations are free on frictionless grips and
-fixed on clamped ones. For fuses the "displacement along the load" is the potential: the grips
-impose a potential drop of ``field * L``.
-"""
+"""What the driver does with a test's grips (lem.loading: each test makes its own, sec. 4.3):
+their reaction, the free sides' strain, and the constraints that keep every equilibrium well
+posed as cracks leave nodes and fragments loose."""
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import numpy as np
 
 from ..elements.base import ElementModel
-from ..geometry.lattice import node_span
 from ..geometry.network import connected_components
-from ..scene import SceneError
+from ..loading import Grips
 from ..solve.constraints import Constraints
-
-
-@dataclass(frozen=True)
-class Grips:
-    """Node sets of the two grips and the imposed-displacement pattern per unit strain."""
-
-    fixed_grip: np.ndarray  # nodes held along the load
-    loaded_grip: np.ndarray  # nodes displaced along the load
-    load_axis: int  # geometric axis of the load: 0 = x, 1 = y
-    load_column: int  # dof column driven by the grip (the potential's 0 for fuses; shear: across)
-    length: float  # L along the load (eq. 2): strain = displacement / length
-    width: float  # L across the load (eq. 2): stress = force / width
-    constraints: Constraints
-
-
-def bending_grips(model: ElementModel, axis: str, span: float, contact: float) -> Grips:
-    """Three-point bending along ``axis``: two supports on the low side ``span`` (a fraction
-    of the node span across the load) apart about the middle, each the side's node nearest its
-    place, both held along the load and the first across it too (a pin and a roller); the load
-    on the high side's nodes within ``contact / 2`` spacings of the middle, moved by
-    ``strain * S`` towards the supports. Strain is the deflection over the span S; the response
-    the load per unit thickness."""
-    net = model.network
-    low, high = net.sides[axis]
-    load_axis = 1 if axis == "y" else 0
-    cross = 1 - load_axis
-    pos = net.positions
-    extent = node_span(net.size, net.spacing, cross)  # nominal: the lattice starts at 0
-    middle, length = 0.5 * extent, span * extent
-    supports = np.array([low[np.argmin(np.abs(pos[low, cross] - (middle + side * length / 2)))]
-                         for side in (-1.0, 1.0)])
-    loaded = high[np.abs(pos[high, cross] - middle) <= 0.5 * contact * net.spacing]
-    if not loaded.size:  # a contact narrower than the spacing: the node nearest the middle
-        loaded = high[[np.argmin(np.abs(pos[high, cross] - middle))]]
-    d = model.dofs
-    fixed = np.zeros((net.n_nodes, d), dtype=bool)
-    template = np.zeros((net.n_nodes, d))
-    fixed[supports, load_axis] = fixed[loaded, load_axis] = True
-    fixed[supports[0], cross] = True
-    template[loaded, load_axis] = length
-    return Grips(supports, loaded, load_axis, load_axis, length, 1.0,
-                 Constraints(fixed.reshape(-1), template.reshape(-1)))
-
-
-def make_grips(model: ElementModel, axis: str, grips: str, mode: str = "tension") -> Grips:
-    """The grips of a load along ``axis``. In simple shear (``mode``) both grips are clamped
-    and the loaded one moves across the load by ``strain * L``: the shear strain gamma, its
-    reaction across the load over the width the shear stress."""
-    net = model.network
-    low, high = net.sides[axis]
-    lx, ly = net.size
-    load_axis, length, width = (1, ly, lx) if axis == "y" else (0, lx, ly)
-    d = model.dofs
-    column = load_axis if d >= 2 else 0
-    fixed = np.zeros((net.n_nodes, d), dtype=bool)
-    template = np.zeros((net.n_nodes, d))
-    fixed[low, column] = fixed[high, column] = True
-    if mode == "brazilian":
-        width = 1.0  # the response is the platen force per unit thickness, P
-        if grips == "frictionless" and min(low.size, high.size) < 2:
-            # one node per platen, free to slide: the disk turns about the contacts (a rigid
-            # rotation accommodates the platens' approach; both models carry no load)
-            raise SceneError(
-                f"scene key 'loading.contact': the frictionless platens hold {low.size} and "
-                f"{high.size} rim nodes; allowed: a contact holding 2 or more on each (wider "
-                "loading.contact), or loading.grips: clamped (a point load that cannot turn "
-                "the disk)")
-    if mode == "shear":
-        column = 1 - load_axis  # the grip moves, and its reaction is read, across the load
-        fixed[low, :] = fixed[high, :] = True
-        template[high, column] = length
-        return Grips(low, high, load_axis, column, length, width,
-                     Constraints(fixed.reshape(-1), template.reshape(-1)))
-    template[high, column] = length
-    if d >= 2:
-        cross = 1 - load_axis
-        if grips == "clamped":
-            fixed[low, cross] = fixed[high, cross] = True
-            fixed[low, 2:] = fixed[high, 2:] = True  # beam rotations
-        else:
-            fixed[low[low.size // 2], cross] = True  # pin against rigid translation
-    return Grips(low, high, load_axis, column, length, width,
-                 Constraints(fixed.reshape(-1), template.reshape(-1)))
-
-
-def side_pressure(model: ElementModel, axis: str, pressure: float) -> np.ndarray:
-    """Dead loads (N, dofs) of a pressure on the two free sides (the sides across the load):
-    each side node pushed inwards by ``pressure`` times its tributary length (half the gaps to
-    its neighbours along the side), scaled so that a side carries pressure x eq. 2's length
-    along the load."""
-    net = model.network
-    load_axis = 1 if axis == "y" else 0
-    cross = 1 - load_axis
-    loads = np.zeros((net.n_nodes, model.dofs))
-    for nodes, inward in zip(net.sides["x" if cross == 0 else "y"], (1.0, -1.0)):
-        order = nodes[np.argsort(net.positions[nodes, load_axis], kind="stable")]
-        gaps = np.diff(net.positions[order, load_axis])
-        share = 0.5 * (np.append(gaps, 0.0) + np.insert(gaps, 0, 0.0))
-        loads[order, cross] += inward * pressure * share * (net.size[load_axis] / share.sum())
-    return loads
 
 
 def held_by_grips(model: ElementModel, grips: Grips) -> np.ndarray:

@@ -6,6 +6,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from ..outcomes import Outcome
 from ..solve.curvature import lowest_mode, negative_curvature
 
 INSTABILITY_TOL = 1e-9  # eigenvalues below -1e-9 mean(diag) count as negative curvature
@@ -43,6 +44,6 @@ def escape_instability(model, constraints, eq, system, force_scale, equilibrium,
         eq = replace(eq, iterations=its + eq.iterations)
         if not eq.converged:
             return eq, escapes + 1
-    return replace(eq, converged=False,
+    return replace(eq, reason=Outcome.UNSTABLE_EQUILIBRIUM,
                    message=f"unstable equilibrium: the tangent stiffness has {negative} negative "
                            f"eigenvalue(s) after {ESCAPES} escapes along the lowest mode"), ESCAPES

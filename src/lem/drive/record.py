@@ -13,8 +13,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..geometry.network import Network
+from ..loading import Grips
+from ..outcomes import Outcome
 from ..scene import Scene
-from .grips import Grips
 
 
 @dataclass(frozen=True)
@@ -45,6 +46,7 @@ class History:
     converged: list = field(default_factory=lambda: [True])
     wall_time: list = field(default_factory=lambda: [0.0])
     lateral_strain: list = field(default_factory=lambda: [0.0])  # of the free sides
+    outcome: list = field(default_factory=lambda: [0])  # lem.outcomes.Outcome of the row
 
     def frozen(self) -> "Rows":
         return Rows(np.asarray(self.strain, dtype=float), np.asarray(self.stress, dtype=float),
@@ -55,11 +57,12 @@ class History:
                     np.asarray(self.cycles, dtype=np.int64),
                     np.asarray(self.residual, dtype=float), np.asarray(self.converged, dtype=bool),
                     np.asarray(self.wall_time, dtype=float),
-                    np.asarray(self.lateral_strain, dtype=float))
+                    np.asarray(self.lateral_strain, dtype=float),
+                    np.asarray(self.outcome, dtype=np.int8))
 
 
 HISTORY_COLUMNS = ("strain", "stress", "elastic_stress", "energy", "n_broken", "iterations",
-                   "cycles", "residual", "converged", "wall_time", "lateral_strain")
+                   "cycles", "residual", "converged", "wall_time", "lateral_strain", "outcome")
 
 
 @dataclass(frozen=True)
@@ -77,6 +80,7 @@ class Rows:
     converged: np.ndarray  # bool
     wall_time: np.ndarray  # s
     lateral_strain: np.ndarray  # the free sides' strain across the load (grips.lateral_strain)
+    outcome: np.ndarray  # int8: how the row's equilibria ended (lem.outcomes.Outcome)
 
 
 @dataclass
@@ -140,8 +144,9 @@ class RunRecord:
     method: str
     method_reason: str
     ordering: str  # the small-displacement factor's elimination order (metis, geometric)
-    status: str
-    notes: tuple  # what a user must read (result attrs)
+    status: str  # how it ended, in words
+    reason: Outcome  # and by name
+    notes: tuple  # lem.outcomes.Note: what a user must read (result attrs)
     factorisations: int
     updates: int  # rank-1 terms added to factors instead of refactorising (solve/updates.py)
     wall_time: float  # s, the simulation (not the post-processing)

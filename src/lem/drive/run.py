@@ -11,24 +11,19 @@ import numpy as np
 
 from ..elements import FAMILIES
 from ..geometry.packing import Packing
+from ..outcomes import Note
 from ..scene import MODEL_TYPES, Scene
+from ..solve.methods import METHODS
 from .auto import choose_method, choose_ordering
 from .cell import CellRecord, simulate_cell
 from .checkpoint import DEFAULT_EVERY, Checkpoint, run_identity
 from .driver import Driver
 from .events import run_events
-from .methods import METHODS
 from .record import History, RunRecord
 from .sample import SampleCache, build_sample
 from .stepping import NOTE_THRESHOLD, run_steps
 
 LOAD_PATHS = {"steps": run_steps, "events": run_events}
-
-
-def load_sign(scene: Scene) -> float:
-    """-1 in compression, between platens and in bending (towards the supports), +1 in
-    tension and shear: the sign of the imposed strain."""
-    return -1.0 if scene.loading.mode in ("compression", "brazilian", "bending") else 1.0
 
 
 def simulate(scene: Scene, progress=None, packing: Packing | None = None,
@@ -43,7 +38,7 @@ def simulate(scene: Scene, progress=None, packing: Packing | None = None,
     and, with ``resume``, to go on from (lem.drive.checkpoint; the caller removes it)."""
     if resume and checkpoint is None:
         raise ValueError("simulate(resume=True) needs the checkpoint file")
-    if scene.lattice.periodic != "none":  # a cell: its moduli, then events (no checkpoint)
+    if scene.mode.simulate == "cell":  # its moduli, then events (no checkpoint)
         return simulate_cell(scene)
     start = time.perf_counter()
     method, reason = choose_method(scene)
@@ -53,44 +48,37 @@ def simulate(scene: Scene, progress=None, packing: Packing | None = None,
         state = saver.load() if resume else None  # refused before any work if it is not ours
     model, grips = build_sample(scene, METHODS[method].small_displacement, packing, samples)
     driver = Driver(scene, model, grips, method, progress, samples, choose_ordering(scene))
-    for note in (*model.network.notes, *sample_notes(scene, model.linear)):
-        driver.note(note)
+    for text in model.network.notes:
+        driver.note("sample", text)
+    for note in sample_notes(scene, model.linear):
+        driver.note(note.name, note.text)
     loop = driver.restore(state) if state is not None else None
     driver.checkpoint_to = saver
-    u, gradient, overshoot = LOAD_PATHS[METHODS[method].load_path](driver, load_sign(scene),
+    u, gradient, overshoot = LOAD_PATHS[METHODS[method].load_path](driver, scene.mode.sign,
                                                                    loop)
-    for note in self_check_notes(driver.history, model.linear, method, overshoot,
-                                 scene.loading.steps):
-        driver.note(note)
-    for note in resolution_notes(model.network, scene):
-        driver.note(note)
+    for note in (*self_check_notes(driver.history, model.linear, method, overshoot,
+                                   scene.loading.steps),
+                 *resolution_notes(model.network, scene)):
+        driver.note(note.name, note.text)
     return driver.finish(u, gradient, method, reason, start, overshoot)
 
 
-def sample_notes(scene: Scene, linear: bool) -> list[str]:
-    """What the scene asks for that the model will not do as the user may think."""
+def sample_notes(scene: Scene, linear: bool) -> list[Note]:
+    """What the scene asks for that the model will not do as the user may think (the test's
+    own notes among them: lem.loading)."""
     notes = []
     model = MODEL_TYPES[scene.model.type]
     grains = scene.packing.particles or scene.packing.image
     if scene.solver.processes > 1 and model.method != "lammps":
-        notes.append(f"solver.processes {scene.solver.processes} unused: MPI processes are "
-                     "LAMMPS's (model.type dem, cohesive-dem); this model runs in one process")
+        notes.append(Note("processes_unused", f"solver.processes {scene.solver.processes} "
+                          "unused: MPI processes are LAMMPS's (model.type dem, cohesive-dem); "
+                          "this model runs in one process"))
     if (not grains or not model.phases) and any(scene.phases.given().values()):
-        notes.append("phases.* unused: without particles, or in the beam-particle model "
-                     "(every bond is a particle-particle contact), every element takes "
-                     "the element section's keys")
+        notes.append(Note("phases_unused", "phases.* unused: without particles, or in the "
+                          "beam-particle model (every bond is a particle-particle contact), "
+                          "every element takes the element section's keys"))
     can_buckle = FAMILIES[scene.element.type].scene_stiffness(scene.element, 1.0) is not None
-    if linear and scene.loading.mode == "compression" and can_buckle and not model.exact:
-        notes.append("the small-displacement model cannot buckle: under compression its "
-                     "stresses hold only below the buckling strain of the sample; "
-                     "solver.method: cg follows the buckled branch (docs/solvers.md)")
-    if linear and scene.loading.mode == "brazilian":
-        notes.append("the small-displacement model at rigid platens: the elements next to the "
-                     "contacts turn, which it cannot follow; the exact model's splitting "
-                     "strength is 0.18 of the event method's at a 2 a contact on a 34 a disk, "
-                     "0.94 at 6 a, 0.95 at 12 a (stability map, docs/solvers.md); "
-                     "solver.method cg or newton follows them")
-    return notes
+    return notes + scene.mode.notes(scene, linear, model.exact, can_buckle)
 
 
 # What the resolution study (docs/granular.md, tests/test_packing_files.py) found a granular
@@ -100,7 +88,7 @@ RESOLUTION_E = 16.0
 RESOLUTION_FORCES = 6.0
 
 
-def resolution_notes(network, scene: Scene) -> list[str]:
+def resolution_notes(network, scene: Scene) -> list[Note]:
     """A granular lattice coarser than the resolution study says E needs: what it would take
     (nodes x (d/a ratio)^2, cost x its cube: the factor's N^1.5; no wall time: notes are
     part of the result, which is the same bit for bit run to run)."""
@@ -112,17 +100,19 @@ def resolution_notes(network, scene: Scene) -> list[str]:
     grow = RESOLUTION_E / d_a
     forces = ("and its contact forces below Pearson 0.95 (d/a >= 6)" if d_a < RESOLUTION_FORCES
               else "(its contact forces are at Pearson >= 0.95 from d/a = 6)")
-    return [f"coarse granular mesh: {d_a:.3g} lattice spacings per mean particle diameter; the "
-            f"resolution study (docs/granular.md) puts E more than 5 % from the fine-mesh "
-            f"value below d/a = {RESOLUTION_E:g} {forces}; at d/a = {RESOLUTION_E:g} this "
-            f"scene would have about {network.n_nodes * grow ** 2:.3g} nodes and cost about "
-            f"{grow ** 3:.2g} times this run (a larger lattice.nx, ny with the same "
-            "packing.particles, packing.diameter_nodes for a packing.file, a larger "
-            "packing.pixel_size for a packing.image)"]
+    return [Note("coarse_granular_mesh",
+                 f"coarse granular mesh: {d_a:.3g} lattice spacings per mean particle "
+                 f"diameter; the resolution study (docs/granular.md) puts E more than 5 % "
+                 f"from the fine-mesh value below d/a = {RESOLUTION_E:g} {forces}; at d/a = "
+                 f"{RESOLUTION_E:g} this scene would have about "
+                 f"{network.n_nodes * grow ** 2:.3g} nodes and cost about {grow ** 3:.2g} "
+                 "times this run (a larger lattice.nx, ny with the same packing.particles, "
+                 "packing.diameter_nodes for a packing.file, a larger packing.pixel_size for "
+                 "a packing.image)")]
 
 
 def self_check_notes(hist: History, linear: bool, method: str, overshoot: float,
-                     steps: int) -> list[str]:
+                     steps: int) -> list[Note]:
     """Errors above 1 % a run measures on itself: the strain-step overshoot (index - 1 <= the
     step's strain increment over the break strain, linear elements) and the curvature of the
     exact model's stress-strain line at the first step."""
@@ -137,15 +127,16 @@ def self_check_notes(hist: History, linear: bool, method: str, overshoot: float,
         s1 = secant[0] / (strain[k] - strain[k - 1])
         s2 = secant[1] / (strain[k + 1] - strain[k - 1])
         if abs(s2 / s1 - 1) > NOTE_THRESHOLD:
-            notes.append(f"E is the secant at strain {hist.strain[k]:.3g}, where the exact model "
-                         f"is already nonlinear: the next step's secant differs by "
-                         f"{s2 / s1 - 1:+.2%}; a smaller first step (more loading.steps) "
-                         "brings E closer to the initial slope")
+            notes.append(Note("secant_nonlinear", f"E is the secant at strain "
+                              f"{hist.strain[k]:.3g}, where the exact model is already "
+                              f"nonlinear: the next step's secant differs by "
+                              f"{s2 / s1 - 1:+.2%}; a smaller first step (more "
+                              "loading.steps) brings E closer to the initial slope"))
     if overshoot > NOTE_THRESHOLD:
         enough = int(np.ceil(steps * overshoot / NOTE_THRESHOLD))
-        notes.append(
-            f"strain steps too large: elements were found at up to {1 + overshoot:.4g} times "
-            f"their threshold, so failure strains and sigma_Y carry errors up to about "
-            f"{overshoot:.2%}; use loading.steps >= {enough} or solver.method: event (exact, "
-            "most-critical rule)")
+        notes.append(Note(
+            "strain_steps_too_large", f"strain steps too large: elements were found at up to "
+            f"{1 + overshoot:.4g} times their threshold, so failure strains and sigma_Y carry "
+            f"errors up to about {overshoot:.2%}; use loading.steps >= {enough} or "
+            "solver.method: event (exact, most-critical rule)"))
     return notes

@@ -20,7 +20,7 @@ from ..geometry.random_lattice import random_lattice
 from ..scene import MODEL_TYPES, Scene, phase_keys
 from ..streams import stream
 from ..geometry.shapes import cut_disk
-from .grips import Grips, bending_grips, make_grips
+from ..loading import Grips
 
 
 def scene_packing(scene: Scene, packing: Packing | None = None) -> Packing | None:
@@ -109,29 +109,16 @@ def phase_properties(element, phases: dict, network: Network, seed: int):
     return threshold, value
 
 
-def bearing_strips(network: Network, depth: float, axis: str) -> np.ndarray:
-    """Elements with both ends within ``depth`` spacings of a platen's nodes (the disk's
-    sides along the load, lem.geometry.shapes.cut_disk): a Brazilian test's bearing strips."""
-    pos = network.positions
-    near = np.zeros(network.n_nodes, dtype=bool)
-    for platen in network.sides[axis]:
-        for node in platen:
-            near |= np.hypot(*(pos - pos[node]).T) <= depth * network.spacing
-    return near[network.node_i] & near[network.node_j]
-
-
 def build_model(scene: Scene, network: Network, linear: bool) -> ElementModel:
     """The model of the scene's ``element`` (and ``phases``, on a network labelled by phase)
     on ``network``; thresholds and properties drawn on their own streams of lattice.seed
     (independent of alpha and beta). The small-displacement model keeps
     solver.residual_stiffness of a broken element (one factor serves the run,
-    lem.solve.updates); the exact energy deletes it."""
+    lem.solve.updates); the exact energy deletes it. The test may change elements (a
+    Brazilian test's bearing strips)."""
     phases = scene.phases.given() if MODEL_TYPES[scene.model.type].phases else {}
     threshold, value = phase_properties(scene.element, phases, network, scene.lattice.seed)
-    if scene.loading.mode == "brazilian" and scene.loading.strip > 0:
-        strips = bearing_strips(network, scene.loading.strip, scene.loading.axis)
-        threshold = np.where(strips, np.inf, threshold)
-        value = np.where(strips, scene.loading.strip_stiffness * value, value)
+    threshold, value = scene.mode.element_properties(network, scene.loading, threshold, value)
     residual = scene.solver.residual_stiffness if linear else 0.0
     return FAMILIES[scene.element.type].from_scene(scene.element, network, threshold, value,
                                                    linear, residual)
@@ -198,7 +185,4 @@ def build_sample(scene: Scene, linear: bool, packing: Packing | None = None,
     network = (samples.network(scene, packing) if samples is not None
                else build_network(scene, packing))
     model = build_model(scene, network, linear)
-    loading = scene.loading
-    if loading.mode == "bending":
-        return model, bending_grips(model, loading.axis, loading.span, loading.contact)
-    return model, make_grips(model, loading.axis, loading.grips, loading.mode)
+    return model, scene.mode.grips(model, scene.loading)

@@ -7,6 +7,7 @@ import time
 
 import numpy as np
 
+from ..outcomes import Outcome
 from ..solve.constraints import Constraints
 from .driver import Driver
 
@@ -46,7 +47,7 @@ def run_steps(driver: Driver, sign: float,
         overshoot, buckled = float(resume["overshoot"]), bool(resume["buckled"])
     # buckling exists only in the exact model, and under compression (docs/solvers.md)
     # (and in shear, where a diagonal of the lattice is compressed)
-    check_stability = not model.linear and scene.loading.mode != "tension"
+    check_stability = not model.linear and scene.mode.buckles
     if check_stability:  # imported here: its eigensolver is 0.1 s of every start-up
         from .instability import escape_instability
     reached = float(np.max(np.abs(driver.history.strain)))  # the largest strain so far
@@ -63,7 +64,7 @@ def run_steps(driver: Driver, sign: float,
         # the typical element force: the strain's, and a confining pressure's over a spacing
         force_scale = (driver.unit_force * max(abs(strain), size)
                        + scene.loading.confinement * model.network.spacing)
-        its, cycles, ok, elastic = 0, 0, True, None
+        its, cycles, outcome, elastic = 0, 0, Outcome.CONVERGED, None
         while True:
             eq = driver.equilibrium(constraints, u, force_scale)
             if eq.converged and check_stability:
@@ -73,14 +74,15 @@ def run_steps(driver: Driver, sign: float,
                 if escapes and not buckled:
                     buckled = True
                     driver.note(
-                        f"buckling: the equilibrium at strain {strain:.6g} (step {step}) was "
+                        "buckled", f"buckling: the equilibrium at strain {strain:.6g} (step {step}) was "
                         "unstable (negative tangent stiffness); it left along its lowest mode "
                         "to the buckled branch")
             its += eq.iterations
             u = eq.u
             if not eq.converged:
-                ok = False
-                driver.status = f"not converged at step {step}, cycle {cycles}: {eq.message}"
+                outcome = eq.reason
+                driver.end(outcome, f"not converged at step {step}, cycle {cycles}: "
+                           f"{eq.message}")
                 break
             driver.settled(eq.energy)
             stress = driver.stress(eq)
@@ -93,18 +95,18 @@ def run_steps(driver: Driver, sign: float,
             if cycles == 0:  # how far past the threshold the step went before it looked
                 overshoot = max(overshoot, largest - 1.0)
             if cycles >= scene.failure.max_cycles:
-                ok = False
-                driver.status = (f"not converged at step {step}: still elements over threshold "
-                                 f"after {cycles} relaxation cycles (failure.max_cycles)")
+                outcome = Outcome.MAX_CYCLES
+                driver.end(outcome, f"not converged at step {step}: still elements over "
+                           f"threshold after {cycles} relaxation cycles (failure.max_cycles)")
                 break
             driver.break_elements(chosen, step, u, strain, stress, eq.energy)
             constraints = driver.constraints
             cycles += 1
         stress = driver.stress(eq)
         driver.record(strain, stress, np.nan if elastic is None else elastic, eq.energy, its,
-                      cycles, eq.residual, ok, t_step, driver.lateral(u))
+                      cycles, eq.residual, outcome, t_step, driver.lateral(u))
         driver.report("step", step, steps, strain, stress)
-        if not ok:
+        if outcome is not Outcome.CONVERGED:
             break
         driver.peak = max(driver.peak, abs(stress))
         if virgin and driver.stop(stress, f"step {step}"):  # unloading is no failure

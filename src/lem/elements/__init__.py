@@ -8,6 +8,7 @@ module and one line below (or a :func:`register_family` call from outside the pa
 
 from __future__ import annotations
 
+from ..keys import check_owned_keys
 from .base import COMMON_KEYS, ElementModel
 from .beam import BeamModel, shear_parameter
 from .beam_particle import BeamParticle
@@ -30,13 +31,8 @@ def register_family(cls) -> type:
                  "force_variables"):
         if not hasattr(cls, name):
             raise TypeError(f"family {cls.__name__} does not declare '{name}'")
-    for name, key in cls.keys.items():
-        if name in COMMON_KEYS or name == "criterion":
-            raise TypeError(f"family {cls.family}: key '{name}' is every family's")
-        for other in FAMILIES.values():
-            if other is not cls and name in other.keys and other.keys[name] != key:
-                raise TypeError(f"family {cls.family}: key '{name}' differs from "
-                                f"{other.family}'s key of that name")
+    check_owned_keys(f"family {cls.family}", cls.keys, (*COMMON_KEYS, "criterion"),
+                     {f.family: f.keys for f in FAMILIES.values() if f is not cls})
     FAMILIES[cls.family] = cls
     return cls
 

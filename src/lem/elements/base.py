@@ -58,45 +58,6 @@ ELECTRICAL = {
                 "current per unit width at the row's first equilibrium, before failures"),
     "energy": ("energy", "power", "elastic energy stored after the row (eq. 17)"),
 }
-# simple shear (loading.mode shear) of a mechanical family: the same roles, named for shear
-SHEAR = {
-    "modulus": ("shear_modulus", FORCE_PER_LENGTH,
-                "shear modulus G (initial slope of shear stress vs shear strain)"),
-    "strength": ("shear_strength", FORCE_PER_LENGTH, "peak shear stress"),
-    "peak_load": ("failure_shear_strain", "1", "shear strain at the peak shear stress"),
-    "load": ("shear_strain", "1", "imposed shear strain gamma (grip displacement across the "
-             "load / L, eq. 2)"),
-    "response": ("shear_stress", FORCE_PER_LENGTH,
-                 "shear stress (grip reaction across the load / width) after the row's failures"),
-    "elastic": ("elastic_shear_stress", FORCE_PER_LENGTH,
-                "shear stress at the row's first equilibrium, before its failures"),
-    "energy": MECHANICAL["energy"],
-}
-# the Brazilian test (loading.mode brazilian): the platens' force per unit thickness P
-BRAZILIAN = {
-    "modulus": ("disk_stiffness", "force", "initial slope of P against the platen strain"),
-    "strength": ("peak_load", "force", "peak platen force P (negative: compressive)"),
-    "peak_load": ("failure_platen_strain", "1", "platen strain at the peak load"),
-    "load": ("platen_strain", "1", "imposed platen displacement / D"),
-    # not "load": xarray's Dataset.load() would hide it from ds.load
-    "response": ("platen_load", "force", "platen force per unit thickness P after the row's "
-                 "failures (negative: compressive)"),
-    "elastic": ("elastic_platen_load", "force", "platen force at the row's first equilibrium"),
-    "energy": MECHANICAL["energy"],
-}
-# three-point bending (loading.mode bending): the load P at mid-span, the deflection over S
-BENDING = {
-    "modulus": ("bending_stiffness", "force", "initial slope of P against the deflection ratio"),
-    "strength": ("peak_bending_load", "force", "peak load P at mid-span (negative: downwards)"),
-    "peak_load": ("failure_deflection_ratio", "1", "deflection ratio at the peak load"),
-    "load": ("deflection_ratio", "1", "load-point deflection / span S"),
-    "response": ("bending_load", "force", "load per unit thickness P at mid-span after the "
-                 "row's failures (negative: downwards)"),
-    "elastic": ("elastic_bending_load", "force", "load P at the row's first equilibrium"),
-    "energy": MECHANICAL["energy"],
-}
-LOADING_QUANTITIES = {"shear": SHEAR, "brazilian": BRAZILIAN,
-                      "bending": BENDING}  # else the family's own
 ROLES = tuple(MECHANICAL)
 
 # The element keys of every family: threshold and the disorder of thresholds and of the
@@ -202,6 +163,11 @@ class ElementModel(ABC):
     def scene_arguments(cls, element, network: Network, value: np.ndarray) -> dict:
         """The family's own constructor arguments from its scene keys and the drawn values of
         its ``property_key``."""
+
+    @classmethod
+    def check_scene(cls, element) -> None:
+        """Refuse (SceneError, naming the key) a combination of the family's own keys that
+        cannot run; none by default."""
 
     @classmethod
     @abstractmethod

@@ -35,6 +35,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ..errors import SceneError
 from ..keys import Key
 from .assembly import scatter
 from .base import MECHANICAL, STIFFNESS_SCALING, ElementModel, scaled
@@ -269,6 +270,13 @@ class BeamModel(ElementModel):
         self.ratio = ratio
         self.shear = shear
         super().__init__(network, threshold, linear, residual, criterion, **criterion_keys)
+
+    @classmethod
+    def check_scene(cls, element) -> None:
+        if element.theory == "pair" and element.criterion == "beam-particle":
+            raise SceneError("scene key 'element.criterion': beam-particle with element.theory "
+                             "pair; allowed: axial, absolute, combined (eq. 30 reads end "
+                             "rotations from moments, and a pair bond carries none)")
 
     @classmethod
     def scene_arguments(cls, element, network, value):

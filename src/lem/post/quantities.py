@@ -17,7 +17,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..drive.record import RunRecord
-from ..geometry.lattice import node_span
 from ..geometry.phases import MATRIX, PARTICLE
 from .bursts import burst_sizes
 from .contacts import contact_forces
@@ -29,11 +28,7 @@ from .stress import mean_stress, node_stress
 APPLIES = {
     "all": lambda r: True,
     "mechanical": lambda r: r.length_dofs >= 2,  # displacements: springs and beams
-    "uniaxial": lambda r: (r.length_dofs >= 2
-                           and r.scene.loading.mode in ("tension", "compression")),
     "confined": lambda r: r.scene.loading.confinement > 0,
-    "brazilian": lambda r: r.scene.loading.mode == "brazilian",
-    "bending": lambda r: r.scene.loading.mode == "bending",
     "lattice": lambda r: "axis" in r.network.labels,  # made by the triangular lattice
     "cells": lambda r: r.length_dofs >= 2 and r.network.triangles is not None,  # node areas
     "granular": lambda r: r.network.particles is not None,  # particles
@@ -56,22 +51,6 @@ class Quantities:
     attributes: dict
 
 
-def ligament(run: RunRecord) -> float:
-    """The depth of a bent beam's net section: eq. 2's depth (a row holds a strip of
-    sqrt(3)/2 a: the bending stiffness is Timoshenko's for it, docs/running.md) less the
-    notches cut into the supports' face at mid-span (``[0.5, 0, 0.5, d]`` cuts d of the node
-    span)."""
-    axis, net = run.grips.load_axis, run.network
-    depth, span = float(net.size[axis]), node_span(net.size, net.spacing, axis)
-    cut = 0.0
-    for seg in run.scene.lattice.notch:
-        (x0, y0), (x1, y1) = (seg[0], seg[1]), (seg[2], seg[3])
-        along, across = ((y0, y1), (x0, x1)) if axis == 1 else ((x0, x1), (y0, y1))
-        if min(along) == 0.0 and min(across) <= 0.5 <= max(across):
-            cut = max(cut, max(along))
-    return depth - cut * span
-
-
 def run_quantities(run: RunRecord) -> Quantities:
     m = measure(run)
     h = run.history
@@ -86,20 +65,11 @@ def run_quantities(run: RunRecord) -> Quantities:
         names["response"]: h.stress,
         names["elastic"]: h.elastic_stress,
     }
-    if APPLIES["uniaxial"](run):
-        out["poisson_ratio"] = m.poisson_ratio
-        out["lateral_strain"] = h.lateral_strain
-    if APPLIES["confined"](run):
-        out["confining_pressure"] = run.scene.loading.confinement
-        out["bulk_modulus"] = m.bulk_modulus
-    if APPLIES["brazilian"](run):  # the splitting strength 2 P_max / (pi D)
-        out["tensile_strength"] = 2 * abs(m.failure_stress) / (np.pi * run.network.size[0])
-    if APPLIES["bending"](run):  # 3 P S / (2 h^2) over the net section
-        out["flexural_strength"] = (3 * abs(m.failure_stress) * run.grips.length
-                                    / (2 * ligament(run) ** 2))
+    out.update(run.scene.mode.derived(run, m))  # the test's own (lem.loading)
     out.update({
         names["energy"]: h.energy, "n_broken": h.n_broken, "iterations": h.iterations,
         "cycles": h.cycles, "residual": h.residual, "converged": h.converged.astype(np.int8),
+        "outcome": h.outcome,
         "step_wall_time": h.wall_time,
         "x": net.positions[:, 0], "y": net.positions[:, 1],
     })
@@ -192,11 +162,13 @@ def run_attributes(run: RunRecord) -> dict:
         "solver_method_reason": run.method_reason,
         "solver_ordering": run.ordering,
         "status": run.status,
+        "reason": run.reason.name.lower(),
         "converged": int(run.converged),
         "factorisations": run.factorisations,
         "low_rank_updates": run.updates,
         "wall_time_s": run.wall_time,
-        "notes": " | ".join(run.notes),
+        "notes": " | ".join(n.text for n in run.notes),
+        "note_names": " ".join(n.name for n in run.notes),
         "strain_step_overshoot": run.step_overshoot,
         "L_x": lx,
         "L_y": ly,

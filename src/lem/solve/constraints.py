@@ -6,6 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..outcomes import Outcome
+
 
 @dataclass(frozen=True)
 class Constraints:
@@ -37,5 +39,10 @@ class Equilibrium:
     energy: float
     iterations: int
     residual: float
-    converged: bool
-    message: str
+    reason: Outcome  # why it ended (lem.outcomes)
+    message: str  # the same, for people
+    remark: str = ""  # a kind of converged state the driver notes once (its message)
+
+    @property
+    def converged(self) -> bool:
+        return self.reason is Outcome.CONVERGED

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from ..outcomes import Outcome
 from .constraints import Constraints, Equilibrium
 from .equilibrium import free_weights, residual_norm
 from .factor import StiffnessCache
@@ -54,7 +55,7 @@ def solve_dynamic(model, constraints: Constraints, u0: np.ndarray, cache: Stiffn
     res = residual_norm(force.reshape(-1)[free], weights, force_scale)
     for it in range(1, max_iter + 1):
         if res <= tol:
-            return Equilibrium(u, grad, energy, it - 1, res, True, "converged")
+            return Equilibrium(u, grad, energy, it - 1, res, Outcome.CONVERGED, "converged")
         power = float(np.vdot(force, v))
         if power > 0.0:
             fn = np.linalg.norm(force)
@@ -70,7 +71,7 @@ def solve_dynamic(model, constraints: Constraints, u0: np.ndarray, cache: Stiffn
         v += dt * force if inverse_mass is None else dt * force * inverse_mass  # semi-implicit
         jump = dt * float(np.abs(v[:, :lengths]).max()) if lengths else 0.0
         if jump > 0.25 * spacing:  # explicit integration blew up: nodes leap across cells
-            return Equilibrium(u, grad, energy, it, res, False,
+            return Equilibrium(u, grad, energy, it, res, Outcome.DIVERGED,
                                f"diverged: a node moved {jump:.3g} in one step (> a/4); "
                                f"time_step {time_step:g} x critical is beyond the stability "
                                "limit")
@@ -79,10 +80,10 @@ def solve_dynamic(model, constraints: Constraints, u0: np.ndarray, cache: Stiffn
         force = np.where(free_nodes, -grad, 0.0)
         res = residual_norm(force.reshape(-1)[free], weights, force_scale)
         if not np.isfinite(energy) or energy > 1e12 * e_start:
-            return Equilibrium(u, grad, energy, it, res, False,
+            return Equilibrium(u, grad, energy, it, res, Outcome.DIVERGED,
                                f"diverged: energy grew {energy / e_start:.3g}-fold "
                                f"(time_step {time_step:g} x critical)")
     if res <= tol:
-        return Equilibrium(u, grad, energy, max_iter, res, True, "converged")
-    return Equilibrium(u, grad, energy, max_iter, res, False,
+        return Equilibrium(u, grad, energy, max_iter, res, Outcome.CONVERGED, "converged")
+    return Equilibrium(u, grad, energy, max_iter, res, Outcome.ITERATION_LIMIT,
                        f"no convergence in {max_iter} iterations (residual {res:.3g})")

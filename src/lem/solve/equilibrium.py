@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..outcomes import Outcome
 from .constraints import Constraints, Equilibrium
 from .factor import SHIFT_MAX, Factor, StiffnessCache, pardiso_library, regularised
 from .updates import LinearSystem
@@ -76,9 +77,10 @@ def solve_linear(model, constraints: Constraints, u0: np.ndarray, system: Linear
         x, its, _ = _pcg(system.current(), rhs, x, system.preconditioner(), tol * force_scale,
                          max_iter if attempt else min(max_iter, 20))
         iterations += its
-    ok = res <= tol
-    msg = "converged" if ok else f"linear solve stopped at residual {res:.3g} > tol {tol:.3g}"
-    return Equilibrium(u, grad, energy, iterations, res, ok, msg)
+    if res <= tol:
+        return Equilibrium(u, grad, energy, iterations, res, Outcome.CONVERGED, "converged")
+    return Equilibrium(u, grad, energy, iterations, res, Outcome.RESIDUAL_ABOVE_TOL,
+                       f"linear solve stopped at residual {res:.3g} > tol {tol:.3g}")
 
 
 def _pcg(matrix, rhs, x0, factor, abs_tol: float, max_iter: int):
@@ -131,7 +133,7 @@ def solve_cg(model, constraints: Constraints, u0: np.ndarray, cache: StiffnessCa
                                                              force_scale)
     g = np.where(free_nodes, grad, 0.0)
     if res <= tol:
-        return Equilibrium(u, grad, energy, 0, res, True, "converged")
+        return Equilibrium(u, grad, energy, 0, res, Outcome.CONVERGED, "converged")
 
     def precondition(vec):
         if cache is None:
@@ -156,7 +158,7 @@ def solve_cg(model, constraints: Constraints, u0: np.ndarray, cache: StiffnessCa
                 d = -z
                 gz = float(np.vdot(g, z))
                 continue
-            return Equilibrium(u, grad, energy, it, res, False,
+            return Equilibrium(u, grad, energy, it, res, Outcome.LINE_SEARCH_FAILED,
                                f"line search failed at residual {res:.3g}")
         step = t
         u += t * d
@@ -164,9 +166,10 @@ def solve_cg(model, constraints: Constraints, u0: np.ndarray, cache: StiffnessCa
         g = np.where(free_nodes, grad, 0.0)
         res = residual_norm(g.reshape(-1)[free], weights, force_scale)
         if res <= tol:
-            return Equilibrium(u, grad, energy_new, it, res, True, "converged")
+            return Equilibrium(u, grad, energy_new, it, res, Outcome.CONVERGED, "converged")
         if not np.isfinite(res):
-            return Equilibrium(u, grad, energy_new, it, res, False, "diverged (non-finite forces)")
+            return Equilibrium(u, grad, energy_new, it, res, Outcome.NON_FINITE,
+                               "diverged (non-finite forces)")
         if cache is not None and it % 50 == 0:
             if cache.stale:
                 cache.refresh()  # a stale preconditioner costs more than a new factor
@@ -181,7 +184,7 @@ def solve_cg(model, constraints: Constraints, u0: np.ndarray, cache: StiffnessCa
         if float(np.vdot(g, d)) >= 0.0:
             d = -z_new  # restart along the preconditioned steepest descent
         z, gz = z_new, gz_new
-    return Equilibrium(u, grad, energy, max_iter, res, False,
+    return Equilibrium(u, grad, energy, max_iter, res, Outcome.ITERATION_LIMIT,
                        f"no convergence in {max_iter} iterations (residual {res:.3g})")
 
 
@@ -243,9 +246,9 @@ def solve_newton(model, constraints: Constraints, u0: np.ndarray, tol: float,
     factor, start = None, 0
     for it in range(1, max_iter + 1):
         if res <= tol:
-            return Equilibrium(u, grad, energy, it - 1, res, True, "converged")
+            return Equilibrium(u, grad, energy, it - 1, res, Outcome.CONVERGED, "converged")
         if not np.isfinite(res):
-            return Equilibrium(u, grad, energy, it - 1, res, False,
+            return Equilibrium(u, grad, energy, it - 1, res, Outcome.NON_FINITE,
                                "diverged (non-finite forces)")
         g = grad.reshape(-1)[free]
         tangent = model.tangent_matrix(u, constraints.free_index)
@@ -274,12 +277,12 @@ def solve_newton(model, constraints: Constraints, u0: np.ndarray, tol: float,
             start = min(level + 2, len(NEWTON_SHIFTS) - 1) if t < 0.25 else \
                 (max(level - 1, 0) if t > 0.75 else level)
         if step is None:
-            return Equilibrium(u, grad, energy, it, res, False,
+            return Equilibrium(u, grad, energy, it, res, Outcome.NO_DESCENT,
                                f"Newton found no descent step at residual {res:.3g}")
         u += step
         energy = model.energy_gradient(u, grad)
         res = residual_norm(grad.reshape(-1)[free], weights, force_scale)
     if res <= tol:
-        return Equilibrium(u, grad, energy, max_iter, res, True, "converged")
-    return Equilibrium(u, grad, energy, max_iter, res, False,
+        return Equilibrium(u, grad, energy, max_iter, res, Outcome.CONVERGED, "converged")
+    return Equilibrium(u, grad, energy, max_iter, res, Outcome.ITERATION_LIMIT,
                        f"no convergence in {max_iter} Newton iterations (residual {res:.3g})")

@@ -15,6 +15,7 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 
 from ..post.bursts import fit_exponent  # noqa: E402
+from ..solve.methods import CHOSEN  # noqa: E402
 from ..post.theory import (BOND_PERCOLATION, E_SPRING, K_BULK, beam_lattice_moduli,  # noqa: E402
                            fuse_emt)
 
@@ -287,8 +288,7 @@ def plot_cracks(ds, runs, path_png, path_pdf, title):
     save_figure(fig, path_png, path_pdf, f"{title}: broken elements in red")
 
 
-METHOD_COLORS = {"event": "tab:green", "linear": "tab:blue", "cg": "tab:orange",
-                 "dynamic": "tab:red"}
+METHOD_COLORS = {m: f"C{i}" for i, m in enumerate(CHOSEN)}  # one colour per solver.method
 ERROR_FLOOR = 1e-7  # an exact match (error 0) is drawn here on the log axis
 
 

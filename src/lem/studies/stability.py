@@ -6,9 +6,11 @@ cell (a reference run with the method that is exact there):
 
 * ``right``: converged, within the mode's tolerance of the reference;
 * ``noted``: converged but off the reference, with a note in the result that names the cause of
-  the gap: one of the mode's ``explains`` phrases, whose cause is present (e.g. "cannot buckle"
-  explains a gap only where the reference did buckle);
-* ``failed``: stopped with converged = 0 and a status that says so ("not converged ...");
+  the gap: one of the mode's ``explains`` note names (lem.outcomes.Note), whose cause is
+  present (e.g. ``linear_cannot_buckle`` explains a gap only where the reference did buckle,
+  its note ``buckled``);
+* ``failed``: stopped with converged = 0 and a reason that says so (a failure of
+  lem.outcomes.Outcome);
 * ``unchecked``: converged where no reference could (the exact model at the percolation
   threshold);
 * ``wrong``: anything else: off the reference and silent (or with notes that do not explain
@@ -19,10 +21,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..outcomes import Outcome
 from ..scene import load_scene
+from ..solve.methods import CHOSEN
 
 OUTCOMES = ("right", "noted", "failed", "unchecked", "wrong")
-METHODS = ("linear", "event", "cg", "newton", "dynamic")
+METHODS = CHOSEN  # every method a scene may ask for
 
 _ELASTIC = ["element.threshold=.inf", "loading.steps=2", "loading.max_strain=0.002",
             "solver.max_iter=20000"]
@@ -61,7 +65,7 @@ MODES = {
     "strain_step": dict(
         parameter="loading.steps", values=(2, 5, 20, 100, 1000), base=lambda v: list(_FRACTURE),
         quantity="failure_stress", tol=5e-2, methods=METHODS,
-        explains={"strain steps too large": None}, reference=["solver.method=event"]),
+        explains={"strain_steps_too_large": None}, reference=["solver.method=event"]),
     "time_step": dict(
         parameter="solver.time_step", values=(0.5, 1.0, 2.0, 5.0, 20.0),
         base=lambda v: ["lattice.nx=16", "lattice.ny=16", "lattice.alpha=0.3", *_ELASTIC],
@@ -88,7 +92,7 @@ MODES = {
         parameter="loading.max_strain", values=(0.01, 0.025, 0.03, 0.045),
         base=lambda v: [*_COLUMN, f"loading.steps={int(round(v * 1000))}"],
         quantity="failure_stress", tol=5e-2, methods=METHODS,
-        explains={"cannot buckle": "buckling"}, reference=["solver.method=cg"]),
+        explains={"linear_cannot_buckle": "buckled"}, reference=["solver.method=cg"]),
     # a compressed, cracking granular sample: loose fragments and pores leave near-mechanisms
     # (docs/solvers.md, "Newton on the exact energy"); the parameter is the matrix content,
     # the reference Newton at a tighter tolerance, for every method (the exact model is the
@@ -97,7 +101,7 @@ MODES = {
     "fragments": dict(
         parameter="matrix.fraction", values=(0.3, 0.5, 0.8),
         base=lambda v: list(_FRAGMENTS), quantity="failure_stress", tol=1e-2,
-        methods=("linear", "cg", "newton", "dynamic"), explains={"cannot buckle": None},
+        methods=("linear", "cg", "newton", "dynamic"), explains={"linear_cannot_buckle": None},
         reference=["solver.method=newton", "solver.tol=1e-10"]),
     # compression under a confining pressure (dead loads on the free sides): once cracks run,
     # fragments pushed by the pressure leave the small-displacement model's fixed pattern near
@@ -105,7 +109,7 @@ MODES = {
     "confinement": dict(
         parameter="loading.confinement", values=(0.0, 0.001, 0.002, 0.004),
         base=lambda v: list(_CONFINED), quantity="failure_stress", tol=1e-2,
-        methods=("linear", "cg", "newton", "dynamic"), explains={"cannot buckle": None},
+        methods=("linear", "cg", "newton", "dynamic"), explains={"linear_cannot_buckle": None},
         reference=["solver.method=newton", "solver.tol=1e-10", "solver.max_iter=20000"]),
     # the Brazilian disk between rigid platens (D = 34 a, alpha 0.3): at a narrow contact the
     # elements next to it turn and break early in the exact model, which the small-
@@ -113,7 +117,7 @@ MODES = {
     "platens": dict(
         parameter="loading.contact", values=(2.0, 3.0, 6.0, 12.0),
         base=lambda v: list(_PLATENS), quantity="tensile_strength", tol=1e-2,
-        methods=METHODS, explains={"at rigid platens": None},
+        methods=METHODS, explains={"rigid_platens": None},
         reference=["solver.method=newton", "solver.tol=1e-10"]),
 }
 EXACT = ("cg", "newton", "dynamic")  # methods on the geometrically exact energy (eq. 15)
@@ -123,24 +127,26 @@ def _value(ds, quantity: str) -> float:
     return float(ds[quantity])
 
 
-def explained(notes: str, reference_notes: str, explains: dict) -> bool:
-    """Does a note name the cause of a gap? ``explains`` maps a note phrase to a phrase the
-    reference's notes must hold for that cause to be present (None: always present)."""
-    return any(phrase in notes and (cause is None or cause in reference_notes)
-               for phrase, cause in explains.items())
+def explained(names: str, reference_names: str, explains: dict) -> bool:
+    """Does a note name the cause of a gap? ``names``: the run's note names (the result's
+    ``note_names``); ``explains`` maps a note name to a note name the reference must have for
+    that cause to be present (None: always present)."""
+    have, reference = set(names.split()), set(reference_names.split())
+    return any(name in have and (cause is None or cause in reference)
+               for name, cause in explains.items())
 
 
 def classify(ds, reference: float, quantity: str, tol: float,
-             explains: dict, reference_notes: str = "") -> str:
+             explains: dict, reference_names: str = "") -> str:
     if not ds.attrs["converged"]:
-        return "failed" if ds.attrs["status"].startswith("not converged") else "wrong"
+        return "failed" if Outcome[ds.attrs["reason"].upper()].failed else "wrong"
     if not np.isfinite(reference):
         return "unchecked"
     value = _value(ds, quantity)
     close = np.isclose(value, reference, rtol=tol, atol=1e-9 * max(1.0, abs(reference)))
     if close:
         return "right"
-    return "noted" if explained(ds.attrs.get("notes", ""), reference_notes, explains) \
+    return "noted" if explained(ds.attrs.get("note_names", ""), reference_names, explains) \
         else "wrong"
 
 
@@ -168,7 +174,7 @@ def run_mode(mode: str, values=None):
                 runs[tuple(m[kind])] = ref
                 # a reference that cannot converge leaves its cells unchecked, never guessed
                 refs[kind] = _value(ref, quantity) if ref.attrs["converged"] else np.nan
-                ref_notes[kind] = ref.attrs["notes"]
+                ref_notes[kind] = ref.attrs["note_names"]
         for a, method in enumerate(methods):
             cell = (f"solver.method={method}",)
             ds = runs.get(cell) or run_scene(load_scene(None, [*over, *cell]))

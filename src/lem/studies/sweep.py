@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from ..drive.sample import NETWORK_SECTIONS
+from ..elements import FAMILIES
 from ..scene import SPEC, Scene, element_keys, element_table, scene_defs, scene_from_dict
 from .figures import FIGURES, figures_text
 from .granular import GRANULAR_SCALARS, force_densities
@@ -36,23 +37,9 @@ RESERVED_NAMES = ("speed_accuracy", "stability_map", "stability")
 # a sweep's lists that may be left out (a regular lattice, nothing removed)
 LIST_DEFAULTS = {"alpha": [0.0], "beta": [0.0]}
 
-# the scalars collected from each run, by kind of element (lem.elements.base quantities)
-SCALARS = {"mechanical": ("young_modulus", "failure_stress", "poisson_ratio", "failure_strain"),
-           "electrical": ("conductivity", "failure_current", "failure_field"),
-           "shear": ("shear_modulus", "shear_strength", "failure_shear_strain"),
-           "brazilian": ("disk_stiffness", "peak_load", "tensile_strength",
-                         "failure_platen_strain"),
-           "bending": ("bending_stiffness", "peak_bending_load", "flexural_strength",
-                       "failure_deflection_ratio"),
-           "periodic": ("young_modulus", "failure_stress", "poisson_ratio", "shear_modulus",
-                        "bulk_modulus")}
-# moduli some runs of a kind have (a cell's, a confined run's bulk modulus), collected where
+# moduli some runs of a sweep have (a cell's, a confined run's bulk modulus), collected where
 # any run of the sweep has them
 EXTRA_SCALARS = ("shear_modulus", "bulk_modulus")
-# the variable that tells each kind of run (the first found, in this order), else mechanical
-KIND_MARKS = (("stiffness", "periodic"), ("conductivity", "electrical"),
-              ("shear_modulus", "shear"),
-              ("tensile_strength", "brazilian"), ("flexural_strength", "bending"))
 
 
 def sweep_list(sweep: dict, name: str) -> list:
@@ -412,12 +399,14 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict):
     point = {ix: tuple(coords[d][i].item() for d, i in zip(dim_names, ix))
              for ix in np.ndindex(shape)}
     first = runs[point[(0,) * len(shape)]]
-    kind = next((k for mark, k in KIND_MARKS if mark in first), "mechanical")
-    # a sweep over lattice.periodic mixes runs and cells, one over loading.confinement free
-    # and confined runs: the scalars of either, NaN where a run has none (a rectangle has no
-    # bulk modulus; a cell has no iterations)
-    scalars = SCALARS[kind] + tuple(n for n in EXTRA_SCALARS if n not in SCALARS[kind]
-                                    and any(n in ds for ds in runs.values()))
+    # what the first point's test measures (lem.loading); a sweep over lattice.periodic mixes
+    # runs and cells, one over loading.confinement free and confined runs: the scalars of
+    # either, NaN where a run has none (a rectangle has no bulk modulus; a cell has no
+    # iterations)
+    family = FAMILIES[example.element.type]
+    kind, own = example.mode.kind(family), example.mode.sweep_scalars(family)
+    scalars = own + tuple(n for n in EXTRA_SCALARS if n not in own
+                          and any(n in ds for ds in runs.values()))
     scalars += GRANULAR_SCALARS if "weak_fraction_compression" in first else ()
     names = list(scalars) + ["wall_time", "iterations", "converged", "n_broken", "dofs"]
     arrays = {n: np.full(shape, np.nan) for n in names}

@@ -1,6 +1,8 @@
 """The solver methods (``solver.method``, sec. 4): which energy, which equilibrium solver, which
-load path. Each equilibrium solver is made from the scene's solver options once, and is called
-with the model, its system (the factor the method keeps: lem.solve) and the constraints."""
+load path. :data:`METHODS` is the one table of their names (the scene's choices, the stability
+map and the figures read it). Each equilibrium solver is made from the scene's solver options
+once, and is called with the model, its system (the factor the method keeps) and the
+constraints."""
 
 from __future__ import annotations
 
@@ -9,11 +11,12 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import SceneError
-from ..solve.constraints import Constraints, Equilibrium
-from ..solve.dynamic import solve_dynamic
-from ..solve.equilibrium import solve_cg, solve_linear, solve_newton
-from ..solve.factor import StiffnessCache
-from ..solve.updates import LinearSystem
+from ..outcomes import Outcome
+from .constraints import Constraints, Equilibrium
+from .dynamic import solve_dynamic
+from .equilibrium import solve_cg, solve_linear, solve_newton
+from .factor import StiffnessCache
+from .updates import LinearSystem
 
 
 # Newton's iterations per equilibrium (each a factorisation; a few near a minimum)
@@ -22,13 +25,14 @@ NEWTON_MAX_ITER = 200
 
 def hand_over(eq: Equilibrium, first: str, then: str, solve_then) -> Equilibrium:
     """``eq`` if it converged (or diverged); else ``solve_then`` from where ``first`` stopped,
-    its message saying so (the driver notes it once), the iterations of both."""
-    if eq.converged or "non-finite" in eq.message:
+    its message saying so (remarked: the driver notes it once), the iterations of both."""
+    if eq.converged or eq.reason is Outcome.NON_FINITE:
         return eq
     new = solve_then(eq.u)
     message = (f"{then} took over after {first} stalled ({eq.message})" if new.converged
                else f"{eq.message}; {then} from there: {new.message}")
-    return replace(new, iterations=eq.iterations + new.iterations, message=message)
+    return replace(new, iterations=eq.iterations + new.iterations, message=message,
+                   remark=f"{then} took over after {first} stalled" if new.converged else "")
 
 
 class LinearSolve:
@@ -139,33 +143,55 @@ class LammpsSolve(LinearSolve):
         grad = np.empty_like(ref.u)
         energy = model.energy_gradient(ref.u, grad)
         if ref.closed_contacts:
+            reason = Outcome.CONTACT_CLOSED
             msg = (f"LAMMPS: {ref.closed_contacts} particle pairs without a bond came into "
                    "contact: their forces are LAMMPS's, not the bonds' (the reaction and the "
                    "contact forces would miss them)")
         elif ref.converged:
+            reason = Outcome.CONVERGED
             msg = (f"LAMMPS: {ref.steps} steps, residual {ref.residual:.2g}, {ref.bad_rows} "
                    "bad bond/local rows")
         else:
+            reason = Outcome.ITERATION_LIMIT
             msg = f"LAMMPS did not come to rest in {ref.steps} steps (residual {ref.residual:.2g})"
-        return Equilibrium(ref.u, grad, energy, ref.steps, ref.residual, ref.converged, msg)
+        return Equilibrium(ref.u, grad, energy, ref.steps, ref.residual, reason, msg,
+                           remark="LAMMPS" if ref.converged else "")
 
 
 @dataclass(frozen=True)
 class Method:
     """A solver.method: the energy (small-displacement or geometrically exact), the
-    equilibrium solver, and the load path (``steps``: strain steps with relaxation cycles,
-    drive/stepping.py; ``events``: one break per event at its exact load, drive/events.py)."""
+    equilibrium solver, the load path (``steps``: strain steps with relaxation cycles,
+    drive/stepping.py; ``events``: one break per event at its exact load, drive/events.py),
+    what it is in words, and whether a scene may ask for it (``solver.method``)."""
 
     small_displacement: bool
     solver: type
     load_path: str
+    help: str
+    chosen: bool = True  # a value of solver.method (else forced by a model.type)
+
+    @property
+    def proportional(self) -> bool:
+        """It needs a response proportional to one load (events: the next break's load
+        factor on the unit-load solution)."""
+        return self.load_path == "events"
 
 
 METHODS = {
-    "linear": Method(True, LinearSolve, "steps"),
-    "event": Method(True, LinearSolve, "events"),
-    "cg": Method(False, NCGSolve, "steps"),
-    "newton": Method(False, NewtonSolve, "steps"),
-    "dynamic": Method(False, FIRESolve, "steps"),
-    "lammps": Method(True, LammpsSolve, "steps"),  # dem, cohesive-dem (scene.MODEL_TYPES)
+    "linear": Method(True, LinearSolve, "steps", "small-displacement sparse solve"),
+    "event": Method(True, LinearSolve, "events", "exact event-driven failure of linear "
+                    "springs (one break per event at its exact strain; loading.steps unused, "
+                    "failure.max_cycles caps the events)"),
+    "cg": Method(False, NCGSolve, "steps", "geometrically exact energy minimisation by "
+                 "nonlinear conjugate gradient (sec. 4.1)"),
+    "newton": Method(False, NewtonSolve, "steps", "Newton's method on the exact energy, its "
+                     "tangent shifted until positive definite (converges where NCG stalls: "
+                     "compression, fragments; cg falls back to it)"),
+    "dynamic": Method(False, FIRESolve, "steps", "damped explicit dynamics to rest (FIRE) on "
+                      "the exact energy"),
+    # model.type dem, cohesive-dem (scene.MODEL_TYPES)
+    "lammps": Method(True, LammpsSolve, "steps", "LAMMPS's damped dynamics (the DEM "
+                     "references)", chosen=False),
 }
+CHOSEN = tuple(name for name, m in METHODS.items() if m.chosen)  # solver.method's values

@@ -1,0 +1,60 @@
+"""Simple shear (``loading.mode: shear``): both grips clamped, the loaded one moved across the
+load by ``strain * L``; the shear strain gamma, the loaded grip's reaction across the load over
+the width the shear stress (docs/running.md)."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from ..errors import SceneError
+from ..solve.constraints import Constraints
+from .base import FORCE_PER_LENGTH, Grips, Loading, Requires
+
+# the roles of lem.elements.base, named for shear
+SHEAR = {
+    "modulus": ("shear_modulus", FORCE_PER_LENGTH,
+                "shear modulus G (initial slope of shear stress vs shear strain)"),
+    "strength": ("shear_strength", FORCE_PER_LENGTH, "peak shear stress"),
+    "peak_load": ("failure_shear_strain", "1", "shear strain at the peak shear stress"),
+    "load": ("shear_strain", "1", "imposed shear strain gamma (grip displacement across the "
+             "load / L, eq. 2)"),
+    "response": ("shear_stress", FORCE_PER_LENGTH,
+                 "shear stress (grip reaction across the load / width) after the row's failures"),
+    "elastic": ("elastic_shear_stress", FORCE_PER_LENGTH,
+                "shear stress at the row's first equilibrium, before its failures"),
+}
+
+
+class Shear(Loading):
+    name = "shear"
+    roles = SHEAR
+    help = ("simple shear: the loaded grip moved across the load by strain x L, both grips "
+            "clamped (springs, beams)")
+    requires = Requires(length_dofs=2, dofs_why="simple shear moves a grip across the load: "
+                        "it needs two displacement dofs per node")
+
+    def check(self, sections: dict, family, model, given: dict) -> dict:
+        """Simple shear holds both grips along the load: clamped, whatever the default says."""
+        if given.get("grips") == "frictionless":
+            raise SceneError("scene key 'loading.grips': frictionless with loading.mode shear; "
+                             "allowed: clamped (simple shear holds both grips along the load)")
+        return {**sections, "loading": replace(sections["loading"], grips="clamped")}
+
+    def grips(self, model, loading) -> Grips:
+        net = model.network
+        low, high = net.sides[loading.axis]
+        lx, ly = net.size
+        load_axis, length, width = (1, ly, lx) if loading.axis == "y" else (0, lx, ly)
+        d = model.dofs
+        column = 1 - load_axis  # the grip moves, and its reaction is read, across the load
+        fixed = np.zeros((net.n_nodes, d), dtype=bool)
+        template = np.zeros((net.n_nodes, d))
+        fixed[low, :] = fixed[high, :] = True
+        template[high, column] = length
+        return Grips(low, high, load_axis, column, length, width,
+                     Constraints(fixed.reshape(-1), template.reshape(-1)))
+
+
+SHEAR_TEST = Shear()
