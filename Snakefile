@@ -4,6 +4,7 @@
 # The workflow only calls lem; everything a rule does can be done from Python with `import lem`.
 
 import os
+import sys
 
 from snakemake.utils import min_version
 
@@ -22,8 +23,11 @@ import lem.studies.sweep
 os.environ.setdefault("NUMBA_CACHE_DIR", os.path.join(workflow.basedir, ".numba_cache"))
 
 config.update(lem.studies.sweep.coerce_numbers(dict(config)))
-# the schema of workflow/schemas/config.schema.yaml, one short error naming the bad key
-lem.studies.sweep.validate_config(config)
+# the schema of workflow/schemas/config.schema.yaml: one line naming the bad key, no traceback
+try:
+    lem.studies.sweep.validate_config(config)
+except ValueError as exc:
+    sys.exit(f"lem: config error: {exc}")
 
 
 include: "workflow/rules/common.smk"

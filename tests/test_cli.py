@@ -278,3 +278,64 @@ def test_shipped_scenes_run_clean(path, tmp_path):
         assert "contact forces are at Pearson >= 0.95" in notes
     else:
         assert notes == "" and "note:" not in out.stderr, out.stderr
+
+
+def test_output_must_be_a_new_netcdf_file(tmp_path, capsys):
+    """-o ends in .nc and is none of the run's inputs: a run never overwrites what made it."""
+    scene = tmp_path / "s.yaml"
+    scene.write_text("lattice: {nx: 6, ny: 6}\n")
+    before = scene.read_text()
+    for output, words in ((str(scene), "ending in .nc"), (str(tmp_path / "r.txt"), ".nc")):
+        assert main(["run", str(scene), "-o", output]) == 2
+        assert words in capsys.readouterr().err
+    named = tmp_path / "s.nc"  # a scene file that happens to end in .nc
+    named.write_text(before)
+    assert main(["run", str(named), "-o", str(named)]) == 2
+    assert "is an input of this run" in capsys.readouterr().err
+    packing = tmp_path / "p.csv"
+    packing.write_text("x,y,r\n1,1,0.5\n")
+    assert main(["run", str(scene), "-o", str(packing), "--set",
+                 f"packing.file={packing}"]) == 2
+    assert scene.read_text() == before and named.read_text() == before
+
+
+@pytest.mark.parametrize("args, guess", [
+    (["--set", "lattice.nxx=3"], "did you mean 'lattice.nx'?"),
+    (["--set", "element.threshold_sprad=0.3"], "did you mean 'element.threshold_spread'?"),
+    (["--set", "latice.nx=3"], "did you mean 'lattice'?"),
+])
+def test_a_typo_is_answered_with_the_key_meant(tmp_path, capsys, monkeypatch, args, guess):
+    monkeypatch.setattr(sys, "stdin", io.StringIO("{}"))
+    assert main(["run", "-", "-o", str(tmp_path / "r.nc"), *args]) == 2
+    err = capsys.readouterr().err
+    assert guess in err and err.count("\n") == 1
+
+
+def test_the_summary_line_gives_each_tests_headline_numbers(tmp_path, capsys, monkeypatch):
+    """One line per run with the numbers of its test (a Brazilian test's splitting strength,
+    a bent beam's flexural strength, a confined run's bulk modulus), and the geometry a reader
+    needs in the result's attributes."""
+    cases = {
+        "brazilian": (["loading.mode=brazilian", "lattice.nx=20", "lattice.ny=22"],
+                      ("disk_stiffness", "tensile_strength", "peak_load"), ("contact_width",)),
+        "bending": (["loading.mode=bending", "lattice.nx=30", "lattice.ny=8",
+                     "lattice.notch=[0.5, 0, 0.5, 0.25]"],
+                    ("bending_stiffness", "flexural_strength", "peak_bending_load"),
+                    ("span", "depth", "notch_depth")),
+        "confined": (["loading.mode=compression", "loading.confinement=0.001",
+                      "lattice.nx=10", "lattice.ny=10"],
+                     ("young_modulus", "bulk_modulus", "nu", "failure_stress"), ()),
+    }
+    for name, (keys, shown, attrs) in cases.items():
+        out = tmp_path / f"{name}.nc"
+        sets = [a for k in [*keys, "loading.steps=20"] for a in ("--set", k)]
+        monkeypatch.setattr(sys, "stdin", io.StringIO("{}"))
+        assert main(["run", "-", "-o", str(out), *sets]) in (0, 3)
+        line = capsys.readouterr().out
+        assert all(f"{n} = " in line for n in shown), line
+        ds = xr.open_dataset(out)
+        assert all(a in ds.attrs for a in attrs), ds.attrs
+    ds = xr.open_dataset(tmp_path / "bending.nc")
+    assert ds.attrs["span"] == pytest.approx(0.8 * 29)
+    assert ds.attrs["notch_depth"] == pytest.approx(0.25 * 7 * np.sqrt(3) / 2)
+    assert ds.attrs["depth"] == pytest.approx(8 * np.sqrt(3) / 2 - ds.attrs["notch_depth"])

@@ -70,7 +70,7 @@ def test_compression_gives_the_same_small_strain_modulus(scene):
     t = elastic(scene, 30, "cg")
     c = elastic(scene, 30, "cg", "loading.mode=compression")
     assert float(c.young_modulus) == pytest.approx(float(t.young_modulus), rel=1e-5)
-    assert float(c.failure_stress) < 0 < float(t.failure_stress)
+    assert float(c.stress[-1]) < 0 < float(t.stress[-1])
 
 
 def test_poisson_fit_uses_only_nodes_that_carry_load(scene):

@@ -324,6 +324,15 @@ RUNS = {
              "loading": {"max_strain": 0.05}},
     "granular": {"lattice": {"nx": 24, "ny": 24}, "packing": {"particles": 8},
                  "phases": {"particle": {"stiffness": 10.0}}, "loading": {"steps": 5}},
+    "brazilian": {"lattice": {"nx": 20, "ny": 22}, "loading": {"mode": "brazilian",
+                                                                "steps": 10}},
+    "bending": {"lattice": {"nx": 30, "ny": 8, "notch": [0.5, 0, 0.5, 0.2]},
+                "loading": {"mode": "bending", "steps": 10}},
+    "four-point": {"lattice": {"nx": 30, "ny": 8}, "loading": {"mode": "four-point",
+                                                               "steps": 10}},
+    "confined": {"lattice": {"nx": 10, "ny": 10}, "loading": {"mode": "compression",
+                                                             "confinement": 0.001,
+                                                             "steps": 5}},
     "beam-particle": {"lattice": {"nx": 24, "ny": 24}, "packing": {"particles": 8},
                       "model": {"type": "beam-particle"},
                       "element": {"type": "beam", "threshold": float("inf")},
@@ -342,8 +351,7 @@ def test_a_result_holds_exactly_the_rows_of_the_contract_that_apply(records, nam
     its units and long name; a row is in the result if and only if its group applies to the
     run (lem.post.quantities.APPLIES); every attribute is a contract attribute."""
     from lem.post.quantities import APPLIES
-    from lem.result import (ATTRIBUTES, BOND_ATTRIBUTES, GRANULAR_LATTICE_ATTRIBUTES,
-                            contract)
+    from lem.result import attribute_names, contract
 
     record = records[name]
     ds = lem.to_dataset(record)
@@ -353,9 +361,9 @@ def test_a_result_holds_exactly_the_rows_of_the_contract_that_apply(records, nam
     for n, var in ds.variables.items():
         assert var.attrs["units"] == table[n].units and var.attrs["long_name"], n
         assert var.dims == table[n].dims, n
-    known = {a.name for a in ATTRIBUTES} | set(GRANULAR_LATTICE_ATTRIBUTES) | set(
-        BOND_ATTRIBUTES)
+    known = attribute_names()
     assert set(ds.attrs) <= known, set(ds.attrs) - known
+    assert {a.name for a in record.scene.mode.attributes} <= set(ds.attrs)  # the test's own
 
 
 def test_the_record_is_plain_data(records):

@@ -28,17 +28,20 @@ def test_removal_follows_effective_medium_theory_until_percolation(scene):
     """EMT for bond dilution, sigma/sigma0 = (p - 2/z)/(1 - 2/z) = 1 - 3 beta/2 (z = 6), within
     0.015 up to beta = 0.3 (N = 40, 6 seeds; measured 0.849, 0.697, 0.540); past the bond
     percolation threshold beta_c = 1 - 2 sin(pi/18) = 0.653 almost no sample conducts."""
+    def runs(beta):
+        return [run_scene(scene("lattice.nx=40", "lattice.ny=40", f"lattice.beta={beta}",
+                                f"lattice.seed={s}", *BASE)) for s in range(6)]
+
     def mean_sigma(beta):
-        vals = [float(run_scene(scene("lattice.nx=40", "lattice.ny=40", f"lattice.beta={beta}",
-                                      f"lattice.seed={s}", *BASE)).conductivity)
-                for s in range(6)]
-        return np.mean(vals) / np.sqrt(3)
+        return np.mean([float(ds.conductivity) for ds in runs(beta)]) / np.sqrt(3)
 
     for beta in (0.1, 0.2, 0.3):
         assert mean_sigma(beta) == pytest.approx(1 - 1.5 * beta, abs=0.015)
     assert 1 - P_C == pytest.approx(0.6527, abs=1e-4)
     assert mean_sigma(0.5) > 0.15  # EMT's 0.25, lowered near the threshold
-    assert abs(mean_sigma(0.75)) < 1e-12  # no spanning cluster left (round-off only)
+    # no spanning cluster left: every sample says so, none reports a conductivity
+    assert all(ds.attrs["reason"] == "no_load_path" and np.isnan(float(ds.conductivity))
+               for ds in runs(0.75))
 
 
 def test_event_and_fine_steps_burn_the_same_fuses(scene):

@@ -97,7 +97,7 @@ def test_bad_files_and_combinations_are_refused(tmp_path):
     good = bad_csv(tmp_path, ["2,2,1", "6,6,1"])
     with pytest.raises(SceneError, match="packing.particles.*unset"):
         load_scene(None, [*LATTICE, f"packing.file={good}", "packing.particles=5"])
-    with pytest.raises(SceneError, match=r"allowed: nx >= 19 and ny >= 22"):
+    with pytest.raises(SceneError, match=r"allowed: nx = 19 and ny = 22"):
         load_scene(None, ["lattice.nx=10", "lattice.ny=10", f"packing.file={good}",
                           "packing.diameter_nodes=4"])
 
@@ -111,11 +111,15 @@ def test_the_lattice_fits_the_packing_at_any_resolution():
                                   f"packing.diameter_nodes={d}"])
         sizes.append((scene.lattice.nx, scene.lattice.ny))
         assert scene.packing.particles == 40
-        # one node fewer on either side and the box would not fit
-        with pytest.raises(SceneError, match="allowed: nx >="):
-            load_scene(None, ["packing.file=scenes/packing_40.csv",
-                              f"packing.diameter_nodes={d}", f"lattice.nx={sizes[-1][0] - 1}",
-                              f"lattice.ny={sizes[-1][1]}"])
+        # one node fewer on either side and the box would not fit; one more and the lattice
+        # beyond the box would be pore, its grip row holding nothing
+        for nx, ny in ((-1, 0), (0, -1), (1, 0), (0, 1)):
+            with pytest.raises(SceneError, match=f"allowed: nx = {sizes[-1][0]} and ny = "
+                                                 f"{sizes[-1][1]}"):
+                load_scene(None, ["packing.file=scenes/packing_40.csv",
+                                  f"packing.diameter_nodes={d}",
+                                  f"lattice.nx={sizes[-1][0] + nx}",
+                                  f"lattice.ny={sizes[-1][1] + ny}"])
     assert sizes == [(25, 29), (51, 59), (102, 118)]
 
 

@@ -9,6 +9,8 @@ from pathlib import Path
 
 import pytest
 
+from conftest import drawn
+
 ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
 RUNNERS = ("quickstart-main", "quickstart-tests", "one-run-cli", "one-run-python",
@@ -59,7 +61,8 @@ def test_one_run_blocks(tmp_path):
     assert out.returncode == 0, out.stderr
     for name in ("demo.nc", "demo80.nc", "beam.nc"):
         assert (work / name).is_file(), name
-    assert "usage: lem" in out.stdout and out.stdout.count("lem: ") == 3
+    assert drawn(work / "demo.png")
+    assert "usage: lem" in out.stdout and out.stdout.count("lem: ") == 4
     _, code = blocks()["one-run-python"]
     env = {**os.environ, "MPLBACKEND": "Agg"}
     out = subprocess.run([sys.executable, "-c", code], cwd=work, capture_output=True,

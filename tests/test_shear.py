@@ -4,8 +4,8 @@ regular lattices against their closed forms, the result's shear names, and the r
 Derivation (docs/running.md, "Simple shear"): the affine field u_x = gamma y meets both
 clamped grips, so only the free sides perturb it, over a depth ~ H: G_measured = G (1 - c/N_x)
 + O(N_x^-2) at a fixed height, and Richardson's 2 G(2N) - G(N) removes the first order. The
-grip moves by gamma L_y with L_y = (sqrt 3 / 2) N_y a (eq. 2), while the grips' rows lie
-(sqrt 3 / 2)(N_y - 1) a apart: the shear strain in the sample is gamma N_y / (N_y - 1)."""
+grip moves by gamma H with H = (sqrt 3 / 2)(N_y - 1) a, the grips' rows apart: the shear
+strain the sample sees."""
 
 import numpy as np
 import pytest
@@ -18,13 +18,15 @@ ELASTIC = ["element.threshold=.inf", "loading.mode=shear", "loading.max_strain=0
 
 
 def shear_modulus(nx: int, ny: int, *extra: str) -> float:
-    """G of the grips' reading, corrected to the rows' true height."""
     ds = run_scene(load_scene(None, [f"lattice.nx={nx}", f"lattice.ny={ny}", *ELASTIC, *extra]))
-    return float(ds.shear_modulus) * (ny - 1) / ny
+    return float(ds.shear_modulus)
 
 
 def test_spring_lattice_shear_modulus_is_sqrt3_k_over_4():
+    """docs/running.md: G = 0.41519 and 0.42410 k at N_x = 160 and 320 (N_y = 20), as
+    printed."""
     g1, g2 = shear_modulus(160, 20), shear_modulus(320, 20)
+    assert (g1, g2) == pytest.approx((0.41519, 0.42410), abs=5e-6)
     assert g1 < g2 < np.sqrt(3) / 4  # the free sides soften it, less on a wider sample
     assert 2 * g2 - g1 == pytest.approx(np.sqrt(3) / 4, rel=1e-9)  # measured: 2e-13
 

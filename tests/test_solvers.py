@@ -56,16 +56,27 @@ def test_cg_preconditioned_or_plain_reach_the_same_minimum(scene, pre):
     assert np.allclose(run.u_final, ref.u_final, atol=1e-8)
 
 
-def test_unconverged_solver_says_so_and_gives_no_numbers(scene):
+def test_unconverged_solver_says_so_and_keeps_only_what_converged(scene):
+    """Plain NCG on 3 iterations: the run stops, says so by name and in words, and keeps the
+    numbers of the rows that converged before (partial_history names them), the last row's
+    stress after its breaks NaN, not the solver's last iterate."""
     sc = scene("lattice.nx=30", "lattice.ny=30", "solver.method=cg",
                "solver.preconditioner=none", "solver.max_iter=3", "loading.steps=5")
     run = simulate(sc)
-    assert run.history.converged[-1] is False or run.history.converged[-1] == 0
-    assert "not converged" in run.status
+    assert not run.history.converged[-1] and not run.converged
+    assert "not converged" in run.status and run.reason.name == "ITERATION_LIMIT"
+    stop = int(np.argmin(run.history.converged))
+    assert run.history.converged[:stop].all() and np.isnan(run.history.stress[stop])
+    # steps 1 and 2 converged at once (the scaled elastic state), step 3 broke elements and
+    # then stopped: its first equilibrium, the peak, stays
     m = measure(run)
-    assert np.isnan(m.young_modulus) and np.isnan(m.failure_stress)
+    assert stop == 3 and np.isfinite(run.history.elastic_stress[stop])
+    assert m.failure_stress == run.history.elastic_stress[stop] == np.max(
+        run.history.elastic_stress)
+    assert m.young_modulus == pytest.approx(run.history.elastic_stress[1] / 0.004, rel=1e-12)
     ds = run_scene(sc)
     assert ds.attrs["converged"] == 0 and int(ds.converged[-1]) == 0
+    assert ds.attrs["partial_history"].startswith(f"stopped at row {stop} (iteration_limit)")
 
 
 def test_warm_start_makes_later_steps_cheap(scene):

@@ -37,11 +37,11 @@ EXPECTED = {
     "fragments": ((0.3, 0.5, 0.8), {
         "linear": (R, R, N), "cg": (R, R, R), "newton": (R, R, R), "dynamic": (F, F, F)}),
     # compression under a confining pressure: the small-displacement model is off by 4-6 %
-    # (it cannot buckle, noted) and stops when the cracked sample collapses under the dead
-    # loads (0.004); Newton's hand-over to NCG runs out of iterations at 0.002; FIRE cannot
-    # settle the cracking sample
+    # (it cannot buckle, noted), and at 0.004 reports the collapse of the cracked sample under
+    # the dead loads as its failure, 4 % off the exact peak (noted); Newton at 0.002 reports
+    # that collapse at the reference's peak; FIRE cannot settle the cracking sample
     "confinement": ((0.0, 0.001, 0.002, 0.004), {
-        "linear": (N, R, N, F), "cg": (R, R, R, R), "newton": (R, R, F, R),
+        "linear": (N, R, N, N), "cg": (R, R, R, R), "newton": (R, R, R, R),
         "dynamic": (F, F, F, F)}),
     # the Brazilian disk between rigid platens: the small-displacement model cannot follow the
     # elements turning next to a narrow contact (0.18 of the exact strength at 2 a, noted);
@@ -65,9 +65,9 @@ def test_every_cell_has_its_expected_outcome(mode):
     for method, outcomes in expected.items():
         got = tuple(ds.outcome.sel(solver=method).values)
         assert got == outcomes, (mode, method, got)
+    # a failed cell says so (its measured value is its history's before the stop: not judged)
     failed = ds.outcome.values == F
     assert all(str(s).startswith("not converged") for s in ds.status.values[failed])
-    assert np.all(np.isnan(ds.measured.values[failed]))
 
 
 @pytest.mark.slow
@@ -113,10 +113,15 @@ def test_fragments_need_both_exact_solvers():
 
 def test_percolation_cells_are_the_physics():
     """Removing beta of the central-force triangular lattice destroys its rigidity near
-    beta = 1/3 (effective medium; ~0.34 numerically): E -> 0, and no rigid path at 0.4."""
-    E = mode_map("percolation").measured.sel(solver="linear")
+    beta = 1/3 (effective medium; ~0.34 numerically): E -> 0, and no rigid path at 0.4, which
+    every method says by name (no NaN passes for a modulus), the map counting it right."""
+    ds = mode_map("percolation")
+    E = ds.measured.sel(solver="linear")
     assert float(E.sel(value=0.3)) > 10 * float(E.sel(value=0.34)) > 0
-    assert abs(float(E.sel(value=0.4))) < 1e-8
+    assert np.isnan(float(E.sel(value=0.4)))
+    for method in ("linear", "event", "cg", "newton"):
+        status = str(ds.status.sel(solver=method, value=0.4).item())
+        assert status.startswith("no load path between the grips"), (method, status)
 
 
 def test_event_that_broke_compressed_elements_is_a_wrong_cell(monkeypatch):
@@ -157,8 +162,13 @@ def test_classification_of_every_outcome():
     assert classify(noted, 1.0, "young_modulus", 1e-2, buckle, "buckled") == "noted"
     assert classify(noted, 1.0, "young_modulus", 1e-2, buckle, "") == "wrong"
     # unconverged: failed only when the reason is a failure
-    for reason in ("iteration_limit", "unstable_equilibrium", "max_cycles", "no_load_path"):
+    for reason in ("iteration_limit", "unstable_equilibrium", "max_cycles"):
         assert classify(run(np.nan, 0, reason), 1.0, "young_modulus", 1e-2, steps) == "failed"
+    # no load path is an answer: right where the reference finds none either, else wrong
+    nothing = run(np.nan, 0, "no_load_path")
+    assert classify(nothing, np.nan, "young_modulus", 1e-2, steps, "",
+                    "no_load_path") == "right"
+    assert classify(nothing, 1.0, "young_modulus", 1e-2, steps) == "wrong"
     assert classify(run(np.nan, 0, "reached_end"), 1.0, "young_modulus", 1e-2,
                     steps) == "wrong"
     assert classify(run(1.0), np.nan, "young_modulus", 1e-2, steps) == "unchecked"
@@ -198,7 +208,8 @@ def test_unbreakable_event_run_is_the_elastic_answer(scene):
     lin = run_scene(scene(*BASE, "lattice.alpha=0.3", "solver.method=linear"))
     assert ev.attrs["converged"] == 1
     assert float(ev.young_modulus) == pytest.approx(float(lin.young_modulus), rel=1e-9)
-    assert float(ev.failure_strain) == pytest.approx(0.002)
+    assert float(ev.strain[-1]) == pytest.approx(0.002)  # the load went to max_strain
+    assert np.isnan(float(ev.failure_stress))  # nothing can break: no strength
 
 
 def test_tangent_matrix_is_the_hessian_of_the_exact_energy():

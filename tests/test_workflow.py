@@ -513,9 +513,25 @@ def test_a_sweep_key_typo_is_one_short_message(tmp_path):
     cfg = write_config(tmp_path, {"sweeps": {"disorder": {"alpah": [0.1]}}}, "bad.yaml")
     out = snakemake(tmp_path, "-n", "--configfile", str(cfg), check=False)
     text = out.stdout + out.stderr
-    assert out.returncode != 0
-    assert "config key 'sweeps.disorder.alpah': unknown; allowed there: alpha, aspect, beta" in text
-    assert len(text.strip().splitlines()) <= 10
+    assert out.returncode != 0 and "Traceback" not in text
+    assert ("lem: config error: config key 'sweeps.disorder.alpah': unknown; did you mean "
+            "'alpha'? allowed there: alpha, aspect, beta") in text
+    assert len(text.strip().splitlines()) <= 3
+    # a varied key: the one meant, not the sixty allowed
+    cfg = write_config(tmp_path, {"sweeps": {"disorder": {"vary": {
+        "element.threshold_sprad": [0.0, 0.4]}}}}, "vary.yaml")
+    out = snakemake(tmp_path, "-n", "--configfile", str(cfg), check=False)
+    text = out.stdout + out.stderr
+    assert out.returncode != 0 and "Traceback" not in text
+    assert "did you mean 'element.threshold_spread'?" in text and "weibull" not in text
+    # a point the scene refuses: one line naming the sweep, the point and the key
+    cfg = write_config(tmp_path, {"sweeps": {"disorder": {"loading": {
+        "confinement": 0.001, "mode": "shear"}}}}, "scene.yaml")
+    out = snakemake(tmp_path, "-n", "--configfile", str(cfg), check=False)
+    text = out.stdout + out.stderr
+    assert out.returncode != 0 and "Traceback" not in text
+    assert "lem: config error: sweep 'disorder', point results/runs/disorder/" in text
+    assert "scene key 'loading." in text
 
 
 def test_a_target_naming_no_sweep_lists_the_sweeps(tmp_path):

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from pathlib import Path
 
 from ._version import __version__
 from .drive.checkpoint import DEFAULT_EVERY, checkpoint_path
@@ -49,6 +50,13 @@ def _parser() -> argparse.ArgumentParser:
                    metavar="SECTION.KEY=VALUE", help="override one scene key (repeatable)")
     sub.add_parser("contract", help="print the result contract (every variable with its "
                    "dims, units and the runs that have it) as markdown: docs/results.md")
+    g = sub.add_parser("plot", help="draw a run: its load curve with the breaks, the crack, "
+                       "the damage map and, for granular samples, the force network and "
+                       "densities")
+    g.add_argument("result", help="netCDF result of lem run")
+    g.add_argument("-o", "--output", help="PNG to write (default: the result's name with .png)")
+    g.add_argument("--show", action="store_true", help="also open the PNG in the system's "
+                   "viewer")
     e = sub.add_parser("export", help="write a result as VTK files for ParaView")
     e.add_argument("result", help="netCDF result of lem run")
     e.add_argument("--vtu", required=True, metavar="DIR", help="directory of the .vtu files")
@@ -59,6 +67,8 @@ def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     if args.command == "export":
         return _export(args)
+    if args.command == "plot":
+        return _plot(args)
     if args.command == "contract":
         from .result import contract_document
 
@@ -67,6 +77,8 @@ def main(argv=None) -> int:
     try:
         scene = load_scene(args.scene, args.overrides)
         _note_square(args.overrides, scene)
+        _check_output(args.output, [args.scene, getattr(args, "packing", None),
+                                    scene.packing.file, scene.packing.image])
         if args.command == "pack":
             return _pack(scene, args.output)
         packing = None
@@ -99,20 +111,35 @@ def main(argv=None) -> int:
         print(f"lem: error: cannot write '{args.output}': {exc.strerror}", file=sys.stderr)
         return 2
     saved.unlink(missing_ok=True)  # the result is whole: the checkpoint has done its work
+    for note in filter(None, attrs["notes"].split(" | ")):
+        print(f"lem: note: {note}", file=sys.stderr)
+    quantities = None if isinstance(run, CellRecord) else run.quantities
+    shown = [f"{SHORT.get(n, n)} = {float(variables[n][1]):.6g}"
+             for n in run.scene.mode.headline(quantities) if n in variables]
+    partial = attrs.get("partial_history", "").split(":")[0]  # where it stopped (the rest: attrs)
+    partial = f"; {partial}" if partial else ""
+    print(f"lem: {args.output}: {', '.join(shown)} ({attrs['status']}{partial}, "
+          f"{attrs['wall_time_s']:.2f} s)")
     if not attrs["converged"]:
         print(f"lem: warning: {attrs['status']}", file=sys.stderr)
         return 3
-    for note in filter(None, attrs["notes"].split(" | ")):
-        print(f"lem: note: {note}", file=sys.stderr)
-    names = (["young_modulus", "shear_modulus", "bulk_modulus", "failure_stress"]
-             if isinstance(run, CellRecord)
-             else [run.quantities[role][0] for role in ("modulus", "strength")])
-    shown = [f"{n} = {float(variables[n][1]):.6g}" for n in names]
-    if "poisson_ratio" in variables:
-        shown.insert(1, f"nu = {float(variables['poisson_ratio'][1]):.4g}")
-    print(f"lem: {args.output}: {', '.join(shown)} ({attrs['status']}, "
-          f"{attrs['wall_time_s']:.2f} s)")
     return 0
+
+
+SHORT = {"poisson_ratio": "nu"}  # the summary line's short names
+
+
+def _check_output(output: str, inputs: list) -> None:
+    """The result is a netCDF file (``.nc``) and none of the run's inputs (the scene, its
+    packing, its packing file or image): writing it must not overwrite what made it."""
+    if not output.endswith(".nc"):
+        raise SceneError(f"-o {output!r}: allowed: a file name ending in .nc (the result is "
+                         "netCDF)")
+    out = Path(output).resolve()
+    for given in inputs:
+        if given and given != "-" and Path(given).resolve() == out:
+            raise SceneError(f"-o {output!r} is an input of this run ({given}); allowed: "
+                             "another file, ending in .nc")
 
 
 def _note_square(overrides: list[str], scene) -> None:
@@ -135,6 +162,36 @@ def _pack(scene, output: str) -> int:
     save_packing(packing, output)
     print(f"lem: {output}: {packing.n_particles} disks, fraction {packing.fraction:.4f} "
           f"({packing.status}, {packing.wall_time:.2f} s)")
+    return 0
+
+
+def _plot(args) -> int:
+    import xarray as xr
+
+    from .studies.run_plot import plot_run
+
+    output = args.output or str(Path(args.result).with_suffix(".png"))
+    if not output.endswith(".png") or Path(output).resolve() == Path(args.result).resolve():
+        print(f"lem: error: -o {output!r}: allowed: a file name ending in .png, not the "
+              "result", file=sys.stderr)
+        return 2
+    try:
+        with xr.open_dataset(args.result) as ds:
+            ds.load()
+    except (OSError, ValueError) as exc:
+        print(f"lem: error: cannot read '{args.result}' as a lem result: {exc}",
+              file=sys.stderr)
+        return 2
+    if "scene" not in ds.attrs:
+        print(f"lem: error: '{args.result}' is not a lem run result (no scene attribute)",
+              file=sys.stderr)
+        return 2
+    panels = plot_run(ds, output)
+    print(f"lem: wrote {output}: {'; '.join(panels)}")
+    if args.show:
+        import webbrowser
+
+        webbrowser.open(Path(output).resolve().as_uri())
     return 0
 
 

@@ -4,6 +4,7 @@ element family or a failure criterion declares (lem.elements)."""
 
 from __future__ import annotations
 
+import difflib
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -84,3 +85,10 @@ def check_owned_keys(owner: str, keys: dict, reserved, others: dict) -> None:
         for other, theirs in others.items():
             if name in theirs and theirs[name] != key:
                 raise TypeError(f"{owner}: key '{name}' differs from {other}'s key of that name")
+
+
+def closest(name: str, allowed, prefix: str = "") -> str:
+    """``"did you mean 'x'? "`` for the allowed name closest to a mistyped one ("" if none is
+    close): the start of an error's allowed part (``prefix`` goes before the name)."""
+    match = difflib.get_close_matches(name, [str(a) for a in allowed], n=1, cutoff=0.6)
+    return f"did you mean '{prefix}{match[0]}'? " if match else ""

@@ -27,6 +27,7 @@ class Outcome(IntEnum):
     NOTHING_LOADED = 12  # events: no intact element is loaded towards its threshold
     MAX_EVENTS = 13  # events: failure.max_cycles events made
     NO_LOAD_PATH = 14  # no rigid path of elements joins the grips
+    SAMPLE_COLLAPSED = 15  # after breaks, no equilibrium carries the dead loads
 
     @property
     def meaning(self) -> str:
@@ -54,6 +55,8 @@ MEANINGS = {
     Outcome.NOTHING_LOADED: "no intact element is loaded towards its threshold",
     Outcome.MAX_EVENTS: "events spent (failure.max_cycles)",
     Outcome.NO_LOAD_PATH: "no load path: no rigid path of elements joins the grips",
+    Outcome.SAMPLE_COLLAPSED: "sample collapsed: after breaks no equilibrium carries its "
+                              "dead loads",
 }
 FAILURES = frozenset({Outcome.ITERATION_LIMIT, Outcome.LINE_SEARCH_FAILED, Outcome.NO_DESCENT,
                       Outcome.NON_FINITE, Outcome.DIVERGED, Outcome.RESIDUAL_ABOVE_TOL,

@@ -129,7 +129,10 @@ ATTRIBUTES = (
     Attribute("status", "how the run ended, in words (not converged: why)"),
     Attribute("reason", "how the run ended, by name: one of the outcome variable's "
               "flag_meanings (lem.outcomes)"),
-    Attribute("converged", "1 if every equilibrium converged"),
+    Attribute("converged", "1 if the run ended for a reason that is not a solver's failure "
+              "(every row converged, or the last is a confined sample's collapse)"),
+    Attribute("partial_history", "for a run that stopped: which scalars come from the rows "
+              "before the stop, and what they are (empty for a whole run)"),
     Attribute("notes", "what a user must read, ' | '-separated (strain steps too large, "
               "buckling, folded mesh, ...)"),
     Attribute("note_names", "the notes by name, space-separated, in the order of notes "
@@ -336,6 +339,23 @@ def loading_rows(known: set) -> list[tuple[str, str, str, str, str]]:
             for (name, dims, units, long_name, has), modes in owners.items()]
 
 
+def loading_attributes() -> dict[str, tuple]:
+    """name -> (Attribute, modes) of the attributes the registered loadings add."""
+    out: dict[str, tuple] = {}
+    for mode, loading in LOADINGS.items():
+        for attribute in loading.attributes:
+            out[attribute.name] = (attribute, out.get(attribute.name, (attribute, ()))[1]
+                                   + (mode,))
+    return out
+
+
+def attribute_names() -> set[str]:
+    """Every attribute a result may hold (the table's, the granular and bonded networks',
+    the loadings')."""
+    return ({a.name for a in ATTRIBUTES} | set(GRANULAR_LATTICE_ATTRIBUTES)
+            | set(BOND_ATTRIBUTES) | set(loading_attributes()))
+
+
 def _dims(dims: tuple) -> str:
     return ", ".join(dims) if dims else "scalar"
 
@@ -354,6 +374,8 @@ def contract_markdown() -> str:
     lines += [f"| `{n}` | {d} | {u} | {ln} | {h} |" for n, d, u, ln, h in contract_rows()]
     lines += ["", "| attribute | meaning | runs that have it |", "|---|---|---|"]
     lines += [f"| `{a.name}` | {a.meaning} | {HAS_TEXT[a.has]} |" for a in ATTRIBUTES]
+    lines += [f"| `{a.name}` | {a.meaning} | loading.mode {', '.join(modes)} |"
+              for a, modes in loading_attributes().values()]
     lines += [f"| `{a}` | mesh counts of a granular lattice (docs/granular.md) | with particles "
               "on the lattice |" for a in GRANULAR_LATTICE_ATTRIBUTES]
     lines += [f"| `{a}` | the contact graph (docs/beam-particle.md) | beam-particle, dem, "
@@ -388,11 +410,12 @@ def contract_text() -> str:
             lines += _wrap(names, "" if has == "every run" else f"({has}) ")
     lines.append("  attributes:")
     lines += _wrap([a.name for a in ATTRIBUTES] + list(GRANULAR_LATTICE_ATTRIBUTES)
-                   + list(BOND_ATTRIBUTES), "")
+                   + list(BOND_ATTRIBUTES) + list(loading_attributes()), "")
     lines += ["  failure_stress is the peak of the stress carried just before a break (every",
               "  method); poisson_ratio is fitted over the nodes that carry load. A run whose",
-              "  solver did not converge keeps converged = 0 on the failing step, NaN scalars",
-              "  and says why in 'status'; lem then exits with status 3."]
+              "  solver did not converge keeps converged = 0 on the failing step, its history",
+              "  and the scalars of the rows before it (partial_history says which), its",
+              "  reason by name; lem then exits with status 3 (no load path: NaN moduli)."]
     return "\n".join(lines) + "\n"
 
 

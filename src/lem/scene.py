@@ -26,7 +26,7 @@ import yaml
 from .elements import COMMON_KEYS, CRITERIA, FAMILIES
 from .errors import SceneError
 from .geometry.phases import PHASES
-from .keys import Key, check, describe
+from .keys import Key, check, closest, describe
 from .loading import LOADINGS, Loading, PeriodicCell, loading_table, refusal
 from .solve.methods import CHOSEN, METHODS
 
@@ -140,9 +140,10 @@ SECTIONS: dict[str, dict[str, Key]] = {
         "diameter_nodes": Key("float", 8.0, "packing.file: lattice spacings per mean diameter "
                               "(the file's unit is scaled to it)", low=0, low_open=True),
         "lattice": Key("choice", "given", "packing.file, packing.image: given (lattice.nx, ny as "
-                       "set, which must hold the box or image) or fit (the smallest lattice "
-                       "that holds it: a resolution sweep varies diameter_nodes or pixel_size "
-                       "alone)", choices=("given", "fit")),
+                       "set, which must be the lattice the box or image fills: a larger one "
+                       "would leave pores and empty grips beyond it) or fit (that lattice: a "
+                       "resolution sweep varies diameter_nodes or pixel_size alone)",
+                       choices=("given", "fit")),
         "image": Key("file", None, "null, or phases from a labelled image: .png, .tif (imageio) "
                      "or .npy, one integer label per pixel (label_pore, label_matrix, "
                      "label_particle); its particles are the particle label's connected "
@@ -367,7 +368,8 @@ def _check(name: str, key: Key, value: Any, family: str | None = None) -> Any:
             raise SceneError(f"scene key '{name}': got {value!r}; allowed: {_describe(key)}")
         unknown = sorted(set(value) - set(phase_keys()))
         if unknown:
-            raise SceneError(f"unknown scene key '{name}.{unknown[0]}'; allowed: "
+            raise SceneError(f"unknown scene key '{name}.{unknown[0]}'; "
+                             f"{closest(unknown[0], phase_keys(), f'{name}.')}allowed: "
                              f"{', '.join(phase_keys())}")
         table = element_table(family)
         for k in sorted(value):
@@ -414,7 +416,8 @@ def _section(data: dict, section: str, keys) -> dict:
         raise SceneError(f"scene key '{section}' must be a mapping of {', '.join(keys)}")
     unknown = sorted(set(given) - set(keys))
     if unknown:
-        raise SceneError(f"unknown scene key '{section}.{unknown[0]}'; allowed: "
+        raise SceneError(f"unknown scene key '{section}.{unknown[0]}'; "
+                         f"{closest(unknown[0], keys, f'{section}.')}allowed: "
                          f"{', '.join(keys)}")
     return given
 
@@ -441,7 +444,8 @@ def scene_from_dict(data: dict | None) -> Scene:
                          f"{type(data).__name__}")
     unknown = sorted(set(data) - set(SPEC))
     if unknown:
-        raise SceneError(f"unknown scene section '{unknown[0]}'; allowed: {', '.join(SPEC)}")
+        raise SceneError(f"unknown scene section '{unknown[0]}'; "
+                         f"{closest(unknown[0], SPEC)}allowed: {', '.join(SPEC)}")
     element = _element(data)
     sections = {"element": element}
     for section in SPEC:
@@ -578,17 +582,19 @@ def _file_packing(packing, lattice, given: dict) -> tuple:
 
 
 def _fitted(lattice, mode: str, width: float, height: float, what: str):
-    """The lattice whose node span holds ``width`` x ``height`` (lengths): fitted to it
-    (``packing.lattice: fit``) or checked to hold it (``given``), refused by name if not."""
+    """The lattice whose node span ``width`` x ``height`` (lengths) fills: fitted to it
+    (``packing.lattice: fit``) or checked to be it (``given``), refused by name if not."""
     a = lattice.spacing
     need_x = max(2, math.ceil(width / a - 1e-9) + 1)
     need_y = max(2, math.ceil(height / (math.sqrt(3) / 2 * a) - 1e-9) + 1)
     if mode == "fit":
         lattice = replace(lattice, nx=need_x, ny=need_y)
-    if lattice.nx < need_x or lattice.ny < need_y:
+    if (lattice.nx, lattice.ny) != (need_x, need_y):
+        # smaller: the box would not fit; larger: the lattice beyond the box is pore, and the
+        # grips there hold nothing
         raise SceneError(f"scene keys 'lattice.nx', 'lattice.ny': {lattice.nx} x {lattice.ny}; "
-                         f"{what}; allowed: nx >= {need_x} and ny >= {need_y} (or "
-                         "packing.lattice: fit)")
+                         f"{what}; allowed: nx = {need_x} and ny = {need_y}, the lattice the "
+                         "box fills (or packing.lattice: fit)")
     return lattice
 
 
@@ -661,9 +667,11 @@ def apply_overrides(data: dict, overrides: list[str]) -> dict:
             raise SceneError(f"override {item!r} must read section.key=value, e.g. lattice.nx=80")
         section, name = parts[0], parts[1]
         if section not in SPEC:
-            raise SceneError(f"unknown scene section '{section}'; allowed: {', '.join(SPEC)}")
+            raise SceneError(f"unknown scene section '{section}'; "
+                             f"{closest(section, SPEC)}allowed: {', '.join(SPEC)}")
         if name not in SPEC[section]:
-            raise SceneError(f"unknown scene key '{section}.{name}'; allowed: "
+            raise SceneError(f"unknown scene key '{section}.{name}'; "
+                             f"{closest(name, SPEC[section], f'{section}.')}allowed: "
                              f"{', '.join(SPEC[section])}")
         try:
             value = yaml.safe_load(text)

@@ -1,6 +1,8 @@
 # Helpers shared by the rules: sweep names, point paths, each point's scene (resolved once),
 # the chunks that run them and the cache they write to (lem.studies.batch).
 
+import sys
+
 import lem.geometry.packing
 import lem.provenance
 from lem.scene import MODEL_TYPES
@@ -9,7 +11,10 @@ import lem.studies.speed
 import lem.studies.sweep
 
 # the sweeps to run: config["run_sweeps"] (a user's own, without the default ones), else all
-SWEEPS = lem.studies.sweep.selected_sweeps(config)
+try:
+    SWEEPS = lem.studies.sweep.selected_sweeps(config)
+except ValueError as exc:
+    sys.exit(f"lem: config error: {exc}")
 DEFAULTS = config.get("defaults") or {}
 # The hash of the package's sources is a parameter of each job that runs lem, so editing the
 # package reruns what it produced; `--forcerun RULE` forces a rerun without an edit.
@@ -19,7 +24,10 @@ CACHE = "results/cache"
 
 
 for _name in SWEEPS:
-    lem.studies.sweep.check_sweep(_name, config["sweeps"][_name])
+    try:
+        lem.studies.sweep.check_sweep(_name, config["sweeps"][_name])
+    except ValueError as exc:
+        sys.exit(f"lem: config error: {exc}")
     # a packing file named relative to the repository, wherever the workflow runs (-d)
     lem.studies.sweep.anchor_files(config["sweeps"][_name], workflow.basedir)
 
@@ -35,7 +43,10 @@ for _name in SWEEPS:
     for _point in lem.studies.sweep.points(_sweep):
         _path = lem.studies.sweep.point_path(_name, _sweep, _point)
         POINTS[_name][_path] = _point
-        SCENES[_path] = lem.studies.sweep.point_scene(DEFAULTS, _sweep, _point)
+        try:  # a scene the point cannot be: one line naming the sweep, the point and the key
+            SCENES[_path] = lem.studies.sweep.point_scene(DEFAULTS, _sweep, _point)
+        except ValueError as exc:
+            sys.exit(f"lem: config error: sweep '{_name}', point {_path}: {exc}")
     for _chunk, _members in lem.studies.sweep.chunks(_sweep).items():
         _paths = [lem.studies.sweep.point_path(_name, _sweep, p) for p in _members]
         CHUNKS[(_name, _chunk)] = _paths

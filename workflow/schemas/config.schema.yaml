@@ -215,9 +215,9 @@ $defs:
       lattice:
         type: string
         enum: [given, fit]
-        description: 'packing.file, packing.image: given (lattice.nx, ny as set, which must hold the box
-          or image) or fit (the smallest lattice that holds it: a resolution sweep varies diameter_nodes
-          or pixel_size alone)'
+        description: 'packing.file, packing.image: given (lattice.nx, ny as set, which must be the lattice
+          the box or image fills: a larger one would leave pores and empty grips beyond it) or fit (that
+          lattice: a resolution sweep varies diameter_nodes or pixel_size alone)'
         default: given
       image:
         anyOf:

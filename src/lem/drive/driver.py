@@ -19,12 +19,16 @@ from ..solve.factor import StiffnessCache
 from ..solve.loads import DeadLoaded
 from ..solve.methods import METHODS
 from ..solve.updates import broken_count
-from .grips import firm_nodes, held_by_grips, lateral_strain, reaction, stabilise
+from .grips import firm_nodes, held_by_grips, lateral_strain, load_path_gap, reaction, stabilise
 from .record import HISTORY_COLUMNS, Breaks, History, Progress, RunRecord
 
 # the exact energy's forces carry a round-off of ~eps k a per element, a residual floor of
 # ~ROUNDOFF_FLOOR / |strain| that no iteration goes below (derivations.md)
 ROUNDOFF_FLOOR = 64 * np.finfo(float).eps
+# a grip force below this fraction of the typical element force k a |strain| is a mechanism's:
+# the elements joining the grips carry the load only through the residual stiffness or the
+# solvers' regularisation (1e-10 of k); a rigid sample carries more than 1e-3 of it
+RIGID = 1e-6
 
 
 class Driver:
@@ -71,6 +75,7 @@ class Driver:
         self.peak = 0.0
         self.n_broken = 0
         self._floor_noted = False
+        self.path_checked = False  # the first strain's response tested for a mechanism
         self.checkpoint_to = None  # a lem.drive.checkpoint.Checkpoint, or None
         self._started = time.perf_counter()
         self._elapsed_before = 0.0  # s computed before a resume
@@ -92,6 +97,41 @@ class Driver:
     def end(self, reason: Outcome, status: str) -> None:
         """How the run ended: by name and in words."""
         self.reason, self.status = reason, status
+
+    # ---- a load path -----------------------------------------------------------------------
+    def no_load_path(self) -> bool:
+        """Before any equilibrium: end the run if no chain of elements joins the grips."""
+        gap = load_path_gap(self.model, self.grips)
+        if gap is not None:
+            self.end(Outcome.NO_LOAD_PATH, f"no load path between the grips: {gap}")
+        return gap is not None
+
+    def mechanism(self, stress: float, strain: float, before: tuple = (0.0, 0.0)) -> bool:
+        """After the first equilibrium under strain: end the run if the grip force it took is
+        a mechanism's (below RIGID of k a |strain|; ``before``: the strain and stress of the
+        row it started from, a confining pressure's)."""
+        force = abs(stress - before[1]) * self.grips.width
+        typical = self.unit_force * abs(strain - before[0])
+        if force >= RIGID * typical:
+            return False
+        self.end(Outcome.NO_LOAD_PATH,
+                 f"no load path between the grips: the elements joining them form a mechanism "
+                 f"(the grip force at strain {strain:.3g} is {force / typical:.2g} of the "
+                 f"typical element force k a |strain|, below {RIGID:g}): past rigidity "
+                 "percolation (springs: lattice.beta above about 0.34; beams carry bending "
+                 "further), or a sample held by hinges")
+        return True
+
+    def collapses(self, u_failed: np.ndarray, u_settled: np.ndarray) -> bool:
+        """An equilibrium failed under dead loads after breaks, its last iterate a spacing or
+        more from the last converged state: the dead loads drive the cracked sample apart and
+        no equilibrium carries them (a collapse, the failure of a load-controlled test). A
+        solver that stalls near a state (a shortfall, not the sample's) moves less."""
+        if self._pressure is None or self.n_broken == 0:
+            return False
+        d = self.model.length_dofs
+        moved = np.abs(u_failed[:, :d] - u_settled[:, :d]).max(initial=0.0)
+        return bool(moved > self.model.network.spacing)
 
     # ---- equilibrium -----------------------------------------------------------------------
     def equilibrium(self, constraints: Constraints, u: np.ndarray,

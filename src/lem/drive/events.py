@@ -60,6 +60,10 @@ def run_events(driver: Driver, sign: float,
         sigma1 = driver.stress(eq)  # stress at unit strain (signed)
         lateral1 = driver.lateral(u1)  # lateral strain at unit strain
         driver.elastic_state(u1)
+        if not driver.path_checked:
+            driver.path_checked = True
+            if driver.mechanism(sigma1, sign):
+                break
         if after_break:  # complete the row after the last break
             driver.settled(eq.energy * eps * eps)
             h.stress[-1] = h.elastic_stress[-1] = sigma1 * eps

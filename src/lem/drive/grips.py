@@ -21,6 +21,25 @@ def held_by_grips(model: ElementModel, grips: Grips) -> np.ndarray:
     return np.isin(label, body)
 
 
+def load_path_gap(model: ElementModel, grips: Grips) -> str | None:
+    """Why no chain of intact elements joins the two grips, in words (None: one does): a
+    grip whose nodes have no element at all (they lie in pores), or a solid that does not
+    reach from one grip to the other."""
+    intact = np.flatnonzero(model.intact)
+    _, label = connected_components(model.n_nodes, model.node_i[intact], model.node_j[intact])
+    if np.intersect1d(label[grips.fixed_grip], label[grips.loaded_grip]).size:
+        return None
+    degree = np.bincount(model.node_i[intact], minlength=model.n_nodes) + np.bincount(
+        model.node_j[intact], minlength=model.n_nodes)
+    for name, nodes in (("loaded", grips.loaded_grip), ("held", grips.fixed_grip)):
+        if not degree[nodes].any():
+            return (f"the {name} grip's {nodes.size} nodes have no element (they lie in pores: "
+                    "a lattice larger than its packing's box or image, or too little "
+                    "matrix.fraction at the sample's edge)")
+    return ("no chain of elements joins the grips: the solid does not percolate between them "
+            "(more matrix.fraction, a lower lattice.beta, notches that leave a ligament)")
+
+
 FIRM = 1e-6  # a node whose own stiffness block is this close to singular is on a hinge
 
 

@@ -154,4 +154,6 @@ class RunRecord:
 
     @property
     def converged(self) -> bool:
-        return bool(self.history.converged.all())
+        """The run ended for a reason that is not a solver's failure (a collapse's last row
+        has no equilibrium, and is the sample's failure)."""
+        return not self.reason.failed

@@ -5,6 +5,8 @@ only joins them and adds the notes a run can measure on itself."""
 from __future__ import annotations
 
 import time
+import warnings
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -12,7 +14,8 @@ import numpy as np
 from ..elements import FAMILIES
 from ..geometry.packing import Packing
 from ..outcomes import Note
-from ..scene import MODEL_TYPES, Scene
+from ..errors import SceneError
+from ..scene import MODEL_TYPES, Scene, scene_from_dict
 from ..solve.methods import METHODS
 from .auto import choose_method, choose_ordering
 from .cell import CellRecord, simulate_cell
@@ -30,6 +33,27 @@ def simulate(scene: Scene, progress=None, packing: Packing | None = None,
              samples: SampleCache | None = None, checkpoint: str | Path | None = None,
              checkpoint_every: float = DEFAULT_EVERY,
              resume: bool = False) -> RunRecord | CellRecord:
+    """Run the load path of a scene (:func:`run_scene_path`); a floating-point warning numpy
+    raises on the way becomes a note of the run (where it arose), not a line on the terminal."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", RuntimeWarning)
+        record = run_scene_path(scene, progress, packing, samples, checkpoint,
+                                checkpoint_every, resume)
+    seen = {(str(w.message), Path(w.filename).name, w.lineno) for w in caught
+            if issubclass(w.category, RuntimeWarning)}
+    if not seen:
+        return record
+    extra = tuple(Note("numerical_warning", f"numpy warned '{message}' at {name}:{line} "
+                       "during the run; its equilibria are checked by their residuals all the "
+                       "same (converged, outcome)")
+                  for message, name, line in sorted(seen))
+    return replace(record, notes=record.notes + extra)
+
+
+def run_scene_path(scene: Scene, progress=None, packing: Packing | None = None,
+                   samples: SampleCache | None = None, checkpoint: str | Path | None = None,
+                   checkpoint_every: float = DEFAULT_EVERY,
+                   resume: bool = False) -> RunRecord | CellRecord:
     """Run the load path of a scene: steps or events, equilibria, failure rule (sec. 4.3);
     a periodic cell (lattice.periodic) takes its own path: its moduli, then its fracture
     event by event (lem.drive.cell).
@@ -54,10 +78,12 @@ def simulate(scene: Scene, progress=None, packing: Packing | None = None,
         driver.note(note.name, note.text)
     loop = driver.restore(state) if state is not None else None
     driver.checkpoint_to = saver
-    u, gradient, overshoot = LOAD_PATHS[METHODS[method].load_path](driver, scene.mode.sign,
-                                                                   loop)
-    for note in (*self_check_notes(driver.history, model.linear, method, overshoot,
-                                   scene.loading.steps),
+    if loop is None and driver.no_load_path():  # nothing joins the grips: no equilibrium
+        u, gradient, overshoot = model.zeros(), model.zeros(), 0.0
+    else:
+        u, gradient, overshoot = LOAD_PATHS[METHODS[method].load_path](
+            driver, scene.mode.sign, loop)
+    for note in (*self_check_notes(driver.history, model.linear, method, overshoot, scene),
                  *resolution_notes(model.network, scene)):
         driver.note(note.name, note.text)
     return driver.finish(u, gradient, method, reason, start, overshoot)
@@ -111,8 +137,20 @@ def resolution_notes(network, scene: Scene) -> list[Note]:
                  "a packing.image)")]
 
 
+def allows(scene: Scene, dotted: str, value) -> bool:
+    """Would the scene run with ``dotted`` set to ``value``? (A note advises only that.)"""
+    data = scene.to_dict()
+    section, _, name = dotted.partition(".")
+    data[section][name] = value
+    try:
+        scene_from_dict(data)
+    except SceneError:
+        return False
+    return True
+
+
 def self_check_notes(hist: History, linear: bool, method: str, overshoot: float,
-                     steps: int) -> list[Note]:
+                     scene: Scene) -> list[Note]:
     """Errors above 1 % a run measures on itself: the strain-step overshoot (index - 1 <= the
     step's strain increment over the break strain, linear elements) and the curvature of the
     exact model's stress-strain line at the first step."""
@@ -133,10 +171,11 @@ def self_check_notes(hist: History, linear: bool, method: str, overshoot: float,
                               f"{s2 / s1 - 1:+.2%}; a smaller first step (more "
                               "loading.steps) brings E closer to the initial slope"))
     if overshoot > NOTE_THRESHOLD:
-        enough = int(np.ceil(steps * overshoot / NOTE_THRESHOLD))
+        enough = int(np.ceil(scene.loading.steps * overshoot / NOTE_THRESHOLD))
+        event = (" or solver.method: event (exact, most-critical rule)"
+                 if allows(scene, "solver.method", "event") else "")
         notes.append(Note(
             "strain_steps_too_large", f"strain steps too large: elements were found at up to "
             f"{1 + overshoot:.4g} times their threshold, so failure strains and sigma_Y carry "
-            f"errors up to about {overshoot:.2%}; use loading.steps >= {enough} or "
-            "solver.method: event (exact, most-critical rule)"))
+            f"errors up to about {overshoot:.2%}; use loading.steps >= {enough}{event}"))
     return notes

@@ -41,7 +41,7 @@ def run_steps(driver: Driver, sign: float,
     schedule = strain_schedule(scene.loading)
     steps = schedule.size
     size = scene.loading.max_strain / scene.loading.steps  # the force scale's floor at 0
-    first, u, overshoot, buckled = 1, model.zeros(), 0.0, False
+    first, u, overshoot, buckled, settled = 1, model.zeros(), 0.0, False, None
     if resume:
         first, u = int(resume["step"]), np.array(resume["u"], dtype=float)
         overshoot, buckled = float(resume["overshoot"]), bool(resume["buckled"])
@@ -78,17 +78,28 @@ def run_steps(driver: Driver, sign: float,
                         "unstable (negative tangent stiffness); it left along its lowest mode "
                         "to the buckled branch")
             its += eq.iterations
-            u = eq.u
             if not eq.converged:
                 outcome = eq.reason
-                driver.end(outcome, f"not converged at step {step}, cycle {cycles}: "
-                           f"{eq.message}")
+                if driver.collapses(eq.u, u if settled is None else settled.u):
+                    driver.end(Outcome.SAMPLE_COLLAPSED, "sample collapsed under the confining "
+                               f"pressure at step {step}: no equilibrium after {cycles} cycles "
+                               f"of breaks at strain {strain:.4g} ({eq.message})")
+                else:
+                    driver.end(outcome, f"not converged at step {step}, cycle {cycles}: "
+                               f"{eq.message}")
                 break
+            u, settled = eq.u, eq
             driver.settled(eq.energy)
             stress = driver.stress(eq)
             if elastic is None:
                 elastic = stress
                 driver.elastic_state(u)
+                if strain != 0 and not driver.path_checked:  # the first strain's response
+                    driver.path_checked = True
+                    h = driver.history
+                    if driver.mechanism(stress, strain, (h.strain[-1], h.stress[-1])):
+                        outcome = Outcome.NO_LOAD_PATH
+                        break
             chosen, largest = driver.critical(u)
             if chosen.size == 0:
                 break
@@ -102,9 +113,12 @@ def run_steps(driver: Driver, sign: float,
             driver.break_elements(chosen, step, u, strain, stress, eq.energy)
             constraints = driver.constraints
             cycles += 1
-        stress = driver.stress(eq)
-        driver.record(strain, stress, np.nan if elastic is None else elastic, eq.energy, its,
-                      cycles, eq.residual, outcome, t_step, driver.lateral(u))
+        if eq.converged:
+            stress, energy, lateral = driver.stress(eq), eq.energy, driver.lateral(u)
+        else:  # no state after the row's failures: the history keeps its elastic stress
+            stress = energy = lateral = np.nan
+        driver.record(strain, stress, np.nan if elastic is None else elastic, energy, its,
+                      cycles, eq.residual, outcome, t_step, lateral)
         driver.report("step", step, steps, strain, stress)
         if outcome is not Outcome.CONVERGED:
             break
@@ -114,4 +128,7 @@ def run_steps(driver: Driver, sign: float,
         if step < steps:
             driver.checkpoint({"step": step + 1, "u": u, "overshoot": overshoot,
                                "buckled": buckled})
-    return u, eq.grad, overshoot
+    if settled is None or eq.converged:
+        return u, eq.grad, overshoot
+    # a run that stopped ends on its last converged state, not on a solver's last iterate
+    return settled.u, settled.grad, overshoot

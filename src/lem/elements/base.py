@@ -317,7 +317,9 @@ class ElementModel(ABC):
             raise ValueError(f"{self.family} elements carry no forces (no displacements)")
         f = self.forces(u) if forces is None else forces
         r = self.chords(u)
-        t = r / np.linalg.norm(r, axis=1)[:, None]
+        length = np.linalg.norm(r, axis=1)[:, None]
+        # an element whose ends met (a broken one, in the exact model) carries no force
+        t = np.divide(r, length, out=np.zeros_like(r), where=length > 0)
         out = f[:, :1] * t
         if f.shape[1] > 1:  # beams: shear (M_i + M_j) / l across the chord (beam.py, _local)
             out += f[:, 1:2] * np.column_stack([t[:, 1], -t[:, 0]])

@@ -20,7 +20,7 @@ import numpy as np
 from ..keys import Key
 from ..outcomes import Note
 from ..solve.constraints import Constraints
-from ..variables import Variable
+from ..variables import Attribute, Variable
 
 FORCE_PER_LENGTH = "force / length (2D stress, unit thickness)"
 
@@ -95,6 +95,7 @@ class Loading:
     variables: ClassVar[tuple[Variable, ...]] = ()  # its own result rows
     # role -> (name, units, long_name) of the quantities it names itself (None: the family's)
     roles: ClassVar[dict | None] = None
+    attributes: ClassVar[tuple[Attribute, ...]] = ()  # the geometry it adds to a result
     simulate: ClassVar[str] = "sample"  # the driver's path (lem.drive.run): sample or cell
 
     def quantities(self, family: dict) -> dict:
@@ -134,6 +135,10 @@ class Loading:
         or None."""
         return None
 
+    def attribute_values(self, run) -> dict:
+        """The values of :attr:`attributes` for a finished run (a RunRecord)."""
+        return {}
+
     def derived(self, run, measures) -> dict:
         """The test's own quantities of a finished run (a RunRecord) beyond its roles, by
         result name (rows of :attr:`variables`)."""
@@ -153,6 +158,13 @@ class Loading:
         own = tuple(v.name for v in self.variables if not v.dims and (
             v.has == "all" or (v.has == "mechanical" and family.length_dofs >= 2)))
         return (q["modulus"][0], q["strength"][0], *own, q["peak_load"][0])
+
+    def headline(self, family: dict | None) -> tuple[str, ...]:
+        """The result names a one-line summary of a run shows (``family``: the run's family
+        quantities): the modulus, the test's own scalars, the strength."""
+        q = self.quantities(family)
+        return (q["modulus"][0], *(v.name for v in self.variables if not v.dims),
+                q["strength"][0])
 
     def __repr__(self) -> str:
         return f"<loading {self.name}>"

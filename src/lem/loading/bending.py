@@ -13,7 +13,7 @@ from ..errors import SceneError
 from ..geometry.lattice import node_span
 from ..keys import Key
 from ..solve.constraints import Constraints
-from ..variables import Variable
+from ..variables import Attribute, Variable
 from .base import FORCE_PER_LENGTH, Grips, Loading, Requires
 from .brazilian import CONTACT
 
@@ -87,6 +87,22 @@ def beam_grips(model, axis: str, span: float, contact: float, points: tuple) -> 
                  Constraints(fixed.reshape(-1), template.reshape(-1)))
 
 
+BEAM_ATTRIBUTES = (
+    Attribute("span", "support span S (length)"),
+    Attribute("depth", "the beam's net section depth h: eq. 2's depth less the mid-span notch "
+              "(length)"),
+    Attribute("notch_depth", "depth of the notch cut into the supports' face at mid-span "
+              "(length; 0: none)"),
+)
+
+
+def beam_attributes(run) -> dict:
+    """A bent beam's geometry: its span, net depth and notch."""
+    depth = ligament(run)
+    return {"span": float(run.grips.length), "depth": float(depth),
+            "notch_depth": float(run.network.size[run.grips.load_axis] - depth)}
+
+
 class ThreePointBending(Loading):
     name = "bending"
     roles = BENDING
@@ -94,6 +110,7 @@ class ThreePointBending(Loading):
             "side's middle (docs/running.md)")
     keys = {"span": SPAN, "contact": CONTACT}
     requires = REQUIRES
+    attributes = BEAM_ATTRIBUTES
     sign = -1.0  # towards the supports
     variables = (Variable("flexural_strength", (), FORCE_PER_LENGTH, "flexural strength "
                           "3 P_max S / (2 h^2), h the net section's depth (less the mid-span "
@@ -101,6 +118,9 @@ class ThreePointBending(Loading):
 
     def grips(self, model, loading) -> Grips:
         return beam_grips(model, loading.axis, loading.span, loading.contact, (0.0,))
+
+    def attribute_values(self, run) -> dict:
+        return beam_attributes(run)
 
     def derived(self, run, measures) -> dict:
         # 3 P S / (2 h^2) over the net section

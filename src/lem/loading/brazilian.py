@@ -10,7 +10,7 @@ import numpy as np
 from ..errors import SceneError
 from ..keys import Key
 from ..outcomes import Note
-from ..variables import Variable
+from ..variables import Attribute, Variable
 from .base import FORCE_PER_LENGTH, Grips, Loading, Requires, end_grips
 
 # the roles of lem.elements.base, named for the platens' force per unit thickness P
@@ -59,6 +59,7 @@ class Brazilian(Loading):
                         mesh_why="the bonded models have no lattice to cut a disk from")
     sign = -1.0
     shape = "disk"
+    attributes = (Attribute("contact_width", "width of each platen's contact (length)"),)
     variables = (Variable("tensile_strength", (), FORCE_PER_LENGTH, "splitting tensile "
                           "strength 2 P_max / (pi D) of the Brazilian test", "all"),)
 
@@ -81,6 +82,9 @@ class Brazilian(Loading):
             threshold = np.where(strips, np.inf, threshold)
             value = np.where(strips, loading.strip_stiffness * value, value)
         return threshold, value
+
+    def attribute_values(self, run) -> dict:
+        return {"contact_width": float(run.scene.loading.contact * run.network.spacing)}
 
     def derived(self, run, measures) -> dict:
         # the splitting strength 2 P_max / (pi D)

@@ -80,6 +80,10 @@ class PeriodicCell(Loading):
         return ("young_modulus", "failure_stress", "poisson_ratio", "shear_modulus",
                 "bulk_modulus")
 
+    def headline(self, family) -> tuple[str, ...]:
+        return ("young_modulus", "poisson_ratio", "shear_modulus", "bulk_modulus",
+                "failure_stress")
+
     def check(self, sections: dict, family, model, given: dict) -> dict:
         """A periodic cell is measured elastically on the lattice: what it cannot be is
         refused."""

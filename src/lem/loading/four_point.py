@@ -14,7 +14,8 @@ from __future__ import annotations
 from ..keys import Key
 from ..variables import Variable
 from .base import FORCE_PER_LENGTH, Grips, Loading
-from .bending import BENDING, REQUIRES, SPAN, beam_grips, ligament
+from ..variables import Attribute
+from .bending import BEAM_ATTRIBUTES, BENDING, REQUIRES, SPAN, beam_attributes, beam_grips, ligament
 
 FOUR_POINT_QUANTITIES = {
     **BENDING,
@@ -35,6 +36,8 @@ class FourPointBending(Loading):
                              "points as a fraction of the support span S (third-point "
                              "loading: 1/3)", low=0, high=1, low_open=True, high_open=True)}
     requires = REQUIRES
+    attributes = (*BEAM_ATTRIBUTES, Attribute("load_points_apart", "distance s between the "
+                                              "two load points (length)"))
     sign = -1.0  # towards the supports
     variables = (Variable("flexural_strength", (), FORCE_PER_LENGTH, "flexural strength "
                           "3 P_max (S - s) / (2 h^2), s the load span, h the net section's "
@@ -43,6 +46,10 @@ class FourPointBending(Loading):
     def grips(self, model, loading) -> Grips:
         half = loading.load_span / 2
         return beam_grips(model, loading.axis, loading.span, 0.0, (-half, half))
+
+    def attribute_values(self, run) -> dict:
+        return {**beam_attributes(run),
+                "load_points_apart": float(run.grips.length * run.scene.loading.load_span)}
 
     def derived(self, run, measures) -> dict:
         arm = run.grips.length * (1 - run.scene.loading.load_span)  # S - s

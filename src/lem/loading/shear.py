@@ -1,6 +1,8 @@
 """Simple shear (``loading.mode: shear``): both grips clamped, the loaded one moved across the
-load by ``strain * L``; the shear strain gamma, the loaded grip's reaction across the load over
-the width the shear stress (docs/running.md)."""
+load by ``strain * H``, H the grips' distance apart (their node rows, (N_y - 1) sqrt(3)/2 a
+along y: the shear strain the sample sees, not eq. 2's height, which counts a row more); the
+shear strain gamma, the loaded grip's reaction across the load over the width the shear stress
+(docs/running.md)."""
 
 from __future__ import annotations
 
@@ -9,6 +11,7 @@ from dataclasses import replace
 import numpy as np
 
 from ..errors import SceneError
+from ..geometry.lattice import node_span
 from ..solve.constraints import Constraints
 from .base import FORCE_PER_LENGTH, Grips, Loading, Requires
 
@@ -19,7 +22,7 @@ SHEAR = {
     "strength": ("shear_strength", FORCE_PER_LENGTH, "peak shear stress"),
     "peak_load": ("failure_shear_strain", "1", "shear strain at the peak shear stress"),
     "load": ("shear_strain", "1", "imposed shear strain gamma (grip displacement across the "
-             "load / L, eq. 2)"),
+             "load / the grips' distance apart)"),
     "response": ("shear_stress", FORCE_PER_LENGTH,
                  "shear stress (grip reaction across the load / width) after the row's failures"),
     "elastic": ("elastic_shear_stress", FORCE_PER_LENGTH,
@@ -45,8 +48,9 @@ class Shear(Loading):
     def grips(self, model, loading) -> Grips:
         net = model.network
         low, high = net.sides[loading.axis]
-        lx, ly = net.size
-        load_axis, length, width = (1, ly, lx) if loading.axis == "y" else (0, lx, ly)
+        load_axis = 1 if loading.axis == "y" else 0
+        length = node_span(net.size, net.spacing, load_axis)  # the grips' rows apart
+        width = net.size[1 - load_axis]  # eq. 2's width: each node a column of the sample
         d = model.dofs
         column = 1 - load_axis  # the grip moves, and its reaction is read, across the load
         fixed = np.zeros((net.n_nodes, d), dtype=bool)

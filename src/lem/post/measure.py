@@ -24,6 +24,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..outcomes import Outcome
+
 
 @dataclass(frozen=True)
 class Measures:
@@ -50,14 +52,15 @@ def crack_overlap(broken_a: np.ndarray, broken_b: np.ndarray) -> float:
 
 
 def measure(run) -> Measures:
-    """The measures of a finished run (a :class:`lem.drive.record.RunRecord`)."""
+    """The measures of a finished run (a :class:`lem.drive.record.RunRecord`). A run that
+    stopped keeps what its history before the stop measures (:func:`valid_rows`); a run
+    without a load path measures nothing; sigma_Y is NaN where no element can break."""
     hist = run.history
     strain = np.asarray(hist.strain)
-    ok = np.asarray(hist.converged)
     nan = math.nan
-    if not ok.all() or len(strain) < 2:
+    elastic = np.where(valid_rows(run), np.asarray(hist.elastic_stress), nan)
+    if run.reason is Outcome.NO_LOAD_PATH or np.count_nonzero(np.isfinite(elastic)) < 2:
         return Measures(nan, nan, nan, nan)
-    elastic = np.asarray(hist.elastic_stress)
     # the first strain step's secant (after a confining pressure's row at zero strain)
     k = int(np.flatnonzero(strain != 0)[0]) if np.any(strain != 0) else 1
     young = (elastic[k] - elastic[k - 1]) / (strain[k] - strain[k - 1])
@@ -65,17 +68,29 @@ def measure(run) -> Measures:
     poisson = bulk = nan
     pressure = run.scene.loading.confinement
     if run.length_dofs and pressure > 0:
-        if hist.n_broken[k] == 0:
+        if hist.n_broken[k] == 0 and hist.converged[k]:
             rows = slice(k - 1, k + 1)  # the pressure's row and the first strain step
             poisson, bulk = confined_moduli(pressure, strain[rows], elastic[rows],
                                             hist.lateral_strain[rows])
-    elif run.length_dofs and carrying.sum() >= 3:  # fuses have no Poisson ratio
+    elif run.length_dofs and carrying.sum() >= 3 and np.isfinite(young):  # not fuses
         eps = fitted_strain(run.network.positions[carrying], run.u_elastic[carrying][:, :2])
         a = run.grips.load_axis
         poisson = -eps[1 - a, 1 - a] / eps[a, a] if eps[a, a] != 0 else nan
+    if not np.isfinite(run.threshold).any():  # nothing can break: no failure stress
+        return Measures(float(young), float(poisson), nan, nan, float(bulk))
     peak = int(np.nanargmax(np.abs(elastic)))
     return Measures(float(young), float(poisson), float(elastic[peak]), float(strain[peak]),
                     float(bulk))
+
+
+def valid_rows(run) -> np.ndarray:
+    """Rows whose elastic stress (a row's first equilibrium, before its breaks) is an
+    equilibrium: every row up to the first that did not converge, and that row too when its
+    first equilibrium converged (its elastic stress is then finite)."""
+    ok = np.asarray(run.history.converged, dtype=bool)
+    stop = int(np.argmin(ok)) if not ok.all() else ok.size
+    rows = np.arange(ok.size) <= stop
+    return rows & np.isfinite(np.asarray(run.history.elastic_stress))
 
 
 def confined_moduli(pressure: float, strain, stress, lateral) -> tuple[float, float]:

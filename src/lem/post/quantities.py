@@ -18,6 +18,7 @@ import numpy as np
 
 from ..drive.record import RunRecord
 from ..geometry.phases import MATRIX, PARTICLE
+from ..outcomes import Outcome
 from .bursts import burst_sizes
 from .contacts import contact_forces
 from .forces import force_statistics
@@ -167,6 +168,7 @@ def run_attributes(run: RunRecord) -> dict:
         "factorisations": run.factorisations,
         "low_rank_updates": run.updates,
         "wall_time_s": run.wall_time,
+        "partial_history": partial_history(run),
         "notes": " | ".join(n.text for n in run.notes),
         "note_names": " ".join(n.name for n in run.notes),
         "strain_step_overshoot": run.step_overshoot,
@@ -177,4 +179,20 @@ def run_attributes(run: RunRecord) -> dict:
         "dofs_per_node": run.dofs,
     }
     attrs.update(run.network.attrs)
+    attrs.update(run.scene.mode.attribute_values(run))  # the test's geometry (lem.loading)
     return attrs
+
+
+def partial_history(run: RunRecord) -> str:
+    """Which scalars of a run that stopped come from its history before the stop, in words
+    ("" for a run whose every row converged)."""
+    ok = run.history.converged
+    if ok.all():
+        return ""
+    stop = int(np.argmin(ok))
+    names = [run.quantities[role][0] for role in ("strength", "peak_load")]
+    what = ("the failure of a sample that collapsed" if run.reason is Outcome.SAMPLE_COLLAPSED
+            else "a lower bound if the sample had not failed yet")
+    return (f"stopped at row {stop} ({run.reason.name.lower()}): {', '.join(names)} are the "
+            f"peak of the rows before it and of its first equilibrium ({what}); the moduli are "
+            "the first strain step's, NaN if that step did not converge")

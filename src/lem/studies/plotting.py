@@ -69,39 +69,78 @@ def finish_sweep_figure(fig, ds, other, sub, path_png, path_pdf):
 
 
 def plot_curves(ds, runs, path_png, path_pdf, title):
-    """E and sigma_Y (fuses: conductivity and failure current) against the varied parameter:
-    mean and spread (min-max and +-1 std) over seeds, with the theory lines that exist."""
-    dim = varied_dim(ds)
-    other = [d for d in ds.converged.dims if d not in (dim, "seed")]
-    sub = ds.isel({d: 0 for d in other})
+    """The sweep's modulus and strength (its first two scalars: E and sigma_Y, a fuse's
+    conductivity and failure current, shear's G and peak...) against its first varied dim:
+    one line for each value of a second varied dim, one column of panels for each value of a
+    third; mean +- 1 std over seeds as error bars (and the min-max band on a single line);
+    the theory lines of the regular spring lattice where the x axis is nx, alpha or beta."""
+    varied = [d for d in ds.converged.dims if d != "seed" and ds.sizes[d] > 1] or ["nx"]
+    dim, lines, columns = (varied + [None, None])[:3]
+    fixed = [d for d in ds.converged.dims if d not in (*varied, "seed")]
+    beyond = [d for d in varied[3:]]  # a fourth varied dim and more: their first value
+    sub = ds.isel({d: 0 for d in fixed + beyond})
     element = json.loads(ds.attrs["scene_example"])["element"]
-    kind = ds.attrs.get("quantities", "mechanical")
-    k = element.get("stiffness", 1.0)
-    x = sub[dim].values
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
-    for ax, name, title in ((axes[0], MODULUS[kind], "(a) modulus"),
-                            (axes[1], STRENGTH[kind], "(b) strength")):
-        v = sub[name].where(sub.converged == 1)
-        draw_spread(ax, x, v)
-        _labels(ax, ds, dim, v, name)
-        ax.set_title(title)
-    ax = axes[0]
-    if element["type"] != "spring":
-        pass
-    elif dim == "nx" or (dim == "alpha" and sub.beta.item() == 0):
+    names = (ds.attrs.get("modulus", MODULUS.get(ds.attrs.get("quantities"), "young_modulus")),
+             ds.attrs.get("strength", STRENGTH.get(ds.attrs.get("quantities"),
+                                                   "failure_stress")))
+    x, ticks = _axis(sub[dim].values)
+    cols = list(sub[columns].values) if columns else [None]
+    fig, axes = plt.subplots(2, len(cols), figsize=(5 * len(cols), 7.2),
+                             constrained_layout=True, squeeze=False)
+    for c, col in enumerate(cols):
+        panel = sub.sel({columns: col}) if columns else sub
+        for r, (name, what) in enumerate(zip(names, ("(a) modulus", "(b) strength"))):
+            ax = axes[r, c]
+            values = list(panel[lines].values) if lines else [None]
+            for value, color in zip(values, itertools.cycle(f"C{i}" for i in range(10))):
+                one = panel.sel({lines: value}) if lines else panel
+                v = one[name].where(one.converged == 1)
+                label = f"{lines} = {_text(value)}" if lines else None
+                if lines:
+                    ax.errorbar(x, v.mean("seed").values, yerr=v.std("seed").values,
+                                marker="o", capsize=3, color=color, label=label)
+                else:
+                    draw_spread(ax, x, v, color=color)
+            _labels(ax, ds, dim, panel[name], name)
+            if ticks is not None:
+                ax.set_xticks(x, ticks)
+            ax.set_title(what + (f", {_dim_label(ds, columns)} = {_text(col)}" if columns
+                                 else ""))
+            if r == 0 and dim in ("nx", "alpha", "beta") and name == "young_modulus" \
+                    and element["type"] == "spring" and not lines:
+                _spring_theory(ax, sub, dim, x, element.get("stiffness", 1.0))
+            ax.legend(fontsize=7)
+    finish_sweep_figure(fig, ds, fixed + beyond, sub, path_png, path_pdf)
+
+
+def _axis(values):
+    """Positions along x and their tick labels (None for numbers: their own values)."""
+    if values.dtype.kind in "iuf":
+        return values, None
+    return np.arange(values.size), [str(v) for v in values]
+
+
+def _text(value) -> str:
+    return f"{value:g}" if isinstance(value, (int, float, np.number)) else str(value)
+
+
+def _dim_label(ds, dim) -> str:
+    return LABELS.get(dim, ds[dim].attrs.get("long_name", dim).split(":")[0])
+
+
+def _spring_theory(ax, sub, dim, x, k):
+    """The regular spring lattice's lines: E = 2k/sqrt3 (and the paper's 'E', the bulk
+    modulus) against size or disorder, effective-medium theory against removal."""
+    if dim == "nx" or (dim == "alpha" and sub.beta.item() == 0):
         ax.axhline(E_SPRING * k, color="k", ls="-", lw=1,
                    label=r"regular lattice $E = 2k/\sqrt{3}$")
-    if dim == "nx" and element["type"] == "spring":
+    if dim == "nx":
         ax.axhline(K_BULK * k, color="r", ls="--", lw=1,
                    label=r"$\sqrt{3}k/2$: the paper's 'E' = bulk modulus (eq. 5)")
-    if dim == "beta" and element["type"] == "spring":
+    if dim == "beta":
         e0 = float(sub.young_modulus.sel(beta=0.0).mean()) if 0.0 in x else E_SPRING * k
         xs = np.linspace(0, min(1 / 3, x.max()), 50)
-        ax.plot(xs, e0 * (1 - 3 * xs), "k-", lw=1,
-                label=r"effective medium $E_0(1-3\beta)$")
-    for a in axes:
-        a.legend(fontsize=8)
-    finish_sweep_figure(fig, ds, other, sub, path_png, path_pdf)
+        ax.plot(xs, e0 * (1 - 3 * xs), "k-", lw=1, label=r"effective medium $E_0(1-3\beta)$")
 
 
 def plot_beam(ds, runs, path_png, path_pdf, title):

@@ -11,6 +11,8 @@ cell (a reference run with the method that is exact there):
   its note ``buckled``);
 * ``failed``: stopped with converged = 0 and a reason that says so (a failure of
   lem.outcomes.Outcome);
+* a run that finds no load path between the grips is ``right`` where its reference finds
+  none either (past rigidity percolation: the answer), ``wrong`` where the reference does;
 * ``unchecked``: converged where no reference could (the exact model at the percolation
   threshold);
 * ``wrong``: anything else: off the reference and silent (or with notes that do not explain
@@ -137,7 +139,10 @@ def explained(names: str, reference_names: str, explains: dict) -> bool:
 
 
 def classify(ds, reference: float, quantity: str, tol: float,
-             explains: dict, reference_names: str = "") -> str:
+             explains: dict, reference_names: str = "",
+             reference_reason: str = "reached_end") -> str:
+    if ds.attrs["reason"] == "no_load_path":  # an answer: right if the reference's too
+        return "right" if reference_reason == "no_load_path" else "wrong"
     if not ds.attrs["converged"]:
         return "failed" if Outcome[ds.attrs["reason"].upper()].failed else "wrong"
     if not np.isfinite(reference):
@@ -167,7 +172,7 @@ def run_mode(mode: str, values=None):
     wall = np.full(shape, np.nan)
     for b, v in enumerate(values):
         over = [*m["base"](v), f"{m['parameter']}={v}"]
-        refs, ref_notes, runs = {}, {}, {}
+        refs, ref_notes, ref_reasons, runs = {}, {}, {}, {}
         for kind in ("reference", "exact_reference"):
             if kind in m:
                 ref = run_scene(load_scene(None, [*over, *m[kind]]))
@@ -175,6 +180,7 @@ def run_mode(mode: str, values=None):
                 # a reference that cannot converge leaves its cells unchecked, never guessed
                 refs[kind] = _value(ref, quantity) if ref.attrs["converged"] else np.nan
                 ref_notes[kind] = ref.attrs["note_names"]
+                ref_reasons[kind] = ref.attrs["reason"]
         for a, method in enumerate(methods):
             cell = (f"solver.method={method}",)
             ds = runs.get(cell) or run_scene(load_scene(None, [*over, *cell]))
@@ -182,7 +188,7 @@ def run_mode(mode: str, values=None):
                 else "reference"
             reference[a, b] = refs[kind]
             outcome[a, b] = classify(ds, reference[a, b], quantity, m["tol"], m["explains"],
-                                     ref_notes[kind])
+                                     ref_notes[kind], ref_reasons[kind])
             value[a, b] = _value(ds, quantity)
             status[a, b] = ds.attrs["status"]
             notes[a, b] = ds.attrs["notes"]

@@ -23,6 +23,7 @@ import numpy as np
 
 from ..drive.sample import NETWORK_SECTIONS
 from ..elements import FAMILIES
+from ..keys import closest
 from ..scene import SPEC, Scene, element_keys, element_table, scene_defs, scene_from_dict
 from .figures import FIGURES, figures_text
 from .granular import GRANULAR_SCALARS, force_densities
@@ -220,7 +221,10 @@ def validate_config(config: dict) -> None:
         allowed = sorted(error.schema.get("properties", {}))
         extra = sorted(set(error.instance) - set(allowed))
         key = f"{where}.{extra[0]}" if error.absolute_path else extra[0]
-        raise ValueError(f"config key '{key}': unknown; allowed there: {', '.join(allowed)}")
+        guess = closest(extra[0], allowed)
+        listed = (f"allowed there: {', '.join(allowed)}" if len(allowed) <= 20 or not guess
+                  else f"{len(allowed)} keys are allowed there (lem --help lists them)")
+        raise ValueError(f"config key '{key}': unknown; {guess}{listed}")
     if error.validator == "enum":
         raise ValueError(f"config key '{where}': {error.instance!r} is not allowed; allowed: "
                          f"{', '.join(map(str, error.validator_value))}")
@@ -448,6 +452,7 @@ def collect(name: str, sweep: dict, defaults: dict, runs: dict):
         out[d].attrs = {"units": units, "long_name": long}
     out.attrs = {"title": f"lem sweep '{name}'",
                  "quantities": kind,
+                 "modulus": own[0], "strength": own[1],  # the figures' two scalars
                  "sweep": name,
                  "sweep_config": json.dumps(sweep),
                  "defaults": json.dumps(defaults),
