@@ -2,6 +2,7 @@
 breaks and the peak, the crack, the damage map; the force network and densities of a
 granular sample), and a sweep's figure draws every dim it varies, not its first slice."""
 
+import io
 import subprocess
 import sys
 
@@ -10,7 +11,9 @@ import pytest
 import xarray as xr
 
 from conftest import drawn
-from lem import load_scene, run_scene
+from lem import run_scene
+from lem.cli import main
+
 
 RUNS = {
     "tension": ["lattice.alpha=0.3", "solver.method=event", "failure.rule=most-critical"],
@@ -29,20 +32,18 @@ RUNS = {
 
 
 @pytest.mark.parametrize("name", list(RUNS))
-def test_lem_plot_draws_a_run_of_every_test(tmp_path, name):
+def test_lem_plot_draws_a_run_of_every_test(tmp_path, capsys, monkeypatch, name):
     result, png = tmp_path / f"{name}.nc", tmp_path / f"{name}.png"
-    sets = [a for k in ["lattice.nx=20", "lattice.ny=20", "loading.steps=40", *RUNS[name]]
-            for a in ("--set", k)]
-    run = subprocess.run([sys.executable, "-m", "lem.cli", "run", "-", "-o", str(result),
-                          *sets], input="{}", capture_output=True, text=True)
-    assert run.returncode == 0, run.stderr
-    out = subprocess.run([sys.executable, "-m", "lem.cli", "plot", str(result)],
-                         capture_output=True, text=True)
-    assert out.returncode == 0, out.stderr
-    assert drawn(png) and f"wrote {png}" in out.stdout
-    assert "(b) crack:" in out.stdout and ("(d) force network" in out.stdout) == (
-        name == "granular")
-    assert ("(c) damage map" in out.stdout) == (name != "cell")
+    keys = ["lattice.nx=20", "lattice.ny=20", "loading.steps=40", *RUNS[name]]
+    monkeypatch.setattr(sys, "stdin", io.StringIO("{}"))
+    assert main(["run", "-", "-o", str(result),
+                 *[a for k in keys for a in ("--set", k)]]) == 0
+    capsys.readouterr()
+    assert main(["plot", str(result)]) == 0
+    out = capsys.readouterr().out
+    assert drawn(png) and f"wrote {png}" in out
+    assert "(b) crack:" in out and ("(d) force network" in out) == (name == "granular")
+    assert ("(c) damage map" in out) == (name != "cell")
 
 
 def test_lem_plot_refuses_what_is_not_a_run(tmp_path):
