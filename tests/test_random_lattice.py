@@ -156,7 +156,7 @@ def test_random_lattice_is_isotropic():
 @pytest.mark.parametrize("extra, key", [
     (["lattice.alpha=0.2"], "lattice.alpha"),
     (["packing.particles=4"], "packing.particles"),
-    (["lattice.periodic=xy"], "lattice.kind"),
+    (["lattice.periodic=x"], "lattice.kind"),  # a random cell wraps both ways only
 ])
 def test_random_refusals_name_the_key(extra, key):
     with pytest.raises(SceneError, match=key):

@@ -62,7 +62,8 @@ def test_one_run_blocks(tmp_path):
     for name in ("demo.nc", "demo80.nc", "beam.nc"):
         assert (work / name).is_file(), name
     assert drawn(work / "demo.png")
-    assert "usage: lem" in out.stdout and out.stdout.count("lem: ") == 4
+    assert "usage: lem" in out.stdout and out.stdout.count("lem: ") == 5
+    assert "peak_bending_load = -4364.46" in out.stdout  # the material's beam, as README says
     _, code = blocks()["one-run-python"]
     env = {**os.environ, "MPLBACKEND": "Agg"}
     out = subprocess.run([sys.executable, "-c", code], cwd=work, capture_output=True,

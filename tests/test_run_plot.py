@@ -43,7 +43,7 @@ def test_lem_plot_draws_a_run_of_every_test(tmp_path, capsys, monkeypatch, name)
     out = capsys.readouterr().out
     assert drawn(png) and f"wrote {png}" in out
     assert "(b) crack:" in out and ("(d) force network" in out) == (name == "granular")
-    assert ("(c) damage map" in out) == (name != "cell")
+    assert ("damage map" in out) == (name != "cell")
 
 
 def test_lem_plot_refuses_what_is_not_a_run(tmp_path):

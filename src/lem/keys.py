@@ -23,6 +23,7 @@ class Key:
     high_open: bool = False  # upper bound excluded
     choices: tuple[str, ...] = ()
     allow_inf: bool = False
+    allow_none: bool = False  # null is a value (not set: the key's default meaning)
     unit: str = "1"  # netCDF units of the key's value (a sweep dim); "1": a number or a name
     families: tuple[str, ...] = ()  # element types the key belongs to (empty: all)
     modes: tuple[str, ...] = ()  # loading modes the key belongs to (empty: all)
@@ -40,13 +41,16 @@ def describe(key: Key) -> str:
         parts.append(f"{'<' if key.high_open else '<='} {key.high:g}")
     if key.allow_inf:
         parts.append("or .inf")
-    return " ".join(parts[:2]) + "".join(" and " + p for p in parts[2:])
+    text = " ".join(parts[:2]) + "".join(" and " + p for p in parts[2:])
+    return f"null or {text}" if key.allow_none else text
 
 
 def check(name: str, key: Key, value: Any) -> Any:
     """The value of a scalar or choice key, validated (``name`` is the dotted key for the
     message)."""
     allowed = describe(key)
+    if value is None and key.allow_none:
+        return None
     if key.kind == "choice":
         if not isinstance(value, str) or value not in key.choices:
             raise SceneError(f"scene key '{name}': got {value!r}; allowed: {allowed}")

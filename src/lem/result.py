@@ -15,6 +15,7 @@ unit length (unit thickness).
 from __future__ import annotations
 
 import json
+import re
 
 import numpy as np
 
@@ -63,6 +64,13 @@ CONTRACT = (
     Variable("break_element", ("break",), "1", "element broken, in order of breaking", "all"),
     Variable("break_energy_released", ("break",), "energy", "elastic energy released at "
              "fixed grips by the break (shared within a cycle)", "all"),
+    Variable("dissipated_energy", ("step",), "energy", "energy dissipated so far: the elastic "
+             "energy released at fixed grips by every failure event (breaks and softening "
+             "teeth) up to the row", "softening"),
+    Variable("element_damage", ("element",), "1", "damage at the last step: 1 - the "
+             "element's secant stiffness over its own (1: broken)", "softening"),
+    Variable("break_tooth", ("break",), "1", "the saw-tooth step the event left the element "
+             "in (element.teeth: it broke)", "softening"),
     Variable("burst_size", ("burst",), "1", "elements broken in each burst at one imposed load "
              "(post/bursts.py)", "all"),
     *(Variable(f"stress_{c}", ("node",), FORCE_PER_LENGTH, f"node stress sigma_{c} (virial of "
@@ -118,6 +126,8 @@ CONTRACT = (
 
 ATTRIBUTES = (
     Attribute("title", "lem: lattice element method run"),
+    Attribute("length_unit", "the unit of lengths (units.length; length: lattice units)"),
+    Attribute("force_unit", "the unit of forces (units.force; force: lattice units)"),
     Attribute("lem_version", "the package version"),
     Attribute("lem_source_hash", "hash of the sources that made it (lem.provenance)"),
     Attribute("scene", "the resolved scene, JSON"),
@@ -238,11 +248,28 @@ def cell_parts(run: CellRecord) -> tuple[dict, set, dict]:
     return variables, coords, attrs
 
 
+def in_units(units: str, scene) -> str:
+    """A contract row's units in the scene's (``units`` section): the words force and length
+    replaced by the named units (N, mm, ...); lattice units as they are."""
+    named = {"force": scene.units.force, "length": scene.units.length}
+    return re.sub(r"\b(force|length)\b", lambda m: named[m.group(1)], units)
+
+
+def with_units(parts: tuple, scene) -> tuple[dict, set, dict]:
+    """Result parts with every variable's units in the scene's, and the units as
+    attributes."""
+    variables, coords, attrs = parts
+    for _, _, var_attrs in variables.values():
+        var_attrs["units"] = in_units(var_attrs["units"], scene)
+    attrs.update(length_unit=scene.units.length, force_unit=scene.units.force)
+    return variables, coords, attrs
+
+
 def result_parts(run: RunRecord | CellRecord) -> tuple[dict, set, dict]:
     """The result of a finished run as plain parts: variables (name -> (dims, values, attrs)),
-    the names among them that are coordinates, and the attributes."""
+    the names among them that are coordinates, and the attributes, in the scene's units."""
     if isinstance(run, CellRecord):
-        return cell_parts(run)
+        return with_units(cell_parts(run), run.scene)
     q = run_quantities(run)
     table = contract(run)
     unknown = sorted(set(q.variables) - set(table))
@@ -255,7 +282,7 @@ def result_parts(run: RunRecord | CellRecord) -> tuple[dict, set, dict]:
                                              **row.extra})
     coords = {name for name in variables if table[name].coord}
     attrs = {"title": "lem: lattice element method run", **provenance(), **q.attributes}
-    return variables, coords, attrs
+    return with_units((variables, coords, attrs), run.scene)
 
 
 def to_dataset(run: RunRecord):
@@ -289,6 +316,8 @@ HAS_TEXT = {"all": "every run", "mechanical": "springs, beams",
             "first_contacts": "springs, beams with particles (first equilibrium)",
             "periodic": "periodic cells (lattice.periodic)",
             "disk": "disks (lattice.shape disk)",
+            "softening": "softening laws (element.softening, facets)",
+            "gauged": "with a gauge (a notched beam's crack mouth)",
             "image": "with phases from an image", "random": "on a random lattice"}
 
 

@@ -80,6 +80,14 @@ SECTIONS: dict[str, dict[str, Key]] = {
         "ny": Key("int", 50, "number of rows, sec. 2", low=2),
         "spacing": Key("float", 1.0, "element rest length a of the regular lattice", low=0,
                        low_open=True, unit="length"),
+        "width": Key("float", None, "null, or the sample's width (its nodes' span along x, in "
+                     "the length unit): sets nx (rounded to whole spacings on the triangular "
+                     "lattice; the random lattice fills it exactly); with height", low=0,
+                     low_open=True, unit="length", allow_none=True),
+        "height": Key("float", None, "null, or the sample's height (its nodes' span along y): "
+                      "sets ny (rounded to whole rows of sqrt(3)/2 a on the triangular "
+                      "lattice; the random lattice fills it exactly); with width", low=0,
+                      low_open=True, unit="length", allow_none=True),
         "alpha": Key("float", 0.0, "geometric disorder: node moved uniformly in a square of side "
                      "2 alpha a, sec. 5.2", low=0, high=0.5),
         "beta": Key("float", 0.0, "fraction of elements removed at random, sec. 5.2", low=0,
@@ -95,7 +103,7 @@ SECTIONS: dict[str, dict[str, Key]] = {
         "kind": Key("choice", "triangular", "triangular: the regular lattice of sec. 2 (moved by "
                     "alpha); random: the Delaunay triangulation of a hard-core random point "
                     "set with the triangular lattice's density and sides "
-                    "(lem.geometry.random_lattice; alpha 0, no particles, not periodic)",
+                    "(lem.geometry.random_lattice; alpha 0, no particles; periodic only xy)",
                     choices=("triangular", "random")),
         "min_distance": Key("float", 0.6, "random lattice: no two nodes closer than this, in "
                             "spacings (random sequential adsorption jams above about 0.78 at "
@@ -166,6 +174,15 @@ SECTIONS: dict[str, dict[str, Key]] = {
                   f"{'phase' if name in ('particle', 'matrix') else 'interface'} (null or a "
                   "mapping of per-phase element keys; unset keys: the element section's)")
         for name in PHASES
+    },
+    "units": {
+        "length": Key("choice", "length", "the unit every length of the scene and its result is "
+                      "in (the lattice's spacing, sizes, displacements): length (the paper's "
+                      "lattice units) or a name the result carries (m, mm, um)",
+                      choices=("length", "m", "cm", "mm", "um")),
+        "force": Key("choice", "force", "the unit of forces (stresses are force / length^2 with "
+                     "a facet's thickness, force / length per unit thickness otherwise): force "
+                     "(lattice units) or N, kN, MN", choices=("force", "N", "kN", "MN")),
     },
     "failure": {
         "rule": Key("choice", "all-above", "all-above: break every element over its threshold; "
@@ -252,8 +269,8 @@ class _Spec(Mapping):
     """The scene table: section -> key -> Key, the element and loading sections built from
     their registries at each look-up (a family or loading registered later is in it)."""
 
-    order = ("lattice", "element", "model", "packing", "matrix", "phases", "loading", "failure",
-             "solver")
+    order = ("units", "lattice", "element", "model", "packing", "matrix", "phases", "loading",
+             "failure", "solver")
 
     def __getitem__(self, section):
         if section == "element":
@@ -308,6 +325,7 @@ def section_class(section: str, names: tuple) -> type:
 
 @dataclass(frozen=True)
 class Scene:
+    units: Any
     lattice: Any
     element: ElementScene
     model: Any
@@ -471,6 +489,7 @@ def scene_from_dict(data: dict | None) -> Scene:
         if got != want:
             raise SceneError(f"scene key '{dotted}': {got!r} with model.type "
                              f"{sections['model'].type}; allowed: {allowed}")
+    sections["lattice"] = _sized(sections["lattice"], data.get("lattice") or {})
     _check_path_range(sections["loading"])
     if sections["packing"].file is not None:
         sections["packing"], sections["lattice"] = _file_packing(
@@ -531,10 +550,14 @@ def _check_random(sections: dict) -> None:
             raise SceneError(f"scene key '{key}': {value} with lattice.kind random; allowed: "
                              f"{allowed} (the random points are the disorder; particles on a "
                              "random lattice are not built)")
-    if lattice.periodic != "none" or sections["model"].type != "lattice":
+    if lattice.periodic == "x" or sections["model"].type != "lattice":
         raise SceneError(f"scene key 'lattice.kind': random with lattice.periodic "
                          f"{lattice.periodic}, model.type {sections['model'].type}; allowed: "
-                         "triangular (periodic cells and the bonded models are built on it)")
+                         "triangular (cells wrapped along x alone and the bonded models are "
+                         "built on it; a random cell wraps both ways, periodic xy)")
+    if lattice.periodic == "xy" and lattice.notch:
+        raise SceneError("scene key 'lattice.notch' with lattice.kind random, periodic xy; "
+                         "allowed: null (a random cell has no notch)")
 
 
 def _check_confinement(mode: Loading, sections: dict, family, model: ModelType) -> None:
@@ -624,6 +647,27 @@ def _image_lattice(sections: dict, family) -> Any:
     return _fitted(lattice, packing.lattice, width, height,
                    f"the image is {width:.4g} x {height:.4g} lengths at packing.pixel_size "
                    f"{packing.pixel_size:g}")
+
+
+def _sized(lattice, given: dict):
+    """A sample given by its size (lattice.width, height): the nodes to span it, nx and ny
+    (whole spacings and rows on the triangular lattice, which then spans the nearest size;
+    the random lattice is built in the box itself)."""
+    if lattice.width is None and lattice.height is None:
+        return lattice
+    a = lattice.spacing
+    if lattice.width is None or lattice.height is None:
+        raise SceneError("scene keys 'lattice.width', 'lattice.height': give both; allowed: "
+                         "both null (lattice.nx, ny size the sample) or both lengths")
+    nx = max(2, round(lattice.width / a) + 1)
+    ny = max(2, round(lattice.height / (math.sqrt(3) / 2 * a)) + 1)
+    if given.get("nx", nx) != nx or given.get("ny", ny) != ny:  # a resolved scene has both
+        raise SceneError(f"scene keys 'lattice.nx', 'lattice.ny' with lattice.width, height "
+                         f"(which set them: {nx} x {ny}); allowed: unset")
+    if lattice.periodic != "none":
+        raise SceneError("scene key 'lattice.width' with lattice.periodic; allowed: null (a "
+                         "cell is sized by nx, ny)")
+    return replace(lattice, nx=nx, ny=ny)
 
 
 def _check_path_range(loading) -> None:
@@ -742,6 +786,8 @@ def _key_schema(key: Key) -> dict:
             prop["exclusiveMinimum" if key.low_open else "minimum"] = key.low
         if key.high is not None:
             prop["exclusiveMaximum" if key.high_open else "maximum"] = key.high
+        if key.allow_none:
+            prop = {"anyOf": [{"type": "null"}, prop]}
     prop["description"] = key.help
     return prop
 

@@ -53,6 +53,24 @@ properties:
 required: [sweeps]
 additionalProperties: false
 $defs:
+  scene_units:
+    type: object
+    properties:
+      length:
+        type: string
+        enum: [length, m, cm, mm, um]
+        description: 'the unit every length of the scene and its result is in (the lattice''s spacing,
+          sizes, displacements): length (the paper''s lattice units) or a name the result carries (m,
+          mm, um)'
+        default: length
+      force:
+        type: string
+        enum: [force, N, kN, MN]
+        description: 'the unit of forces (stresses are force / length^2 with a facet''s thickness, force
+          / length per unit thickness otherwise): force (lattice units) or N, kN, MN'
+        default: force
+    additionalProperties: false
+    default: {}
   scene_lattice:
     type: object
     properties:
@@ -61,6 +79,21 @@ $defs:
       ny: {type: integer, minimum: 2, description: 'number of rows, sec. 2', default: 50}
       spacing: {type: number, exclusiveMinimum: 0, description: element rest length a of the regular lattice,
         default: 1.0}
+      width:
+        anyOf:
+        - {type: 'null'}
+        - {type: number, exclusiveMinimum: 0}
+        description: 'null, or the sample''s width (its nodes'' span along x, in the length unit): sets
+          nx (rounded to whole spacings on the triangular lattice; the random lattice fills it exactly);
+          with height'
+        default: null
+      height:
+        anyOf:
+        - {type: 'null'}
+        - {type: number, exclusiveMinimum: 0}
+        description: 'null, or the sample''s height (its nodes'' span along y): sets ny (rounded to whole
+          rows of sqrt(3)/2 a on the triangular lattice; the random lattice fills it exactly); with width'
+        default: null
       alpha: {type: number, minimum: 0, maximum: 0.5, description: 'geometric disorder: node moved uniformly
           in a square of side 2 alpha a, sec. 5.2', default: 0.0}
       beta: {type: number, minimum: 0, exclusiveMaximum: 1, description: 'fraction of elements removed
@@ -89,7 +122,7 @@ $defs:
         enum: [triangular, random]
         description: 'triangular: the regular lattice of sec. 2 (moved by alpha); random: the Delaunay
           triangulation of a hard-core random point set with the triangular lattice''s density and sides
-          (lem.geometry.random_lattice; alpha 0, no particles, not periodic)'
+          (lem.geometry.random_lattice; alpha 0, no particles; periodic only xy)'
         default: triangular
       min_distance: {type: number, exclusiveMinimum: 0, maximum: 1, description: 'random lattice: no two
           nodes closer than this, in spacings (random sequential adsorption jams above about 0.78 at this
@@ -109,9 +142,10 @@ $defs:
     properties:
       type:
         type: string
-        enum: [spring, beam, fuse]
+        enum: [spring, beam, fuse, facet]
         description: 'element family: spring (sec. 3.1, 2 dofs per node), beam (sec. 3.2, 3 dofs: u_x,
-          u_y, rotation), fuse (sec. 3, 1 dof: the potential)'
+          u_y, rotation), fuse (sec. 3, 1 dof: the potential), facet (a material''s rigid-body-spring
+          network: normal and shear springs on the Voronoi facets, 3 dofs; E, nu, f_t, G_F)'
         default: spring
       stiffness: {type: number, exclusiveMinimum: 0, description: 'spring stiffness k (force/length),
           eq. 4', default: 1.0}
@@ -139,19 +173,48 @@ $defs:
           (G = E_b / (2 (1 + nu_b)), Timoshenko only)', default: 0.2}
       conductance: {type: number, exclusiveMinimum: 0, description: fuse conductance g (current / potential),
         default: 1.0}
+      youngs_modulus: {type: number, exclusiveMinimum: 0, description: 'facet: the material''s Young modulus
+          E (force / length^2; plane stress)', default: 1.0}
+      poissons_ratio: {type: number, minimum: 0, maximum: 0.5, description: 'facet: the material''s Poisson
+          ratio nu (plane stress), reached by the facets'' shear ratio alpha: the regular lattice up to
+          1/3, the random one up to 0.566 (lem.elements.calibration)', default: 0.2}
+      calibration:
+        type: string
+        enum: [lattice, affine]
+        description: 'facet: lattice (alpha from the lattice''s own shear curve: E and nu exact in a periodic
+          cell of it) or affine (alpha = (1 - 3 nu) / (1 + nu), exact on the regular lattice only)'
+        default: lattice
+      thickness: {type: number, exclusiveMinimum: 0, description: 'facet: the sample''s thickness t (length):
+          stiffness and strength per element scale with it, stresses divide by it', default: 1.0}
+      fracture_energy: {type: number, exclusiveMinimum: 0, description: 'facet: fracture energy G_F (force
+          / length), dissipated per unit facet area by the softening law (.inf: brittle)', default: .inf}
+      softening:
+        type: string
+        enum: [brittle, linear, bilinear]
+        description: 'facet: the tension softening law in the crack opening (lem.elements.softening):
+          linear, bilinear (Petersson), or brittle (breaks at f_t)'
+        default: linear
+      teeth: {type: integer, minimum: 1, maximum: 1000, description: 'facet: saw-tooth steps of the softening
+          law (each a reduced stiffness and strength: one event)', default: 12}
       criterion:
         type: string
-        enum: [axial, absolute, combined, beam-particle]
+        enum: [axial, absolute, combined, beam-particle, facet]
         description: 'failure criterion: axial: radial force over the threshold, tension only (eq. 4;
           beams N > F_c); absolute: |current| over the threshold, either direction (fuses); combined:
           N / A + alpha_b max(|M_i|, |M_j|) / W > F_c / A, the tensile stress at the beam''s end (Schlangen
-          & Garboczi 1997); beam-particle: eq. 30, (N+ / F_c)^2 + max(|psi_i|, |psi_j|) / psi_max >= 1
-          (default: spring axial, beam axial, fuse absolute)'
+          & Garboczi 1997); beam-particle: eq. 30, (N+ / F_c)^2 + max(|psi_i|, |psi_j|) / psi_max >= 1;
+          facet: a tension cut-off sigma_n <= f_t and Mohr-Coulomb |tau| <= c - mu sigma_n on the facet
+          (c = shear_strength f_t), shrinking with the softening (default: spring axial, beam axial, fuse
+          absolute, facet facet)'
         default: axial
       bending_factor: {type: number, minimum: 0, description: 'alpha_b of the combined beam criterion
           (1: the outer-fibre stress of a beam in bending)', default: 1.0}
       rotation_threshold: {type: number, exclusiveMinimum: 0, description: 'psi_max of the beam-particle
           criterion (eq. 30): end rotation from the chord at failure', default: .inf}
+      shear_strength: {type: number, exclusiveMinimum: 0, description: 'facet criterion: the cohesion
+          c over f_t of the Mohr-Coulomb line (OOFEM''s lattice: 2)', default: 2.0}
+      friction: {type: number, minimum: 0, description: 'facet criterion: the friction coefficient mu
+          of the Mohr-Coulomb line', default: 0.2}
       threshold: {type: number, exclusiveMinimum: 0, description: 'rupture threshold: force f_c (spring,
           eq. 4), axial force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable', default: 0.01}
       threshold_spread: {type: number, minimum: 0, exclusiveMaximum: 1, description: 'threshold disorder:
@@ -401,6 +464,10 @@ $defs:
       modulus: {type: number, exclusiveMinimum: 0, description: 'beam Young modulus E_b (force/length^2),
           eq. 7-9'}
       conductance: {type: number, exclusiveMinimum: 0, description: fuse conductance g (current / potential)}
+      youngs_modulus: {type: number, exclusiveMinimum: 0, description: 'facet: the material''s Young modulus
+          E (force / length^2; plane stress)'}
+      fracture_energy: {type: number, exclusiveMinimum: 0, description: 'facet: fracture energy G_F (force
+          / length), dissipated per unit facet area by the softening law (.inf: brittle)'}
       threshold: {type: number, exclusiveMinimum: 0, description: 'rupture threshold: force f_c (spring,
           eq. 4), axial force F_c = sigma_c A (beam) or current i_c (fuse); .inf = unbreakable'}
       threshold_spread: {type: number, minimum: 0, exclusiveMaximum: 1, description: 'threshold disorder:
@@ -418,6 +485,7 @@ $defs:
     type: object
     additionalProperties: false
     properties:
+      units: {$ref: '#/$defs/scene_units'}
       lattice: {$ref: '#/$defs/scene_lattice'}
       element: {$ref: '#/$defs/scene_element'}
       model: {$ref: '#/$defs/scene_model'}
@@ -430,12 +498,36 @@ $defs:
   vary:
     type: object
     properties:
+      units.length:
+        type: array
+        items: {$ref: '#/$defs/scene_units/properties/length'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of units.length: the dataset''s dim ''length'''
+      units.force:
+        type: array
+        items: {$ref: '#/$defs/scene_units/properties/force'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of units.force: the dataset''s dim ''force'''
       lattice.spacing:
         type: array
         items: {$ref: '#/$defs/scene_lattice/properties/spacing'}
         minItems: 1
         uniqueItems: true
         description: 'values of lattice.spacing: the dataset''s dim ''spacing'''
+      lattice.width:
+        type: array
+        items: {$ref: '#/$defs/scene_lattice/properties/width'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of lattice.width: the dataset''s dim ''width'''
+      lattice.height:
+        type: array
+        items: {$ref: '#/$defs/scene_lattice/properties/height'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of lattice.height: the dataset''s dim ''height'''
       lattice.shape:
         type: array
         items: {$ref: '#/$defs/scene_lattice/properties/shape'}
@@ -508,6 +600,48 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of element.conductance: the dataset''s dim ''conductance'''
+      element.youngs_modulus:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/youngs_modulus'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.youngs_modulus: the dataset''s dim ''youngs_modulus'''
+      element.poissons_ratio:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/poissons_ratio'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.poissons_ratio: the dataset''s dim ''poissons_ratio'''
+      element.calibration:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/calibration'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.calibration: the dataset''s dim ''calibration'''
+      element.thickness:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/thickness'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.thickness: the dataset''s dim ''thickness'''
+      element.fracture_energy:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/fracture_energy'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.fracture_energy: the dataset''s dim ''fracture_energy'''
+      element.softening:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/softening'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.softening: the dataset''s dim ''softening'''
+      element.teeth:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/teeth'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.teeth: the dataset''s dim ''teeth'''
       element.criterion:
         type: array
         items: {$ref: '#/$defs/scene_element/properties/criterion'}
@@ -526,6 +660,18 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of element.rotation_threshold: the dataset''s dim ''rotation_threshold'''
+      element.shear_strength:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/shear_strength'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.shear_strength: the dataset''s dim ''shear_strength'''
+      element.friction:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/friction'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.friction: the dataset''s dim ''friction'''
       element.threshold:
         type: array
         items: {$ref: '#/$defs/scene_element/properties/threshold'}
@@ -567,7 +713,7 @@ $defs:
         items: {$ref: '#/$defs/scene_model/properties/friction'}
         minItems: 1
         uniqueItems: true
-        description: 'values of model.friction: the dataset''s dim ''friction'''
+        description: 'values of model.friction: the dataset''s dim ''model_friction'''
       packing.particles:
         type: array
         items: {$ref: '#/$defs/scene_packing/properties/particles'}
@@ -868,6 +1014,7 @@ $defs:
           the finest mesh, and against the cost; models_failure: the LEM''s crack and peak against the
           beam-particle model''s (sec. 7)'
       vary: {$ref: '#/$defs/vary'}
+      units: {$ref: '#/$defs/scene_units', description: overrides of the scene's units keys}
       lattice: {$ref: '#/$defs/scene_lattice', description: overrides of the scene's lattice keys}
       element: {$ref: '#/$defs/scene_element', description: overrides of the scene's element keys}
       model: {$ref: '#/$defs/scene_model', description: overrides of the scene's model keys}

@@ -76,10 +76,11 @@ class Driver:
         self.n_broken = 0
         self._floor_noted = False
         self.path_checked = False  # the first strain's response tested for a mechanism
+        self._gauge = scene.mode.gauge(model, scene)
         self.checkpoint_to = None  # a lem.drive.checkpoint.Checkpoint, or None
         self._started = time.perf_counter()
         self._elapsed_before = 0.0  # s computed before a resume
-        self._first_broken = broken_count(model)  # non-intact before any break (none)
+        self._first_broken = broken_count(model)  # failure events before any (none)
 
     def _shed_pressure(self) -> None:
         """A confining pressure acts on the side nodes still joined to both grips and held
@@ -162,6 +163,11 @@ class Driver:
             self.progress(Progress(unit, done, total, abs(strain), self.scene.loading.max_strain,
                                    stress, self.n_broken))
 
+    def gauge(self, u: np.ndarray) -> float:
+        """The test's gauge at ``u`` (a notched beam's CMOD), NaN where it has none."""
+        g = self._gauge
+        return np.nan if g is None else float(u[g.node_b, g.column] - u[g.node_a, g.column])
+
     def lateral(self, u: np.ndarray) -> float:
         """The free sides' strain across the load (mechanical families; NaN for fuses)."""
         return lateral_strain(u, self.model, self.grips) if self.model.length_dofs else np.nan
@@ -198,14 +204,16 @@ class Driver:
         set changed.
         ``energy`` is the elastic energy of the state they broke from; the energy released is
         completed by :meth:`settled` at the next equilibrium."""
-        self.broken_step[elements] = stamp
-        self.n_broken += elements.size
         b = self.breaks
         b.pending = (len(b.element), elements.size, energy)
         b.element.extend(int(e) for e in elements)
         b.stress.extend([stress] * elements.size)
         b.energy_released.extend([np.nan] * elements.size)
-        self.model.break_elements(elements)
+        broke = self.model.fail(elements)  # a softening element may only lose a tooth
+        b.tooth.extend(int(k) for k in np.where(self.model.intact[elements],
+                                                self.model.tooth[elements], self.model.teeth))
+        self.broken_step[broke] = stamp
+        self.n_broken += broke.size
         self._shed_pressure()
         if self.fixed_pattern:  # the residual stiffness keeps it definite (solve/updates.py)
             c = self.constraints
@@ -241,6 +249,7 @@ class Driver:
         state = {f"history.{name}": np.asarray(getattr(h, name)) for name in HISTORY_COLUMNS}
         state.update({
             "breaks.element": np.asarray(b.element, dtype=np.int64),
+            "breaks.tooth": np.asarray(b.tooth, dtype=np.int64),
             "breaks.stress": np.asarray(b.stress, dtype=float),
             "breaks.energy_released": np.asarray(b.energy_released, dtype=float),
             "breaks.pending": list(b.pending), "broken_step": self.broken_step,
@@ -267,7 +276,11 @@ class Driver:
         def break_to(count: int) -> None:
             first, last = done[0] - self._first_broken, count - self._first_broken
             if last > first:
-                self.model.break_elements(order[first:last])
+                if self.model.teeth == 1:
+                    self.model.break_elements(order[first:last])
+                else:  # event by event: an element may lose several teeth in a batch
+                    for element in order[first:last]:
+                        self.model.fail(np.array([element]))
                 done[0] = count
 
         system = {k[7:]: v for k, v in state.items() if k.startswith("system.")}
@@ -287,6 +300,7 @@ class Driver:
         for name in HISTORY_COLUMNS:
             setattr(self.history, name, np.asarray(state[f"history.{name}"]).tolist())
         self.breaks.element = order.tolist()
+        self.breaks.tooth = np.asarray(state["breaks.tooth"], dtype=np.int64).tolist()
         self.breaks.stress = np.asarray(state["breaks.stress"]).tolist()
         self.breaks.energy_released = np.asarray(state["breaks.energy_released"]).tolist()
         pending = state["breaks.pending"]
@@ -306,11 +320,13 @@ class Driver:
 
     # ---- records ---------------------------------------------------------------------------
     def record(self, strain, stress, elastic, energy, iterations, cycles, residual,
-               outcome: Outcome, t0, lateral=np.nan) -> None:
+               outcome: Outcome, t0, lateral=np.nan, gauge=np.nan) -> None:
         """One row of the history; ``outcome``: how its equilibria ended (CONVERGED, or why
         the last did not)."""
         h = self.history
         h.outcome.append(int(outcome))
+        h.failures.append(self.model.failures)
+        h.gauge.append(gauge)
         h.lateral_strain.append(lateral)
         h.strain.append(strain)
         h.stress.append(stress)
@@ -353,7 +369,9 @@ class Driver:
             force_variables=model.force_variables, threshold_units=model.threshold_units,
             threshold=model.threshold,
             properties={model.property_key: model.property_values},
-            section_width=model.section_width(), history=self.history.frozen(),
+            section_width=model.section_width(), sample_size=model.sample_size(),
+            thickness=model.thickness, teeth=model.teeth, element_damage=model.damage(),
+            history=self.history.frozen(),
             breaks=self.breaks.frozen(), broken_step=self.broken_step, u_final=u,
             gradient=gradient, forces=forces, chords=model.chords(u) if mechanical else None,
             end_forces=model.end_forces(u, forces) if mechanical else None,

@@ -59,6 +59,7 @@ def run_events(driver: Driver, sign: float,
             break
         sigma1 = driver.stress(eq)  # stress at unit strain (signed)
         lateral1 = driver.lateral(u1)  # lateral strain at unit strain
+        gauge1 = driver.gauge(u1)  # the test's gauge at unit strain
         driver.elastic_state(u1)
         if not driver.path_checked:
             driver.path_checked = True
@@ -68,6 +69,7 @@ def run_events(driver: Driver, sign: float,
             driver.settled(eq.energy * eps * eps)
             h.stress[-1] = h.elastic_stress[-1] = sigma1 * eps
             h.lateral_strain[-1] = lateral1 * eps
+            h.gauge[-1] = gauge1 * eps
             h.energy[-1] = eq.energy * eps * eps
             h.iterations[-1] = eq.iterations
             h.residual[-1] = eq.residual
@@ -87,7 +89,7 @@ def run_events(driver: Driver, sign: float,
                 eps = targets[leg]
                 driver.record(sign * eps, sigma1 * eps, sigma1 * eps, eq.energy * eps ** 2,
                               eq.iterations, 0, eq.residual, Outcome.CONVERGED, t0,
-                              lateral1 * eps)
+                              lateral1 * eps, gauge1 * eps)
                 leg += 1
                 if leg == len(targets) or targets[leg] > eps:
                     break
@@ -110,7 +112,7 @@ def run_events(driver: Driver, sign: float,
         stress = sigma1 * eps
         energy = eq.energy * eps * eps
         driver.record(sign * eps, stress, stress, energy, eq.iterations, 0, eq.residual,
-                      Outcome.CONVERGED, t0, lateral1 * eps)  # just before the break
+                      Outcome.CONVERGED, t0, lateral1 * eps, gauge1 * eps)  # before the break
         driver.peak = max(driver.peak, abs(stress))
         driver.break_elements(np.array([best]), events, u1, sign, stress, energy)
         # just after: stress and energy filled by the next solve

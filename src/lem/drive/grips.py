@@ -64,7 +64,7 @@ def lateral_strain(u: np.ndarray, model: ElementModel, grips: Grips) -> float:
     net = model.network
     cross = 1 - grips.load_axis
     low, high = net.sides["x" if cross == 0 else "y"]
-    return float((u[high, cross].mean() - u[low, cross].mean()) / net.size[cross])
+    return float((u[high, cross].mean() - u[low, cross].mean()) / model.sample_size()[cross])
 
 
 def reaction(grad: np.ndarray, grips: Grips) -> float:

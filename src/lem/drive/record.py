@@ -47,6 +47,8 @@ class History:
     wall_time: list = field(default_factory=lambda: [0.0])
     lateral_strain: list = field(default_factory=lambda: [0.0])  # of the free sides
     outcome: list = field(default_factory=lambda: [0])  # lem.outcomes.Outcome of the row
+    failures: list = field(default_factory=lambda: [0])  # failure events so far (teeth too)
+    gauge: list = field(default_factory=lambda: [0.0])  # the test's gauge (a notch's CMOD)
 
     def frozen(self) -> "Rows":
         return Rows(np.asarray(self.strain, dtype=float), np.asarray(self.stress, dtype=float),
@@ -58,11 +60,14 @@ class History:
                     np.asarray(self.residual, dtype=float), np.asarray(self.converged, dtype=bool),
                     np.asarray(self.wall_time, dtype=float),
                     np.asarray(self.lateral_strain, dtype=float),
-                    np.asarray(self.outcome, dtype=np.int8))
+                    np.asarray(self.outcome, dtype=np.int8),
+                    np.asarray(self.failures, dtype=np.int64),
+                    np.asarray(self.gauge, dtype=float))
 
 
 HISTORY_COLUMNS = ("strain", "stress", "elastic_stress", "energy", "n_broken", "iterations",
-                   "cycles", "residual", "converged", "wall_time", "lateral_strain", "outcome")
+                   "cycles", "residual", "converged", "wall_time", "lateral_strain", "outcome",
+                   "failures", "gauge")
 
 
 @dataclass(frozen=True)
@@ -81,6 +86,8 @@ class Rows:
     wall_time: np.ndarray  # s
     lateral_strain: np.ndarray  # the free sides' strain across the load (grips.lateral_strain)
     outcome: np.ndarray  # int8: how the row's equilibria ended (lem.outcomes.Outcome)
+    failures: np.ndarray  # failure events (breaks and teeth) up to the row's end
+    gauge: np.ndarray  # the test's gauge at the row (NaN where it has none)
 
 
 @dataclass
@@ -92,19 +99,22 @@ class Breaks:
     element: list = field(default_factory=list)
     stress: list = field(default_factory=list)
     energy_released: list = field(default_factory=list)
+    tooth: list = field(default_factory=list)  # the tooth entered (the teeth count: broken)
     pending: tuple = ()  # (first index, count, energy before) awaiting the next equilibrium
 
     def frozen(self) -> "BreakLog":
         return BreakLog(np.asarray(self.element, dtype=np.int64),
                         np.asarray(self.stress, dtype=float),
-                        np.asarray(self.energy_released, dtype=float))
+                        np.asarray(self.energy_released, dtype=float),
+                        np.asarray(self.tooth, dtype=np.int64))
 
 
 @dataclass(frozen=True)
 class BreakLog:
-    element: np.ndarray  # (B,) in order of breaking
+    element: np.ndarray  # (B,) in order of breaking (every failure event: teeth too)
     stress: np.ndarray  # macroscopic stress of the state it broke from
     energy_released: np.ndarray
+    tooth: np.ndarray  # the tooth the element entered (the teeth count: it broke)
 
 
 @dataclass(frozen=True)
@@ -127,6 +137,10 @@ class RunRecord:
     threshold: np.ndarray  # (M,) drawn rupture thresholds
     properties: dict  # the family's property_key -> (M,) drawn values (k, E_b or g)
     section_width: np.ndarray | None  # (M,) a beam's b; None for families without a section
+    sample_size: tuple  # (width, height) as the tests measure them (ElementModel.sample_size)
+    thickness: float  # out of plane (1: the paper's unit thickness)
+    teeth: int  # saw-tooth steps of a failure (1: elastic-brittle)
+    element_damage: np.ndarray  # (M,) 1 - the secant weight at the end (1: broken)
     # the load path
     history: Rows
     breaks: BreakLog

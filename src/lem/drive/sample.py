@@ -16,7 +16,7 @@ from ..geometry.packing import Packing, PackingError, pack, packing_spec
 from ..geometry.images import image_cached, mesh_image
 from ..geometry.periodic import periodic_lattice
 from ..geometry.phases import PHASES, mesh_phases
-from ..geometry.random_lattice import random_lattice
+from ..geometry.random_lattice import periodic_random_lattice, random_lattice
 from ..scene import MODEL_TYPES, Scene, phase_keys
 from ..streams import stream
 from ..geometry.shapes import cut_disk
@@ -40,11 +40,15 @@ def scene_packing(scene: Scene, packing: Packing | None = None) -> Packing | Non
 def lattice_network(scene: Scene, packing: Packing | None) -> Network:
     """The lattice (sec. 2, 5.2) and, with particles, its phases on the packing (sec. 5.3)."""
     s = scene.lattice
-    if s.periodic != "none":  # a cell: no packing, no cut (scene._check_periodic)
+    if s.periodic != "none" and s.kind == "random":  # a random cell (wrapped both ways)
+        return periodic_random_lattice(s.nx, s.ny, s.spacing, s.min_distance, s.beta, s.seed)
+    if s.periodic != "none":  # a cell: no packing, no cut (PeriodicCell.check)
         return periodic_lattice(s.nx, s.ny, s.spacing, s.alpha, s.beta, s.notch, s.seed,
                                 s.periodic)
     if s.kind == "random":
-        network = random_lattice(s.nx, s.ny, s.spacing, s.min_distance, s.beta, s.notch, s.seed)
+        box = None if s.width is None else (s.width, s.height)  # the sample's own box
+        network = random_lattice(s.nx, s.ny, s.spacing, s.min_distance, s.beta, s.notch, s.seed,
+                                 box)
     else:
         network = build_lattice(s.nx, s.ny, s.spacing, s.alpha, s.beta, s.notch, s.seed)
     if s.shape == "disk":
@@ -88,16 +92,19 @@ def draw_per_element(network: Network, value: float, spread: float, weibull_modu
 
 
 def phase_properties(element, phases: dict, network: Network, seed: int):
-    """Per element: rupture threshold and the family's property (k, E_b or g), each element
-    with the keys of its phase (sec. 5.3: ``phases.<phase>`` over the element section). The
+    """Per element: rupture threshold, the family's property (k, E_b or g) and the other keys
+    the family takes per element (``element_arrays``: a facet's G_F), each element with the
+    keys of its phase (sec. 5.3: ``phases.<phase>`` over the element section). The
     draws of every phase use the same variates (one stream per quantity), so phases given one
     set of keys reproduce the homogeneous sample exactly."""
     n = network.n_elements
     code = network.labels.get("phase")
     groups = [(np.ones(n, dtype=bool), {})] if code is None else [
         (code == c, phases.get(name) or {}) for c, name in enumerate(PHASES)]
-    name = FAMILIES[element.type].property_key
+    family = FAMILIES[element.type]
+    name = family.property_key
     threshold, value = np.empty(n), np.empty(n)
+    extra = {k: np.empty(n) for k in family.element_arrays}
     for mask, given in groups:
         keys = {k: given.get(k, getattr(element, k)) for k in phase_keys(element.type)}
         th = draw_per_element(network, keys["threshold"], keys["threshold_spread"],
@@ -106,7 +113,9 @@ def phase_properties(element, phases: dict, network: Network, seed: int):
                                   stream(seed, "stiffness"))
         threshold[mask] = th[mask]
         value[mask] = keys[name] * spread[mask]
-    return threshold, value
+        for k, array in extra.items():
+            array[mask] = keys[k]
+    return threshold, value, extra
 
 
 def build_model(scene: Scene, network: Network, linear: bool) -> ElementModel:
@@ -117,11 +126,15 @@ def build_model(scene: Scene, network: Network, linear: bool) -> ElementModel:
     lem.solve.updates); the exact energy deletes it. The test may change elements (a
     Brazilian test's bearing strips)."""
     phases = scene.phases.given() if MODEL_TYPES[scene.model.type].phases else {}
-    threshold, value = phase_properties(scene.element, phases, network, scene.lattice.seed)
+    threshold, value, extra = phase_properties(scene.element, phases, network,
+                                               scene.lattice.seed)
     threshold, value = scene.mode.element_properties(network, scene.loading, threshold, value)
     residual = scene.solver.residual_stiffness if linear else 0.0
-    return FAMILIES[scene.element.type].from_scene(scene.element, network, threshold, value,
-                                                   linear, residual)
+    family = FAMILIES[scene.element.type]
+    if family.shear_curve_wanted(scene.element):  # E and nu on this lattice's own shear
+        lattice = scene.lattice
+        extra["geometry"] = (lattice.kind, lattice.alpha, lattice.min_distance)
+    return family.from_scene(scene.element, network, threshold, value, linear, residual, extra)
 
 
 # the scene sections a network is made from (scenes equal in them have equal networks)

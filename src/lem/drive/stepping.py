@@ -115,10 +115,11 @@ def run_steps(driver: Driver, sign: float,
             cycles += 1
         if eq.converged:
             stress, energy, lateral = driver.stress(eq), eq.energy, driver.lateral(u)
+            gauge = driver.gauge(u)
         else:  # no state after the row's failures: the history keeps its elastic stress
-            stress = energy = lateral = np.nan
+            stress = energy = lateral = gauge = np.nan
         driver.record(strain, stress, np.nan if elastic is None else elastic, energy, its,
-                      cycles, eq.residual, outcome, t_step, lateral)
+                      cycles, eq.residual, outcome, t_step, lateral, gauge)
         driver.report("step", step, steps, strain, stress)
         if outcome is not Outcome.CONVERGED:
             break

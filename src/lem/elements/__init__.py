@@ -12,7 +12,8 @@ from ..keys import check_owned_keys
 from .base import COMMON_KEYS, ElementModel
 from .beam import BeamModel, shear_parameter
 from .beam_particle import BeamParticle
-from .criteria import Absolute, Axial, Combined, Criterion
+from .criteria import Absolute, Axial, Combined, Criterion, FacetSurface
+from .facet import FacetModel
 from .fuse import FuseModel
 from .registry import CRITERIA, FAMILIES, criteria_of
 from .spring import SpringModel
@@ -51,12 +52,14 @@ def register_criterion(cls) -> type:
 register_family(SpringModel)
 register_family(BeamModel)
 register_family(FuseModel)
+register_family(FacetModel)
 
 register_criterion(Axial)
 register_criterion(Absolute)
 register_criterion(Combined)
 register_criterion(BeamParticle)
+register_criterion(FacetSurface)
 
 __all__ = ["FAMILIES", "CRITERIA", "COMMON_KEYS", "ElementModel", "Criterion", "SpringModel",
-           "BeamModel", "FuseModel", "BeamParticle", "register_family", "register_criterion",
+           "BeamModel", "FuseModel", "FacetModel", "FacetSurface", "BeamParticle", "register_family", "register_criterion",
            "criteria_of", "shear_parameter"]

@@ -117,6 +117,13 @@ class ElementModel(ABC):
     # (name, units, long_name) of each dof column and of each column of forces()
     node_variables: ClassVar[tuple]
     force_variables: ClassVar[tuple]
+    # a softening family's saw-tooth (lem.elements.softening): (M, N) each element's secant
+    # weights and strength factors, tooth by tooth; None: elastic-brittle (one tooth)
+    teeth_weight: np.ndarray | None = None
+    teeth_strength: np.ndarray | None = None
+    thickness: float = 1.0  # out of plane: stresses are forces over it
+    element_arrays: ClassVar[tuple[str, ...]] = ()  # per-phase keys it takes per element
+    meshes: ClassVar[tuple[str, ...]] = ("lattice", "bonds")  # model meshes it can be on
 
     def __init__(self, network: Network, threshold: np.ndarray, linear: bool,
                  residual: float = 0.0, criterion: str | None = None, **criterion_keys):
@@ -132,6 +139,9 @@ class ElementModel(ABC):
         if threshold.shape != (network.n_elements,):
             raise ValueError("threshold must hold one value per element")
         self.threshold = threshold
+        self.strength = threshold.copy()  # the failure criterion's, lowered tooth by tooth
+        self.tooth = np.zeros(network.n_elements, dtype=np.int64)
+        self.failures = 0  # failure events so far (breaks and teeth), in order
         self.linear = bool(linear)
         self.residual = float(residual)
         self.intact = np.ones(network.n_elements, dtype=bool)
@@ -149,20 +159,27 @@ class ElementModel(ABC):
 
     @classmethod
     def from_scene(cls, element, network: Network, threshold: np.ndarray, value: np.ndarray,
-                   linear: bool, residual: float) -> "ElementModel":
+                   linear: bool, residual: float, extra: dict | None = None) -> "ElementModel":
         """The model of a scene's ``element`` section (an object with the family's keys as
-        attributes) on ``network``, with the per-element ``threshold`` and property ``value``
-        already drawn (lem.drive.sample), and the criterion it names with its keys."""
+        attributes) on ``network``, with the per-element ``threshold``, property ``value`` and
+        ``extra`` arrays (``element_arrays``) already drawn (lem.drive.sample), and the
+        criterion it names with its keys."""
         criterion = {k: getattr(element, k) for k in CRITERIA[element.criterion].keys}
+        arguments = {**cls.scene_arguments(element, network, value), **(extra or {})}
         return cls(network, threshold=threshold, linear=linear, residual=residual,
-                   criterion=element.criterion,
-                   **cls.scene_arguments(element, network, value), **criterion)
+                   criterion=element.criterion, **arguments, **criterion)
 
     @classmethod
     @abstractmethod
     def scene_arguments(cls, element, network: Network, value: np.ndarray) -> dict:
         """The family's own constructor arguments from its scene keys and the drawn values of
         its ``property_key``."""
+
+    @classmethod
+    def shear_curve_wanted(cls, element) -> bool:
+        """The family calibrates on its lattice's shear curve (facets): the scene's lattice
+        geometry, (kind, alpha, min_distance), is then its ``geometry`` argument."""
+        return False
 
     @classmethod
     def check_scene(cls, element) -> None:
@@ -235,17 +252,54 @@ class ElementModel(ABC):
     def zeros(self) -> np.ndarray:
         return np.zeros((self.n_nodes, self.dofs))
 
+    @property
+    def teeth(self) -> int:
+        """Saw-tooth steps of each element's failure (1: elastic-brittle)."""
+        return 1 if self.teeth_weight is None else self.teeth_weight.shape[1]
+
     def break_elements(self, elements: np.ndarray) -> None:
         """Rupture (sec. 4.3): the element is gone from then on (but for its ``residual``)."""
         self.intact[elements] = False
         self._weights[elements] = self.residual
+        self.failures += int(np.size(elements))
         self.version += 1
         self._update(elements)
+
+    def fail(self, elements: np.ndarray) -> np.ndarray:
+        """One failure event of each (distinct) element: its next tooth, a reduced stiffness
+        and strength (the saw-tooth of its softening law), or its rupture after the last.
+        Returns the elements that broke."""
+        if self.teeth == 1:
+            self.break_elements(elements)
+            return elements
+        nxt = self.tooth[elements] + 1
+        done = nxt >= self.teeth
+        soft, k = elements[~done], nxt[~done]
+        if soft.size:
+            self.tooth[soft] = k
+            self._weights[soft] = self.teeth_weight[soft, k]
+            self.strength[soft] = self.threshold[soft] * self.teeth_strength[soft, k]
+            self.failures += soft.size
+            self.version += 1
+            self._update(soft)
+        broke = elements[done]
+        if broke.size:
+            self.break_elements(broke)
+        return broke
+
+    def damage(self) -> np.ndarray:
+        """Per element, 1 - its secant weight (0 intact and undamaged, 1 broken)."""
+        if self.teeth == 1:
+            return (~self.intact).astype(float)
+        return np.where(self.intact, 1.0 - self.teeth_weight[np.arange(self.tooth.size),
+                                                             self.tooth], 1.0)
 
     def set_dormant(self, dormant: np.ndarray) -> None:
         """Leave the given elements out of the solves (they stay intact)."""
         self.dormant = dormant.copy()
-        self._weights = np.where(self.active, 1.0, np.where(self.intact, 0.0, self.residual))
+        intact = (1.0 if self.teeth == 1
+                  else self.teeth_weight[np.arange(self.tooth.size), self.tooth])
+        self._weights = np.where(self.active, intact, np.where(self.intact, 0.0, self.residual))
         self.version += 1
         self._update()
 
@@ -355,6 +409,12 @@ class ElementModel(ABC):
     def masses(self) -> np.ndarray | None:
         """Per dof, the inertia of the dynamic method; None: unit nodal masses."""
         return None
+
+    def sample_size(self) -> tuple[float, float]:
+        """The sample's width and height as its tests measure them: eq. 2's (a row and a
+        column beyond the node span, the paper's convention) unless the family meshes the
+        nodes' box itself."""
+        return tuple(float(v) for v in self.network.size)
 
     def rigid_modes(self, positions: np.ndarray) -> np.ndarray:
         """``(n_modes, N, dofs)``: the zero-energy motions of a free piece; for the planar

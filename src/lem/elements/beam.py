@@ -60,9 +60,11 @@ def _wrap(a):
 
 
 @njit(cache=True)
-def _local(X, Y, q, ka, c4, c2, linear, g):
+def _local(X, Y, q, ka, c4, c2, ecc, linear, g):
     """Energy of one beam and its gradient ``g`` (6: u_i, v_i, phi_i, u_j, v_j, phi_j) for
-    the reference chord ``(X, Y)`` and the end dofs ``q``. Returns (energy, N, M_i, M_j, l)."""
+    the reference chord ``(X, Y)`` and the end dofs ``q``. Returns (energy, N, M_i, M_j, l).
+    ``ecc``: the axial spring's offset from the chord (a facet's midpoint, lem.elements.facet;
+    0 for a beam): its extension is ``e - ecc (phi_j - phi_i)``."""
     l0 = np.sqrt(X * X + Y * Y)
     dx = q[3] - q[0]
     dy = q[4] - q[1]
@@ -85,9 +87,14 @@ def _local(X, Y, q, ka, c4, c2, linear, g):
     if not linear:  # the chord's angle is known modulo 2 pi; the linear model is linear
         psi_i = _wrap(psi_i)
         psi_j = _wrap(psi_j)
+    if ecc != 0.0:
+        ext = ext - ecc * (q[5] - q[2])
     axial = ka * ext
     m_i = c4 * psi_i + c2 * psi_j
     m_j = c2 * psi_i + c4 * psi_j
+    if ecc != 0.0:  # the offset axial force's couple
+        m_i += axial * ecc
+        m_j -= axial * ecc
     shear = (m_i + m_j) / length
     # d beta / d x_j = m / l with m = (-ny, nx) (exact); the same at the reference (linear)
     gx = axial * nx + shear * ny
@@ -104,7 +111,7 @@ def _local(X, Y, q, ka, c4, c2, linear, g):
 
 
 @njit(cache=True)
-def energy_gradient(pos, u, node_i, node_j, ka, c4, c2, linear, grad):
+def energy_gradient(pos, u, node_i, node_j, ka, c4, c2, ecc, linear, grad):
     grad[:, :] = 0.0
     q = np.empty(6)
     g = np.empty(6)
@@ -118,7 +125,7 @@ def energy_gradient(pos, u, node_i, node_j, ka, c4, c2, linear, grad):
             q[c] = u[i, c]
             q[3 + c] = u[j, c]
         en, _, _, _, _ = _local(pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1], q, ka[e], c4[e],
-                                c2[e], linear, g)
+                                c2[e], ecc[e], linear, g)
         energy += en
         for c in range(3):
             grad[i, c] += g[c]
@@ -127,7 +134,7 @@ def energy_gradient(pos, u, node_i, node_j, ka, c4, c2, linear, grad):
 
 
 @njit(cache=True)
-def element_forces(pos, u, node_i, node_j, ka, c4, c2, linear, out):
+def element_forces(pos, u, node_i, node_j, ka, c4, c2, ecc, linear, out):
     """Axial force (tension positive), shear force ``(M_i + M_j) / l``, end moments."""
     q = np.empty(6)
     g = np.empty(6)
@@ -142,7 +149,7 @@ def element_forces(pos, u, node_i, node_j, ka, c4, c2, linear, out):
             q[c] = u[i, c]
             q[3 + c] = u[j, c]
         _, axial, m_i, m_j, length = _local(pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1], q,
-                                            ka[e], c4[e], c2[e], linear, g)
+                                            ka[e], c4[e], c2[e], ecc[e], linear, g)
         out[e, 0] = axial
         out[e, 1] = (m_i + m_j) / length
         out[e, 2] = m_i
@@ -150,8 +157,8 @@ def element_forces(pos, u, node_i, node_j, ka, c4, c2, linear, out):
 
 
 @njit(cache=True)
-def assemble(pos, u, node_i, node_j, ka, c4, c2, linear, tangent, spacing, node_ptr, s_ii,
-             s_ij, s_ji, s_jj, data):
+def assemble(pos, u, node_i, node_j, ka, c4, c2, ecc, linear, tangent, spacing, node_ptr,
+             s_ii, s_ij, s_ji, s_jj, data):
     """Element blocks into the full CSR ``data``. Small-displacement stiffness in closed form
     (``K = k_a de de^T + c4 (dpi dpi^T + dpj dpj^T) + c2 (dpi dpj^T + dpj dpi^T)`` with the
     gradients of e, psi_i, psi_j); with ``tangent``, the Hessian of the energy at ``u`` by
@@ -178,9 +185,9 @@ def assemble(pos, u, node_i, node_j, ka, c4, c2, linear, tangent, spacing, node_
                 h = 1e-6 * (spacing if b % 3 != 2 else 1.0)
                 keep = q[b]
                 q[b] = keep + h
-                _local(X, Y, q, ka[e], c4[e], c2[e], linear, gp)
+                _local(X, Y, q, ka[e], c4[e], c2[e], ecc[e], linear, gp)
                 q[b] = keep - h
-                _local(X, Y, q, ka[e], c4[e], c2[e], linear, gm)
+                _local(X, Y, q, ka[e], c4[e], c2[e], ecc[e], linear, gm)
                 q[b] = keep
                 for a in range(6):
                     block[a, b] = (gp[a] - gm[a]) / (2.0 * h)
@@ -195,7 +202,7 @@ def assemble(pos, u, node_i, node_j, ka, c4, c2, linear, tangent, spacing, node_
             ny = Y / l0
             mx = -ny / l0
             my = nx / l0
-            de[:] = (-nx, -ny, 0.0, nx, ny, 0.0)
+            de[:] = (-nx, -ny, ecc[e], nx, ny, -ecc[e])  # the offset spring's extension
             dpi[:] = (mx, my, 1.0, -mx, -my, 0.0)
             dpj[:] = (mx, my, 0.0, -mx, -my, 1.0)
             for a in range(6):
@@ -269,6 +276,7 @@ class BeamModel(ElementModel):
             self.c4 = self.c2 = tangential * self.axial_stiffness * length ** 2 / 4.0
         self.ratio = ratio
         self.shear = shear
+        self.eccentricity = np.zeros(length.size)  # the axial spring on the chord
         super().__init__(network, threshold, linear, residual, criterion, **criterion_keys)
 
     @classmethod
@@ -322,7 +330,8 @@ class BeamModel(ElementModel):
         nx, ny = X / l0, Y / l0
         mx, my = -ny / l0, nx / l0
         zero, one = np.zeros_like(l0), np.ones_like(l0)
-        de = np.stack([-nx, -ny, zero, nx, ny, zero], axis=1)
+        ecc = self.eccentricity[elements]  # the offset spring's extension (facets)
+        de = np.stack([-nx, -ny, ecc, nx, ny, -ecc], axis=1)
         dpi = np.stack([mx, my, one, -mx, -my, zero], axis=1)
         dpj = np.stack([mx, my, zero, -mx, -my, one], axis=1)
 
@@ -337,7 +346,7 @@ class BeamModel(ElementModel):
 
     def energy_gradient(self, u, grad):
         return energy_gradient(self.positions, u, self.node_i, self.node_j, self._ka, self._c4,
-                               self._c2, self.linear, grad)
+                               self._c2, self.eccentricity, self.linear, grad)
 
     def line_derivatives(self, u, direction, t):
         """phi'(t) = grad . d exactly; phi''(t) by a central difference of it (exact for the
@@ -356,20 +365,21 @@ class BeamModel(ElementModel):
     def forces(self, u):
         out = np.empty((self.node_i.size, 4))
         element_forces(self.positions, u, self.node_i, self.node_j, self._ka, self._c4, self._c2,
-                       self.linear, out)
+                       self.eccentricity, self.linear, out)
         return out
 
     def assemble(self, data):
         p = self.pattern
         assemble(self.positions, np.zeros((self.n_nodes, 3)), self.node_i, self.node_j,
-                 self._ka, self._c4, self._c2, True, False, self.network.spacing, p.node_ptr,
-                 p.slot_ii, p.slot_ij, p.slot_ji, p.slot_jj, data)
+                 self._ka, self._c4, self._c2, self.eccentricity, True, False,
+                 self.network.spacing, p.node_ptr, p.slot_ii, p.slot_ij, p.slot_ji, p.slot_jj,
+                 data)
 
     def assemble_tangent(self, u, data):
         p = self.pattern
         assemble(self.positions, u, self.node_i, self.node_j, self._ka, self._c4, self._c2,
-                 self.linear, True, self.network.spacing, p.node_ptr, p.slot_ii, p.slot_ij,
-                 p.slot_ji, p.slot_jj, data)
+                 self.eccentricity, self.linear, True, self.network.spacing, p.node_ptr,
+                 p.slot_ii, p.slot_ij, p.slot_ji, p.slot_jj, data)
 
     def load_measure(self, u):
         f = self.forces(u)

@@ -32,7 +32,7 @@ class Criterion:
     keys: ClassVar[dict[str, Key]] = {}  # its own element keys (read by __init__)
 
     def __init__(self, model, **keys):
-        self.threshold = model.threshold
+        self.threshold = model.strength  # the model lowers it tooth by tooth (softening)
 
     def index(self, forces: np.ndarray) -> np.ndarray:
         """(M,) failure index from the elements' forces (M, k)."""
@@ -88,3 +88,45 @@ class Combined(Criterion):
     def index(self, forces):
         bending = self.bending_weight * np.maximum(np.abs(forces[:, 2]), np.abs(forces[:, 3]))
         return (forces[:, 0] + bending) / self.threshold
+
+
+class FacetSurface(Criterion):
+    """A facet's stresses (sigma_n, tau) against a tension cut-off sigma_n <= f_t and the
+    Mohr-Coulomb line |tau| <= c - mu sigma_n, c = shear_strength f_t; both shrink with the
+    softening's teeth (the element's strength). No compressive cap. The load factor of a
+    state lambda (sigma_n, tau): f_t / sigma_n, and c / (|tau| + mu sigma_n) where positive."""
+
+    name = "facet"
+    help = ("facet: a tension cut-off sigma_n <= f_t and Mohr-Coulomb |tau| <= c - mu "
+            "sigma_n on the facet (c = shear_strength f_t), shrinking with the softening")
+    families = ("facet",)
+    keys = {
+        "shear_strength": Key("float", 2.0, "facet criterion: the cohesion c over f_t of the "
+                              "Mohr-Coulomb line (OOFEM's lattice: 2)", low=0, low_open=True,
+                              ),
+        "friction": Key("float", 0.2, "facet criterion: the friction coefficient mu of the "
+                        "Mohr-Coulomb line", low=0),
+    }
+
+    def __init__(self, model, shear_strength: float = 2.0, friction: float = 0.2):
+        super().__init__(model)
+        self.model = model
+        self.cohesion = shear_strength
+        self.friction = friction
+
+    def index(self, forces):
+        normal, tau = self.model.stresses(forces)
+        f_t = self.threshold
+        room = self.cohesion * f_t - self.friction * normal
+        with np.errstate(divide="ignore", invalid="ignore"):
+            shear = np.where(room > 0, np.abs(tau) / room, np.where(tau != 0, np.inf, 0.0))
+        return np.maximum(normal / f_t, shear)
+
+    def load_factors(self, forces):
+        normal, tau = self.model.stresses(forces)
+        f_t = self.threshold
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tension = np.where(normal > 0, f_t / normal, np.inf)
+            slope = np.abs(tau) + self.friction * normal
+            shear = np.where(slope > 0, self.cohesion * f_t / slope, np.inf)
+        return np.minimum(tension, shear)

@@ -154,7 +154,11 @@ def removal_mask(n_elements: int, beta: float, rng: np.random.Generator) -> np.n
 
 
 def segments_cross(p: np.ndarray, q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Vectorised test: does segment ``p[m]-q[m]`` properly cross segment ``a-b``."""
+    """Vectorised test: does segment ``p[m]-q[m]`` cross the notch ``a-b`` (its ends
+    included: a notch cut from a side starts on it). A node exactly on the notch's line
+    belongs to its positive side (half-open), so that an element from it to the other side is
+    cut: a notch through a node column separates the halves instead of leaving them joined by
+    that node."""
 
     def orient(u, v, w):
         return (v[..., 0] - u[..., 0]) * (w[..., 1] - u[..., 1]) - (v[..., 1] - u[..., 1]) * (
@@ -165,7 +169,7 @@ def segments_cross(p: np.ndarray, q: np.ndarray, a: np.ndarray, b: np.ndarray) -
     o2 = orient(a, b, q)
     o3 = orient(p, q, a)
     o4 = orient(p, q, b)
-    return (o1 * o2 < 0) & (o3 * o4 < 0)
+    return ((o1 < 0) != (o2 < 0)) & (o3 * o4 <= 0) & (o3 != o4)
 
 
 def build_lattice(nx: int, ny: int, spacing: float, alpha: float, beta: float,

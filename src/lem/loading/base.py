@@ -39,6 +39,16 @@ class Grips:
 
 
 @dataclass(frozen=True)
+class Gauge:
+    """A test's gauge: the relative displacement ``u[node_b, column] - u[node_a, column]``
+    (a notched beam's crack-mouth opening), recorded at every row."""
+
+    node_a: int
+    node_b: int
+    column: int
+
+
+@dataclass(frozen=True)
 class Requires:
     """What a loading needs, as capabilities: displacement dofs per node of the family
     (``ElementModel.length_dofs``) and the meshes of the model types it can load
@@ -56,11 +66,13 @@ def end_grips(model, axis: str, grips: str, width: float | None = None) -> Grips
     For springs and beams, frictionless grips leave their nodes free across the load with one
     node pinned against rigid translation, clamped grips fix them (and a beam's rotations);
     for fuses the "displacement along the load" is the potential. ``width``: what the
-    reaction is divided by (eq. 2's width across the load if None)."""
+    reaction is divided by (the section across the load if None: its width, eq. 2's or the
+    nodes' box's (ElementModel.sample_size), times the thickness)."""
     net = model.network
     low, high = net.sides[axis]
-    lx, ly = net.size
+    lx, ly = model.sample_size()
     load_axis, length, across = (1, ly, lx) if axis == "y" else (0, lx, ly)
+    across = across * model.thickness  # the section: its width times the thickness
     d = model.dofs
     column = load_axis if d >= 2 else 0
     fixed = np.zeros((net.n_nodes, d), dtype=bool)
@@ -129,6 +141,11 @@ class Loading:
         """Per element, the threshold and the family's property as the test changes them
         (bearing strips); unchanged by default."""
         return threshold, value
+
+    def gauge(self, model, scene) -> Gauge | None:
+        """The test's gauge on ``model`` (recorded per row as the run's ``gauge``), or
+        None."""
+        return None
 
     def dead_loads(self, model, loading) -> np.ndarray | None:
         """Dead loads (N, dofs) the test applies besides its grips (a confining pressure),

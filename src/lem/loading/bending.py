@@ -14,7 +14,7 @@ from ..geometry.lattice import node_span
 from ..keys import Key
 from ..solve.constraints import Constraints
 from ..variables import Attribute, Variable
-from .base import FORCE_PER_LENGTH, Grips, Loading, Requires
+from .base import FORCE_PER_LENGTH, Gauge, Grips, Loading, Requires
 from .brazilian import CONTACT
 
 # the roles of lem.elements.base, named for the load P at mid-span and the deflection over S
@@ -34,20 +34,52 @@ REQUIRES = Requires(length_dofs=2, dofs_why="a beam bends: it needs two displace
                     mesh_why="the bonded models have no beam to bend")
 
 
-def ligament(run) -> float:
-    """The depth of a bent beam's net section: eq. 2's depth (a row holds a strip of
-    sqrt(3)/2 a: the bending stiffness is Timoshenko's for it, docs/running.md) less the
-    notches cut into the supports' face at mid-span (``[0.5, 0, 0.5, d]`` cuts d of the node
-    span)."""
-    axis, net = run.grips.load_axis, run.network
-    depth, span = float(net.size[axis]), node_span(net.size, net.spacing, axis)
+def notch_cut(notches, axis: int) -> float:
+    """How deep (a fraction of the node span along the load) notches cut into the supports'
+    face at mid-span (``[0.5, 0, 0.5, d]`` cuts d); 0 for none."""
     cut = 0.0
-    for seg in run.scene.lattice.notch:
+    for seg in notches:
         (x0, y0), (x1, y1) = (seg[0], seg[1]), (seg[2], seg[3])
         along, across = ((y0, y1), (x0, x1)) if axis == 1 else ((x0, x1), (y0, y1))
         if min(along) == 0.0 and min(across) <= 0.5 <= max(across):
             cut = max(cut, max(along))
-    return depth - cut * span
+    return cut
+
+
+def ligament(run) -> float:
+    """The depth of a bent beam's net section: its depth (eq. 2's for the paper's families,
+    a row holding a strip of sqrt(3)/2 a: the bending stiffness is Timoshenko's for it,
+    docs/running.md; the nodes' box for facets) less the notch cut into the supports' face
+    at mid-span."""
+    axis, net = run.grips.load_axis, run.network
+    depth, span = float(run.sample_size[axis]), node_span(net.size, net.spacing, axis)
+    return depth - notch_cut(run.scene.lattice.notch, axis) * span
+
+
+def mouth_gauge(model, scene) -> Gauge | None:
+    """A notched beam's crack-mouth opening (CMOD): the supports' face nodes nearest the
+    notch on either side, their displacement across the load apart; None without a notch."""
+    axis = 1 if scene.loading.axis == "y" else 0
+    if notch_cut(scene.lattice.notch, axis) == 0.0:
+        return None
+    net, cross = model.network, 1 - axis
+    low = net.sides[scene.loading.axis][0]
+    middle = 0.5 * node_span(net.size, net.spacing, cross)
+    place = net.positions[low, cross]
+    left, right = low[place < middle], low[place > middle]
+    if not (left.size and right.size):
+        return None
+    return Gauge(int(left[np.argmax(net.positions[left, cross])]),
+                 int(right[np.argmin(net.positions[right, cross])]), cross)
+
+
+def gauged(run) -> dict:
+    """The crack-mouth opening of a run that measured it (one gauge: the notch's)."""
+    return {"cmod": run.history.gauge} if np.isfinite(run.history.gauge).any() else {}
+
+
+CMOD = Variable("cmod", ("step",), "length", "crack-mouth opening displacement: the notch's "
+                "mouth nodes apart across the load (a notched beam)", "gauged")
 
 
 def beam_grips(model, axis: str, span: float, contact: float, points: tuple) -> Grips:
@@ -100,7 +132,7 @@ def beam_attributes(run) -> dict:
     """A bent beam's geometry: its span, net depth and notch."""
     depth = ligament(run)
     return {"span": float(run.grips.length), "depth": float(depth),
-            "notch_depth": float(run.network.size[run.grips.load_axis] - depth)}
+            "notch_depth": float(run.sample_size[run.grips.load_axis] - depth)}
 
 
 class ThreePointBending(Loading):
@@ -114,7 +146,7 @@ class ThreePointBending(Loading):
     sign = -1.0  # towards the supports
     variables = (Variable("flexural_strength", (), FORCE_PER_LENGTH, "flexural strength "
                           "3 P_max S / (2 h^2), h the net section's depth (less the mid-span "
-                          "notch)", "all"),)
+                          "notch)", "all"), CMOD)
 
     def grips(self, model, loading) -> Grips:
         return beam_grips(model, loading.axis, loading.span, loading.contact, (0.0,))
@@ -122,10 +154,14 @@ class ThreePointBending(Loading):
     def attribute_values(self, run) -> dict:
         return beam_attributes(run)
 
+    def gauge(self, model, scene):
+        return mouth_gauge(model, scene)
+
     def derived(self, run, measures) -> dict:
         # 3 P S / (2 h^2) over the net section
         return {"flexural_strength": (3 * abs(measures.failure_stress) * run.grips.length
-                                      / (2 * ligament(run) ** 2))}
+                                      / (2 * ligament(run) ** 2 * run.thickness)),
+                **gauged(run)}
 
 
 THREE_POINT = ThreePointBending()

@@ -89,7 +89,7 @@ class Brazilian(Loading):
     def derived(self, run, measures) -> dict:
         # the splitting strength 2 P_max / (pi D)
         return {"tensile_strength": 2 * abs(measures.failure_stress)
-                / (np.pi * run.network.size[0])}
+                / (np.pi * run.network.size[0] * run.thickness)}
 
     def notes(self, scene, linear: bool, exact: bool, can_buckle: bool) -> list[Note]:
         if not linear:

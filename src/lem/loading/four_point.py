@@ -15,7 +15,8 @@ from ..keys import Key
 from ..variables import Variable
 from .base import FORCE_PER_LENGTH, Grips, Loading
 from ..variables import Attribute
-from .bending import BEAM_ATTRIBUTES, BENDING, REQUIRES, SPAN, beam_attributes, beam_grips, ligament
+from .bending import (BEAM_ATTRIBUTES, BENDING, CMOD, REQUIRES, SPAN, beam_attributes,
+                      beam_grips, gauged, ligament, mouth_gauge)
 
 FOUR_POINT_QUANTITIES = {
     **BENDING,
@@ -41,7 +42,7 @@ class FourPointBending(Loading):
     sign = -1.0  # towards the supports
     variables = (Variable("flexural_strength", (), FORCE_PER_LENGTH, "flexural strength "
                           "3 P_max (S - s) / (2 h^2), s the load span, h the net section's "
-                          "depth (less the mid-span notch)", "all"),)
+                          "depth (less the mid-span notch)", "all"), CMOD)
 
     def grips(self, model, loading) -> Grips:
         half = loading.load_span / 2
@@ -54,7 +55,10 @@ class FourPointBending(Loading):
     def derived(self, run, measures) -> dict:
         arm = run.grips.length * (1 - run.scene.loading.load_span)  # S - s
         return {"flexural_strength": 3 * abs(measures.failure_stress) * arm
-                / (2 * ligament(run) ** 2)}
+                / (2 * ligament(run) ** 2 * run.thickness), **gauged(run)}
+
+    def gauge(self, model, scene):
+        return mouth_gauge(model, scene)
 
 
 FOUR_POINT = FourPointBending()

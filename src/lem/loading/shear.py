@@ -50,7 +50,9 @@ class Shear(Loading):
         low, high = net.sides[loading.axis]
         load_axis = 1 if loading.axis == "y" else 0
         length = node_span(net.size, net.spacing, load_axis)  # the grips' rows apart
-        width = net.size[1 - load_axis]  # eq. 2's width: each node a column of the sample
+        # the section: eq. 2's width (each node a column of the sample) or the facets' box,
+        # times the thickness
+        width = model.sample_size()[1 - load_axis] * model.thickness
         d = model.dofs
         column = 1 - load_axis  # the grip moves, and its reaction is read, across the load
         fixed = np.zeros((net.n_nodes, d), dtype=bool)

@@ -19,8 +19,8 @@ from .base import FORCE_PER_LENGTH, Grips, Loading, end_grips
 def side_pressure(model, axis: str, pressure: float) -> np.ndarray:
     """Dead loads (N, dofs) of a pressure on the two free sides (the sides across the load):
     each side node pushed inwards by ``pressure`` times its tributary length (half the gaps to
-    its neighbours along the side), scaled so that a side carries pressure x eq. 2's length
-    along the load."""
+    its neighbours along the side), scaled so that a side carries pressure x its length along
+    the load (ElementModel.sample_size: eq. 2's for the paper's families) x the thickness."""
     net = model.network
     load_axis = 1 if axis == "y" else 0
     cross = 1 - load_axis
@@ -29,7 +29,8 @@ def side_pressure(model, axis: str, pressure: float) -> np.ndarray:
         order = nodes[np.argsort(net.positions[nodes, load_axis], kind="stable")]
         gaps = np.diff(net.positions[order, load_axis])
         share = 0.5 * (np.append(gaps, 0.0) + np.insert(gaps, 0, 0.0))
-        loads[order, cross] += inward * pressure * share * (net.size[load_axis] / share.sum())
+        side = model.sample_size()[load_axis] * model.thickness  # the side's area
+        loads[order, cross] += inward * pressure * share * (side / share.sum())
     return loads
 
 

@@ -30,6 +30,8 @@ APPLIES = {
     "all": lambda r: True,
     "mechanical": lambda r: r.length_dofs >= 2,  # displacements: springs and beams
     "confined": lambda r: r.scene.loading.confinement > 0,
+    "softening": lambda r: r.teeth > 1,  # a saw-tooth softening law (lem.elements.softening)
+    "gauged": lambda r: bool(np.isfinite(r.history.gauge).any()),  # the test's gauge
     "lattice": lambda r: "axis" in r.network.labels,  # made by the triangular lattice
     "cells": lambda r: r.length_dofs >= 2 and r.network.triangles is not None,  # node areas
     "granular": lambda r: r.network.particles is not None,  # particles
@@ -92,11 +94,22 @@ def run_quantities(run: RunRecord) -> Quantities:
     out.update({"break_element": b.element, "break_" + names["response"]: b.stress,
                 "break_energy_released": b.energy_released,
                 "burst_size": burst_sizes(b.stress)})
+    if APPLIES["softening"](run):
+        out.update(softening_quantities(run))
     if APPLIES["mechanical"](run):
         out.update(stress_quantities(run))
     if APPLIES["granular"](run):
         out.update(phase_quantities(net))
     return Quantities(out, run_attributes(run))
+
+
+def softening_quantities(run: RunRecord) -> dict:
+    """A softening run's dissipation (the energy released at fixed grips by every failure
+    event so far, row by row: each event's elastic energy lost is dissipated by the teeth),
+    each element's final damage and each event's tooth."""
+    released = np.concatenate([[0.0], np.cumsum(np.nan_to_num(run.breaks.energy_released))])
+    return {"dissipated_energy": released[run.history.failures],
+            "element_damage": run.element_damage, "break_tooth": run.breaks.tooth}
 
 
 def stress_quantities(run: RunRecord) -> dict:

@@ -310,5 +310,6 @@ class LinearSystem:
 
 
 def broken_count(model) -> int:
-    """Elements of the model not intact (the run's breaks, in order: lem.drive.driver)."""
-    return int(np.count_nonzero(~model.intact))
+    """The model's failure events so far (breaks and softening teeth, in the run's order:
+    lem.drive.driver's break log)."""
+    return int(model.failures)

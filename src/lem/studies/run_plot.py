@@ -56,24 +56,36 @@ def draw_load_curve(ax, ds) -> None:
     ax.set_title(f"(a) {ds.attrs.get('status', '')[:70]}", fontsize=8)
 
 
+def draw_cmod(ax, ds) -> None:
+    """A notched beam's load against its crack-mouth opening (the softening's record)."""
+    _, response, _, _ = curve_names(ds)
+    ax.plot(ds.cmod.values, np.abs(ds[response].values), "-", lw=1, color="C1")
+    ax.set_xlabel(f"CMOD [{ds.cmod.attrs.get('units', '')}]")
+    ax.set_ylabel(f"|{response}| [{ds[response].attrs.get('units', '')}]")
+    ax.set_title("(c) load against crack-mouth opening", fontsize=9)
+
+
 def draw_damage(ax, ds) -> None:
     """Each node coloured by the fraction of its elements broken."""
     sc = ax.scatter(ds.x.values, ds.y.values, c=ds.damage.values, s=6, cmap="magma_r",
                     vmin=0, vmax=1)
     plt.colorbar(sc, ax=ax, shrink=0.8, label="damage")
     ax.set_aspect("equal")
-    ax.set_title("(c) damage map", fontsize=9)
+    ax.set_title("damage map", fontsize=9)
 
 
 def plot_run(ds, path_png) -> list[str]:
     """Draw a run to ``path_png``; returns the panels' titles (what it drew)."""
     granular = "elastic_normal_force" in ds
-    panels = 3 + (2 if granular else 0) - ("damage" not in ds)
+    panels = 3 + (2 if granular else 0) - ("damage" not in ds) + ("cmod" in ds)
     fig, axes = plt.subplots(1, panels, figsize=(4.6 * panels, 4.4), constrained_layout=True)
     draw_load_curve(axes[0], ds)
     broken = int((ds.broken_step.values >= 0).sum())
     draw_lattice(axes[1], ds, f"(b) crack: {broken} broken elements")
     k = 2
+    if "cmod" in ds:
+        draw_cmod(axes[k], ds)
+        k += 1
     if "damage" in ds:
         draw_damage(axes[k], ds)
         k += 1

@@ -1,0 +1,246 @@
+"""Facets: a material's lattice (lem.elements.facet). The element against OOFEM's lattice2d
+strain matrix, its exact energy by finite differences and rigid motions, the Voronoi facets
+against explicit circumcentres, the elastic calibration in periodic cells (exact on the
+regular lattice, within 1 % on random ones, the bulk modulus exact on both), the saw-tooth's
+energy, and the crack-mouth opening against Tada's LEFM handbook."""
+
+import numpy as np
+import pytest
+
+import lem
+from lem import load_scene, run_scene, scene_from_dict
+from lem.drive.sample import build_model, build_network
+from lem.elements.calibration import RANDOM_SHEAR
+from lem.elements.facet import measure_shear_curve
+from lem.elements.softening import CORNERS, saw_tooth, stress_at_strain
+from lem.geometry.dual import facets
+from lem.geometry.random_lattice import random_lattice
+
+INF = float("inf")
+
+
+def facet_model(kind="random", linear=True, **element):
+    scene = scene_from_dict({"lattice": {"nx": 8, "ny": 8, "kind": kind, "seed": 3},
+                             "element": {"type": "facet", "threshold": 3.0,
+                                         "youngs_modulus": 30000.0, "poissons_ratio": 0.2,
+                                         "thickness": 2.0, **element}})
+    return build_model(scene, build_network(scene), linear)
+
+
+def test_voronoi_facets_join_the_circumcentres():
+    """h and the facet midpoint's offset e of every interior element of a random lattice,
+    against the circumcentres of its two triangles computed here."""
+    net = random_lattice(8, 8, 1.0, 0.6, 0.0, (), 5)
+    ratio, offset = facets(net)
+    pos, tri = net.positions, net.triangles
+    a, b, c = pos[tri[:, 0]], pos[tri[:, 1]], pos[tri[:, 2]]
+    d = 2 * (a[:, 0] * (b[:, 1] - c[:, 1]) + b[:, 0] * (c[:, 1] - a[:, 1])
+             + c[:, 0] * (a[:, 1] - b[:, 1]))
+    na, nb, nc = (np.sum(p * p, axis=1) for p in (a, b, c))
+    centre = np.column_stack([(na * (b[:, 1] - c[:, 1]) + nb * (c[:, 1] - a[:, 1])
+                               + nc * (a[:, 1] - b[:, 1])) / d,
+                              (na * (c[:, 0] - b[:, 0]) + nb * (a[:, 0] - c[:, 0])
+                               + nc * (b[:, 0] - a[:, 0])) / d])
+    sides = {}
+    for t, corners in enumerate(tri):
+        for k in range(3):
+            key = tuple(sorted((corners[(k + 1) % 3], corners[(k + 2) % 3])))
+            sides.setdefault(key, []).append(t)
+    checked = 0
+    for e, (i, j) in enumerate(zip(net.node_i, net.node_j)):
+        two = sides[tuple(sorted((i, j)))]
+        if len(two) != 2:
+            continue
+        c1, c2 = centre[two[0]], centre[two[1]]
+        length = np.hypot(*(pos[j] - pos[i]))
+        axis = (pos[j] - pos[i]) / length
+        left = np.array([-axis[1], axis[0]])
+        mid = 0.5 * (c1 + c2) - 0.5 * (pos[i] + pos[j])
+        assert ratio[e] * length == pytest.approx(np.hypot(*(c2 - c1)), rel=1e-9, abs=1e-12)
+        assert offset[e] * length == pytest.approx(mid @ left, abs=1e-9)
+        checked += 1
+    assert checked > 100
+
+
+def test_the_element_is_oofems_lattice2d():
+    """Each element's small-displacement stiffness is B^T D B l h t with OOFEM's B (normal
+    strain with the facet's eccentricity, shear with the cells' rotations) and D = E_0 diag(1,
+    alpha), in the element's frame."""
+    model = facet_model()
+    blocks = model.element_stiffness(np.arange(model.node_i.size))
+    e0, alpha = model.normal_modulus[0], model.alpha
+    for e in range(model.node_i.size):
+        x = model.positions[model.node_j[e]] - model.positions[model.node_i[e]]
+        length = np.hypot(*x)
+        c, s = x / length
+        ecc = model.eccentricity[e]
+        b = np.array([[-1, 0, ecc, 1, 0, -ecc], [0, -1, -length / 2, 0, 1, -length / 2]]) / length
+        rot = np.zeros((6, 6))
+        rot[np.ix_([0, 1], [0, 1])] = rot[np.ix_([3, 4], [3, 4])] = [[c, s], [-s, c]]
+        rot[2, 2] = rot[5, 5] = 1.0
+        volume = length * model.facet[e] * model.thickness
+        local = b.T @ np.diag([e0, alpha * e0]) @ b * volume
+        np.testing.assert_allclose(blocks[e], rot.T @ local @ rot, rtol=1e-10,
+                                   atol=1e-10 * e0 * model.facet[e])
+
+
+def test_exact_energy_gradient_and_rigid_motions():
+    """The co-rotational energy: its gradient by central differences, and a rigid motion of any
+    size (a translation and a rotation of 1 rad, the cells turned with it) stores nothing."""
+    model = facet_model(linear=False)
+    rng = np.random.default_rng(1)
+    u = 1e-3 * rng.standard_normal(model.zeros().shape)
+    grad = model.zeros()
+    model.energy_gradient(u, grad)
+    for node, c in [(3, 0), (17, 1), (30, 2), (41, 2)]:
+        h = 1e-7
+        up, down = u.copy(), u.copy()
+        up[node, c] += h
+        down[node, c] -= h
+        g = model.zeros()
+        slope = (model.energy_gradient(up, g) - model.energy_gradient(down, g)) / (2 * h)
+        assert slope == pytest.approx(grad[node, c], rel=1e-6, abs=1e-6 * np.abs(grad).max())
+    turn = 1.0
+    x = model.positions - model.positions.mean(axis=0)
+    rigid = np.column_stack([x[:, 0] * (np.cos(turn) - 1) - x[:, 1] * np.sin(turn) + 0.3,
+                             x[:, 0] * np.sin(turn) + x[:, 1] * (np.cos(turn) - 1) - 0.2,
+                             np.full(x.shape[0], turn)])
+    energy = model.energy_gradient(rigid, model.zeros())
+    assert abs(energy) < 1e-18 * model.normal_modulus.max()
+
+
+def cell(kind, poisson, seed=1, size=12, **lattice):
+    ds = run_scene(scene_from_dict({
+        "lattice": {"nx": size, "ny": size, "periodic": "xy", "kind": kind, "seed": seed,
+                    **lattice},
+        "element": {"type": "facet", "threshold": INF, "youngs_modulus": 2.0,
+                    "poissons_ratio": poisson}}))
+    return {n: float(ds[n]) for n in ("young_modulus", "poisson_ratio", "shear_modulus",
+                                      "bulk_modulus")}
+
+
+@pytest.mark.parametrize("poisson", [0.0, 0.1, 0.2, 0.3])
+def test_the_regular_cell_is_the_material_exactly(poisson):
+    m = cell("triangular", poisson)
+    assert m["young_modulus"] == pytest.approx(2.0, rel=1e-12)
+    assert m["poisson_ratio"] == pytest.approx(poisson, abs=1e-12)
+    assert m["shear_modulus"] == pytest.approx(2.0 / (2 * (1 + poisson)), rel=1e-12)
+
+
+def test_random_cells_are_the_material_within_1_percent():
+    """Random cells of seeds outside the calibration's (11-14, 40^2): E and nu each within
+    1 % (measured: E 0.9997, 0.9987, 0.9974 and nu 0.1003, 0.2011, 0.3019 of 1 and the
+    target at nu = 0.1, 0.2, 0.3); the bulk modulus E / (2 (1 - nu)) exact in every cell,
+    the affine field's (the calibration's one exact fact)."""
+    for poisson in (0.1, 0.2, 0.3):
+        cells = [cell("random", poisson, seed, 40) for seed in range(11, 15)]
+        young = np.mean([c["young_modulus"] for c in cells]) / 2.0
+        nu = np.mean([c["poisson_ratio"] for c in cells])
+        assert abs(young - 1) < 0.01 and abs(nu / poisson - 1) < 0.01, (poisson, young, nu)
+        for c in cells:
+            assert c["bulk_modulus"] == pytest.approx(2.0 / (2 * (1 - poisson)), rel=1e-9)
+
+
+def test_the_random_shear_table_is_what_the_cells_measure():
+    """lem.elements.calibration.RANDOM_SHEAR re-measured at three of its points (40^2, seeds
+    1-8): the table is this code's measurement, not a number typed in."""
+    table = dict(RANDOM_SHEAR)
+    for alpha, g in measure_shear_curve("random", 0.0, 0.6, (0.1, 0.3, 0.6), 40,
+                                        range(1, 9)):
+        assert g == pytest.approx(table[alpha], abs=6e-6), alpha
+
+
+def test_another_geometry_is_calibrated_on_its_own_cells():
+    """A disordered triangular lattice (alpha 0.3) relaxes in shear: the affine alpha would
+    give G 9 % low; calibrated on its own cells (measured on the spot) E and nu land within
+    1.5 % for a cell of another seed."""
+    affine = run_scene(scene_from_dict({
+        "lattice": {"nx": 40, "ny": 40, "periodic": "xy", "alpha": 0.3, "seed": 5},
+        "element": {"type": "facet", "threshold": INF, "poissons_ratio": 0.2,
+                    "calibration": "affine"}}))
+    assert float(affine.shear_modulus) == pytest.approx(1 / 2.4 * 0.91, rel=0.02)
+    m = cell("triangular", 0.2, 5, 40, alpha=0.3)
+    assert m["young_modulus"] / 2.0 == pytest.approx(1.0, abs=0.015)
+    assert m["poisson_ratio"] == pytest.approx(0.2, abs=0.003)
+
+
+def test_poisson_ratios_past_the_lattice_are_refused():
+    with pytest.raises(lem.SceneError, match="element.poissons_ratio.*nu <= 0.333"):
+        run_scene(scene_from_dict({"lattice": {"nx": 6, "ny": 6},
+                                   "element": {"type": "facet", "poissons_ratio": 0.4}}))
+
+
+@pytest.mark.parametrize("law", ["linear", "bilinear"])
+@pytest.mark.parametrize("length", [1.0, 5.0, 50.0])
+def test_the_saw_tooth_dissipates_g_f_per_facet_area(law, length):
+    """Each tooth's drop at fixed strain dissipates 1/2 (E_k - E_k+1) eps_k^2 per volume; their
+    sum times l is G_F, whatever the element's length and the number of teeth; the first
+    breaks at f_t, the secants fall, the teeth's strengths lie within the ripple of the
+    curve."""
+    young, f_t, g_f = np.array([30000.0]), np.array([3.0]), np.array([0.1])
+    for teeth in (12, 40):
+        weight, strength = saw_tooth(law, teeth, young, f_t, g_f, np.array([length]))
+        secant = weight[0] * young[0]
+        strain = strength[0] * f_t[0] / secant
+        drops = 0.5 * (secant - np.append(secant[1:], 0.0)) * strain ** 2
+        assert length * drops.sum() == pytest.approx(g_f[0], rel=1e-12)
+        assert strength[0, 0] == 1.0 and np.all(np.diff(weight[0]) < 0)
+        # the teeth's strains on the curve, geometric from f_t / E to the curve's end, raised
+        # by one factor s (the ripple), their stresses the curve's there times s
+        first, end = f_t[0] / young[0], CORNERS[law][-1][0] * g_f[0] / f_t[0] / length
+        on_curve = first * (end / first) ** (np.arange(1, teeth) / teeth)
+        ripple = strain[1:] / on_curve
+        assert np.allclose(ripple, ripple[0], rtol=1e-9) and 1.0 < ripple[0] < 1.4
+        stress = stress_at_strain(law, on_curve, young[0], f_t[0], g_f[0], length)
+        np.testing.assert_allclose(strength[0, 1:] * f_t[0], ripple[0] * stress, rtol=1e-9)
+    assert CORNERS[law][-1][1] == 0.0
+
+
+def test_snap_back_is_refused_by_name():
+    with pytest.raises(lem.SceneError, match="lattice.spacing.*fracture_energy"):
+        run_scene(scene_from_dict({"lattice": {"nx": 6, "ny": 6, "spacing": 100.0},
+                                   "element": {"type": "facet", "youngs_modulus": 30000.0,
+                                               "threshold": 3.0, "fracture_energy": 0.01}}))
+
+
+def test_the_crack_mouth_opens_as_tadas_handbook_says():
+    """A notched beam (S/D = 4, a/D = 0.3, E = 30 GPa, plane stress) on a random lattice of
+    facets, elastic: CMOD = 4 sigma_N a V(a/D) / E with Tada's V for S/D = 4 and sigma_N =
+    6 M / (t D^2); measured 1.034, 1.041, 1.039 of it at a = D/20, D/40, D/80 (the lattice's
+    notch a spacing wide)."""
+    ratios = []
+    for spacing in (5.0, 2.5):
+        ds = run_scene(scene_from_dict({
+            "lattice": {"width": 400.0, "height": 100.0, "spacing": spacing, "kind": "random",
+                        "notch": [0.5, 0, 0.5, 0.3]},
+            "element": {"type": "facet", "youngs_modulus": 30000.0, "threshold": INF},
+            "loading": {"mode": "bending", "span": 1.0, "contact": 0.1, "max_strain": 1e-4,
+                        "steps": 1}, "solver": {"method": "linear"}}))
+        load, cmod = abs(float(ds.bending_load[-1])), float(ds.cmod[-1])
+        a = 0.3
+        tada = 0.76 - 2.28 * a + 3.87 * a ** 2 - 2.04 * a ** 3 + 0.66 / (1 - a) ** 2
+        sigma = 6 * load * ds.attrs["span"] / 4 / 100.0 ** 2
+        ratios.append(cmod / (4 * sigma * a * 100.0 * tada / 30000.0))
+    assert ratios == pytest.approx([1.034, 1.041], abs=5e-4)
+
+
+@pytest.mark.slow
+def test_the_concrete_beam_at_two_spacings_the_docs_quote():
+    """docs/materials.md's objectivity table (benchmarks/bench_objectivity.py) at D/10 and
+    D/20: peaks 4109 and 4365 N, 1.58 and 1.70 G_F per ligament area; the beam's run ends by
+    its failure, its cmod grows past the peak, the exact models take the same saw-tooth."""
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    peaks, energies = [], []
+    for spacing in (10.0, 5.0):
+        ds = run_scene(load_scene(root / "scenes" / "concrete_beam.yaml",
+                                  [f"lattice.spacing={spacing}",
+                                   f"loading.contact={20 / spacing}"]))
+        assert ds.attrs["reason"] == "sample_failed" and ds.bending_load.attrs["units"] == "N"
+        peaks.append(abs(float(ds.peak_bending_load)))
+        energies.append(float(ds.dissipated_energy[-1]) / (0.1 * 80 * 50))
+        at = int(np.nanargmax(np.abs(ds.elastic_bending_load.values)))
+        assert float(ds.cmod[-1]) > 10 * float(ds.cmod[at])
+    assert peaks == pytest.approx([4108.8, 4364.5], abs=0.5)
+    assert energies == pytest.approx([1.576, 1.696], abs=5e-4)
