@@ -14,7 +14,6 @@
 # alphas share it). Validated against
 # workflow/schemas/config.schema.yaml before any job runs.
 defaults:
-  lattice: {spacing: 1.0}
   element: {type: spring, threshold: 0.01}
   loading: {mode: tension, axis: y, grips: frictionless, max_strain: 0.02, steps: 200}
   failure: {rule: all-above}

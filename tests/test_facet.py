@@ -196,6 +196,50 @@ def test_the_saw_tooth_dissipates_g_f_per_facet_area(law, length):
     assert CORNERS[law][-1][1] == 0.0
 
 
+@pytest.mark.parametrize("angle", [0.0, 30.0, 60.0, 80.0])
+def test_a_facet_dissipates_g_f_per_area_in_mixed_mode(angle):
+    """One facet pulled at fixed ends along a direction ``angle`` off its axis (opening and
+    sliding mixed), tooth after tooth at the criterion's load factor: the elastic energy each
+    drop releases sums to G_F h t. A tension cut-off sigma_n <= f_t gave 1.14, 2.27 and 8.64
+    of it at 30, 60 and 80 degrees (the shear spring's energy lost with every tooth)."""
+    model = facet_model(fracture_energy=0.1, softening="linear", teeth=12)
+    e = int(np.argmax(model.facet))
+    model.set_dormant(np.arange(model.network.n_elements) != e)
+    pos = model.network.positions
+    i, j = model.node_i[e], model.node_j[e]
+    axis = (pos[j] - pos[i]) / np.linalg.norm(pos[j] - pos[i])
+    u = model.zeros()
+    turn = np.radians(angle)
+    u[j, :2] = 1e-4 * (np.cos(turn) * axis + np.sin(turn) * np.array([-axis[1], axis[0]]))
+    grad, released, teeth = np.zeros_like(u), 0.0, 0
+    while model.intact[e]:
+        state = model.load_factors(u)[e] * u
+        before = model.energy_gradient(state, grad)
+        model.fail(np.array([e]))
+        released += before - (model.energy_gradient(state, grad) if model.intact[e] else 0.0)
+        teeth += 1
+    assert teeth == 12
+    assert released == pytest.approx(0.1 * model.facet[e] * model.thickness, rel=1e-12)
+
+
+def test_a_brazilian_disk_of_facets_keeps_its_bearing_strips_elastic():
+    """A bearing strip's facets never break (f_t = inf): their saw-tooth is the elastic tooth
+    alone (it was NaN, and the scene refused as a snap-back); the disk splits around them."""
+    ds = run_scene(scene_from_dict({
+        "units": {"length": "mm", "force": "N"},
+        "lattice": {"kind": "random", "width": 60.0, "height": 60.0, "spacing": 5.0,
+                    "shape": "disk"},
+        "element": {"type": "facet", "youngs_modulus": 30000.0, "thickness": 50.0,
+                    "threshold": 3.0, "fracture_energy": 0.1, "teeth": 12},
+        "loading": {"mode": "brazilian", "contact": 2.0, "strip": 2.0, "max_strain": 0.01},
+        "failure": {"rule": "most-critical", "max_cycles": 100000},
+        "solver": {"method": "event"}}))
+    strips = ~np.isfinite(ds.threshold.values)
+    assert strips.sum() > 10 and ds.attrs["reason"] == "sample_failed"
+    assert np.all(ds.element_damage.values[strips] == 0)
+    assert ds.element_damage.values[~strips].max() == 1.0
+
+
 def test_snap_back_is_refused_by_name():
     with pytest.raises(lem.SceneError, match="lattice.spacing.*fracture_energy"):
         run_scene(scene_from_dict({"lattice": {"nx": 6, "ny": 6, "spacing": 100.0},
@@ -227,7 +271,7 @@ def test_the_crack_mouth_opens_as_tadas_handbook_says():
 @pytest.mark.slow
 def test_the_concrete_beam_at_two_spacings_the_docs_quote():
     """docs/materials.md's objectivity table (benchmarks/bench_objectivity.py) at D/10 and
-    D/20: peaks 4109 and 4365 N, 1.58 and 1.70 G_F per ligament area; the beam's run ends by
+    D/20: peaks 3942 and 3928 N, 1.386 and 1.348 G_F per ligament area; the beam's run ends by
     its failure, its cmod grows past the peak, the exact models take the same saw-tooth."""
     from pathlib import Path
 
@@ -242,5 +286,5 @@ def test_the_concrete_beam_at_two_spacings_the_docs_quote():
         energies.append(float(ds.dissipated_energy[-1]) / (0.1 * 80 * 50))
         at = int(np.nanargmax(np.abs(ds.elastic_bending_load.values)))
         assert float(ds.cmod[-1]) > 10 * float(ds.cmod[at])
-    assert peaks == pytest.approx([4108.8, 4364.5], abs=0.5)
-    assert energies == pytest.approx([1.576, 1.696], abs=5e-4)
+    assert peaks == pytest.approx([3942.1, 3927.8], abs=0.5)
+    assert energies == pytest.approx([1.386, 1.348], abs=5e-4)

@@ -297,10 +297,48 @@ def test_crack_distance():
                           attrs={"scene": '{"lattice": {"spacing": 1.0}}'})
 
     a = fake(np.arange(10.0))
-    assert crack_distance(a, a) == 0
+    assert crack_distance(a, a) == (0.0, 0.0)
     b = fake(np.arange(10.0))
     b["y"] = b.y + 2.0
-    assert crack_distance(a, b) == pytest.approx(2.0)
+    assert crack_distance(a, b) == pytest.approx((2.0, 2.0))
+    b.attrs["scene"] = '{"lattice": {"spacing": 0.5}}'  # in spacings of the first run
+    a.attrs["scene"] = b.attrs["scene"]
+    assert crack_distance(a, b) == pytest.approx((4.0, 4.0))
+
+
+def test_crack_distance_in_diameters_meets_on_the_packing_scale():
+    """The resolution study's distance, in mean diameters of d/a spacings each: in a scene
+    with units the packing keeps its size, so one crack (y = 1 mm, a 1 mm diameter) meshed at
+    d/a = 4 and 8 (spacings 0.25 and 0.125 mm) is at distance 0 (over d/a alone it was not);
+    in lattice units (spacing 1) the d/a = 8 packing is twice the size and its crack, at
+    twice the coordinates, is the same one."""
+    from lem.studies.resolution import crack_distance_diameters
+
+    def run(scale, spacing):
+        xs = np.arange(10.0) * scale
+        n = xs.size
+        return xr.Dataset({"x": ("node", np.r_[xs, xs]),
+                           "y": ("node", np.r_[np.full(n, scale), np.full(n, scale)]),
+                           "node_i": ("element", np.arange(n)),
+                           "node_j": ("element", np.arange(n) + n),
+                           "broken_step": ("element", np.zeros(n, dtype=int))},
+                          attrs={"scene": f'{{"lattice": {{"spacing": {spacing}}}}}'})
+
+    assert crack_distance_diameters(run(1.0, 0.25), run(1.0, 0.125), 4.0, 8.0) == (0.0, 0.0)
+    assert crack_distance_diameters(run(4.0, 1.0), run(8.0, 1.0), 4.0, 8.0) == (0.0, 0.0)
+    assert crack_distance_diameters(run(4.0, 1.0), run(4.0, 1.0), 4.0, 8.0)[0] > 0.1
+
+
+def test_mean_and_hausdorff_distance_between_point_sets():
+    """Each point to the other set's nearest: one crack a point at the origin, the other the
+    same point and one 3 away (means 0 and 1.5, averaged 0.75; the farthest 3); symmetric;
+    NaN when a set is empty."""
+    from lem.post.measure import crack_distance
+
+    a, b = np.array([[0.0, 0.0]]), np.array([[0.0, 0.0], [3.0, 0.0]])
+    assert crack_distance(a, b) == pytest.approx((0.75, 3.0))
+    assert crack_distance(b, a) == pytest.approx((0.75, 3.0))
+    assert np.isnan(crack_distance(a, np.zeros((0, 2)))).all()
 
 
 def test_packing_file_through_the_cli(tmp_path):

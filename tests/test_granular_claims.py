@@ -75,7 +75,8 @@ def test_fig8_crack_distances_are_bimodal_with_particles():
     particles, the other two a particle radius or more away (other interfaces)."""
     runs = sweep_runs("notch_granular")
     seeds = CONFIG["sweeps"]["notch_granular"]["seeds"]
-    dist = {n: np.array([crack_distance(runs[(80, 0.0, 0.0, n, s)], runs[(80, 0.3, 0.0, n, s)])
+    dist = {n: np.array([crack_distance(runs[(80, 0.0, 0.0, n, s)],
+                                        runs[(80, 0.3, 0.0, n, s)])[0]
                          for s in seeds]) for n in (0, 40)}
     radius = np.mean([float(runs[(80, 0.0, 0.0, 40, s)].particle_radius.mean())
                       for s in seeds])

@@ -123,6 +123,31 @@ def test_the_lattice_fits_the_packing_at_any_resolution():
     assert sizes == [(25, 29), (51, 59), (102, 118)]
 
 
+def test_a_packing_file_keeps_its_size_in_a_scene_with_units():
+    """With units.length the file's coordinates are in that unit: the shipped packing (mean
+    diameter 1 mm, box 6.40 x 6.44 mm) meshed at d/a = 4, 8, 16 has the spacing 1/d_a mm and
+    the same sample (node span within a spacing of the box less one spacing a side); in
+    lattice units the same files grow with d_a. A lattice.spacing given too must be that
+    one (a resolved scene read again), another is refused."""
+    box = (6.271965504447273 + 0.12543931008894546, 6.317556172791508 + 0.12543931008894546)
+    for d in (4, 8, 16):
+        scene = load_scene(None, ["units.length=mm", "packing.file=scenes/packing_40.csv",
+                                  "packing.lattice=fit", f"packing.diameter_nodes={d}"])
+        a = scene.lattice.spacing
+        assert a == pytest.approx(1.0 / d, rel=1e-12)
+        span_x = (scene.lattice.nx - 1) * a
+        span_y = (scene.lattice.ny - 1) * np.sqrt(3) / 2 * a
+        assert box[0] - 2 * a <= span_x < box[0] - a + 1e-9
+        assert box[1] - 2 * a <= span_y < box[1] - 2 * a + np.sqrt(3) / 2 * a + 1e-9
+    again = load_scene(None, ["units.length=mm", "packing.file=scenes/packing_40.csv",
+                              "packing.lattice=fit", "packing.diameter_nodes=16",
+                              f"lattice.spacing={scene.lattice.spacing!r}"])
+    assert again.lattice == scene.lattice
+    with pytest.raises(SceneError, match="lattice.spacing.*allowed: unset or 0.125 "):
+        load_scene(None, ["units.length=mm", "packing.file=scenes/packing_40.csv",
+                          "packing.lattice=fit", "lattice.spacing=0.5"])
+
+
 @pytest.mark.slow
 def test_resolution_table_of_the_docs():
     """docs/granular.md's table: the config's resolution sweep, each d/a against the finest

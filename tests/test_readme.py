@@ -48,8 +48,9 @@ def test_quickstart_commands():
     assert tests.strip() in (ROOT / ".ci" / "run").read_text()
     assert "'.[workflow]'" in main and main.strip().endswith(".venv/bin/snakemake --cores 2")
     assert "workflow = [" in (ROOT / "pyproject.toml").read_text()
-    out = subprocess.run([BIN / "snakemake", "--cores", "2", "-n", "--quiet", "rules"],
-                         cwd=ROOT, capture_output=True, text=True)
+    # --forceall: the plan of an empty results/, whatever this checkout has run
+    out = subprocess.run([BIN / "snakemake", "--cores", "2", "-n", "--forceall", "--quiet",
+                          "rules"], cwd=ROOT, capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert "run_chunk" in out.stdout and "ship_figures" not in out.stdout
 
@@ -63,7 +64,7 @@ def test_one_run_blocks(tmp_path):
         assert (work / name).is_file(), name
     assert drawn(work / "demo.png")
     assert "usage: lem" in out.stdout and out.stdout.count("lem: ") == 5
-    assert "peak_bending_load = -4364.46" in out.stdout  # the material's beam, as README says
+    assert "peak_bending_load = -3927.78" in out.stdout  # the material's beam, as README says
     _, code = blocks()["one-run-python"]
     env = {**os.environ, "MPLBACKEND": "Agg"}
     out = subprocess.run([sys.executable, "-c", code], cwd=work, capture_output=True,

@@ -49,6 +49,7 @@ def test_pareto_front_keeps_only_undominated_and_converged_cases():
                      "young_modulus_error": (("case", "nx", "seed"), e.reshape(sh)),
                      "failure_stress_error": (("case", "nx", "seed"), e.reshape(sh)),
                      "crack_overlap": (("case", "nx", "seed"), (1 - e).reshape(sh)),
+                     "crack_distance": (("case", "nx", "seed"), e.reshape(sh)),
                      "converged": (("case", "nx", "seed"), ok.reshape(sh)),
                      "method": ("case", ["m"] * 5)},
                     coords={"case": list("abcde"), "nx": [8], "seed": [1]})

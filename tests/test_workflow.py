@@ -230,10 +230,16 @@ def test_speed_accuracy_chart(tiny_run):
     assert ds.wall_time.dims == ("case", "nx", "seed")
     assert list(ds.method.values) == ["event", "linear", "cg", "dynamic", "event"]
     assert list(ds.family.values) == ["spring"] * 4 + ["beam"]
-    for var in ("wall_time", "young_modulus_error", "failure_stress_error", "crack_overlap"):
+    for var in ("wall_time", "young_modulus_error", "failure_stress_error", "crack_overlap",
+                "crack_distance", "crack_hausdorff"):
         assert ds[var].attrs["units"] and np.all(np.isfinite(ds[var].values))
     assert np.all(ds.wall_time > 0) and np.all(ds.converged == 1)
     assert np.all((ds.crack_overlap >= 0) & (ds.crack_overlap <= 1))
+    # the same broken set is at distance 0, a different one (other midpoints) farther
+    same = (ds.crack_overlap == 1).values
+    assert np.all(ds.crack_distance.values[same] == 0)
+    assert np.all(ds.crack_distance.values[~same] > 0)
+    assert np.all(ds.crack_hausdorff >= ds.crack_distance)
     assert float(ds.failure_stress_error.sel(case="event-tol1e-08").max()) < 0.02
     table = (tiny_run / "results/speed_accuracy.md").read_text()
     assert "failure_stress_error" in table and "`" in table
@@ -359,6 +365,7 @@ def test_granular_sweeps(tiny_run):
     notch = xr.open_dataset(tiny_run / "results/notch_granular.nc")
     assert notch.crack_distance.dims == ("nx", "beta", "particles", "seed")
     assert np.isfinite(notch.crack_distance).all()
+    assert (notch.crack_hausdorff >= notch.crack_distance).all()
     # one packing per spec: granular's two points share one, notch_granular's two alphas too,
     # and models' three model types use granular's (the same spec: 12 disks, 30^2, seed 1);
     # resolution's file is one spec per diameter_nodes (its scaling); confinement_granular

@@ -146,7 +146,9 @@ SECTIONS: dict[str, dict[str, Key]] = {
                     "(x, y, radius), LAMMPS .data (atom_style sphere) or .dump; sets "
                     "packing.particles (docs/granular.md)"),
         "diameter_nodes": Key("float", 8.0, "packing.file: lattice spacings per mean diameter "
-                              "(the file's unit is scaled to it)", low=0, low_open=True),
+                              "(in lattice units the file is scaled to it; with units.length "
+                              "the file keeps its size in that unit and the spacing follows)",
+                              low=0, low_open=True),
         "lattice": Key("choice", "given", "packing.file, packing.image: given (lattice.nx, ny as "
                        "set, which must be the lattice the box or image fills: a larger one "
                        "would leave pores and empty grips beyond it) or fit (that lattice: a "
@@ -493,7 +495,8 @@ def scene_from_dict(data: dict | None) -> Scene:
     _check_path_range(sections["loading"])
     if sections["packing"].file is not None:
         sections["packing"], sections["lattice"] = _file_packing(
-            sections["packing"], sections["lattice"], data.get("packing") or {})
+            sections["packing"], sections["lattice"], data.get("packing") or {},
+            sections["units"].length, "spacing" in (data.get("lattice") or {}))
     if sections["packing"].image is not None:
         sections["lattice"] = _image_lattice(sections, family)
     if model.mesh == "bonds" and (family.dofs <= family.length_dofs
@@ -583,13 +586,25 @@ def _check_confinement(mode: Loading, sections: dict, family, model: ModelType) 
                          "needs two displacement dofs per node and a lattice)")
 
 
-def _file_packing(packing, lattice, given: dict) -> tuple:
+def _file_packing(packing, lattice, given: dict, length_unit: str, spacing_given: bool) -> tuple:
     """A packing of one's own: read and validated here (its errors name the file and row), its
     scaled box checked against the lattice (or the lattice fitted to it), packing.particles
-    set from it."""
+    set from it. In lattice units the file is scaled to packing.diameter_nodes spacings a
+    diameter; in a scene with a length unit it keeps its size (its coordinates are in that
+    unit) and the spacing is its mean diameter over diameter_nodes: a resolution sweep then
+    meshes one physical sample finer, not a larger one."""
     from .geometry.packing_files import PackingFileError, file_packing
 
     try:
+        if length_unit != "length":
+            spacing = 1.0 / file_packing(packing.file, packing.diameter_nodes, 1.0)[3]
+            # given (a resolved scene read again): it must be that spacing
+            if spacing_given and not math.isclose(lattice.spacing, spacing, rel_tol=1e-9):
+                raise SceneError(f"scene key 'lattice.spacing': {lattice.spacing:g} with "
+                                 f"packing.file and units.length {length_unit}; allowed: unset "
+                                 f"or {spacing:.10g} (the file's mean diameter over "
+                                 "packing.diameter_nodes)")
+            lattice = replace(lattice, spacing=spacing)
         _, radii, box, _ = file_packing(packing.file, packing.diameter_nodes, lattice.spacing)
     except PackingFileError as exc:
         raise SceneError(f"scene key 'packing.file': {exc}") from None

@@ -203,9 +203,9 @@ $defs:
           beams N > F_c); absolute: |current| over the threshold, either direction (fuses); combined:
           N / A + alpha_b max(|M_i|, |M_j|) / W > F_c / A, the tensile stress at the beam''s end (Schlangen
           & Garboczi 1997); beam-particle: eq. 30, (N+ / F_c)^2 + max(|psi_i|, |psi_j|) / psi_max >= 1;
-          facet: a tension cut-off sigma_n <= f_t and Mohr-Coulomb |tau| <= c - mu sigma_n on the facet
-          (c = shear_strength f_t), shrinking with the softening (default: spring axial, beam axial, fuse
-          absolute, facet facet)'
+          facet: in tension the energy''s ellipse sigma_n^2 + tau^2 / alpha <= f_t^2, and Mohr-Coulomb
+          |tau| <= c - mu sigma_n on the facet (c = shear_strength f_t), shrinking with the softening
+          (default: spring axial, beam axial, fuse absolute, facet facet)'
         default: axial
       bending_factor: {type: number, minimum: 0, description: 'alpha_b of the combined beam criterion
           (1: the outer-fibre stress of a beam in bending)', default: 1.0}
@@ -274,7 +274,8 @@ $defs:
           sphere) or .dump; sets packing.particles (docs/granular.md)'
         default: null
       diameter_nodes: {type: number, exclusiveMinimum: 0, description: 'packing.file: lattice spacings
-          per mean diameter (the file''s unit is scaled to it)', default: 8.0}
+          per mean diameter (in lattice units the file is scaled to it; with units.length the file keeps
+          its size in that unit and the spacing follows)', default: 8.0}
       lattice:
         type: string
         enum: [given, fit]

@@ -61,5 +61,5 @@ register_criterion(BeamParticle)
 register_criterion(FacetSurface)
 
 __all__ = ["FAMILIES", "CRITERIA", "COMMON_KEYS", "ElementModel", "Criterion", "SpringModel",
-           "BeamModel", "FuseModel", "FacetModel", "FacetSurface", "BeamParticle", "register_family", "register_criterion",
-           "criteria_of", "shear_parameter"]
+           "BeamModel", "FuseModel", "FacetModel", "FacetSurface", "BeamParticle",
+           "register_family", "register_criterion", "criteria_of", "shear_parameter"]

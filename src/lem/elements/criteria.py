@@ -91,14 +91,23 @@ class Combined(Criterion):
 
 
 class FacetSurface(Criterion):
-    """A facet's stresses (sigma_n, tau) against a tension cut-off sigma_n <= f_t and the
-    Mohr-Coulomb line |tau| <= c - mu sigma_n, c = shear_strength f_t; both shrink with the
-    softening's teeth (the element's strength). No compressive cap. The load factor of a
-    state lambda (sigma_n, tau): f_t / sigma_n, and c / (|tau| + mu sigma_n) where positive."""
+    """A facet's stresses (sigma_n, tau) against, in tension (sigma_n > 0), the ellipse of
+    its elastic energy sigma_n^2 + tau^2 / alpha <= f_t^2, and everywhere the Mohr-Coulomb
+    line |tau| <= c - mu sigma_n, c = shear_strength f_t; both shrink with the softening's
+    teeth (the element's strength). No compressive cap.
+
+    The ellipse is the energy's: the facet stores (h t l / 2 E_k) (sigma_n^2 + tau^2 /
+    alpha), both springs scaled by the tooth's secant, so a tooth that breaks on it releases
+    1/2 (E_k - E_k+1) eps_k^2 per unit volume whatever the mix of opening and sliding, and
+    the facet dissipates G_F per unit area in mixed mode too (a cut-off sigma_n <= f_t lets
+    an inclined facet carry its shear energy past f_t and lose it with every tooth:
+    docs/materials.md). The load factor of a state lambda (sigma_n, tau): f_t / sqrt(sigma_n^2
+    + tau^2 / alpha) where sigma_n > 0, and c / (|tau| + mu sigma_n) where positive."""
 
     name = "facet"
-    help = ("facet: a tension cut-off sigma_n <= f_t and Mohr-Coulomb |tau| <= c - mu "
-            "sigma_n on the facet (c = shear_strength f_t), shrinking with the softening")
+    help = ("facet: in tension the energy's ellipse sigma_n^2 + tau^2 / alpha <= f_t^2, and "
+            "Mohr-Coulomb |tau| <= c - mu sigma_n on the facet (c = shear_strength f_t), "
+            "shrinking with the softening")
     families = ("facet",)
     keys = {
         "shear_strength": Key("float", 2.0, "facet criterion: the cohesion c over f_t of the "
@@ -111,6 +120,8 @@ class FacetSurface(Criterion):
     def __init__(self, model, shear_strength: float = 2.0, friction: float = 0.2):
         super().__init__(model)
         self.model = model
+        alpha = np.asarray(model.alpha, dtype=float)  # tau^2 / alpha: the shear spring's energy
+        self.shear_weight = np.divide(1.0, alpha, out=np.zeros_like(alpha), where=alpha > 0)
         self.cohesion = shear_strength
         self.friction = friction
 
@@ -120,13 +131,17 @@ class FacetSurface(Criterion):
         room = self.cohesion * f_t - self.friction * normal
         with np.errstate(divide="ignore", invalid="ignore"):
             shear = np.where(room > 0, np.abs(tau) / room, np.where(tau != 0, np.inf, 0.0))
-        return np.maximum(normal / f_t, shear)
+        return np.maximum(np.where(normal > 0, self.equivalent(normal, tau), 0.0) / f_t, shear)
+
+    def equivalent(self, normal, tau):
+        """The energy's equivalent stress sqrt(sigma_n^2 + tau^2 / alpha)."""
+        return np.sqrt(normal ** 2 + self.shear_weight * tau ** 2)
 
     def load_factors(self, forces):
         normal, tau = self.model.stresses(forces)
         f_t = self.threshold
         with np.errstate(divide="ignore", invalid="ignore"):
-            tension = np.where(normal > 0, f_t / normal, np.inf)
+            tension = np.where(normal > 0, f_t / self.equivalent(normal, tau), np.inf)
             slope = np.abs(tau) + self.friction * normal
             shear = np.where(slope > 0, self.cohesion * f_t / slope, np.inf)
         return np.minimum(tension, shear)

@@ -13,10 +13,11 @@ e. On a Delaunay lattice the energy of an affine strain is ``E_0 [(1 - alpha)/8 
 (1 + alpha)/4 eps:eps]`` per unit area (exactly on the regular lattice, on average on a random
 one): E = 2 E_0 (1 + alpha) / (3 + alpha), nu = (1 - alpha) / (3 + alpha) (docs/materials.md).
 The scene gives the material, E and nu, which lem.elements.calibration turns into E_0 and
-alpha for the lattice at hand (the regular one: nu <= 1/3; a random one: nu <= 0.566). Its strength is the tensile strength f_t (element.threshold, a
-stress), its softening a law of the crack opening regularised by the element's length
-(lem.elements.softening: each element dissipates G_F per unit facet area), its failure
-surface the facet criterion (tension cut-off and Mohr-Coulomb, lem.elements.criteria)."""
+alpha for the lattice at hand (the regular one: nu <= 1/3; a random one: nu <= 0.566). Its
+strength is the tensile strength f_t (element.threshold, a stress), its softening a law of
+the crack opening regularised by the element's length (lem.elements.softening: each element
+dissipates G_F per unit facet area, in mixed mode too), its failure surface the facet
+criterion (the energy's ellipse in tension and Mohr-Coulomb, lem.elements.criteria)."""
 
 from __future__ import annotations
 

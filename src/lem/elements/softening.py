@@ -85,4 +85,9 @@ def saw_tooth(law: str, teeth: int, young: np.ndarray, f_t: np.ndarray, g_f: np.
     snaps = length >= snap_back_length(law, young, f_t, g_f)
     scale = np.where(snaps, np.nan, scale)
     strength = np.hstack([np.ones((m, 1)), stress[:, 1:] * scale[:, None] / f_t[:, None]])
-    return secant / young[:, None], strength
+    weight = secant / young[:, None]
+    # an element that never breaks (f_t = inf: a Brazilian disk's bearing strips) stays on
+    # its elastic tooth
+    never = ~np.isfinite(f_t)
+    weight[never], strength[never] = 1.0, 1.0
+    return weight, strength

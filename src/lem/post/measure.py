@@ -51,6 +51,22 @@ def crack_overlap(broken_a: np.ndarray, broken_b: np.ndarray) -> float:
     return 1.0 if union == 0 else np.count_nonzero(broken_a & broken_b) / union
 
 
+def crack_distance(points_a: np.ndarray, points_b: np.ndarray) -> tuple[float, float]:
+    """Mean and Hausdorff distance between two cracks given as point sets (K, 2) (broken
+    elements' midpoints): each point's distance to the other crack's nearest; the mean is the
+    average of the two directions' means, the Hausdorff distance the largest of all (both 0
+    for a crack against itself, NaN if either has no point). Where two broken sets differ
+    (a Jaccard index below 1), these say how far apart the cracks lie."""
+    if not len(points_a) or not len(points_b):
+        return math.nan, math.nan
+    from scipy.spatial import cKDTree  # here: 0.2 s of every start-up otherwise
+
+    a_to_b = cKDTree(points_b).query(points_a)[0]
+    b_to_a = cKDTree(points_a).query(points_b)[0]
+    return (float(0.5 * (a_to_b.mean() + b_to_a.mean())),
+            float(max(a_to_b.max(), b_to_a.max())))
+
+
 def measure(run) -> Measures:
     """The measures of a finished run (a :class:`lem.drive.record.RunRecord`). A run that
     stopped keeps what its history before the stop measures (:func:`valid_rows`); a run

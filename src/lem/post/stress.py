@@ -29,7 +29,8 @@ def node_stress(network, chords: np.ndarray, end_forces: np.ndarray) -> np.ndarr
     for c in range(4):
         total[:, c] = (np.bincount(network.node_i, weights=virial[:, c], minlength=n)
                        + np.bincount(network.node_j, weights=virial[:, c], minlength=n))
-    return (total / (2.0 * network.cell_area[:, None])).reshape(-1, 2, 2)
+    area = 2.0 * np.broadcast_to(network.cell_area[:, None], total.shape)
+    return np.divide(total, area, out=np.zeros_like(total), where=area > 0).reshape(-1, 2, 2)
 
 
 def boundary_virial(positions: np.ndarray, u: np.ndarray, gradient: np.ndarray,

@@ -14,6 +14,7 @@ import json
 import numpy as np
 
 from ..post.forces import PDF_EDGES, SIGNS, force_density, normalised
+from ..post.measure import crack_distance as measure_crack_distance
 
 # the run scalars a sweep collects when its runs hold contacts (lem.result)
 GRANULAR_SCALARS = tuple(f"{q}_{s}" for s in SIGNS
@@ -28,19 +29,12 @@ def crack_midpoints(run) -> np.ndarray:
     return 0.5 * np.column_stack([x[i] + x[j], y[i] + y[j]])
 
 
-def crack_distance(run_a, run_b) -> float:
-    """Mean distance between two cracks, in lattice spacings: each broken element's midpoint to
-    the nearest broken midpoint of the other run, averaged both ways (0 for the same crack;
-    NaN if either has none)."""
-    a, b = crack_midpoints(run_a), crack_midpoints(run_b)
-    if not len(a) or not len(b):
-        return float("nan")
-    from scipy.spatial import cKDTree  # here: 0.2 s of every start-up otherwise
-
+def crack_distance(run_a, run_b) -> tuple[float, float]:
+    """Mean and Hausdorff distance between two runs' cracks, in lattice spacings
+    (lem.post.measure.crack_distance of their broken elements' midpoints)."""
     spacing = json.loads(run_a.attrs["scene"])["lattice"]["spacing"]
-    d_ab = cKDTree(b).query(a)[0].mean()
-    d_ba = cKDTree(a).query(b)[0].mean()
-    return float(0.5 * (d_ab + d_ba) / spacing)
+    mean, hausdorff = measure_crack_distance(crack_midpoints(run_a), crack_midpoints(run_b))
+    return mean / spacing, hausdorff / spacing
 
 
 def force_densities(dims, shape, coords, runs, point):
@@ -68,13 +62,16 @@ def crack_distances(dims, shape, coords, runs, point):
     a = dims.index("alpha")
     rest = tuple(d for d in dims if d != "alpha")
     dist = np.full(tuple(s for k, s in enumerate(shape) if k != a), np.nan)
+    far = np.full(dist.shape, np.nan)
     for ix in np.ndindex(dist.shape):
         lo = ix[:a] + (0,) + ix[a:]
         hi = ix[:a] + (shape[a] - 1,) + ix[a:]
-        dist[ix] = crack_distance(runs[point[lo]], runs[point[hi]])
-    return {"crack_distance": (rest, dist, {
-        "units": "spacing", "long_name": f"mean distance between the cracks at alpha = "
-        f"{coords['alpha'][0]:g} and {coords['alpha'][-1]:g} (Fig. 8)"})}, {}
+        dist[ix], far[ix] = crack_distance(runs[point[lo]], runs[point[hi]])
+    pair = f"the cracks at alpha = {coords['alpha'][0]:g} and {coords['alpha'][-1]:g} (Fig. 8)"
+    return {"crack_distance": (rest, dist, {"units": "spacing",
+                                            "long_name": f"mean distance between {pair}"}),
+            "crack_hausdorff": (rest, far, {"units": "spacing",
+                                            "long_name": f"Hausdorff distance between {pair}"})}, {}
 
 
 COMPARED = ("beam-particle", "dem", "cohesive-dem")  # the pair-wise models, each against the LEM
@@ -179,7 +176,7 @@ def failure_comparison(dims, shape, coords, runs, point):
     for ix in np.ndindex(rest_shape):
         lem = runs[point[ix[:k] + (kinds.index("lattice"),) + ix[k:]]]
         bp = runs[point[ix[:k] + (kinds.index("beam-particle"),) + ix[k:]]]
-        dist[ix] = crack_distance(lem, bp)
+        dist[ix] = crack_distance(lem, bp)[0]
         stress[ix] = float(bp.failure_stress) / float(lem.failure_stress)
         strain[ix] = float(bp.failure_strain) / float(lem.failure_strain)
     return {

@@ -334,16 +334,20 @@ ERROR_FLOOR = 1e-7  # an exact match (error 0) is drawn here on the log axis
 def plot_speed_accuracy(ds, path_png, path_pdf):
     """Wall time against error, log-log: one curve per method and size (points ordered by
     time), unconverged cases as crosses at the top, the Pareto front at the largest size as a
-    black step line. Three panels: E, sigma_Y, crack (1 - Jaccard overlap)."""
+    black step line. Four panels: E, sigma_Y, crack (1 - Jaccard overlap), and the mean
+    distance between the case's crack and the reference's (in spacings)."""
     from .speed import ERRORS, families, pareto_front, summary
 
     titles = {"young_modulus_error": r"(a) Young modulus: $|E/E_{ref}-1|$",
               "failure_stress_error": r"(b) failure stress: $|\sigma_Y/\sigma_{Y,ref}-1|$",
-              "crack_mismatch": "(c) crack: 1 - overlap with the reference"}
+              "crack_mismatch": "(c) crack: 1 - overlap with the reference",
+              "crack_distance": "(d) crack: mean distance to the reference's"}
+    ylabels = {"crack_mismatch": "mismatch [1]", "crack_distance": "distance [spacings]"}
     sizes = [int(n) for n in ds.nx.values]
     markers = dict(zip(sizes, "os^Dv<>"))
     summaries = {nx: summary(ds, nx) for nx in sizes}
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6), constrained_layout=True)
+    fig, axes = plt.subplots(1, len(ERRORS), figsize=(5 * len(ERRORS), 4.6),
+                             constrained_layout=True)
     for ax, err in zip(axes, ERRORS):
         top = ERROR_FLOOR
         for nx, s in summaries.items():
@@ -378,7 +382,7 @@ def plot_speed_accuracy(ds, path_png, path_pdf):
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("wall time [s]")
-        ax.set_ylabel("relative error [1]" if err != "crack_mismatch" else "mismatch [1]")
+        ax.set_ylabel(ylabels.get(err, "relative error [1]"))
         ax.set_title(titles[err], fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
     axes[0].legend(fontsize=7, ncol=2)

@@ -11,13 +11,15 @@ from .resolution import DIM
 def plot_resolution(ds, runs, path_png, path_pdf, title):
     """(a) each gap to the finest mesh against d/a; (b) the same gaps against the cost."""
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import NullFormatter
 
     d = ds[DIM].values
     cost = ds.wall_time.squeeze(drop=True)
     gaps = {"|E / E_finest - 1|": np.abs(ds.young_modulus_error),
             "|sigma_Y / sigma_Y,finest - 1|": np.abs(ds.strength_error),
             "1 - Pearson of contact forces": 1 - ds.force_pearson,
-            "crack distance (diameters)": ds.crack_distance_diameters}
+            "crack distance (diameters)": ds.crack_distance_diameters,
+            "crack Hausdorff distance (diameters)": ds.crack_hausdorff_diameters}
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4.2), layout="constrained")
     for k, (label, gap) in enumerate(gaps.items()):
         g = gap.squeeze(drop=True)
@@ -36,6 +38,8 @@ def plot_resolution(ds, runs, path_png, path_pdf, title):
     ax.set_xlabel("lattice spacings per mean diameter d/a")
     ax.set_ylabel("gap to the finest mesh")
     bx.set_xscale("log")
+    for axis in (ax, bx):
+        axis.xaxis.set_minor_formatter(NullFormatter())  # log minor labels overlap
     bx.set_xlabel("wall time of the run (s)")
     bx.set_title("accuracy against cost (labels: d/a)", fontsize=9)
     save_figure(fig, path_png, path_pdf, title)

@@ -3,8 +3,9 @@
 The workflow's ``speed_accuracy`` section names sizes, seeds, a base scene, a reference and a
 list of cases (a method and its knobs: ``steps``, ``tol``, ``time_step``, ``damping``). Each case
 runs on each (nx, seed) with its wall time measured; each is compared with the reference run of
-the same sample: relative error in E and sigma_Y, and the crack overlap (Jaccard index of the
-broken sets, |A & B| / |A | B|: 1 = same crack). The reference is the most complete model the
+the same sample: relative error in E and sigma_Y, the crack overlap (Jaccard index of the
+broken sets, |A & B| / |A | B|: 1 = same crack) and, where the sets differ, how far apart the
+cracks lie (mean and Hausdorff distance of the broken midpoints, in spacings). The reference is the most complete model the
 code has, the geometrically exact energy (eq. 15) at a tight tolerance and a fine strain step,
 so a linear method's error includes the model error of the small-displacement assumption:
 the chart shows what a user gets, not what a method converges to.
@@ -21,6 +22,7 @@ import time
 import numpy as np
 
 from ..post.measure import crack_overlap
+from .granular import crack_distance
 from ..scene import scene_from_dict
 from .sweep import family_keys, merge_nested
 
@@ -108,7 +110,8 @@ def collect_speed(section: dict, runs: dict):
     nxs, seeds = list(section["nx"]), list(section["seeds"])
     shape = (len(labels), len(nxs), len(seeds))
     names = ("wall_time", "young_modulus_error", "failure_stress_error", "crack_overlap",
-             "converged", "iterations", "young_modulus", "failure_stress",
+             "crack_distance", "crack_hausdorff", "converged", "iterations", "young_modulus",
+             "failure_stress",
              "reference_young_modulus", "reference_failure_stress", "reference_wall_time")
     arr = {n: np.full(shape, np.nan) for n in names}
     status = np.empty(shape, dtype=object)
@@ -130,6 +133,7 @@ def collect_speed(section: dict, runs: dict):
             arr["young_modulus_error"][i] = abs(float(ds.young_modulus) / ref_e - 1)
             arr["failure_stress_error"][i] = abs(float(ds.failure_stress) / ref_s - 1)
             arr["crack_overlap"][i] = crack_overlap(ds.broken_step.values >= 0, ref_broken)
+            arr["crack_distance"][i], arr["crack_hausdorff"][i] = crack_gap(ds, ref)
             status[i] = ds.attrs["status"]
     dims = ("case", "nx", "seed")
     attrs = {
@@ -137,6 +141,10 @@ def collect_speed(section: dict, runs: dict):
         "young_modulus_error": ("1", "|E / E_reference - 1|"),
         "failure_stress_error": ("1", "|sigma_Y / sigma_Y,reference - 1|"),
         "crack_overlap": ("1", "Jaccard index of the broken sets, case vs reference"),
+        "crack_distance": ("spacing", "mean distance between the case's crack and the "
+                           "reference's (broken midpoints; inf if only one has a crack)"),
+        "crack_hausdorff": ("spacing", "Hausdorff distance between the case's crack and the "
+                            "reference's"),
         "converged": ("1", "1 if every equilibrium of the run converged"),
         "iterations": ("1", "solver iterations, whole run"),
         "young_modulus": ("force / length (2D stress, unit thickness)", "Young modulus"),
@@ -172,11 +180,22 @@ def collect_speed(section: dict, runs: dict):
     return out
 
 
-ERRORS = ("young_modulus_error", "failure_stress_error", "crack_mismatch")
+def crack_gap(run, ref) -> tuple[float, float]:
+    """Mean and Hausdorff distance of a case's crack from the reference's, in spacings: 0 if
+    neither broke anything, inf if only one did (no crack to place)."""
+    mean, far = crack_distance(run, ref)
+    if np.isnan(mean):
+        none = (run.broken_step.values < 0).all() and (ref.broken_step.values < 0).all()
+        return (0.0, 0.0) if none else (np.inf, np.inf)
+    return mean, far
+
+
+ERRORS = ("young_modulus_error", "failure_stress_error", "crack_mismatch", "crack_distance")
 
 
 def summary(ds, nx: int):
-    """Median over seeds at one size: wall time and the three errors (crack as 1 - overlap).
+    """Median over seeds at one size: wall time and the four errors (crack as 1 - overlap and
+    as the mean distance between the cracks).
     A case with an unconverged seed gets an infinite error: it did not deliver."""
     import xarray as xr
 
@@ -187,6 +206,7 @@ def summary(ds, nx: int):
         "young_modulus_error": sub.young_modulus_error.median("seed"),
         "failure_stress_error": sub.failure_stress_error.median("seed"),
         "crack_mismatch": (1 - sub.crack_overlap).median("seed"),
+        "crack_distance": sub.crack_distance.median("seed"),
     })
     for n in ERRORS:
         out[n] = out[n].where(~bad, np.inf)
