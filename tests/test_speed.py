@@ -39,6 +39,26 @@ def test_crack_overlap_is_the_jaccard_index():
     assert crack_overlap(np.zeros(3, bool), np.zeros(3, bool)) == 1.0
 
 
+def test_crack_gap_of_empty_cracks():
+    """No crack in either run: distance 0 (the same outcome); a crack in one only: inf (the
+    case did not place it); else the runs' mean and Hausdorff distance in spacings."""
+    from lem.studies.speed import crack_gap
+
+    def run(broken):
+        n = len(broken)
+        return xr.Dataset({"x": ("node", np.r_[np.arange(n), np.arange(n)].astype(float)),
+                           "y": ("node", np.r_[np.zeros(n), np.ones(n)]),
+                           "node_i": ("element", np.arange(n)),
+                           "node_j": ("element", np.arange(n) + n),
+                           "broken_step": ("element", np.where(broken, 3, -1))},
+                          attrs={"scene": '{"lattice": {"spacing": 1.0}}'})
+
+    none, first, last = run([0, 0, 0, 0]), run([1, 0, 0, 0]), run([0, 0, 0, 1])
+    assert crack_gap(none, none) == (0.0, 0.0)
+    assert crack_gap(first, none) == (np.inf, np.inf) == crack_gap(none, first)
+    assert crack_gap(first, last) == pytest.approx((3.0, 3.0))
+
+
 def test_pareto_front_keeps_only_undominated_and_converged_cases():
     # times and errors: c is dominated by b; d is fastest but did not converge
     t = np.array([1.0, 2.0, 3.0, 0.5, 10.0])

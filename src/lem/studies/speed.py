@@ -5,10 +5,11 @@ list of cases (a method and its knobs: ``steps``, ``tol``, ``time_step``, ``damp
 runs on each (nx, seed) with its wall time measured; each is compared with the reference run of
 the same sample: relative error in E and sigma_Y, the crack overlap (Jaccard index of the
 broken sets, |A & B| / |A | B|: 1 = same crack) and, where the sets differ, how far apart the
-cracks lie (mean and Hausdorff distance of the broken midpoints, in spacings). The reference is the most complete model the
-code has, the geometrically exact energy (eq. 15) at a tight tolerance and a fine strain step,
-so a linear method's error includes the model error of the small-displacement assumption:
-the chart shows what a user gets, not what a method converges to.
+cracks lie (mean and Hausdorff distance of the broken midpoints, in spacings). The reference
+is the most complete model the code has, the geometrically exact energy (eq. 15) at a tight
+tolerance and a fine strain step, so a linear method's error includes the model error of the
+small-displacement assumption: the chart shows what a user gets, not what a method converges
+to.
 """
 
 from __future__ import annotations
@@ -22,8 +23,8 @@ import time
 import numpy as np
 
 from ..post.measure import crack_overlap
-from .granular import crack_distance
 from ..scene import scene_from_dict
+from .granular import crack_distance
 from .sweep import family_keys, merge_nested
 
 # case key -> scene section; ``type`` puts another element family on the chart, each family
