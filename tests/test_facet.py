@@ -12,7 +12,7 @@ from lem import load_scene, run_scene, scene_from_dict
 from lem.drive.sample import build_model, build_network
 from lem.elements.calibration import RANDOM_SHEAR
 from lem.elements.facet import measure_shear_curve
-from lem.elements.softening import CORNERS, saw_tooth, stress_at_strain
+from lem.elements.softening import CORNERS, saw_tooth, snap_back_length, stress_at_strain
 from lem.geometry.dual import facets
 from lem.geometry.random_lattice import random_lattice
 
@@ -241,10 +241,19 @@ def test_a_brazilian_disk_of_facets_keeps_its_bearing_strips_elastic():
 
 
 def test_snap_back_is_refused_by_name():
-    with pytest.raises(lem.SceneError, match="lattice.spacing.*fracture_energy"):
+    """An element longer than E_0 |dw/dsigma| on its law's steepest piece snaps back: 2 l_ch
+    for the linear law, 1.2 l_ch for the bilinear one (its first piece; l_ch = E_0 G_F / f_t^2
+    = 41.67 here), the allowed length named."""
+    with pytest.raises(lem.SceneError, match=r"lattice.spacing.*allows 83\.33.*fracture_energy"):
         run_scene(scene_from_dict({"lattice": {"nx": 6, "ny": 6, "spacing": 100.0},
                                    "element": {"type": "facet", "youngs_modulus": 30000.0,
                                                "threshold": 3.0, "fracture_energy": 0.01}}))
+    assert snap_back_length("bilinear", 37500.0, 3.0, 0.01) == pytest.approx(50.0)
+    with pytest.raises(lem.SceneError, match=r"allows 50(\.0)?[ :(]"):
+        run_scene(scene_from_dict({"lattice": {"nx": 6, "ny": 6, "spacing": 70.0},
+                                   "element": {"type": "facet", "youngs_modulus": 30000.0,
+                                               "threshold": 3.0, "fracture_energy": 0.01,
+                                               "softening": "bilinear"}}))
 
 
 def test_the_crack_mouth_opens_as_tadas_handbook_says():

@@ -151,12 +151,14 @@ def test_a_packing_file_keeps_its_size_in_a_scene_with_units():
 @pytest.mark.slow
 def test_resolution_table_of_the_docs():
     """docs/granular.md's table: the config's resolution sweep, each d/a against the finest
-    (24), and E at d/a = 32 (outside the sweep)."""
+    (24) in E, contact forces, the crack's place and sigma_Y, and E at d/a = 32 (outside the
+    sweep)."""
     from pathlib import Path
 
     import yaml
 
     from lem.studies.granular import pair_forces, pearson
+    from lem.studies.resolution import crack_distance_diameters
     from lem.studies.sweep import anchor_files, point_scene, points
 
     root = Path(__file__).resolve().parents[1]
@@ -165,12 +167,18 @@ def test_resolution_table_of_the_docs():
     anchor_files(sweep, str(root))
     runs = {p[3]: run_scene(point_scene(config.get("defaults"), sweep, p)) for p in points(sweep)}
     finest = runs[24]
-    quoted = {4: (-0.435, 0.941), 6: (-0.293, 0.968), 8: (-0.207, 0.979), 12: (-0.085, 0.976),
-              16: (-0.018, 0.974)}
-    for d, (e_gap, r) in quoted.items():
+    # d/a: E gap, Pearson, crack distance (mean, Hausdorff; diameters), sigma_Y gap
+    quoted = {4: (-0.435, 0.941, 1.62, 3.67, 2.71), 6: (-0.293, 0.968, 1.49, 5.35, 1.71),
+              8: (-0.207, 0.979, 0.30, 1.23, 1.07), 12: (-0.085, 0.976, 4.65, 6.40, 1.47),
+              16: (-0.018, 0.974, 0.14, 0.94, 1.09)}
+    for d, (e_gap, r, mean, far, s_gap) in quoted.items():
         gap = float(runs[d].young_modulus) / float(finest.young_modulus) - 1
         assert abs(gap - e_gap) <= 5e-4, (d, gap)
         assert abs(pearson(pair_forces(runs[d]), pair_forces(finest))[0] - r) <= 5e-4, d
+        crack = crack_distance_diameters(runs[d], finest, d, 24)
+        assert crack == pytest.approx((mean, far), abs=5e-3), (d, crack)
+        strength = float(runs[d].failure_stress) / float(finest.failure_stress) - 1
+        assert abs(strength - s_gap) <= 5e-3, (d, strength)
     point = (2, 0.0, 0.0, 32.0, 1)
     e32 = float(run_scene(point_scene(config.get("defaults"), sweep, point)).young_modulus)
     assert abs(e32 - 3.778) <= 5e-4 and abs(float(finest.young_modulus) - 3.568) <= 5e-4

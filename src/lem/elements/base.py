@@ -287,19 +287,21 @@ class ElementModel(ABC):
             self.break_elements(broke)
         return broke
 
+    def tooth_weights(self) -> np.ndarray | float:
+        """Each element's secant weight on its current tooth (1: elastic-brittle)."""
+        if self.teeth == 1:
+            return 1.0
+        return self.teeth_weight[np.arange(self.tooth.size), self.tooth]
+
     def damage(self) -> np.ndarray:
         """Per element, 1 - its secant weight (0 intact and undamaged, 1 broken)."""
-        if self.teeth == 1:
-            return (~self.intact).astype(float)
-        return np.where(self.intact, 1.0 - self.teeth_weight[np.arange(self.tooth.size),
-                                                             self.tooth], 1.0)
+        return np.where(self.intact, 1.0 - self.tooth_weights(), 1.0)
 
     def set_dormant(self, dormant: np.ndarray) -> None:
         """Leave the given elements out of the solves (they stay intact)."""
         self.dormant = dormant.copy()
-        intact = (1.0 if self.teeth == 1
-                  else self.teeth_weight[np.arange(self.tooth.size), self.tooth])
-        self._weights = np.where(self.active, intact, np.where(self.intact, 0.0, self.residual))
+        self._weights = np.where(self.active, self.tooth_weights(),
+                                 np.where(self.intact, 0.0, self.residual))
         self.version += 1
         self._update()
 

@@ -27,14 +27,14 @@ import numpy as np
 
 from ..errors import SceneError
 from ..geometry.dual import facets
-from ..keys import Key
-from .base import ElementModel
-from .beam import BeamModel
 from ..geometry.periodic import periodic_lattice
 from ..geometry.random_lattice import periodic_random_lattice
+from ..keys import Key
 from ..solve.periodic import cell_system, tie_matrix
+from .base import ElementModel
+from .beam import BeamModel
 from .calibration import AFFINE, DEFAULT_MIN_DISTANCE, RANDOM_SHEAR, affine_poisson, calibrate
-from .softening import LAWS, saw_tooth
+from .softening import LAWS, saw_tooth, snap_back_length
 
 STRESS = "force / length^2"
 MATERIAL = {
@@ -127,13 +127,13 @@ class FacetModel(BeamModel):
         self.teeth_weight, self.teeth_strength = saw_tooth(
             law, teeth, modulus, threshold, self.fracture_energy, length)
         if not np.all(np.isfinite(self.teeth_strength)):
-            worst = int(np.argmax(length * threshold ** 2 / (modulus * self.fracture_energy)))
-            limit = 2.0 * modulus[worst] * self.fracture_energy[worst] / threshold[worst] ** 2
+            limit = snap_back_length(law, modulus, threshold, self.fracture_energy)
+            worst = int(np.argmax(np.where(np.isfinite(threshold), length / limit, 0.0)))
             raise SceneError(
                 f"scene key 'lattice.spacing': {network.spacing:g} with element.softening "
-                f"{law}: an element of length {length[worst]:.4g} stores more elastic energy at "
-                f"f_t than its G_F dissipates (2 E_0 G_F / f_t^2 = {limit:.4g}); allowed: a "
-                "spacing a few times below that, or a larger element.fracture_energy")
+                f"{law}: an element of length {length[worst]:.4g} would snap back (its law "
+                f"allows {limit[worst]:.4g}: E_0 |dw/dsigma| on its steepest piece); allowed: "
+                "a spacing a few times below that, or a larger element.fracture_energy")
         ElementModel.__init__(self, network, threshold, linear, residual, criterion,
                               **criterion_keys)
 
@@ -176,7 +176,6 @@ class FacetModel(BeamModel):
 
         size, a = self.network.size, self.network.spacing
         return node_span(size, a, 0), node_span(size, a, 1)
-
 
 
 CURVE_ALPHAS = (0.05, 0.1, 0.2, 0.3, 0.45, 0.6, 0.8, 1.0)  # a geometry measured on the spot

@@ -54,9 +54,10 @@ def stress_at_strain(law: str, strain: np.ndarray, young: np.ndarray, f_t: np.nd
 
 def snap_back_length(law: str, young, f_t, g_f):
     """The element length above which the law snaps back: E |dw / dsigma| on its steepest
-    piece."""
+    piece (the fastest fall of stress with opening: the smallest |dw / dsigma|), where
+    d eps / d sigma = 1 / E - |dw / dsigma| / l turns positive."""
     corners = np.array(CORNERS[law])
-    steepest = np.max(np.diff(corners[:, 0]) / -np.diff(corners[:, 1]))
+    steepest = np.min(np.diff(corners[:, 0]) / -np.diff(corners[:, 1]))
     return steepest * young * g_f / f_t ** 2
 
 
@@ -82,12 +83,12 @@ def saw_tooth(law: str, teeth: int, young: np.ndarray, f_t: np.ndarray, g_f: np.
         elastic = drops[:, 0] * strain[:, 0] ** 2
         rest = np.sum(drops[:, 1:] * strain[:, 1:] ** 2, axis=1)
         scale = np.sqrt((g_f / length - elastic) / rest)
-    snaps = length >= snap_back_length(law, young, f_t, g_f)
+    # an element that never breaks (f_t = inf: a Brazilian disk's bearing strips) stays on
+    # its elastic tooth; one that would snap back has none (NaN)
+    never = ~np.isfinite(f_t)
+    snaps = ~never & (length >= snap_back_length(law, young, f_t, g_f))
     scale = np.where(snaps, np.nan, scale)
     strength = np.hstack([np.ones((m, 1)), stress[:, 1:] * scale[:, None] / f_t[:, None]])
     weight = secant / young[:, None]
-    # an element that never breaks (f_t = inf: a Brazilian disk's bearing strips) stays on
-    # its elastic tooth
-    never = ~np.isfinite(f_t)
     weight[never], strength[never] = 1.0, 1.0
     return weight, strength

@@ -12,9 +12,8 @@ delta = F a^2 (3 S - 4 a) / (6 E I) + F a / (kappa G h), F = P / 2 on each, a = 
 from __future__ import annotations
 
 from ..keys import Key
-from ..variables import Variable
+from ..variables import Attribute, Variable
 from .base import FORCE_PER_LENGTH, Grips, Loading
-from ..variables import Attribute
 from .bending import (BEAM_ATTRIBUTES, BENDING, CMOD, REQUIRES, SPAN, beam_attributes,
                       beam_grips, gauged, ligament, mouth_gauge)
 
