@@ -6,8 +6,8 @@
 # {element.threshold_spread: [0, 0.3]}; named without the section unless two sections share the
 # name: matrix.fraction -> matrix_fraction); figure (lem.studies.figures): curves | cracks |
 # beam | fuse | bursts | spring_vs_beam | granular | force_network | granular_cracks | models |
-# dem_variants | size_effect | confinement | brazilian | edges | lattices | resolution |
-# models_failure; and
+# dem_variants | size_effect | size_effect_material | confinement | brazilian | edges |
+# lattices | resolution | models_failure; and
 # any scene keys to override for that sweep, in the scene's nested form (a sweep varying
 # element.type gives each family its own element keys). A point's lattice.seed is its seed
 # value, and so is its packing.seed unless the sweep sets one (each seed a new packing; its
@@ -134,6 +134,21 @@ sweeps:
     lattice: {notch: [[0.5, 0.0, 0.5, 0.2]]}   # from the supports' face, 0.2 of the depth
     loading: {mode: bending, max_strain: 0.1}   # deflection / span; the run ends at failure
     failure: {rule: most-critical}
+    solver: {method: event}
+  size_effect_material:   # the quasi-brittle size effect (docs/materials.md): notched beams of
+    nx: [2]                 # scenes/concrete_beam.yaml's concrete at D / l_ch 0.05 ... 8 (by G_F;
+    seeds: [1]              # nx: one value, unused: the size and spacing set the nodes); beside
+    # them the cohesive crack of the same beams, solved without the lattice. Paper scale:
+    # workflow/presets/size_effect_material.yaml (5 mm, D / l_ch to 20, 3 seeds)
+    vary: {element.fracture_energy: [0.6, 0.1, 0.015, 0.00375]}
+    figure: size_effect_material
+    units: {length: mm, force: N}
+    lattice: {kind: random, width: 400.0, height: 100.0, spacing: 10.0,
+              notch: [[0.5, 0.0, 0.5, 0.2]]}
+    element: {type: facet, youngs_modulus: 30000.0, poissons_ratio: 0.2, thickness: 50.0,
+              threshold: 3.0, softening: linear, teeth: 40}
+    loading: {mode: bending, span: 0.8, contact: 2.0, max_strain: 0.01}
+    failure: {rule: most-critical, max_cycles: 1000000, stop_stress_ratio: 0.02}
     solver: {method: event}
   confinement:     # the strength envelope: compression under a confining pressure (biaxial)
     nx: [16]

@@ -56,6 +56,11 @@ TINY = {
                          "vary": {"matrix.fraction": [0.2],
                                   "model.type": ["lattice", "dem", "cohesive-dem"]}},
         "size_effect": {"nx": [35, 70], "seeds": [1, 2]},  # beams: N_y = 0.231 N_x
+        # a material's beams at 20 mm (5 facets deep), two sizes D / l_ch = 0.3, 2
+        "size_effect_material": {"nx": [2], "seeds": [1],
+                                 "lattice": {"spacing": 20.0},
+                                 "loading": {"contact": 1.0},
+                                 "vary": {"element.fracture_energy": [0.1, 0.015]}},
         "resolution": {"nx": [2], "seeds": [1], "vary": {"packing.diameter_nodes": [4, 6]}},
         "confinement": {"nx": [8], "alpha": [0.3], "seeds": [1],
                         "vary": {"loading.confinement": [0.0, 0.002, 0.004]}},
@@ -78,7 +83,7 @@ TINY = {
     },
     "stability_map": False,  # its modes are tested in test_stability
 }
-N_POINTS = 3 + 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 4 + 2 + 2 + 4 + 2 + 3 + 6 + 2 + 8 + 1  # sweep points
+N_POINTS = 3 + 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 4 + 2 + 2 + 4 + 2 + 3 + 6 + 2 + 8 + 1 + 2  # sweep points
 N_RUNS = N_POINTS + 7  # then the speed cases and the two references (spring, beam)
 
 
@@ -278,6 +283,12 @@ def test_size_effect_sweep(tiny_run):
     assert (ds.flexural_strength.mean("seed").diff("nx") < 0).all()  # the larger, the weaker
     assert np.isfinite(float(ds.size_effect_slope)) and float(ds.size_effect_slope) < 0
     assert drawn(tiny_run / "results" / "figures" / "size_effect.png")
+    # a material's beams beside the cohesive crack: D / l_ch as asked, every ratio finite
+    ds = xr.open_dataset(tiny_run / "results/size_effect_material.nc")
+    assert np.allclose(ds.size_ratio.values.ravel(), [0.3, 2.0])
+    assert np.isfinite(ds.peak_over_cohesive.values).all()
+    assert np.isfinite(ds.cohesive_curve_strength_ratio.values).all()
+    assert drawn(tiny_run / "results" / "figures" / "size_effect_material.png")
 
 
 def test_confinement_sweep(tiny_run):
@@ -469,7 +480,7 @@ def test_config_override_adds_only_the_new_points(tiny_run):
     out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(tiny_run / "tiny.yaml"),
                     "--config", "defaults={'element': {'threshold': 0.02}}")
     n = int(re.search(r"link_point\s+(\d+)", out.stdout + out.stderr).group(1))
-    assert n == N_POINTS - (4 + 2 + 2 + 4 + 2 + 1 + 3 + 2 + 1 + 6 + 3 + 1)  # the sweeps with their own threshold
+    assert n == N_POINTS - (4 + 2 + 2 + 4 + 2 + 1 + 3 + 2 + 1 + 6 + 3 + 1 + 2)  # own thresholds
 
 
 def test_a_new_seed_computes_only_its_points(tiny_run, tmp_path):

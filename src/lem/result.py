@@ -22,6 +22,7 @@ import numpy as np
 from .drive.cell import CellRecord
 from .drive.record import RunRecord
 from .elements.base import FORCE_PER_LENGTH, ROLES
+from .elements.registry import FAMILIES
 from .geometry.phases import NODE_PHASES, PHASES
 from .loading import CELL_CONTRACT, LOADINGS
 from .outcomes import flag_attrs
@@ -255,11 +256,17 @@ def in_units(units: str, scene) -> str:
     return re.sub(r"\b(force|length)\b", lambda m: named[m.group(1)], units)
 
 
-def with_units(parts: tuple, scene) -> tuple[dict, set, dict]:
+def with_units(parts: tuple, scene, family: str) -> tuple[dict, set, dict]:
     """Result parts with every variable's units in the scene's, and the units as
-    attributes."""
+    attributes; a family whose stresses are per area (its ``stress_units``: a facet's
+    thickness) has the loadings' 2D stresses per area too, and its loads are the sample's."""
     variables, coords, attrs = parts
+    per_area = FAMILIES[family].stress_units != FORCE_PER_LENGTH
     for _, _, var_attrs in variables.values():
+        if per_area and var_attrs["units"] == FORCE_PER_LENGTH:
+            var_attrs["units"] = FAMILIES[family].stress_units
+        if per_area:
+            var_attrs["long_name"] = var_attrs["long_name"].replace(" per unit thickness", "")
         var_attrs["units"] = in_units(var_attrs["units"], scene)
     attrs.update(length_unit=scene.units.length, force_unit=scene.units.force)
     return variables, coords, attrs
@@ -269,7 +276,7 @@ def result_parts(run: RunRecord | CellRecord) -> tuple[dict, set, dict]:
     """The result of a finished run as plain parts: variables (name -> (dims, values, attrs)),
     the names among them that are coordinates, and the attributes, in the scene's units."""
     if isinstance(run, CellRecord):
-        return with_units(cell_parts(run), run.scene)
+        return with_units(cell_parts(run), run.scene, run.family)
     q = run_quantities(run)
     table = contract(run)
     unknown = sorted(set(q.variables) - set(table))
@@ -282,7 +289,7 @@ def result_parts(run: RunRecord | CellRecord) -> tuple[dict, set, dict]:
                                              **row.extra})
     coords = {name for name in variables if table[name].coord}
     attrs = {"title": "lem: lattice element method run", **provenance(), **q.attributes}
-    return with_units((variables, coords, attrs), run.scene)
+    return with_units((variables, coords, attrs), run.scene, run.family)
 
 
 def to_dataset(run: RunRecord):

@@ -122,6 +122,9 @@ class ElementModel(ABC):
     teeth_weight: np.ndarray | None = None
     teeth_strength: np.ndarray | None = None
     thickness: float = 1.0  # out of plane: stresses are forces over it
+    # the units of its stresses (and of the loadings' strengths, lem.result.with_units):
+    # per unit thickness, or per area for a family with a thickness of its own
+    stress_units: ClassVar[str] = FORCE_PER_LENGTH
     element_arrays: ClassVar[tuple[str, ...]] = ()  # per-phase keys it takes per element
     meshes: ClassVar[tuple[str, ...]] = ("lattice", "bonds")  # model meshes it can be on
 

@@ -56,6 +56,7 @@ class FacetModel(BeamModel):
     network."""
 
     family = "facet"
+    stress_units = STRESS
     help = ("facet (a material's rigid-body-spring network: normal and shear springs on the "
             "Voronoi facets, 3 dofs; E, nu, f_t, G_F)")
     keys = {

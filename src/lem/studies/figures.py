@@ -19,7 +19,7 @@ from .brazilian import splitting_ratio
 from .confinement import confinement_envelope
 from .edges import edge_split
 from .resolution import resolution_metrics
-from .size_effect import size_effect_fit
+from .size_effect import quasi_brittle_fit, size_effect_fit
 
 
 def burst_histogram(dims, shape, coords, runs, point):
@@ -79,6 +79,13 @@ FIGURES = {
                           "(three-point bending), the load-deflection curves and a crack",
                           "lem.studies.size_effect_plots:plot_size_effect", runs=True,
                           collect=size_effect_fit),
+    "size_effect_material": Figure("notched beams of a material (facets with E, nu, f_t, "
+                                   "G_F): sigma_N / f_t against D / l_ch with Bazant's law "
+                                   "fitted, beside Hillerborg's cohesive crack in the same "
+                                   "beams solved without the lattice, the load-CMOD curves and "
+                                   "a crack", "lem.studies.size_effect_plots:"
+                                   "plot_size_effect_material", runs=True,
+                                   collect=quasi_brittle_fit),
     "confinement": Figure("the peak axial stress of compression tests against the confining "
                           "pressure, per alpha, with the strength envelope's fitted slope, the "
                           "stress-strain curves and a crack",

@@ -270,8 +270,9 @@ def draw_lattice(ax, run, title):
     ax.add_collection(LineCollection(seg[broken], colors="tab:red", linewidths=1.5))
     ax.set_aspect("equal")
     ax.autoscale()
-    ax.set_xlabel("x [length]")
-    ax.set_ylabel("y [length]")
+    unit = run.x.attrs.get("units", "length")  # the scene's length unit
+    ax.set_xlabel(f"x [{unit}]")
+    ax.set_ylabel(f"y [{unit}]")
     ax.set_title(title, fontsize=9)
 
 
@@ -287,8 +288,9 @@ def draw_curves(ax, runs, x: str, y: str, label) -> None:
     for k, run in enumerate(runs):
         ax.plot(np.abs(run[x].values), np.abs(run[y].values), lw=0.8, color=f"C{k % 10}",
                 label=label(json.loads(run.attrs["scene"])))
-    ax.set_xlabel(f"|{x}|")
-    ax.set_ylabel(f"|{y}|")
+    units = {v: runs[0][v].attrs.get("units", "") if runs else "" for v in (x, y)}
+    ax.set_xlabel(f"|{x}| [{units[x]}]" if units[x] else f"|{x}|")
+    ax.set_ylabel(f"|{y}| [{units[y]}]" if units[y] else f"|{y}|")
     if runs:
         ax.legend(fontsize=6)
 

@@ -7,11 +7,19 @@ ch. 1; docs/running.md). sigma_N is the flexural strength of each run, D its dep
 spacings (eq. 2: sqrt(3)/2 N_y); every seed's point enters the regression, and the parameters'
 standard errors follow from the regression's by first-order propagation. Beams far larger
 than D0 give a non-positive intercept: the law's two parameters are then not determined, and
-the power-law slope (and the LEFM coefficient) say what the data do."""
+the power-law slope (and the LEFM coefficient) say what the data do.
+
+Of a material (figure ``size_effect_material``, ``quasi_brittle_fit``): facet beams with E, nu,
+f_t and G_F, their size D / l_ch and sigma_N / f_t, each beside Hillerborg's cohesive crack in
+the same beam (lem.reference.cohesive_beam), the law fitted to both in D / l_ch
+(docs/materials.md)."""
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
+
 
 def fit_size_effect(depth: np.ndarray, sigma: np.ndarray) -> dict:
     """Bazant's law by linear regression of 1/sigma^2 on D: sigma0 = B f_t and D0 with their
@@ -80,3 +88,106 @@ def size_effect_fit(dims, shape, coords, runs, point):
                              "long_name": "sigma_N sqrt(D) on the LEFM asymptote, 1/sqrt(C)"}),
     }
     return variables, {}
+
+
+def _reference_mesh(depth: float, lengths: tuple, size: float, counts=(100, 200, 400)):
+    """The cohesive reference's mesh size: the first D / n of ``counts`` at most l_ch / 5
+    (the process zone resolved: peaks within 0.1 % of half the size) that every length of the
+    beam is a multiple of; None if none is."""
+    for n in counts:
+        h = depth / n
+        if n >= 5 * size and all(abs(v / h - round(v / h)) < 1e-6 for v in lengths):
+            return h
+    return None
+
+
+def quasi_brittle_fit(dims, shape, coords, runs, point):
+    """Notched beams of a material (facets with E, nu, f_t, G_F; figure
+    ``size_effect_material``): each beam's size D / l_ch (l_ch = E G_F / f_t^2), sigma_N /
+    f_t, the peak of Hillerborg's cohesive crack in the same beam and material solved without
+    the lattice (lem.reference.cohesive_beam) and Bazant's law fitted to both in D / l_ch
+    (sweeps vary element.fracture_energy, or f_t, on one geometry: beams similar in D / l_ch
+    with similar meshes, docs/materials.md)."""
+    from ..reference.cohesive_beam import notched_beam
+
+    nan = float("nan")
+    size, strength, cohesive, cohesive_strength = (np.full(shape, nan) for _ in range(4))
+    solved = {}
+    force = "force"
+    for ix in np.ndindex(shape):
+        run = runs[point[ix]]
+        scene = json.loads(run.attrs["scene"])
+        el, lat, load = scene["element"], scene["lattice"], scene["loading"]
+        if el["type"] != "facet" or lat.get("height") is None:
+            raise ValueError("figure 'size_effect_material': a sweep of facet beams with a "
+                             "material and a size (element.type facet, lattice.width, height); "
+                             f"got element.type {el['type']!r}, lattice.height "
+                             f"{lat.get('height')!r}")
+        young, nu, f_t, g_f = (float(el[k]) for k in ("youngs_modulus", "poissons_ratio",
+                                                      "threshold", "fracture_energy"))
+        depth, length = float(lat["height"]), float(lat["width"])
+        span, notch = float(run.attrs["span"]), float(run.attrs["notch_depth"])
+        platen = float(load["contact"]) * float(lat["spacing"])
+        force = run.peak_bending_load.attrs["units"]
+        size[ix] = depth * f_t ** 2 / (young * g_f)
+        strength[ix] = float(run["flexural_strength"]) / f_t
+        key = (length, depth, span, notch, float(el["thickness"]), young, nu, f_t, g_f,
+               el["softening"], platen)
+        if key not in solved:
+            h = _reference_mesh(depth, (length / 2, notch, (length - span) / 2, platen / 2),
+                                size[ix])
+            solved[key] = (nan if h is None or el["softening"] == "brittle" else
+                           notched_beam(*key[:-1], h=h, platen=platen).peak_load)
+        cohesive[ix] = solved[key]
+        # the reference's sigma_N / f_t over the same net section as the run's
+        cohesive_strength[ix] = (3 * cohesive[ix] * span
+                                 / (2 * float(el["thickness"]) * (depth - notch) ** 2) / f_t)
+    peak = np.array([abs(float(runs[point[ix]]["peak_bending_load"]))
+                     for ix in np.ndindex(shape)]).reshape(shape)
+    # the cohesive crack's curve over the whole range, G_F scaled on the first beam (from
+    # h = D / 50: within 0.1 % of D / 100's peak where l_ch / h >= 5)
+    curve = np.geomspace(np.nanmin(size) / 3, np.nanmax(size) * 1.5, 15)
+    first = next(iter(solved))
+    length, depth, span, notch, thick, young, nu, f_t, g_f, law, platen = first
+    curve_strength = np.full(curve.size, nan)
+    for i, r in enumerate(curve):
+        h = _reference_mesh(depth, (length / 2, notch, (length - span) / 2, platen / 2), r,
+                            (50, 100, 200, 400))
+        if h is not None and law != "brittle":
+            curve_strength[i] = (3 * notched_beam(*first[:8], depth * f_t ** 2 / (young * r),
+                                                  law, h=h, platen=platen).peak_load * span
+                                 / (2 * thick * (depth - notch) ** 2) / f_t)
+    fits = {"": fit_size_effect(size.ravel(), strength.ravel()),
+            "cohesive_": fit_size_effect(size.ravel(), cohesive_strength.ravel())}
+    variables = {
+        "size_ratio": (dims, size, {"units": "1", "long_name": "D / l_ch, l_ch = E G_F / f_t^2 "
+                                    "(D the beam's depth)"}),
+        "strength_ratio": (dims, strength, {"units": "1", "long_name": "sigma_N / f_t "
+                                            "(flexural strength over the net section)"}),
+        "cohesive_peak_load": (dims, cohesive, {"units": force, "long_name": "peak load of "
+                               "the cohesive crack in the same beam (lem.reference."
+                               "cohesive_beam; NaN where its mesh misses the geometry)"}),
+        "cohesive_strength_ratio": (dims, cohesive_strength, {"units": "1", "long_name":
+                                    "the cohesive crack's sigma_N / f_t"}),
+        "peak_over_cohesive": (dims, peak / cohesive, {"units": "1", "long_name": "the "
+                               "lattice's peak load over the cohesive crack's"}),
+        "cohesive_curve_strength_ratio": (("cohesive_size_ratio",), curve_strength, {
+            "units": "1", "long_name": "the cohesive crack's sigma_N / f_t in the first "
+            "point's beam, G_F scaled to each D / l_ch"}),
+    }
+    for prefix, fit in fits.items():
+        who = "the cohesive crack's" if prefix else "the lattice's"
+        variables.update({
+            f"{prefix}bazant_b": ((), fit["sigma0"], {"units": "1", "long_name": f"B of "
+                                  f"Bazant's law sigma_N / f_t = B / sqrt(1 + D / D0), {who}"}),
+            f"{prefix}bazant_b_se": ((), fit["sigma0_se"], {"units": "1",
+                                     "long_name": "standard error of B"}),
+            f"{prefix}bazant_d0": ((), fit["d0"], {"units": "1", "long_name": f"D0 / l_ch of "
+                                   f"Bazant's law, {who}"}),
+            f"{prefix}bazant_d0_se": ((), fit["d0_se"], {"units": "1",
+                                      "long_name": "standard error of D0 / l_ch"}),
+            f"{prefix}bazant_rms": ((), fit["rms"], {"units": "1", "long_name": "relative rms "
+                                    "of sigma_N about the fitted law"}),
+        })
+    return variables, {"cohesive_size_ratio": ("cohesive_size_ratio", curve, {
+        "units": "1", "long_name": "D / l_ch of the cohesive crack's curve"})}

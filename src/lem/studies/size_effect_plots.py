@@ -40,3 +40,38 @@ def plot_size_effect(ds, runs, path_png, path_pdf, title):
     ax.set_ylabel("nominal strength sigma_N = 3 P S / (2 h^2)")
     ax.legend(fontsize=7)
     save_figure(fig, path_png, path_pdf, title)
+
+
+def plot_size_effect_material(ds, runs, path_png, path_pdf, title):
+    """(a) sigma_N / f_t against D / l_ch, log-log: every seed, the cohesive crack of the same
+    beams (lem.reference.cohesive_beam), Bazant's law fitted to each; (b) the first seed's
+    load against CMOD at every size; (c) the most brittle beam's crack."""
+    def size(sc):
+        el = sc["element"]
+        return sc["lattice"]["height"] * el["threshold"] ** 2 / (el["youngs_modulus"]
+                                                                 * el["fracture_energy"])
+
+    fig, ax = study_figure(ds, runs, "cmod", "bending_load",
+                           lambda sc: f"D / l_ch = {size(sc):.3g}", size)
+    x, y = ds.size_ratio.values.ravel(), ds.strength_ratio.values.ravel()
+    ax.plot(x, y, "o", color="k", ms=4, label="lattice (facets), every seed")
+    ax.plot(ds.cohesive_size_ratio.values, ds.cohesive_curve_strength_ratio.values, "-",
+            color="C3", label="cohesive crack, same beams (not the lattice)")
+    ax.plot(x, ds.cohesive_strength_ratio.values.ravel(), "x", color="C3")
+    ax.axhline(3.0, ls="--", color="0.5", lw=0.8, label="plastic hinge: 3 f_t")
+    grid = np.geomspace(np.nanmin(x) / 2, np.nanmax(x) * 2, 100)
+    for prefix, color, who in (("", "C0", "lattice"), ("cohesive_", "C3", "cohesive")):
+        b, d0 = float(ds[f"{prefix}bazant_b"]), float(ds[f"{prefix}bazant_d0"])
+        if np.isfinite(b):
+            ax.plot(grid, b / np.sqrt(1 + grid / d0), ":", color=color,
+                    label=f"Bazant, {who}: B = {b:.3g} ± {float(ds[f'{prefix}bazant_b_se']):.2g}"
+                          f", D0 = {d0:.3g} ± {float(ds[f'{prefix}bazant_d0_se']):.2g} l_ch")
+    ratio = ds.peak_over_cohesive.values
+    ax.plot([], [], " ", label=f"lattice / cohesive peak: {np.nanmin(ratio):.3f} ... "
+                               f"{np.nanmax(ratio):.3f}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("D / l_ch  (l_ch = E G_F / f_t^2)")
+    ax.set_ylabel("sigma_N / f_t = 3 P S / (2 t h^2 f_t)")
+    ax.legend(fontsize=7)
+    save_figure(fig, path_png, path_pdf, title)

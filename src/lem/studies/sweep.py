@@ -275,6 +275,14 @@ def sweep_overrides(sweep: dict) -> dict:
     return {k: v for k, v in sweep.items() if k in SPEC}
 
 
+def sized(sweep: dict) -> bool:
+    """A sweep whose samples are sized in length (lattice.width and height, fixed or varied):
+    their node counts follow from the sizes and the spacing, not from nx."""
+    given = set(sweep.get("lattice") or {}) | {k.partition(".")[2] for k in sweep.get("vary")
+                                               or {} if k.startswith("lattice.")}
+    return {"width", "height"} <= given
+
+
 def check_sweep(name: str, sweep: dict) -> None:
     """What the schema cannot say: a varied key that the sweep also fixes is ambiguous, and a
     sweep over element.type cannot mix fuses (other quantities) with springs or beams."""
@@ -282,6 +290,11 @@ def check_sweep(name: str, sweep: dict) -> None:
     if "fuse" in types and len(types) > 1:
         raise ValueError(f"sweep '{name}': element.type varies over {types}; fuses measure "
                          "conductivity, springs and beams moduli: sweep fuses on their own")
+    if sized(sweep) and len(sweep["nx"]) > 1:
+        raise ValueError(f"sweep '{name}': nx lists {sweep['nx']} with lattice.width and "
+                         "height, which size the sample (its nx and ny follow from them and "
+                         "lattice.spacing); allowed: one nx, unused (vary lattice.spacing or "
+                         "the sizes instead)")
     for key in sweep.get("vary") or {}:
         section, _, field = key.partition(".")
         if field in (sweep.get(section) or {}):
@@ -306,7 +319,9 @@ def point_scene(defaults: dict, sweep: dict, point: tuple) -> Scene:
     nx, alpha, beta, *varied, seed = point
     lattice = data.setdefault("lattice", {})
     ny = max(2, int(round(nx * float(sweep.get("aspect", 1.0)))))
-    lattice.update(nx=int(nx), ny=ny, alpha=float(alpha), beta=float(beta), seed=int(seed))
+    lattice.update(alpha=float(alpha), beta=float(beta), seed=int(seed))
+    if not sized(sweep):  # a sized sample's nodes follow from its size and spacing
+        lattice.update(nx=int(nx), ny=ny)
     if "seed" not in (data.get("packing") or {}) and "packing.seed" not in (sweep.get("vary")
                                                                               or {}):
         data.setdefault("packing", {})["seed"] = int(seed)  # a new seed: a new packing too
