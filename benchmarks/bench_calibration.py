@@ -17,6 +17,7 @@ import time
 from pathlib import Path
 
 import lem
+from lem.elements.softening import CORNERS
 from lem.reference.cohesive_beam import notched_beam
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -38,7 +39,8 @@ def main() -> None:
     print("|---|---|---|---|---|---|---|")
     for size in args.sizes:
         g_f = F_T ** 2 * DEPTH / (size * E)
-        ref = notched_beam(400, DEPTH, 320, 20, T, E, NU, F_T, g_f, h=1.0, platen=20).peak_load
+        ref = notched_beam(400, DEPTH, 320, 20, T, E, NU, F_T, g_f, CORNERS["linear"], h=1.0,
+                           platen=20).peak_load
         peaks, start = [], time.perf_counter()
         for f_t, energy in ((F_T, g_f), (F_T / args.strength, g_f / args.energy)):
             scene = lem.load_scene(ROOT / "scenes" / "concrete_beam.yaml", [

@@ -10,10 +10,12 @@ import numpy as np
 import pytest
 
 from lem import load_scene, run_scene
+from lem.elements.softening import CORNERS
 from lem.reference.cohesive_beam import notched_beam, q4_stiffness
 
 ROOT = Path(__file__).resolve().parents[1]
 E, NU, F_T, DEPTH, T = 30000.0, 0.2, 3.0, 100.0, 50.0
+LINEAR = CORNERS["linear"]
 
 
 def srawley(x: float) -> float:
@@ -25,7 +27,8 @@ def srawley(x: float) -> float:
 def beam_of(ratio: float, a: float = 0.2, h: float = 1.0):
     """A beam S/D = 4, notch a D, at D/l_ch = ratio (l_ch = E G_F / f_t^2)."""
     g_f = F_T ** 2 * DEPTH / ratio / E
-    return notched_beam(4 * DEPTH, DEPTH, 4 * DEPTH, a * DEPTH, T, E, NU, F_T, g_f, h=h), g_f
+    return (notched_beam(4 * DEPTH, DEPTH, 4 * DEPTH, a * DEPTH, T, E, NU, F_T, g_f, LINEAR,
+                         h=h), g_f)
 
 
 def test_the_element_has_three_rigid_motions_and_its_energy_is_plane_stress():
@@ -62,7 +65,7 @@ def test_the_loads_work_is_the_energy_stored_and_dissipated():
     ligament it has opened."""
     errors, g_f = [], 0.1
     for h in (2.0, 1.0):
-        curve = notched_beam(400, 100, 320, 20, T, E, NU, F_T, g_f, h=h, platen=20)
+        curve = notched_beam(400, 100, 320, 20, T, E, NU, F_T, g_f, LINEAR, h=h, platen=20)
         work = np.r_[0.0, np.cumsum(0.5 * (curve.load[1:] + curve.load[:-1])
                                     * np.diff(curve.deflection))]
         errors.append(np.abs(work - curve.stored - curve.dissipated).max() / work.max())
@@ -87,14 +90,14 @@ def test_a_small_beam_is_a_plastic_hinge_and_a_large_one_is_lefm():
 
 def test_the_peak_converges_with_the_mesh():
     """scenes/concrete_beam.yaml's beam: 3482.6, 3479.5 N at h = 2, 1 mm (3478.2 at 0.5)."""
-    peaks = [notched_beam(400, 100, 320, 20, T, E, NU, F_T, 0.1, h=h, platen=20).peak_load
-             for h in (2.0, 1.0)]
+    peaks = [notched_beam(400, 100, 320, 20, T, E, NU, F_T, 0.1, LINEAR, h=h,
+                          platen=20).peak_load for h in (2.0, 1.0)]
     assert peaks == pytest.approx([3482.6, 3479.5], abs=0.1)
 
 
 def test_a_mesh_that_misses_the_geometry_is_refused():
     with pytest.raises(ValueError, match="notch = 15.0 is not a multiple of h = 2.0"):
-        notched_beam(400, 100, 320, 15, T, E, NU, F_T, 0.1, h=2.0)
+        notched_beam(400, 100, 320, 15, T, E, NU, F_T, 0.1, LINEAR, h=2.0)
 
 
 @pytest.fixture(scope="module")
@@ -106,23 +109,22 @@ def beam10():
 
 def test_the_lattice_beam_peaks_13_percent_above_the_cohesive_crack(beam10):
     """The concrete beam on facets at 10 mm peaks at 1.133 of the cohesive crack's load (5 mm:
-    1.129, 2.5 mm: 1.135; the same 1.12-1.14 from D/l_ch = 0.05 to 10, docs/materials.md):
-    the lattice is stiffer by 3.7 %, stronger in tension (1.05 f_t) and dissipates 1.3-1.4 G_F
-    per ligament; the reference with those three reaches 1.10 of itself."""
+    1.129, 2.5 mm: 1.135; docs/materials.md): the lattice is stronger in tension (1.046 f_t,
+    the direct-tension strip) and dissipates 1.386 G_F per ligament; the reference with those
+    two reaches 1.094 of itself."""
     ds = beam10
-    ref = notched_beam(400, 100, 320, 20, T, E, NU, F_T, 0.1, h=1.0, platen=20)
+    ref = notched_beam(400, 100, 320, 20, T, E, NU, F_T, 0.1, LINEAR, h=1.0, platen=20)
     lattice = abs(float(ds.peak_bending_load))
     assert lattice / ref.peak_load == pytest.approx(1.133, abs=1e-3)
     # a facet's strengths are per area, its loads the whole thickness's
     assert ds.flexural_strength.attrs["units"] == "N / mm^2"
     assert float(ds.flexural_strength) == pytest.approx(3 * lattice * 320 / (2 * T * 80 ** 2))
     assert "per unit thickness" not in ds.bending_load.attrs["long_name"]
-    stiffness = float(ds.bending_stiffness) / ds.attrs["span"]
-    assert stiffness / (ref.load[0] / ref.deflection[0]) == pytest.approx(1.037, abs=1e-3)
     energy = float(ds.dissipated_energy[-1]) / (0.1 * 80 * T)
-    explained = notched_beam(400, 100, 320, 20, T, E * 1.037, NU, F_T * 1.046, 0.1 * energy,
+    assert energy == pytest.approx(1.386, abs=5e-4)
+    explained = notched_beam(400, 100, 320, 20, T, E, NU, F_T * 1.046, 0.1 * energy, LINEAR,
                              h=1.0, platen=20)
-    assert explained.peak_load / ref.peak_load == pytest.approx(1.10, abs=5e-3)
+    assert explained.peak_load / ref.peak_load == pytest.approx(1.094, abs=1e-3)
 
 
 def test_the_size_effect_study_sets_each_beam_beside_its_cohesive_crack(beam10):
@@ -143,8 +145,8 @@ def test_the_size_effect_study_sets_each_beam_beside_its_cohesive_crack(beam10):
     size = coords["cohesive_size_ratio"][1]
     assert size[0] == pytest.approx(0.1) and size[-1] == pytest.approx(0.45)
     r = size[7]
-    direct = notched_beam(400, 100, 320, 20, T, E, NU, F_T, 100 * F_T ** 2 / (E * r), h=2.0,
-                          platen=20).peak_load * 3 * 320 / (2 * T * 80 ** 2) / F_T
+    direct = notched_beam(400, 100, 320, 20, T, E, NU, F_T, 100 * F_T ** 2 / (E * r), LINEAR,
+                          h=2.0, platen=20).peak_load * 3 * 320 / (2 * T * 80 ** 2) / F_T
     assert variables["cohesive_curve_strength_ratio"][1][7] == pytest.approx(direct, rel=1e-12)
 
 

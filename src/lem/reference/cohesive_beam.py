@@ -6,7 +6,8 @@ A beam of length L, depth D and thickness t on supports a span S apart, notched 
 mid-span, loaded at mid-span's top by a rigid platen of width c. By symmetry the left half
 is meshed by bilinear plane-stress quadrilaterals of side h (E, nu); the mid-span section
 above the notch (the ligament) holds the crack. Each ligament node carries the cohesive force
-sigma(w) h t (half at the ends) at the opening w = 2 |u_x| (Petersson 1981; Carpinteri's
+sigma(w) h t (half at the ends) at the opening w = 2 |u_x| (the law given by its corners, as
+lem.elements.softening.CORNERS holds them; Petersson 1981; Carpinteri's
 crack-tip control): the elastic half is condensed onto the ligament's x-dofs and the platen's
 dof once, and then, for each position m of the fictitious crack's tip, the openings below it
 and the platen's displacement solve the cohesive balance with the tip's nodal stress at f_t
@@ -21,8 +22,6 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-
-from ..elements.softening import CORNERS
 
 
 @dataclass(frozen=True)
@@ -61,9 +60,9 @@ def q4_stiffness(young: float, nu: float, h: float) -> np.ndarray:
     return ke
 
 
-def _cohesive(law: str, f_t: float, g_f: float, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _cohesive(law, f_t: float, g_f: float, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """sigma(w) and d sigma / dw of the law (0 beyond w_c; w <= 0 is the elastic limit)."""
-    corners = np.array(CORNERS[law], dtype=float)
+    corners = np.array(law, dtype=float)
     ws, ss = corners[:, 0] * g_f / f_t, corners[:, 1] * f_t
     sigma = np.interp(w, ws, ss, left=f_t, right=0.0)
     piece = np.clip(np.searchsorted(ws, w, side="right") - 1, 0, len(ws) - 2)
@@ -72,11 +71,12 @@ def _cohesive(law: str, f_t: float, g_f: float, w: np.ndarray) -> tuple[np.ndarr
 
 
 def notched_beam(length: float, depth: float, span: float, notch: float, thickness: float,
-                 young: float, nu: float, f_t: float, g_f: float, law: str = "linear",
+                 young: float, nu: float, f_t: float, g_f: float, law: tuple,
                  h: float | None = None, platen: float = 0.0) -> CohesiveCurve:
     """The cohesive-crack response of a notched beam in three-point bending (module doc).
-    ``h`` the mesh size (default depth / 100); the half-length, depth, notch, support offset
-    (L - S) / 2 and half the platen must be multiples of it."""
+    ``law``: the softening curve's corners (w in G_F / f_t, sigma / f_t), from (0, 1) to
+    (w_c, 0); ``h`` the mesh size (default depth / 100); the half-length, depth, notch,
+    support offset (L - S) / 2 and half the platen must be multiples of it."""
     h = depth / 100 if h is None else h
     half = length / 2
     counts = {name: value / h for name, value in (("length / 2", half), ("depth", depth),
@@ -168,9 +168,9 @@ def notched_beam(length: float, depth: float, span: float, notch: float, thickne
                          np.array(tips), np.array(energies), np.array(stored))
 
 
-def _energy(law: str, f_t: float, g_f: float, w: np.ndarray) -> np.ndarray:
+def _energy(law, f_t: float, g_f: float, w: np.ndarray) -> np.ndarray:
     """The work of separation per unit area up to the opening w, int_0^w sigma dw'."""
-    corners = np.array(CORNERS[law], dtype=float)
+    corners = np.array(law, dtype=float)
     ws, ss = corners[:, 0] * g_f / f_t, corners[:, 1] * f_t
     grid = np.union1d(ws, np.clip(w, 0, ws[-1]))
     cum = np.r_[0.0, np.cumsum(np.diff(grid) * 0.5 * (np.interp(grid[1:], ws, ss)

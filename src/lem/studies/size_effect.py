@@ -108,6 +108,7 @@ def quasi_brittle_fit(dims, shape, coords, runs, point):
     the lattice (lem.reference.cohesive_beam) and Bazant's law fitted to both in D / l_ch
     (sweeps vary element.fracture_energy, or f_t, on one geometry: beams similar in D / l_ch
     with similar meshes, docs/materials.md)."""
+    from ..elements.softening import CORNERS
     from ..reference.cohesive_beam import notched_beam
 
     nan = float("nan")
@@ -137,7 +138,8 @@ def quasi_brittle_fit(dims, shape, coords, runs, point):
             h = _reference_mesh(depth, (length / 2, notch, (length - span) / 2, platen / 2),
                                 size[ix])
             solved[key] = (nan if h is None or el["softening"] == "brittle" else
-                           notched_beam(*key[:-1], h=h, platen=platen).peak_load)
+                           notched_beam(*key[:-2], CORNERS[key[-2]], h=h,
+                                        platen=platen).peak_load)
         cohesive[ix] = solved[key]
         # the reference's sigma_N / f_t over the same net section as the run's
         cohesive_strength[ix] = (3 * cohesive[ix] * span
@@ -155,7 +157,8 @@ def quasi_brittle_fit(dims, shape, coords, runs, point):
                             (50, 100, 200, 400))
         if h is not None and law != "brittle":
             curve_strength[i] = (3 * notched_beam(*first[:8], depth * f_t ** 2 / (young * r),
-                                                  law, h=h, platen=platen).peak_load * span
+                                                  CORNERS[law], h=h, platen=platen).peak_load
+                                 * span
                                  / (2 * thick * (depth - notch) ** 2) / f_t)
     fits = {"": fit_size_effect(size.ravel(), strength.ravel()),
             "cohesive_": fit_size_effect(size.ravel(), cohesive_strength.ravel())}
