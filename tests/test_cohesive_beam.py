@@ -73,6 +73,27 @@ def test_the_loads_work_is_the_energy_stored_and_dissipated():
     assert curve.dissipated[-1] < g_f * curve.tip[-1] * T + g_f * 2 * h * T
 
 
+def test_the_bilinear_law_balances_too_and_a_brittle_beam_snaps_back():
+    """Petersson's bilinear law in the concrete beam: the energy balance to 1.0 % and 0.16 % at
+    h = 2, 1 mm, peak 3127.2, 3125.1 N (below the linear law's 3479.5: its steep first branch);
+    at D/l_ch = 20 (S/D = 4) the load-point deflection runs back after the peak (19 rows at
+    h = 1: crack-tip control follows the snap-back), while the concrete beam's does not."""
+    bilinear = CORNERS["bilinear"]
+    errors, peaks = [], []
+    for h in (2.0, 1.0):
+        curve = notched_beam(400, 100, 320, 20, T, E, NU, F_T, 0.1, bilinear, h=h, platen=20)
+        work = np.r_[0.0, np.cumsum(0.5 * (curve.load[1:] + curve.load[:-1])
+                                    * np.diff(curve.deflection))]
+        errors.append(np.abs(work - curve.stored - curve.dissipated).max() / work.max())
+        peaks.append(curve.peak_load)
+        assert not (np.diff(curve.deflection) < 0).any()
+    assert errors == pytest.approx([1.04e-2, 1.63e-3], abs=5e-5)
+    assert peaks == pytest.approx([3127.2, 3125.1], abs=0.1)
+    brittle, _ = beam_of(20.0)
+    back = np.diff(brittle.deflection) < 0
+    assert back.sum() == 19 and np.argmax(back) > np.argmax(brittle.load) - 1
+
+
 def test_a_small_beam_is_a_plastic_hinge_and_a_large_one_is_lefm():
     """D << l_ch: the ligament at f_t about its top, sigma_N = 6 M / (t (D - a)^2) -> 3 f_t
     (2.954 at D/l_ch = 1e-4); D >> l_ch: the peak tends to LEFM's with K_Ic = sqrt(E G_F),

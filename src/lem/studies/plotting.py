@@ -288,9 +288,11 @@ def draw_curves(ax, runs, x: str, y: str, label) -> None:
     for k, run in enumerate(runs):
         ax.plot(np.abs(run[x].values), np.abs(run[y].values), lw=0.8, color=f"C{k % 10}",
                 label=label(json.loads(run.attrs["scene"])))
-    units = {v: runs[0][v].attrs.get("units", "") if runs else "" for v in (x, y)}
-    ax.set_xlabel(f"|{x}| [{units[x]}]" if units[x] else f"|{x}|")
-    ax.set_ylabel(f"|{y}| [{units[y]}]" if units[y] else f"|{y}|")
+    # the units without their gloss ("force / length (2D stress, ...)"); none for ratios
+    units = {v: (runs[0][v].attrs.get("units", "") if runs else "").split(" (")[0]
+             for v in (x, y)}
+    ax.set_xlabel(f"|{x}| [{units[x]}]" if units[x] not in ("", "1") else f"|{x}|")
+    ax.set_ylabel(f"|{y}| [{units[y]}]" if units[y] not in ("", "1") else f"|{y}|")
     if runs:
         ax.legend(fontsize=6)
 
