@@ -297,3 +297,22 @@ def test_the_concrete_beam_at_two_spacings_the_docs_quote():
         assert float(ds.cmod[-1]) > 10 * float(ds.cmod[at])
     assert peaks == pytest.approx([3942.1, 3927.8], abs=0.5)
     assert energies == pytest.approx([1.386, 1.348], abs=5e-4)
+
+
+def test_a_cells_moduli_and_strength_are_per_area_whatever_its_thickness():
+    """A facet cell's stresses are per area, as its uniaxial tests' are: the regular cell of
+    E = 30 GPa gives E = 30000 N/mm^2 and the same strength at t = 1 and 2 mm (before, the
+    cell's mean stress was per unit thickness: E t)."""
+    out = []
+    for t in (1.0, 2.0):
+        ds = run_scene(scene_from_dict({
+            "units": {"length": "mm", "force": "N"},
+            "lattice": {"nx": 12, "ny": 12, "periodic": "xy"},
+            "element": {"type": "facet", "youngs_modulus": 30000.0, "poissons_ratio": 0.2,
+                        "thickness": t, "threshold": 3.0, "fracture_energy": 0.1,
+                        "softening": "linear"},
+            "loading": {"max_strain": 0.01}}))
+        assert ds.young_modulus.attrs["units"] == "N / mm^2"
+        out.append((float(ds.young_modulus), float(ds.failure_stress)))
+    assert out[0][0] == pytest.approx(30000.0, rel=1e-12)
+    assert out[1] == pytest.approx(out[0], rel=1e-12)

@@ -81,7 +81,9 @@ class Cell:
         if scene.lattice.periodic == "xy":
             self.held = np.zeros((network.n_nodes, self.d), dtype=bool)
             self.held[0, :2] = True  # the rigid translation; the mean strain holds the rest
-            self.area = images.period[0] * images.period[1]
+            # the section's area: a family with a thickness (facets) has stresses per area,
+            # as its uniaxial tests do (lem.loading.base); 1 otherwise
+            self.area = images.period[0] * images.period[1] * model.thickness
         else:
             self.grips = end_grips(model, "y", scene.loading.grips)
             self.held = self.grips.constraints.fixed
@@ -101,8 +103,8 @@ class Cell:
         if self.area is not None:
             return mean_stress(forces, self.network.positions, self.area)
         on_grip = np.isin(self.network.images.master, self.grips.loaded_grip)
-        return np.array([np.nan, forces[on_grip, 1].sum() / self.network.images.period[0],
-                         np.nan])
+        return np.array([np.nan, forces[on_grip, 1].sum()
+                         / (self.network.images.period[0] * self.model.thickness), np.nan])
 
     def uniaxial(self) -> tuple[np.ndarray, int | None, int]:
         """The template of a unit strain along the load under uniaxial stress, the free
