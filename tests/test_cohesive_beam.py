@@ -92,6 +92,14 @@ def test_the_bilinear_law_balances_too_and_a_brittle_beam_snaps_back():
     brittle, _ = beam_of(20.0)
     back = np.diff(brittle.deflection) < 0
     assert back.sum() == 19 and np.argmax(back) > np.argmax(brittle.load) - 1
+    # its energy balance is first order in h near the peak (a process zone of a few
+    # elements): 19 %, 10 % at h = 2, 1 mm
+    errors = []
+    for curve in (beam_of(20.0, h=2.0)[0], brittle):
+        work = np.r_[0.0, np.cumsum(0.5 * (curve.load[1:] + curve.load[:-1])
+                                    * np.diff(curve.deflection))]
+        errors.append(np.abs(work - curve.stored - curve.dissipated).max() / np.abs(work).max())
+    assert errors == pytest.approx([0.194, 0.101], abs=5e-4)
 
 
 def test_a_small_beam_is_a_plastic_hinge_and_a_large_one_is_lefm():
@@ -110,10 +118,16 @@ def test_a_small_beam_is_a_plastic_hinge_and_a_large_one_is_lefm():
 
 
 def test_the_peak_converges_with_the_mesh():
-    """scenes/concrete_beam.yaml's beam: 3482.6, 3479.5 N at h = 2, 1 mm (3478.2 at 0.5)."""
-    peaks = [notched_beam(400, 100, 320, 20, T, E, NU, F_T, 0.1, LINEAR, h=h,
-                          platen=20).peak_load for h in (2.0, 1.0)]
-    assert peaks == pytest.approx([3482.6, 3479.5], abs=0.1)
+    """scenes/concrete_beam.yaml's beam: 3482.6, 3479.5 N at h = 2, 1 mm (3478.2 at 0.5).
+    Its elastic slope P/delta does not converge so (the point support's log-singular
+    deflection: 101.1, 99.1 kN/mm), the CMOD's compliance does (3.617, 3.673 um/N)."""
+    curves = [notched_beam(400, 100, 320, 20, T, E, NU, F_T, 0.1, LINEAR, h=h, platen=20)
+              for h in (2.0, 1.0)]
+    assert [c.peak_load for c in curves] == pytest.approx([3482.6, 3479.5], abs=0.1)
+    assert [c.load[0] / c.deflection[0] / 1e3 for c in curves] == pytest.approx([101.1, 99.1],
+                                                                                  abs=0.05)
+    assert [c.cmod[0] / c.load[0] * 1e6 for c in curves] == pytest.approx([3.617, 3.673],
+                                                                           abs=5e-4)
 
 
 def test_a_mesh_that_misses_the_geometry_is_refused():
@@ -198,3 +212,32 @@ def test_a_sized_sweep_takes_its_nodes_from_its_size():
     assert (scene.lattice.nx, scene.lattice.width) == (41, 400.0)
     with pytest.raises(ValueError, match=r"sweep 's': nx lists \[2, 4\] with lattice.width"):
         check_sweep("s", {**sweep, "nx": [2, 4]})
+
+
+@pytest.mark.slow
+def test_the_default_material_size_effect_sweep_the_docs_quote():
+    """config.yaml's size_effect_material sweep (10 mm, D/l_ch 0.05, 0.3, 2, 8), its four
+    points run and collected here: the lattice over the cohesive crack 1.125, 1.133, 1.046,
+    1.078; Bazant's law, lattice B = 2.19 +- 0.34, D0 = 0.90 +- 0.32 l_ch, cohesive crack
+    B = 2.02 +- 0.21, D0 = 0.92 +- 0.22 l_ch (docs/materials.md)."""
+    import yaml
+
+    from lem.studies.size_effect import quasi_brittle_fit
+    from lem.studies.sweep import point_scene, points
+
+    config = yaml.safe_load((ROOT / "config.yaml").read_text())
+    sweep = config["sweeps"]["size_effect_material"]
+    runs = {p: run_scene(point_scene(config["defaults"], sweep, p)) for p in points(sweep)}
+    energies = sweep["vary"]["element.fracture_energy"]
+    assert [p[3] for p in runs] == energies
+    variables, _ = quasi_brittle_fit(("fracture_energy",), (len(runs),), {}, runs,
+                                     {(k,): p for k, p in enumerate(runs)})
+    assert variables["size_ratio"][1] == pytest.approx([0.05, 0.3, 2.0, 8.0], rel=1e-12)
+    assert variables["peak_over_cohesive"][1] == pytest.approx([1.125, 1.133, 1.046, 1.078],
+                                                               abs=5e-4)
+    fit = [float(variables[k][1]) for k in ("bazant_b", "bazant_b_se", "bazant_d0",
+                                            "bazant_d0_se")]
+    assert fit == pytest.approx([2.19, 0.34, 0.90, 0.32], abs=5e-3)
+    fit = [float(variables[k][1]) for k in ("cohesive_bazant_b", "cohesive_bazant_b_se",
+                                            "cohesive_bazant_d0", "cohesive_bazant_d0_se")]
+    assert fit == pytest.approx([2.02, 0.21, 0.92, 0.22], abs=5e-3)

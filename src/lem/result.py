@@ -261,11 +261,11 @@ def with_units(parts: tuple, scene, family: str) -> tuple[dict, set, dict]:
     attributes; a family whose stresses are per area (its ``stress_units``: a facet's
     thickness) has the loadings' 2D stresses per area too, and its loads are the sample's."""
     variables, coords, attrs = parts
-    per_area = FAMILIES[family].stress_units != FORCE_PER_LENGTH
+    stress = FAMILIES[family].stress_units
     for _, _, var_attrs in variables.values():
-        if per_area and var_attrs["units"] == FORCE_PER_LENGTH:
-            var_attrs["units"] = FAMILIES[family].stress_units
-        if per_area:
+        if stress != FORCE_PER_LENGTH:
+            if var_attrs["units"] == FORCE_PER_LENGTH:
+                var_attrs["units"] = stress
             var_attrs["long_name"] = var_attrs["long_name"].replace(" per unit thickness", "")
         var_attrs["units"] = in_units(var_attrs["units"], scene)
     attrs.update(length_unit=scene.units.length, force_unit=scene.units.force)

@@ -233,12 +233,18 @@ def file_packing(path, diameter_nodes: float, spacing: float):
 
 
 @functools.lru_cache(maxsize=32)
+def _read_validated(resolved: str, mtime_ns: int, size: int, shown: str):
+    """The file's disks and box, read and validated once per file version (path, mtime,
+    size), whatever the spacings it is scaled to."""
+    centres, radii, box, rows = read_disks(shown)
+    return centres, radii, validate(shown, centres, radii, box, rows)
+
+
+@functools.lru_cache(maxsize=32)
 def _file_packing(resolved: str, mtime_ns: int, size: int, shown: str, diameter_nodes: float,
                   spacing: float):
-    """file_packing's work, keyed by the file's version (path, mtime, size)."""
-    path = shown
-    centres, radii, box, rows = read_disks(path)
-    box = validate(path, centres, radii, box, rows)
+    """file_packing's work, keyed by the file's version and the scaling."""
+    centres, radii, box = _read_validated(resolved, mtime_ns, size, shown)
     scale = diameter_nodes * spacing / (2 * float(radii.mean()))
     out = ((centres - box[:2]) * scale - spacing, radii * scale, (box[2:] - box[:2]) * scale)
     for array in out:  # shared by every caller of this file version: read only

@@ -60,11 +60,15 @@ def q4_stiffness(young: float, nu: float, h: float) -> np.ndarray:
     return ke
 
 
-def _cohesive(law, f_t: float, g_f: float, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """sigma(w) and d sigma / dw of the law (0 beyond w_c; w <= 0 is the elastic limit)."""
+def _curve(law, f_t: float, g_f: float) -> tuple[np.ndarray, np.ndarray]:
+    """The law's corners in the material's units: openings w and stresses sigma."""
     corners = np.array(law, dtype=float)
-    ws, ss = corners[:, 0] * g_f / f_t, corners[:, 1] * f_t
-    sigma = np.interp(w, ws, ss, left=f_t, right=0.0)
+    return corners[:, 0] * g_f / f_t, corners[:, 1] * f_t
+
+
+def _cohesive(ws, ss, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """sigma(w) and d sigma / dw of the curve (0 beyond w_c; w <= 0 is the elastic limit)."""
+    sigma = np.interp(w, ws, ss, left=ss[0], right=0.0)
     piece = np.clip(np.searchsorted(ws, w, side="right") - 1, 0, len(ws) - 2)
     slope = np.diff(ss)[piece] / np.diff(ws)[piece]
     return sigma, np.where((w >= ws[-1]) | (w < 0), 0.0, slope)
@@ -128,6 +132,7 @@ def notched_beam(length: float, depth: float, span: float, notch: float, thickne
     area = np.full(n, h * thickness)
     area[[0, -1]] *= 0.5
     v = n  # the platen's dof in kc
+    ws, ss = _curve(law, f_t, g_f)
     loads, deflections, cmods, tips, energies, stored = [], [], [], [], [], []
     u = np.zeros(0)
     for m in range(n - 1):
@@ -135,7 +140,7 @@ def notched_beam(length: float, depth: float, span: float, notch: float, thickne
         x = np.r_[u, 0.0]
         for _ in range(100):
             w = -2 * x[:m]
-            sigma, slope = _cohesive(law, f_t, g_f, w)
+            sigma, slope = _cohesive(ws, ss, w)
             res = np.r_[kc[:m, :m] @ x[:m] + kc[:m, v] * x[m] - sigma * area[:m],
                         kc[m, :m] @ x[:m] + kc[m, v] * x[m] - f_t * area[m]]
             jac = np.zeros((m + 1, m + 1))
@@ -149,8 +154,8 @@ def notched_beam(length: float, depth: float, span: float, notch: float, thickne
                 break
         else:
             raise RuntimeError(f"cohesive beam: Newton did not converge at tip {m}")
-        if m and (np.any(x[:m] > 0) or np.any(x[:m] > u + 1e-12 * scale)):
-            break  # a crack face closes or a node unloads: past what the sweep follows
+        if np.any(x[:m] > u + 1e-12 * scale):
+            break  # a node unloads (the new one: its faces close): past what the sweep follows
         disp = np.r_[x[:m], np.zeros(n - m), x[m]]
         load = -2 * (kc[v] @ disp)  # both halves
         if len(loads) > 1 and loads[-1] < max(loads) and load > loads[-1]:
@@ -161,17 +166,15 @@ def notched_beam(length: float, depth: float, span: float, notch: float, thickne
         deflections.append(-x[m])
         cmods.append(-2 * (mouth_row @ disp))
         tips.append(m * h)
-        energies.append(float(np.sum(area[:m] * _energy(law, f_t, g_f, w))))
-        sigma = _cohesive(law, f_t, g_f, w)[0]
+        energies.append(float(np.sum(area[:m] * _energy(ws, ss, w))))
+        sigma = _cohesive(ws, ss, w)[0]
         stored.append(0.5 * load * -x[m] - 0.5 * float(np.sum(sigma * area[:m] * w)))
     return CohesiveCurve(np.array(loads), np.array(deflections), np.array(cmods),
                          np.array(tips), np.array(energies), np.array(stored))
 
 
-def _energy(law, f_t: float, g_f: float, w: np.ndarray) -> np.ndarray:
+def _energy(ws, ss, w: np.ndarray) -> np.ndarray:
     """The work of separation per unit area up to the opening w, int_0^w sigma dw'."""
-    corners = np.array(law, dtype=float)
-    ws, ss = corners[:, 0] * g_f / f_t, corners[:, 1] * f_t
     grid = np.union1d(ws, np.clip(w, 0, ws[-1]))
     cum = np.r_[0.0, np.cumsum(np.diff(grid) * 0.5 * (np.interp(grid[1:], ws, ss)
                                                       + np.interp(grid[:-1], ws, ss)))]

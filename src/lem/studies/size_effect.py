@@ -90,10 +90,20 @@ def size_effect_fit(dims, shape, coords, runs, point):
     return variables, {}
 
 
-def _reference_mesh(depth: float, lengths: tuple, size: float, counts=(100, 200, 400)):
-    """The cohesive reference's mesh size: the first D / n of ``counts`` at most l_ch / 5
-    (the process zone resolved: peaks within 0.1 % of half the size) that every length of the
-    beam is a multiple of; None if none is."""
+def size_ratio(scene: dict) -> float:
+    """D / l_ch of a facet beam's scene (as a dict), l_ch = E G_F / f_t^2, D its height."""
+    el = scene["element"]
+    return (scene["lattice"]["height"] * el["threshold"] ** 2
+            / (el["youngs_modulus"] * el["fracture_energy"]))
+
+
+def _reference_mesh(beam: tuple, size: float, counts=(100, 200, 400)):
+    """The cohesive reference's mesh size for a beam (length, depth, span, notch, ..., platen
+    last): the first D / n of ``counts`` at most l_ch / 5 (the process zone resolved: peaks
+    within 0.1 % of half the size) that the half-length, notch, support offset and half the
+    platen are multiples of; None if none is."""
+    length, depth, span, notch, platen = (*beam[:4], beam[-1])
+    lengths = (length / 2, notch, (length - span) / 2, platen / 2)
     for n in counts:
         h = depth / n
         if n >= 5 * size and all(abs(v / h - round(v / h)) < 1e-6 for v in lengths):
@@ -112,9 +122,25 @@ def quasi_brittle_fit(dims, shape, coords, runs, point):
     from ..reference.cohesive_beam import notched_beam
 
     nan = float("nan")
-    size, strength, cohesive, cohesive_strength = (np.full(shape, nan) for _ in range(4))
+    size, strength, peak, cohesive, cohesive_strength = (np.full(shape, nan) for _ in range(5))
     solved = {}
     force = "force"
+
+    def reference(beam: tuple, g_f: float, counts=(100, 200, 400)) -> float:
+        """The cohesive crack's peak load in the beam (length, depth, span, notch, thickness,
+        E, nu, f_t, G_F, law, platen) with the fracture energy g_f; NaN where its mesh misses
+        the geometry."""
+        depth, young, f_t, law, platen = beam[1], beam[5], beam[7], beam[9], beam[10]
+        h = _reference_mesh(beam, depth * f_t ** 2 / (young * g_f), counts)
+        if h is None or law == "brittle":
+            return nan
+        return notched_beam(*beam[:8], g_f, CORNERS[law], h=h, platen=platen).peak_load
+
+    def nominal(load: float, beam: tuple) -> float:
+        """sigma_N / f_t = 3 P S / (2 t h^2 f_t) over the run's net section."""
+        depth, span, notch, thick, f_t = beam[1], beam[2], beam[3], beam[4], beam[7]
+        return 3 * load * span / (2 * thick * (depth - notch) ** 2) / f_t
+
     for ix in np.ndindex(shape):
         run = runs[point[ix]]
         scene = json.loads(run.attrs["scene"])
@@ -124,42 +150,26 @@ def quasi_brittle_fit(dims, shape, coords, runs, point):
                              "material and a size (element.type facet, lattice.width, height); "
                              f"got element.type {el['type']!r}, lattice.height "
                              f"{lat.get('height')!r}")
-        young, nu, f_t, g_f = (float(el[k]) for k in ("youngs_modulus", "poissons_ratio",
-                                                      "threshold", "fracture_energy"))
-        depth, length = float(lat["height"]), float(lat["width"])
-        span, notch = float(run.attrs["span"]), float(run.attrs["notch_depth"])
-        platen = float(load["contact"]) * float(lat["spacing"])
+        beam = (float(lat["width"]), float(lat["height"]), float(run.attrs["span"]),
+                float(run.attrs["notch_depth"]), float(el["thickness"]),
+                float(el["youngs_modulus"]), float(el["poissons_ratio"]),
+                float(el["threshold"]), float(el["fracture_energy"]), el["softening"],
+                float(load["contact"]) * float(lat["spacing"]))
         force = run.peak_bending_load.attrs["units"]
-        size[ix] = depth * f_t ** 2 / (young * g_f)
-        strength[ix] = float(run["flexural_strength"]) / f_t
-        key = (length, depth, span, notch, float(el["thickness"]), young, nu, f_t, g_f,
-               el["softening"], platen)
-        if key not in solved:
-            h = _reference_mesh(depth, (length / 2, notch, (length - span) / 2, platen / 2),
-                                size[ix])
-            solved[key] = (nan if h is None or el["softening"] == "brittle" else
-                           notched_beam(*key[:-2], CORNERS[key[-2]], h=h,
-                                        platen=platen).peak_load)
-        cohesive[ix] = solved[key]
-        # the reference's sigma_N / f_t over the same net section as the run's
-        cohesive_strength[ix] = (3 * cohesive[ix] * span
-                                 / (2 * float(el["thickness"]) * (depth - notch) ** 2) / f_t)
-    peak = np.array([abs(float(runs[point[ix]]["peak_bending_load"]))
-                     for ix in np.ndindex(shape)]).reshape(shape)
+        size[ix] = size_ratio(scene)
+        strength[ix] = float(run["flexural_strength"]) / beam[7]
+        peak[ix] = abs(float(run["peak_bending_load"]))
+        if beam not in solved:
+            solved[beam] = reference(beam, beam[8])
+        cohesive[ix] = solved[beam]
+        cohesive_strength[ix] = nominal(cohesive[ix], beam)
     # the cohesive crack's curve over the whole range, G_F scaled on the first beam (from
     # h = D / 50: within 0.1 % of D / 100's peak where l_ch / h >= 5)
     curve = np.geomspace(np.nanmin(size) / 3, np.nanmax(size) * 1.5, 15)
     first = next(iter(solved))
-    length, depth, span, notch, thick, young, nu, f_t, g_f, law, platen = first
-    curve_strength = np.full(curve.size, nan)
-    for i, r in enumerate(curve):
-        h = _reference_mesh(depth, (length / 2, notch, (length - span) / 2, platen / 2), r,
-                            (50, 100, 200, 400))
-        if h is not None and law != "brittle":
-            curve_strength[i] = (3 * notched_beam(*first[:8], depth * f_t ** 2 / (young * r),
-                                                  CORNERS[law], h=h, platen=platen).peak_load
-                                 * span
-                                 / (2 * thick * (depth - notch) ** 2) / f_t)
+    depth, young, f_t = first[1], first[5], first[7]
+    curve_strength = np.array([nominal(reference(first, depth * f_t ** 2 / (young * r),
+                                                 (50, 100, 200, 400)), first) for r in curve])
     fits = {"": fit_size_effect(size.ravel(), strength.ravel()),
             "cohesive_": fit_size_effect(size.ravel(), cohesive_strength.ravel())}
     variables = {

@@ -5,6 +5,16 @@ from __future__ import annotations
 import numpy as np
 
 from .plotting import save_figure, study_figure
+from .size_effect import size_ratio
+
+
+def log_axes(ax, xlabel: str, ylabel: str) -> None:
+    """Both size-effect panels (a): log-log, labelled, the legend small."""
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=7)
 
 
 def plot_size_effect(ds, runs, path_png, path_pdf, title):
@@ -34,11 +44,7 @@ def plot_size_effect(ds, runs, path_png, path_pdf, title):
                 label="LEFM asymptote: D^-1/2")
     ax.plot([], [], " ", label=f"slope {float(ds.size_effect_slope):.3f} ± "
                                f"{float(ds.size_effect_slope_se):.3f}")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("depth D (spacings)")
-    ax.set_ylabel("nominal strength sigma_N = 3 P S / (2 h^2)")
-    ax.legend(fontsize=7)
+    log_axes(ax, "depth D (spacings)", "nominal strength sigma_N = 3 P S / (2 h^2)")
     save_figure(fig, path_png, path_pdf, title)
 
 
@@ -46,13 +52,8 @@ def plot_size_effect_material(ds, runs, path_png, path_pdf, title):
     """(a) sigma_N / f_t against D / l_ch, log-log: every seed, the cohesive crack of the same
     beams (lem.reference.cohesive_beam), Bazant's law fitted to each; (b) the first seed's
     load against CMOD at every size; (c) the most brittle beam's crack."""
-    def size(sc):
-        el = sc["element"]
-        return sc["lattice"]["height"] * el["threshold"] ** 2 / (el["youngs_modulus"]
-                                                                 * el["fracture_energy"])
-
     fig, ax = study_figure(ds, runs, "cmod", "bending_load",
-                           lambda sc: f"D / l_ch = {size(sc):.3g}", size)
+                           lambda sc: f"D / l_ch = {size_ratio(sc):.3g}", size_ratio)
     x, y = ds.size_ratio.values.ravel(), ds.strength_ratio.values.ravel()
     ax.plot(x, y, "o", color="k", ms=4, label="lattice (facets), every seed")
     ax.plot(ds.cohesive_size_ratio.values, ds.cohesive_curve_strength_ratio.values, "-",
@@ -69,9 +70,5 @@ def plot_size_effect_material(ds, runs, path_png, path_pdf, title):
     ratio = ds.peak_over_cohesive.values
     ax.plot([], [], " ", label=f"lattice / cohesive peak: {np.nanmin(ratio):.3f} ... "
                                f"{np.nanmax(ratio):.3f}")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("D / l_ch  (l_ch = E G_F / f_t^2)")
-    ax.set_ylabel("sigma_N / f_t = 3 P S / (2 t h^2 f_t)")
-    ax.legend(fontsize=7)
+    log_axes(ax, "D / l_ch  (l_ch = E G_F / f_t^2)", "sigma_N / f_t = 3 P S / (2 t h^2 f_t)")
     save_figure(fig, path_png, path_pdf, title)
