@@ -33,6 +33,7 @@ except ValueError as exc:
 include: "workflow/rules/common.smk"
 include: "workflow/rules/run.smk"
 include: "workflow/rules/collect.smk"
+include: "workflow/rules/calibrate.smk"
 include: "workflow/rules/plot.smk"
 include: "workflow/rules/speed.smk"
 include: "workflow/rules/stability.smk"

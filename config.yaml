@@ -6,8 +6,8 @@
 # {element.threshold_spread: [0, 0.3]}; named without the section unless two sections share the
 # name: matrix.fraction -> matrix_fraction); figure (lem.studies.figures): curves | cracks |
 # beam | fuse | bursts | spring_vs_beam | granular | force_network | granular_cracks | models |
-# dem_variants | size_effect | size_effect_material | experiment | confinement | brazilian |
-# edges | lattices | resolution | models_failure; and
+# dem_variants | size_effect | size_effect_material | experiment | calibrate | confinement |
+# brazilian | edges | lattices | resolution | models_failure; and
 # any scene keys to override for that sweep, in the scene's nested form (a sweep varying
 # element.type gives each family its own element keys). A point's lattice.seed is its seed
 # value, and so is its packing.seed unless the sweep sets one (each seed a new packing; its
@@ -163,6 +163,22 @@ sweeps:
     element: {type: facet, youngs_modulus: 37000.0, poissons_ratio: 0.21, thickness: 50.0,
               threshold: 3.9, fracture_energy: 0.1432, softening: bilinear, teeth: 40}
     loading: {mode: bending, span: 0.7142857142857143, contact: 1.0, max_strain: 0.01}
+    failure: {rule: most-critical, max_cycles: 1000000, stop_stress_ratio: 0.02}
+    solver: {method: event}
+  calibrate_gregoire:   # calibration (docs/experiments.md): the facets' f_t and G_F fitted by
+    nx: [2]              # least squares to Gregoire et al.'s 50 mm beams (the sweep above's
+    seeds: [1]           # test) over a 3 x 3 design grid of lattice runs at 5 mm, then the
+    # 100 mm beam (predict_scales: 2) predicted with the fitted values and its standard error.
+    # Paper scale: workflow/presets/calibrate_gregoire.yaml (2.5 mm, 2 seeds)
+    figure: calibrate
+    calibrate: {predict_scales: [2.0]}
+    vary: {element.threshold: [2.0, 2.75, 3.5], element.fracture_energy: [0.035, 0.065, 0.115]}
+    units: {length: mm, force: N}
+    lattice: {kind: random, width: 175.0, height: 50.0, spacing: 5.0,
+              notch: [[0.5, 0.0, 0.5, 0.5]]}
+    element: {type: facet, youngs_modulus: 37000.0, poissons_ratio: 0.21, thickness: 50.0,
+              softening: bilinear, teeth: 40}
+    loading: {mode: bending, span: 0.7142857142857143, contact: 0.5, max_strain: 0.01}
     failure: {rule: most-critical, max_cycles: 1000000, stop_stress_ratio: 0.02}
     solver: {method: event}
   confinement:     # the strength envelope: compression under a confining pressure (biaxial)

@@ -63,6 +63,9 @@ TINY = {
                                  "vary": {"element.fracture_energy": [0.1, 0.015]}},
         # the published beam at 5 mm (10 facets deep): its geometry is the experiment's
         "experiment_gregoire": {"nx": [2], "seeds": [1], "lattice": {"spacing": 5.0}},
+        # the calibration at 10 mm (5 facets deep): 3 x 3 design runs, then the predictions
+        "calibrate_gregoire": {"nx": [2], "seeds": [1], "lattice": {"spacing": 10.0},
+                               "loading": {"contact": 0.25}},
         "resolution": {"nx": [2], "seeds": [1], "vary": {"packing.diameter_nodes": [4, 6]}},
         "confinement": {"nx": [8], "alpha": [0.3], "seeds": [1],
                         "vary": {"loading.confinement": [0.0, 0.002, 0.004]}},
@@ -85,7 +88,8 @@ TINY = {
     },
     "stability_map": False,  # its modes are tested in test_stability
 }
-N_POINTS = 3 + 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 4 + 2 + 2 + 4 + 2 + 3 + 6 + 2 + 8 + 1 + 2 + 1  # sweep points
+N_POINTS = (3 + 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 4 + 2 + 2 + 4 + 2 + 3 + 6 + 2
+            + 8 + 1 + 2 + 1 + 9)  # sweep points
 N_RUNS = N_POINTS + 7  # then the speed cases and the two references (spring, beam)
 
 
@@ -130,7 +134,7 @@ def test_every_rule_has_a_log_and_a_benchmark():
         for block in re.split(r"^rule ", path.read_text(), flags=re.M)[1:]:
             name = block.split(":", 1)[0].strip()
             rules[name] = block
-    assert len(rules) == 15  # 13 that make results, unknown_target, ship_figures
+    assert len(rules) == 16  # 14 that make results, unknown_target, ship_figures
     for name, block in rules.items():
         assert re.search(r"^\s+log:", block, re.M), name
         assert re.search(r"^\s+benchmark:", block, re.M), name
@@ -298,6 +302,19 @@ def test_size_effect_sweep(tiny_run):
     assert set(ds.peak_class.values.ravel()) <= {"within", "above", "below"}
     assert np.isfinite(ds.cohesive_peak_load.values).all()
     assert drawn(tiny_run / "results" / "figures" / "experiment_gregoire.png")
+    # the calibration: fitted inside its box (on its f_t edge at 10 mm: the coarse lattice
+    # asks for weaker facets than the grid's lowest, and says so), checked at the fitted
+    # values, the 100 mm beam predicted
+    ds = xr.open_dataset(tiny_run / "results/calibrate_gregoire.nc")
+    assert ds.fit_at_design_edge.values.tolist() == [1, 0]
+    assert 2.0 <= float(ds.fitted_tensile_strength) <= 3.5
+    assert 0.035 <= float(ds.fitted_fracture_energy) <= 0.115
+    pr = xr.open_dataset(tiny_run / "results/predictions/calibrate_gregoire.nc")
+    assert pr.scale.values.tolist() == [1.0, 2.0]
+    assert set(pr.verified_class.values.ravel()) <= {"within", "above", "below", "unreached"}
+    peaks = pr.predicted_peak_load.values[:, 0]
+    assert np.isfinite(peaks).all() and peaks[1] > peaks[0]
+    assert drawn(tiny_run / "results" / "figures" / "calibrate_gregoire.png")
 
 
 def test_confinement_sweep(tiny_run):
@@ -490,7 +507,8 @@ def test_config_override_adds_only_the_new_points(tiny_run):
     out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(tiny_run / "tiny.yaml"),
                     "--config", "defaults={'element': {'threshold': 0.02}}")
     n = int(re.search(r"link_point\s+(\d+)", out.stdout + out.stderr).group(1))
-    assert n == N_POINTS - (4 + 2 + 2 + 4 + 2 + 1 + 3 + 2 + 1 + 6 + 3 + 1 + 2 + 1)  # own thresholds
+    assert n == N_POINTS - (4 + 2 + 2 + 4 + 2 + 1 + 3 + 2 + 1 + 6 + 3 + 1 + 2 + 1 + 9)  # own
+    # thresholds
 
 
 def test_a_new_seed_computes_only_its_points(tiny_run, tmp_path):

@@ -84,6 +84,16 @@ def sweep_runs(wildcards):
     return list(POINTS[wildcards.sweep])
 
 
+# the calibrate sweeps (lem.studies.calibrate): their figures draw a prediction job's dataset
+CALIBRATIONS = [s for s in SWEEPS if config["sweeps"][s].get("figure") == "calibrate"]
+
+
+def calibration_predictions(wildcards):
+    """The prediction dataset a calibrate sweep's figure draws (none for other figures)."""
+    return [f"results/predictions/{wildcards.sweep}.nc"] if wildcards.sweep in CALIBRATIONS \
+        else []
+
+
 def _path(wildcards):
     return f"results/runs/{wildcards.sweep}/{wildcards.point}.nc"
 

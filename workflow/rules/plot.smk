@@ -3,6 +3,7 @@ rule plot_sweep:
     input:
         dataset="results/{sweep}.nc",
         runs=sweep_runs,
+        predictions=calibration_predictions,
     output:
         png="results/figures/{sweep}.png",
         pdf="results/figures/{sweep}.pdf",

@@ -9,7 +9,7 @@
 SHIPPED = [s for s in ("size", "notch", "disorder", "removal", "beam", "fuse", "bursts",
                        "spring_vs_beam", "granular", "force_network", "notch_granular",
                        "models", "dem_variants", "models_failure", "size_effect", "size_effect_material",
-                       "experiment_gregoire", "confinement", "edges",
+                       "experiment_gregoire", "calibrate_gregoire", "confinement", "edges",
                        "lattices", "brazilian", "grains_image", "resolution") if s in SWEEPS]
 SHIPPED += ["speed_accuracy"] if SPEED else []
 SHIPPED += ["stability_map"] if config.get("stability_map", True) else []

@@ -987,8 +987,8 @@ $defs:
       figure:
         type: string
         enum: [curves, cracks, beam, fuse, bursts, spring_vs_beam, granular, force_network, granular_cracks,
-          models, dem_variants, size_effect, size_effect_material, experiment, confinement, brazilian,
-          edges, lattices, resolution, models_failure]
+          models, dem_variants, size_effect, size_effect_material, experiment, calibrate, confinement,
+          brazilian, edges, lattices, resolution, models_failure]
         default: curves
         description: 'curves: E and sigma_Y (fuses: conductivity, failure current) against the first varied
           dim, mean, std and min-max over seeds, with the theory lines (Figs. 3, 6, 7); cracks: the lattice
@@ -1008,19 +1008,37 @@ $defs:
           Bazant''s law fitted, beside Hillerborg''s cohesive crack in the same beams solved without the
           lattice, the load-CMOD curves and a crack; experiment: a published test predicted (lem.reference.experiments):
           facet beams of its geometry, their load-CMOD curves against the measured band beside the cohesive
-          crack of the same material, the peak''s and the post-peak loads'' errors, a crack; confinement:
-          the peak axial stress of compression tests against the confining pressure, per alpha, with the
-          strength envelope''s fitted slope, the stress-strain curves and a crack; brazilian: the Brazilian
-          disk''s splitting strength over the direct tensile strength of the same lattice (vary loading.mode
-          over tension and brazilian), per seed and mean +- SE, the disks'' load curves and cracks; edges:
-          Fig. 3''s size effect split into edges and bulk: E of the rectangle, the cell wrapped along
-          x between the grips and the periodic cell against N, and their gaps with fitted power laws (vary
-          lattice.periodic); lattices: E and sigma_Y against N_x (Fig. 3) for every value of the sweep''s
-          other dims, e.g. lattice.kind and element.stiffness_scaling; resolution: one packing meshed
-          at several lattice spacings per diameter: E, sigma_Y, the contact forces and the crack against
-          the finest mesh, and against the cost; models_failure: the LEM''s crack and peak against the
-          beam-particle model''s (sec. 7)'
+          crack of the same material, the peak''s and the post-peak loads'' errors, a crack; calibrate:
+          the facets'' f_t and G_F fitted by least squares to a shipped experiment''s load-CMOD curve
+          over a design grid of lattice runs (vary element.threshold and element.fracture_energy, three
+          values or more each; calibrate: predict_scales), the fit''s misfit map with its uncertainty,
+          the fitted curve against the band, and the other sizes predicted with their standard errors;
+          confinement: the peak axial stress of compression tests against the confining pressure, per
+          alpha, with the strength envelope''s fitted slope, the stress-strain curves and a crack; brazilian:
+          the Brazilian disk''s splitting strength over the direct tensile strength of the same lattice
+          (vary loading.mode over tension and brazilian), per seed and mean +- SE, the disks'' load curves
+          and cracks; edges: Fig. 3''s size effect split into edges and bulk: E of the rectangle, the
+          cell wrapped along x between the grips and the periodic cell against N, and their gaps with
+          fitted power laws (vary lattice.periodic); lattices: E and sigma_Y against N_x (Fig. 3) for
+          every value of the sweep''s other dims, e.g. lattice.kind and element.stiffness_scaling; resolution:
+          one packing meshed at several lattice spacings per diameter: E, sigma_Y, the contact forces
+          and the crack against the finest mesh, and against the cost; models_failure: the LEM''s crack
+          and peak against the beam-particle model''s (sec. 7)'
       vary: {$ref: '#/$defs/vary'}
+      calibrate:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: 'figure calibrate: the sizes predicted with the fitted values'
+        properties:
+          predict_scales:
+            type: array
+            items: {type: number, exclusiveMinimum: 0}
+            uniqueItems: true
+            default: []
+            description: width and height over the fitted test's (thickness, spacing, platen kept)
+          step: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.1, description: 'the prediction
+              probes'' move of each fitted value, in log'}
       units: {$ref: '#/$defs/scene_units', description: overrides of the scene's units keys}
       lattice: {$ref: '#/$defs/scene_lattice', description: overrides of the scene's lattice keys}
       element: {$ref: '#/$defs/scene_element', description: overrides of the scene's element keys}

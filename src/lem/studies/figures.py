@@ -16,6 +16,7 @@ import numpy as np
 
 from .granular import crack_distances, failure_comparison, model_comparison
 from .brazilian import splitting_ratio
+from .calibrate import calibration_fit
 from .confinement import confinement_envelope
 from .edges import edge_split
 from .experiment import experiment_comparison
@@ -43,6 +44,7 @@ class Figure:
     plot: str  # "module:function"
     runs: bool = False  # it reads the run files (cracks, force networks), not only the dataset
     collect: Callable | None = None  # extra variables of the sweep's dataset
+    predictions: bool = False  # it draws a prediction job's dataset too (lem.studies.calibrate)
 
 
 PLOTTING = "lem.studies.plotting"
@@ -93,6 +95,15 @@ FIGURES = {
                          "the post-peak loads' errors, a crack",
                          "lem.studies.experiment_plots:plot_experiment", runs=True,
                          collect=experiment_comparison),
+    "calibrate": Figure("the facets' f_t and G_F fitted by least squares to a shipped "
+                        "experiment's load-CMOD curve over a design grid of lattice runs (vary "
+                        "element.threshold and element.fracture_energy, three values or more "
+                        "each; calibrate: predict_scales), the fit's misfit map with its "
+                        "uncertainty, the fitted curve against the band, and the other sizes "
+                        "predicted with their standard errors",
+                        "lem.studies.calibrate_plots:plot_calibrate", runs=True,
+                        predictions=True,
+                        collect=calibration_fit),
     "confinement": Figure("the peak axial stress of compression tests against the confining "
                           "pressure, per alpha, with the strength envelope's fitted slope, the "
                           "stress-strain curves and a crack",
@@ -120,10 +131,13 @@ FIGURES = {
 }
 
 
-def draw(figure: str, dataset, runs, png: str, pdf: str, title: str) -> None:
-    """Draw one registered figure."""
+def draw(figure: str, dataset, runs, png: str, pdf: str, title: str,
+         predictions=None) -> None:
+    """Draw one registered figure (``predictions``: the prediction job's dataset, for the
+    figures that draw one)."""
     module, _, name = FIGURES[figure].plot.partition(":")
-    getattr(importlib.import_module(module), name)(dataset, runs, png, pdf, title)
+    extra = (predictions,) if FIGURES[figure].predictions else ()
+    getattr(importlib.import_module(module), name)(dataset, runs, png, pdf, title, *extra)
 
 
 def figures_text() -> str:

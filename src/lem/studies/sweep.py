@@ -72,6 +72,7 @@ def config_schema() -> dict:
         "figure": {"type": "string", "enum": list(FIGURES), "default": "curves",
                    "description": figures_text()},
         "vary": {"$ref": "#/$defs/vary"},
+        "calibrate": calibrate_schema(),
     }
     for section in SPEC:
         sweep_props[section] = {**_ref(section),
@@ -122,6 +123,21 @@ def vary_schema() -> dict:
     return {"type": "object", "properties": props, "additionalProperties": False,
             "default": {}, "description": "other scene keys to sweep (dotted) -> values; each "
                                           "becomes a dim of the dataset, named like the key"}
+
+
+def calibrate_schema() -> dict:
+    """A ``calibrate`` sweep's predictions (lem.studies.calibrate)."""
+    return {"type": "object", "additionalProperties": False, "default": {},
+            "description": "figure calibrate: the sizes predicted with the fitted values",
+            "properties": {
+                "predict_scales": {"type": "array", "items": {"type": "number",
+                                                              "exclusiveMinimum": 0},
+                                   "uniqueItems": True, "default": [],
+                                   "description": "width and height over the fitted test's "
+                                                  "(thickness, spacing, platen kept)"},
+                "step": {"type": "number", "exclusiveMinimum": 0, "maximum": 1,
+                         "default": 0.1, "description": "the prediction probes' move of "
+                                                        "each fitted value, in log"}}}
 
 
 def speed_case_schema() -> dict:
@@ -284,8 +300,9 @@ def sized(sweep: dict) -> bool:
 
 
 def check_sweep(name: str, sweep: dict) -> None:
-    """What the schema cannot say: a varied key that the sweep also fixes is ambiguous, and a
-    sweep over element.type cannot mix fuses (other quantities) with springs or beams."""
+    """What the schema cannot say: a varied key that the sweep also fixes is ambiguous, a
+    sweep over element.type cannot mix fuses (other quantities) with springs or beams, and a
+    calibration varies its two fitted keys over a grid."""
     types = (sweep.get("vary") or {}).get("element.type", [])
     if "fuse" in types and len(types) > 1:
         raise ValueError(f"sweep '{name}': element.type varies over {types}; fuses measure "
@@ -300,6 +317,25 @@ def check_sweep(name: str, sweep: dict) -> None:
         if field in (sweep.get(section) or {}):
             raise ValueError(f"sweep '{name}': '{key}' is both varied (vary) and fixed "
                              f"({section}: {{{field}: ...}}); keep one")
+    calibrating = sweep.get("figure") == "calibrate"
+    if "calibrate" in sweep and not calibrating:
+        raise ValueError(f"sweep '{name}': 'calibrate' is the calibrate figure's key; the "
+                         f"sweep's figure is {sweep.get('figure', 'curves')!r} (figure: "
+                         "calibrate, or drop the key)")
+    if calibrating:
+        from .calibrate import MIN_LEVELS, PARAMETERS
+
+        vary = sweep.get("vary") or {}
+        short = {k: len(vary.get(k, [])) for k in PARAMETERS}
+        if min(short.values()) < MIN_LEVELS:
+            raise ValueError(f"sweep '{name}': figure calibrate fits {', '.join(PARAMETERS)} "
+                             f"over a design grid: vary each over at least {MIN_LEVELS} "
+                             f"values; got {short}")
+        lists = {n: sweep_list(sweep, n) for n in ("nx", "alpha", "beta")}
+        if max(map(len, lists.values())) > 1 or set(vary) - set(PARAMETERS):
+            raise ValueError(f"sweep '{name}': figure calibrate varies only "
+                             f"{', '.join(PARAMETERS)} (and seeds), with one nx, alpha and "
+                             f"beta; got {lists}, vary {list(vary)}")
 
 
 def anchor_files(sweep: dict, base: str) -> None:

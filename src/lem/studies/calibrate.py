@@ -1,0 +1,319 @@
+"""Calibration (figure ``calibrate``; issue 33 item 3; docs/experiments.md): the facets'
+tensile strength f_t and fracture energy G_F fitted to a shipped experiment's load-CMOD curve
+by least squares over lattice runs, then other sizes of the same test predicted with the
+fitted values.
+
+The sweep's points are a design: facet beams of the experiment's geometry over a grid of
+``element.threshold`` x ``element.fracture_energy`` (at least three values each). Per
+observable (the peak and the loads at the post-peak openings of lem.studies.experiment), the
+log of the lattice's value is a quadratic response surface in x = (log f_t / f_t,pub,
+log G_F / G_F,pub) fitted over the grid's runs (a lattice's peak is a saw-tooth function of its
+parameters: the surface smooths the 1-2 % jitter a finite-difference Gauss-Newton trips on).
+The fit minimises sum_k ((s_k(x) - log m_k) / w_k)^2 inside the grid (no extrapolation),
+m_k the measured band's middle, w_k^2 = sigma_k^2 + e_k^2 with sigma_k the band's half-width in
+log, log(high/low) / 2, and e_k the surface's own error (its leave-one-out residual); the
+covariance is (J^T J)^-1 times max(1, chi^2 / dof), the Particle Data Group's scale factor: the
+scatter's, widened where the misfit exceeds it. The prediction job
+(``predict``) then runs the lattice at the fitted values (the fitted size: the check that the
+surface did not mislead) and at the other sizes, with two probes per size (each parameter
+moved by ``step`` in log) for the prediction's standard error by first-order propagation."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from .experiment import OPENINGS
+from .size_effect import facet_beam
+
+OBSERVABLES = ("peak",) + tuple(f"load at {w:g} mm past the peak" for w in OPENINGS)
+PARAMETERS = ("element.threshold", "element.fracture_energy")  # f_t, G_F of the facets
+TERMS = ("1", "x1", "x2", "x1^2", "x2^2", "x1 x2")  # the quadratic surface's monomials
+MIN_LEVELS = 3  # values of each fitted key: a quadratic surface needs three
+DEFAULT_STEP = 0.1  # the prediction probes' move in log
+
+
+def quadratic(x: np.ndarray) -> np.ndarray:
+    """Design matrix of the full quadratic in two variables (rows of x)."""
+    a, b = x[:, 0], x[:, 1]
+    return np.column_stack([np.ones_like(a), a, b, a * a, b * b, a * b])
+
+
+def _quadratic_gradient(x: np.ndarray) -> np.ndarray:
+    """d(design row)/dx at one point x, shape (6, 2)."""
+    a, b = x
+    return np.array([[0, 0], [1, 0], [0, 1], [2 * a, 0], [0, 2 * b], [b, a]], float)
+
+
+def surface(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, float]:
+    """A quadratic response surface y(x) by least squares over finite rows: its
+    coefficients and its leave-one-out rms residual (NaN coefficients if fewer than seven
+    finite rows: no residual is left to judge it by)."""
+    ok = np.isfinite(y)
+    if ok.sum() < 7:
+        return np.full(6, np.nan), float("nan")
+    design = quadratic(x[ok])
+    coef, *_ = np.linalg.lstsq(design, y[ok], rcond=None)
+    hat = design @ np.linalg.pinv(design.T @ design) @ design.T
+    loo = (y[ok] - design @ coef) / (1 - np.clip(np.diag(hat), None, 1 - 1e-12))
+    return coef, float(np.sqrt(np.mean(loo ** 2)))
+
+
+def fit(x: np.ndarray, y: np.ndarray, target: np.ndarray, sigma: np.ndarray) -> dict:
+    """Fit x = (log f_t ratio, log G_F ratio) so that the surfaces of y (rows: runs, columns:
+    observables, log) meet the log targets with weights 1 / sigma, inside the box of x.
+    Observables with too few finite runs for a surface are left out (``used`` says which)."""
+    from scipy.optimize import least_squares
+
+    coefs, loo = zip(*(surface(x, y[:, k]) for k in range(y.shape[1])))
+    coefs, loo = np.array(coefs), np.array(loo)
+    used = np.isfinite(coefs).all(axis=1) & np.isfinite(target) & (sigma > 0)
+    weight = np.sqrt(sigma ** 2 + np.nan_to_num(loo) ** 2)  # the surface's error too
+    n = int(used.sum())
+    if n <= x.shape[1]:
+        raise ValueError(f"calibration: {n} observables have a response surface (a finite "
+                         f"value in at least seven runs) and a measured value; a fit of "
+                         f"{x.shape[1]} parameters needs more")
+    low, high = x.min(axis=0), x.max(axis=0)
+
+    def residual(p):
+        return (quadratic(p[None])[0] @ coefs[used].T - target[used]) / weight[used]
+
+    start = x[np.argmin([np.sum(residual(p) ** 2) for p in x])]
+    sol = least_squares(residual, start, bounds=(low, high), method="trf", xtol=1e-12,
+                        ftol=1e-12, gtol=1e-12)
+    p = sol.x
+    jac = (_quadratic_gradient(p).T @ coefs[used].T).T / weight[used][:, None]
+    chi2 = float(np.sum(residual(p) ** 2))
+    dof = n - x.shape[1]
+    # the scatter's covariance, scaled up (never down) by a misfit larger than the weights
+    # allow: the Particle Data Group's scale factor, max(1, chi^2 / dof)
+    cov = np.linalg.inv(jac.T @ jac) * max(1.0, chi2 / dof)
+    span = np.maximum(high - low, 1e-300)
+    edge = (np.abs(p - low) < 1e-6 * span) | (np.abs(p - high) < 1e-6 * span)
+    return {"x": p, "cov": cov, "chi2": chi2, "dof": dof, "used": used, "loo": loo,
+            "weight": weight,
+            "surface": np.where(used, quadratic(p[None])[0] @ np.nan_to_num(coefs).T,
+                                np.nan), "at_edge": edge,
+            "coefs": coefs}
+
+
+def measured(exp) -> tuple[np.ndarray, np.ndarray]:
+    """The band's middle (N) at each observable and its half-width in log."""
+    low, high = [exp.peak_band()[0]], [exp.peak_band()[1]]
+    band_cmod, band_low, band_high = exp.band()
+    for w in OPENINGS:
+        inside = w <= band_cmod.max()
+        low.append(float(np.interp(w, band_cmod, band_low)) if inside else np.nan)
+        high.append(float(np.interp(w, band_cmod, band_high)) if inside else np.nan)
+    low, high = np.array(low), np.array(high)
+    return 0.5 * (low + high), 0.5 * np.log(high / low)
+
+
+def observed(exp, run) -> np.ndarray:
+    """A run's observables (N): its peak and its loads at OPENINGS past it (NaN: unreached)."""
+    from ..reference.experiments import compare
+
+    mine = compare(exp, run.cmod.values, run.bending_load.values, OPENINGS)
+    return np.array([mine["peak"]] + [row[1] for row in mine["openings"]])
+
+
+def _experiment_of(beam: tuple):
+    from ..reference.experiments import EXPERIMENTS, matching
+
+    found = matching(beam[:5])
+    if found is None:
+        shipped = "; ".join(f"{e.name}: {e.geometry()}" for e in EXPERIMENTS.values())
+        raise ValueError("figure 'calibrate': the beam (length, depth, span, notch, "
+                         f"thickness) = {beam[:5]} is no shipped experiment's; shipped: "
+                         f"{shipped} (lem.reference.experiments)")
+    return found
+
+
+def calibration_fit(dims, shape, coords, runs, point):
+    """The sweep's collect hook: each run's observables, the fit and its uncertainty."""
+    levels = {d: len(coords[d]) for d in ("threshold", "fracture_energy") if d in dims}
+    if len(levels) != 2 or min(levels.values()) < MIN_LEVELS:
+        raise ValueError("figure 'calibrate': the sweep varies the fitted keys over a grid, "
+                         f"vary: {{{', '.join(PARAMETERS)}}} with at least {MIN_LEVELS} values "
+                         f"each; got {levels or 'neither'}")
+    exp, rows, xs, ys = None, [], [], []
+    for ix in np.ndindex(shape):
+        run = runs[point[ix]]
+        beam = facet_beam(run, "calibrate")
+        found = _experiment_of(beam)
+        if exp is not None and found is not exp:
+            raise ValueError(f"figure 'calibrate': one experiment per sweep; got {exp.name} "
+                             f"and {found.name}")
+        exp = found
+        units = (run.cmod.attrs.get("units"), run.bending_load.attrs.get("units"))
+        if units != ("mm", "N"):
+            raise ValueError("figure 'calibrate': the experiments are in mm and N; the "
+                             f"sweep's units are {units} (units: {{length: mm, force: N}})")
+        rows.append(observed(exp, run))
+        xs.append([np.log(beam[7] / exp.tensile_strength),
+                   np.log(beam[8] / exp.fracture_energy)])
+    obs = np.array(rows)
+    middle, sigma = measured(exp)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        result = fit(np.array(xs), np.log(obs), np.log(middle), sigma)
+    se = np.sqrt(np.diag(result["cov"]))
+    corr = result["cov"][0, 1] / (se[0] * se[1])
+    values = np.exp(result["x"]) * [exp.tensile_strength, exp.fracture_energy]
+    o = ("observable",)
+    fitted = {"experiment": exp.name, "source": exp.source}
+    variables = {
+        "observed_load": (tuple(dims) + o, obs.reshape(shape + (len(OBSERVABLES),)),
+                          {"units": "N", "long_name": "the run's peak and its loads at the "
+                           "openings past it (NaN: unreached)"}),
+        "measured_load": (o, middle, {"units": "N", "long_name": "the measured band's middle "
+                          "(peak: the middle of the specimens' peaks' interval)", **fitted}),
+        "measured_log_half_width": (o, sigma, {"units": "1", "long_name": "the band's "
+                                    "half-width, log(high / low) / 2"}),
+        "fit_weight": (o, result["weight"], {"units": "1", "long_name": "the fit's weight, "
+                       "sqrt(half-width^2 + the surface's leave-one-out error^2), in log"}),
+        "surface_load": (o, np.exp(result["surface"]), {"units": "N", "long_name": "the "
+                         "response surface at the fitted values"}),
+        "surface_loo_error": (o, result["loo"], {"units": "1", "long_name": "the response "
+                              "surface's leave-one-out rms residual, in log"}),
+        "surface_coefficient": (o + ("term",), result["coefs"], {"units": "1", "long_name":
+                                "the response surface log(load / N) = c . (1, x1, x2, x1^2, "
+                                "x2^2, x1 x2), x = (log f_t / f_t,pub, log G_F / G_F,pub)"}),
+        "used_in_fit": (o, result["used"].astype(np.int8), {"units": "1", "long_name": "1: "
+                        "the observable entered the fit"}),
+        "fitted_tensile_strength": ((), values[0], {"units": "MPa", "long_name": "the facets' "
+                                    "f_t fitted (element.threshold)", **fitted}),
+        "fitted_fracture_energy": ((), values[1], {"units": "N/mm", "long_name": "the facets' "
+                                   "G_F fitted (element.fracture_energy)", **fitted}),
+        "fitted_tensile_strength_se": ((), se[0], {"units": "1", "long_name": "standard error "
+                                       "of log f_t (relative)"}),
+        "fitted_fracture_energy_se": ((), se[1], {"units": "1", "long_name": "standard error "
+                                      "of log G_F (relative)"}),
+        "fit_correlation": ((), corr, {"units": "1", "long_name": "correlation of log f_t "
+                            "and log G_F in the fit"}),
+        "fit_chi2": ((), result["chi2"], {"units": "1", "long_name": "weighted squared misfit "
+                     "at the fit", "dof": result["dof"]}),
+        "fit_at_design_edge": (("parameter",), result["at_edge"].astype(np.int8),
+                               {"units": "1", "long_name": "1: the fitted value is on the "
+                                "design grid's edge (the optimum may lie outside it)"}),
+        "fit_covariance": (("parameter", "parameter_"), result["cov"],
+                           {"units": "1", "long_name": "covariance of (log f_t, log G_F)"}),
+    }
+    extra = {"observable": ("observable", np.array(OBSERVABLES), {"long_name": "what is "
+                            "compared"}),
+             "term": ("term", np.array(TERMS), {"long_name": "the surface's monomial"}),
+             "parameter": ("parameter", np.array(PARAMETERS), {"long_name": "fitted key"}),
+             "parameter_": ("parameter_", np.array(PARAMETERS), {"long_name": "fitted key"})}
+    return variables, extra
+
+
+def prediction_scenes(defaults: dict, sweep: dict, dataset) -> tuple[list, list, float]:
+    """The prediction runs, (scale, seed, probe, scene) each, with the scales and the step:
+    the fitted values (probe 0) and
+    each parameter moved by the step in log (probes 1, 2), at scale 1 (the fitted test) and
+    at each of ``calibrate.predict_scales`` (width and height times the scale; thickness,
+    spacing and platen unchanged)."""
+    from .sweep import point_scene, sweep_list
+
+    spec = sweep.get("calibrate") or {}
+    step = float(spec.get("step", DEFAULT_STEP))
+    scales = [1.0] + [float(s) for s in spec.get("predict_scales", []) if float(s) != 1.0]
+    fitted = np.array([float(dataset.fitted_tensile_strength),
+                       float(dataset.fitted_fracture_energy)])
+    base = {k: v for k, v in sweep.items() if k not in ("vary", "calibrate")}
+    out = []
+    for scale in scales:
+        for seed in sweep["seeds"]:
+            for probe in range(3):
+                values = fitted * np.exp(step * (np.arange(2) == probe - 1))
+                own = json.loads(json.dumps(base))
+                lat = own["lattice"]
+                lat.update(width=lat["width"] * scale, height=lat["height"] * scale)
+                own["element"] = dict(own.get("element") or {}, threshold=float(values[0]),
+                                      fracture_energy=float(values[1]))
+                point = (sweep["nx"][0], *(sweep_list(sweep, n)[0] for n in ("alpha", "beta")),
+                         seed)
+                out.append((scale, int(seed), probe, point_scene(defaults, own, point)))
+    return out, scales, step
+
+
+def predict(defaults: dict, sweep: dict, dataset, run=None):
+    """The prediction runs (prediction_scenes) and the predicted peaks with their standard
+    errors (first order: the probes' gradient of log peak and the fit's covariance) as one
+    Dataset; the fitted test's curve at the fitted values beside its measured band."""
+    import xarray as xr
+
+    import lem
+
+    from ..reference.experiments import classify, experiment
+
+    run = run or lem.run_scene
+    exp = experiment(dataset.measured_load.attrs["experiment"])
+    tasks, scales, step = prediction_scenes(defaults, sweep, dataset)
+    seeds = [int(s) for s in sweep["seeds"]]
+    peak = np.full((len(scales), len(seeds), 3), np.nan)
+    curves, depth = {}, np.zeros(len(scales))
+    verified = np.full((len(seeds), len(OBSERVABLES)), np.nan)
+    converged = np.ones((len(scales), len(seeds), 3), dtype=np.int8)
+    for scale, seed, probe, scene in tasks:
+        i, j = scales.index(scale), seeds.index(seed)
+        ds = run(scene)
+        peak[i, j, probe] = float(np.abs(ds.bending_load.values).max())
+        converged[i, j, probe] = int(ds.attrs["converged"])
+        depth[i] = float(scene.lattice.height)
+        if probe == 0:
+            curves[(i, j)] = (ds.cmod.values, np.abs(ds.bending_load.values))
+            if scale == 1.0:
+                verified[j] = observed(exp, ds)
+    cov = np.asarray(dataset.fit_covariance.values)
+    grad = (np.log(peak[..., 1:]) - np.log(peak[..., :1])) / step  # d log peak / d x
+    se = np.sqrt(np.einsum("...i,ij,...j->...", grad, cov, grad))
+    rows = max(len(c[0]) for c in curves.values())
+    cmod = np.full((len(scales), len(seeds), rows), np.nan)
+    load = np.full_like(cmod, np.nan)
+    for (i, j), (c, l) in curves.items():
+        cmod[i, j, :len(c)], load[i, j, :len(l)] = c, l
+    middle, sigma = measured(exp)
+    low, high = middle * np.exp(-sigma), middle * np.exp(sigma)
+    classes = np.array([[classify(v, lo, hi) if np.isfinite(v) else "unreached"
+                         for v, lo, hi in zip(row, low, high)] for row in verified])
+    dims = ("scale", "seed")
+    out = xr.Dataset(
+        {"predicted_peak_load": (dims, peak[..., 0], {"units": "N", "long_name": "the "
+                                 "lattice's peak at the fitted values (scale 1: the fitted "
+                                 "test itself)"}),
+         "predicted_peak_se": (dims, se, {"units": "1", "long_name": "standard error of log "
+                               "peak from the fit's covariance (first order, the probes' "
+                               "gradient)"}),
+         "probe_peak_load": (dims + ("probe",), peak, {"units": "N", "long_name": "peak at "
+                             "the fitted values (probe 0) and with f_t (1) or G_F (2) times "
+                             f"exp({step:g})"}),
+         "peak_gradient": (dims + ("parameter",), grad, {"units": "1", "long_name": "d log "
+                           "peak / d (log f_t, log G_F), by the probes"}),
+         "converged": (dims + ("probe",), converged, {"units": "1", "long_name": "1 if every "
+                       "equilibrium of the run converged"}),
+         "verified_load": (("seed", "observable"), verified, {"units": "N", "long_name":
+                           "the fitted test's run at the fitted values: its peak and loads at "
+                           "the openings past it"}),
+         "verified_error": (("seed", "observable"), verified / middle - 1, {"units": "1",
+                            "long_name": "verified_load relative to the measured band's "
+                            "middle"}),
+         "verified_class": (("seed", "observable"), classes, {"long_name": "verified_load "
+                            "against the measured band: within, above, below, unreached"}),
+         "cmod": (dims + ("row",), cmod, {"units": "mm", "long_name": "crack-mouth opening at "
+                  "the fitted values (NaN past the run's last row)"}),
+         "bending_load": (dims + ("row",), load, {"units": "N", "long_name": "load at the "
+                          "fitted values"})},
+        coords={"scale": ("scale", np.array(scales), {"units": "1", "long_name": "width and "
+                          "height over the fitted test's"}),
+                "seed": ("seed", np.array(seeds, dtype=np.int64), {"units": "1",
+                         "long_name": "random seed of the sample"}),
+                "depth": ("scale", depth, {"units": "mm", "long_name": "beam depth D"}),
+                "parameter": ("parameter", np.array(PARAMETERS)),
+                "observable": ("observable", np.array(OBSERVABLES))},
+        attrs={"title": "lem calibration: predictions with the fitted values",
+               "experiment": exp.name,
+               "step": step, "fitted_tensile_strength": float(dataset.fitted_tensile_strength),
+               "fitted_fracture_energy": float(dataset.fitted_fracture_energy)})
+    return out
