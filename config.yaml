@@ -188,6 +188,10 @@ sweeps:
     vary: {loading.confinement: [0.0, 0.001, 0.002, 0.004]}
     figure: confinement
     loading: {mode: compression, max_strain: 0.04, steps: 100}
+    # past the peak, the run stops at 30 % of it (not the default 1 %): a confined sample never
+    # unloads to 1 %, and its exact model disintegrating cost 90 % of the sweep; the peaks
+    # (the envelope) are the same to the last bit (docs/throughput.md)
+    failure: {stop_stress_ratio: 0.3}
     solver: {method: cg}   # the exact model: right at every pressure on the stability map
   confinement_granular:   # the envelope of a cemented granular sample (paper scale: preset
     nx: [16]              # workflow/presets/confinement_granular.yaml, 24^2, 6 particles)
@@ -199,7 +203,7 @@ sweeps:
     matrix: {fraction: 0.6}
     phases: {particle: {stiffness: 10.0}, particle_matrix: {threshold: 0.005}}
     loading: {mode: compression, max_strain: 0.04, steps: 1000}
-    failure: {rule: most-critical}
+    failure: {rule: most-critical, stop_stress_ratio: 0.3}   # as confinement's
     solver: {method: cg, max_iter: 5000}
   brazilian:       # splitting against direct tensile strength, the same lattice (disk cut)
     nx: [40]

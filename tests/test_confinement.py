@@ -145,3 +145,29 @@ def test_moduli_are_nan_when_the_first_step_breaks():
                                      "loading.max_strain=0.05", "solver.method=linear"]))
     assert int(ds.n_broken[-1]) > 0
     assert np.isnan(float(ds.bulk_modulus)) and np.isnan(float(ds.poisson_ratio))
+
+
+@pytest.mark.parametrize("pressure, seed", [(0.001, 1)])
+def test_the_sweeps_stop_at_30_percent_keeps_the_peak_to_the_last_bit(pressure, seed):
+    """config.yaml's confinement sweep stops a run once its stress falls to 30 % of the peak
+    (failure.stop_stress_ratio 0.3, not 1 %): the peak and its strain are the full run's,
+    bit for bit, and the run stops as a failed sample, with fewer elements broken."""
+    import json
+    from pathlib import Path
+
+    import yaml
+
+    from lem.studies.sweep import point_scene
+
+    config = yaml.safe_load((Path(__file__).parents[1] / "config.yaml").read_text())
+    sweep = json.loads(json.dumps(config["sweeps"]["confinement"]))
+    assert sweep["failure"]["stop_stress_ratio"] == 0.3
+    point = (16, 0.3, 0.0, pressure, seed)
+    short = run_scene(point_scene(config["defaults"], sweep, point))
+    sweep["failure"]["stop_stress_ratio"] = 0.01
+    full = run_scene(point_scene(config["defaults"], sweep, point))
+    assert float(short.failure_stress) == float(full.failure_stress)
+    assert float(short.failure_strain) == float(full.failure_strain)
+    assert short.attrs["reason"] == "sample_failed"
+    assert int(short.n_broken[-1]) < int(full.n_broken[-1])
+    assert short.strain.size < full.strain.size

@@ -16,5 +16,5 @@ sweeps:
     matrix: {fraction: 0.6}
     phases: {particle: {stiffness: 10.0}, particle_matrix: {threshold: 0.005}}
     loading: {mode: compression, max_strain: 0.04, steps: 2000}
-    failure: {rule: most-critical}
+    failure: {rule: most-critical, stop_stress_ratio: 0.3}   # as config.yaml's
     solver: {method: cg, max_iter: 5000}

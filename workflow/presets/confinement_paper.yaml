@@ -9,4 +9,5 @@ sweeps:
     vary: {loading.confinement: [0.0, 0.0005, 0.001, 0.002, 0.003, 0.004, 0.006]}
     figure: confinement
     loading: {mode: compression, max_strain: 0.04, steps: 200}
+    failure: {stop_stress_ratio: 0.3}   # past the peak, stop at 30 % of it (config.yaml)
     solver: {method: cg}
