@@ -104,7 +104,7 @@ def test_the_default_calibration_fits_gregoire_and_predicts_the_100_mm_beam():
     """The default sweep (5 mm, seed 1): the fit, the run at the fitted values (every
     observable within the measured band) and the 100 mm beam's peak (docs/experiments.md)."""
     import lem
-    from lem.studies.calibrate import predict
+    from lem.studies.calibrate_predict import predict
     from lem.studies.sweep import collect, point_scene, points
 
     sweep, defaults = CONFIG["sweeps"]["calibrate_gregoire"], CONFIG["defaults"]

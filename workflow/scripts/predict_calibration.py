@@ -1,4 +1,4 @@
-"""Predict with a calibration's fitted values (lem.studies.calibrate.predict).
+"""Predict with a calibration's fitted values (lem.studies.calibrate_predict.predict).
 
 Input: ``results/{sweep}.nc`` (the design's dataset, with the fit). Output:
 ``results/predictions/{sweep}.nc``. Params: ``sweep`` (its config), ``defaults`` (the scene).
@@ -8,7 +8,7 @@ import xarray as xr
 
 from lem.atomic import write_atomic
 from lem.joblog import job_log
-from lem.studies.calibrate import predict
+from lem.studies.calibrate_predict import predict
 
 
 def main(smk):
