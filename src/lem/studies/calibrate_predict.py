@@ -16,10 +16,9 @@ from .sweep import point_scene, sweep_list
 
 def prediction_scenes(defaults: dict, sweep: dict, dataset) -> tuple[list, list, float]:
     """The prediction runs, (scale, seed, probe, scene) each, with the scales and the step:
-    the fitted values (probe 0) and
-    each parameter moved by the step in log (probes 1, 2), at scale 1 (the fitted test) and
-    at each of ``calibrate.predict_scales`` (width and height times the scale; thickness,
-    spacing and platen unchanged)."""
+    the fitted values (probe 0) and each parameter moved by the step in log (probes 1, 2), at
+    scale 1 (the fitted test) and at each of ``calibrate.predict_scales`` (width and height
+    times the scale; thickness, spacing and platen unchanged)."""
     spec = sweep.get("calibrate") or {}
     step = float(spec.get("step", DEFAULT_STEP))
     scales = [1.0] + [float(s) for s in spec.get("predict_scales", []) if float(s) != 1.0]
