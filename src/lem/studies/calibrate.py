@@ -22,8 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .experiment import OPENINGS
-from .size_effect import facet_beam
+from .experiment import OPENINGS, shipped_test
 
 OBSERVABLES = ("peak",) + tuple(f"load at {w:g} mm past the peak" for w in OPENINGS)
 PARAMETERS = ("element.threshold", "element.fracture_energy")  # f_t, G_F of the facets
@@ -117,18 +116,6 @@ def observed(exp, run) -> np.ndarray:
     return np.array([mine["peak"]] + [row[1] for row in mine["openings"]])
 
 
-def _experiment_of(beam: tuple):
-    from ..reference.experiments import EXPERIMENTS, matching
-
-    found = matching(beam[:5])
-    if found is None:
-        shipped = "; ".join(f"{e.name}: {e.geometry()}" for e in EXPERIMENTS.values())
-        raise ValueError("figure 'calibrate': the beam (length, depth, span, notch, "
-                         f"thickness) = {beam[:5]} is no shipped experiment's; shipped: "
-                         f"{shipped} (lem.reference.experiments)")
-    return found
-
-
 def calibration_fit(dims, shape, coords, runs, point):
     """The sweep's collect hook: each run's observables, the fit and its uncertainty."""
     levels = {d: len(coords[d]) for d in ("threshold", "fracture_energy") if d in dims}
@@ -136,19 +123,10 @@ def calibration_fit(dims, shape, coords, runs, point):
         raise ValueError("figure 'calibrate': the sweep varies the fitted keys over a grid, "
                          f"vary: {{{', '.join(PARAMETERS)}}} with at least {MIN_LEVELS} values "
                          f"each; got {levels or 'neither'}")
-    exp, rows, xs, ys = None, [], [], []
+    exp, rows, xs = None, [], []
     for ix in np.ndindex(shape):
         run = runs[point[ix]]
-        beam = facet_beam(run, "calibrate")
-        found = _experiment_of(beam)
-        if exp is not None and found is not exp:
-            raise ValueError(f"figure 'calibrate': one experiment per sweep; got {exp.name} "
-                             f"and {found.name}")
-        exp = found
-        units = (run.cmod.attrs.get("units"), run.bending_load.attrs.get("units"))
-        if units != ("mm", "N"):
-            raise ValueError("figure 'calibrate': the experiments are in mm and N; the "
-                             f"sweep's units are {units} (units: {{length: mm, force: N}})")
+        beam, exp = shipped_test(run, "calibrate", exp)
         rows.append(observed(exp, run))
         xs.append([np.log(beam[7] / exp.tensile_strength),
                    np.log(beam[8] / exp.fracture_energy)])

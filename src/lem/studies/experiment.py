@@ -14,8 +14,30 @@ from .size_effect import cohesive_curve, facet_beam
 OPENINGS = (0.05, 0.1, 0.15, 0.2)  # mm: the post-peak openings compared
 
 
+def shipped_test(run, figure: str, previous=None) -> tuple:
+    """(beam, experiment) of a sweep's run on a shipped test's geometry, in mm and N, the same
+    test as ``previous`` (the sweep's earlier runs'); one error naming the figure otherwise."""
+    from ..reference.experiments import EXPERIMENTS, matching
+
+    beam = facet_beam(run, figure)
+    found = matching(beam[:5])
+    if found is None:
+        shipped = "; ".join(f"{e.name}: {e.geometry()}" for e in EXPERIMENTS.values())
+        raise ValueError(f"figure '{figure}': the beam (length, depth, span, notch, "
+                         f"thickness) = {beam[:5]} is no shipped experiment's; shipped: "
+                         f"{shipped} (lem.reference.experiments)")
+    if previous is not None and found is not previous:
+        raise ValueError(f"figure '{figure}': one experiment per sweep; got {previous.name} "
+                         f"and {found.name}")
+    units = (run.cmod.attrs.get("units"), run.bending_load.attrs.get("units"))
+    if units != ("mm", "N"):
+        raise ValueError(f"figure '{figure}': the experiments are in mm and N; the "
+                         f"sweep's units are {units} (units: {{length: mm, force: N}})")
+    return beam, found
+
+
 def experiment_comparison(dims, shape, coords, runs, point):
-    from ..reference.experiments import EXPERIMENTS, compare, matching
+    from ..reference.experiments import compare
 
     nan = float("nan")
     n = len(OPENINGS)
@@ -27,21 +49,7 @@ def experiment_comparison(dims, shape, coords, runs, point):
     solved, exp = {}, None
     for ix in np.ndindex(shape):
         run = runs[point[ix]]
-        beam = facet_beam(run, "experiment")
-        found = matching(beam[:5])
-        if found is None:
-            shipped = "; ".join(f"{e.name}: {e.geometry()}" for e in EXPERIMENTS.values())
-            raise ValueError("figure 'experiment': the beam (length, depth, span, notch, "
-                             f"thickness) = {beam[:5]} is no shipped experiment's; shipped: "
-                             f"{shipped} (lem.reference.experiments)")
-        if exp is not None and found is not exp:
-            raise ValueError(f"figure 'experiment': one experiment per sweep; got {exp.name} "
-                             f"and {found.name}")
-        exp = found
-        units = (run.cmod.attrs.get("units"), run.bending_load.attrs.get("units"))
-        if units != ("mm", "N"):
-            raise ValueError("figure 'experiment': the experiments are in mm and N; the "
-                             f"sweep's units are {units} (units: {{length: mm, force: N}})")
+        beam, exp = shipped_test(run, "experiment", exp)
         published[ix] = exp.is_published(beam[5:9])
         mine = compare(exp, run.cmod.values, run.bending_load.values, OPENINGS)
         peak[ix], peak_error[ix], peak_class[ix] = (mine["peak"], mine["peak_error"],
