@@ -12,11 +12,14 @@ import numpy as np
 import pytest
 import yaml
 
+from lem.reference.experiments import compare, experiment
 from lem.studies.calibrate import OBSERVABLES, fit, quadratic, surface
+from lem.studies.experiment import OPENINGS
 from lem.studies.sweep import check_sweep, merge_nested
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((ROOT / "config.yaml").read_text())
+GREGOIRE = experiment("gregoire2013_d50_a05")
 GRID = np.array([[a, b] for a in (-0.6, -0.3, 0.0) for b in (-1.2, -0.6, 0.0)])
 # five observables, each a known quadratic in (x1, x2): log loads of a peak and a softening
 COEFS = np.array([[7.0, 0.8, 0.2, 0.1, 0.02, 0.05],
@@ -119,8 +122,14 @@ def test_the_default_calibration_fits_gregoire_and_predicts_the_100_mm_beam():
     assert float(ds.fit_chi2) == pytest.approx(0.398, abs=5e-4)
     assert ds.fit_at_design_edge.values.tolist() == [0, 0]
     assert ds.used_in_fit.values.tolist() == [1] * 5
+    assert float(ds.surface_loo_error[0]) == pytest.approx(0.027, abs=5e-4)  # the peak's
     pr = predict(defaults, sweep, ds)
     assert pr.verified_class.values.tolist() == [["within"] * 5]
+    # the classes are compare's, against the band's own edges
+    mine = compare(GREGOIRE, pr.cmod.values[0, 0][np.isfinite(pr.cmod.values[0, 0])],
+                   pr.bending_load.values[0, 0][np.isfinite(pr.cmod.values[0, 0])], OPENINGS)
+    assert [mine["peak_class"]] + [r[5] for r in mine["openings"]] == ["within"] * 5
+    assert mine["peak"] == pytest.approx(float(pr.verified_load[0, 0]), rel=1e-12)
     assert pr.verified_error.values[0] == pytest.approx([-0.024, 0.092, 0.142, 0.006, -0.063],
                                                         abs=5e-4)
     assert pr.predicted_peak_load.values[:, 0] == pytest.approx([998.8, 1645.0], abs=0.05)

@@ -14,9 +14,10 @@ m_k the measured band's middle, w_k^2 = sigma_k^2 + e_k^2 with sigma_k the band'
 log, log(high/low) / 2, and e_k the surface's own error (its leave-one-out residual); the
 covariance is (J^T J)^-1 times max(1, chi^2 / dof), the Particle Data Group's scale factor: the
 scatter's, widened where the misfit exceeds it. The prediction job
-(lem.studies.calibrate_predict) then runs the lattice at the fitted values (the fitted size: the check that the
-surface did not mislead) and at the other sizes, with two probes per size (each parameter
-moved by ``step`` in log) for the prediction's standard error by first-order propagation."""
+(lem.studies.calibrate_predict) then runs the lattice at the fitted values (the fitted size:
+the check that the surface did not mislead) and at the other sizes, with two probes per size
+(each parameter moved by ``step`` in log) for the prediction's standard error by first-order
+propagation."""
 
 from __future__ import annotations
 
@@ -108,12 +109,14 @@ def measured(exp) -> tuple[np.ndarray, np.ndarray]:
     return 0.5 * (low + high), 0.5 * np.log(high / low)
 
 
-def observed(exp, run) -> np.ndarray:
-    """A run's observables (N): its peak and its loads at OPENINGS past it (NaN: unreached)."""
+def observed(exp, run) -> tuple[np.ndarray, list[str]]:
+    """A run's observables (N): its peak and its loads at OPENINGS past it (NaN: unreached),
+    with their classes against the band (lem.reference.experiments.compare's)."""
     from ..reference.experiments import compare
 
     mine = compare(exp, run.cmod.values, run.bending_load.values, OPENINGS)
-    return np.array([mine["peak"]] + [row[1] for row in mine["openings"]])
+    values = np.array([mine["peak"]] + [row[1] for row in mine["openings"]])
+    return values, [mine["peak_class"]] + [row[5] for row in mine["openings"]]
 
 
 def calibration_fit(dims, shape, coords, runs, point):
@@ -127,7 +130,7 @@ def calibration_fit(dims, shape, coords, runs, point):
     for ix in np.ndindex(shape):
         run = runs[point[ix]]
         beam, exp = shipped_test(run, "calibrate", exp)
-        rows.append(observed(exp, run))
+        rows.append(observed(exp, run)[0])
         xs.append([np.log(beam[7] / exp.tensile_strength),
                    np.log(beam[8] / exp.fracture_energy)])
     obs = np.array(rows)

@@ -26,10 +26,10 @@ def plot_calibrate(ds, runs, path_png, path_pdf, title, predictions):
     points = np.column_stack([a.ravel(), b.ravel()])
     used = ds.used_in_fit.values.astype(bool)
     target, sigma = np.log(ds.measured_load.values), ds.fit_weight.values
+    terms = quadratic(points)
     chi2 = np.zeros(len(points))
     for k in np.flatnonzero(used):
-        coef = ds.surface_coefficient.values[k]
-        chi2 += ((quadratic(points) @ coef - target[k]) / sigma[k]) ** 2
+        chi2 += ((terms @ ds.surface_coefficient.values[k] - target[k]) / sigma[k]) ** 2
     design = ds.observed_load.isel(observable=0)
     grid_t = ds.threshold.broadcast_like(design).values.ravel()
     grid_g = ds.fracture_energy.broadcast_like(design).values.ravel()

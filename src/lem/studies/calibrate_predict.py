@@ -9,7 +9,7 @@ import json
 
 import numpy as np
 
-from ..reference.experiments import classify, experiment
+from ..reference.experiments import experiment
 from .calibrate import DEFAULT_STEP, OBSERVABLES, PARAMETERS, measured, observed
 from .sweep import point_scene, sweep_list
 
@@ -28,6 +28,8 @@ def prediction_scenes(defaults: dict, sweep: dict, dataset) -> tuple[list, list,
     out = []
     for scale in scales:
         for seed in sweep["seeds"]:
+            point = (sweep["nx"][0], *(sweep_list(sweep, n)[0] for n in ("alpha", "beta")),
+                     seed)
             for probe in range(3):
                 values = fitted * np.exp(step * (np.arange(2) == probe - 1))
                 own = json.loads(json.dumps(base))
@@ -35,8 +37,6 @@ def prediction_scenes(defaults: dict, sweep: dict, dataset) -> tuple[list, list,
                 lat.update(width=lat["width"] * scale, height=lat["height"] * scale)
                 own["element"] = dict(own.get("element") or {}, threshold=float(values[0]),
                                       fracture_energy=float(values[1]))
-                point = (sweep["nx"][0], *(sweep_list(sweep, n)[0] for n in ("alpha", "beta")),
-                         seed)
                 out.append((scale, int(seed), probe, point_scene(defaults, own, point)))
     return out, scales, step
 
@@ -56,6 +56,7 @@ def predict(defaults: dict, sweep: dict, dataset, run=None):
     peak = np.full((len(scales), len(seeds), 3), np.nan)
     curves, depth = {}, np.zeros(len(scales))
     verified = np.full((len(seeds), len(OBSERVABLES)), np.nan)
+    classes = np.full((len(seeds), len(OBSERVABLES)), "unreached", dtype=object)
     converged = np.ones((len(scales), len(seeds), 3), dtype=np.int8)
     for scale, seed, probe, scene in tasks:
         i, j = scales.index(scale), seeds.index(seed)
@@ -66,7 +67,7 @@ def predict(defaults: dict, sweep: dict, dataset, run=None):
         if probe == 0:
             curves[(i, j)] = (ds.cmod.values, np.abs(ds.bending_load.values))
             if scale == 1.0:
-                verified[j] = observed(exp, ds)
+                verified[j], classes[j] = observed(exp, ds)
     cov = np.asarray(dataset.fit_covariance.values)
     grad = (np.log(peak[..., 1:]) - np.log(peak[..., :1])) / step  # d log peak / d x
     se = np.sqrt(np.einsum("...i,ij,...j->...", grad, cov, grad))
@@ -75,10 +76,7 @@ def predict(defaults: dict, sweep: dict, dataset, run=None):
     load = np.full_like(cmod, np.nan)
     for (i, j), (c, l) in curves.items():
         cmod[i, j, :len(c)], load[i, j, :len(l)] = c, l
-    middle, sigma = measured(exp)
-    low, high = middle * np.exp(-sigma), middle * np.exp(sigma)
-    classes = np.array([[classify(v, lo, hi) if np.isfinite(v) else "unreached"
-                         for v, lo, hi in zip(row, low, high)] for row in verified])
+    middle, _ = measured(exp)
     dims = ("scale", "seed")
     out = xr.Dataset(
         {"predicted_peak_load": (dims, peak[..., 0], {"units": "N", "long_name": "the "
@@ -100,8 +98,9 @@ def predict(defaults: dict, sweep: dict, dataset, run=None):
          "verified_error": (("seed", "observable"), verified / middle - 1, {"units": "1",
                             "long_name": "verified_load relative to the measured band's "
                             "middle"}),
-         "verified_class": (("seed", "observable"), classes, {"long_name": "verified_load "
-                            "against the measured band: within, above, below, unreached"}),
+         "verified_class": (("seed", "observable"), classes.astype(str), {"long_name":
+                            "verified_load against the measured band (compare's classes): "
+                            "within, above, below, unreached"}),
          "cmod": (dims + ("row",), cmod, {"units": "mm", "long_name": "crack-mouth opening at "
                   "the fitted values (NaN past the run's last row)"}),
          "bending_load": (dims + ("row",), load, {"units": "N", "long_name": "load at the "
