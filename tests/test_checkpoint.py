@@ -49,6 +49,12 @@ SCENES = {
                    "element.threshold=0.01", "element.threshold_spread=0.3",
                    "loading.max_strain=0.05", "failure.rule=most-critical",
                    "solver.method=event"],
+    # softening facets whose G_F is projected at their onset (state the replay needs)
+    "facet-projected": ["lattice.nx=16", "lattice.ny=16", "lattice.kind=random",
+                        "element.type=facet", "element.youngs_modulus=30000",
+                        "element.threshold=3", "element.fracture_energy=0.003", "element.teeth=2",
+                        "element.fracture_area=projected", "failure.rule=most-critical",
+                        "failure.stop_stress_ratio=0.05", "solver.method=event"],
     "granular": ["lattice.nx=30", "lattice.ny=30", "packing.particles=6", "matrix.fraction=0.5",
                  "phases.particle_matrix.threshold=0.002", "loading.max_strain=0.02",
                  "loading.steps=60", "solver.method=linear"],

@@ -340,6 +340,33 @@ def test_the_concrete_beam_at_two_spacings_the_docs_quote():
     assert energies == pytest.approx([1.386, 1.348], abs=5e-4)
 
 
+@pytest.mark.slow
+def test_the_concrete_beam_with_projected_fracture_areas_the_docs_quote():
+    """docs/materials.md's objectivity table with element.fracture_area projected, D/10 and
+    D/20: peaks 3881.7 and 3841.2 N (3942 and 3928 with the facets' own areas), 1.168 and 1.062
+    G_F per ligament area (1.386, 1.348); the broken facets' projected area 0.991 and 0.869 of
+    the ligament (their own 1.183 and 1.074)."""
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    peaks, energies, shares = [], [], []
+    for spacing in (10.0, 5.0):
+        scene = load_scene(root / "scenes" / "concrete_beam.yaml",
+                           [f"lattice.spacing={spacing}", f"loading.contact={20 / spacing}",
+                            "element.fracture_area=projected"])
+        ds = run_scene(scene)
+        assert ds.attrs["reason"] == "sample_failed"
+        peaks.append(abs(float(ds.peak_bending_load)))
+        energies.append(float(ds.dissipated_energy[-1]) / (0.1 * 80 * 50))
+        network = build_network(scene)
+        broken = ds.element_damage.values >= 1.0
+        area = (facets(network)[0] * network.lengths)[broken]
+        shares.append(float((area * ds.element_fracture_area_ratio.values[broken]).sum()) / 80)
+    assert peaks == pytest.approx([3881.7, 3841.2], abs=0.5)
+    assert energies == pytest.approx([1.168, 1.062], abs=5e-4)
+    assert shares == pytest.approx([0.991, 0.869], abs=5e-4)
+
+
 def test_a_cells_moduli_and_strength_are_per_area_whatever_its_thickness():
     """A facet cell's stresses are per area, as its uniaxial tests' are: the regular cell of
     E = 30 GPa gives E = 30000 N/mm^2 and the same strength at t = 1 and 2 mm (before, the
@@ -357,3 +384,86 @@ def test_a_cells_moduli_and_strength_are_per_area_whatever_its_thickness():
         out.append((float(ds.young_modulus), float(ds.failure_stress)))
     assert out[0][0] == pytest.approx(30000.0, rel=1e-12)
     assert out[1] == pytest.approx(out[0], rel=1e-12)
+
+
+@pytest.mark.parametrize("turn", [0.0, 30.0, 90.0])
+def test_the_projected_fracture_area_is_the_facets_share_of_the_crack_plane(turn):
+    """element.fracture_area projected: at its onset a facet's G_F becomes G_F |n . p|, p the
+    major principal direction at its nodes. Under a uniform stress of principal axes turned by
+    ``turn`` (sigma_1 = 1, sigma_2 = -0.3, the affine field that is the regular lattice's exact
+    equilibrium), every interior facet's ratio is |n . p| (floored at twice the snap-back
+    limit's share), and its saw-tooth dissipates G_F h t times it."""
+    model = facet_model(kind="triangular", fracture_energy=0.1, softening="linear", teeth=12,
+                        fracture_area="projected")
+    net = model.network
+    theta = np.radians(turn)
+    p = np.array([np.cos(theta), np.sin(theta)])
+    rotation = np.array([[p[0], -p[1]], [p[1], p[0]]])
+    sigma = rotation @ np.diag([1.0, -0.3]) @ rotation.T
+    nu = 0.2
+    strain = ((1 + nu) * sigma - nu * np.trace(sigma) * np.eye(2)) / 30000.0
+    u = model.zeros()
+    u[:, :2] = net.positions[:, :2] @ strain.T
+    degree = np.bincount(net.node_i, minlength=net.n_nodes) + np.bincount(net.node_j,
+                                                                          minlength=net.n_nodes)
+    inner = np.flatnonzero((degree[net.node_i] == 6) & (degree[net.node_j] == 6))
+    assert inner.size > 50
+    model.onset(inner, u)
+    axis = net.vectors[inner, :2] / net.lengths[inner, None]
+    floor = 2.0 * net.lengths[inner] / snap_back_length("linear", model.normal_modulus[inner],
+                                                          3.0, 0.1)
+    expected = np.maximum(np.abs(axis @ p), floor)
+    np.testing.assert_allclose(model.fracture_area_ratio()[inner], expected, rtol=1e-9)
+    assert np.isnan(np.delete(model.fracture_area_ratio(), inner)).all()
+    # the saw-tooth of each: G_F |n . p| per unit facet area (the unit test's sum of drops)
+    secant = model.teeth_weight[inner] * model.normal_modulus[inner, None]
+    strains = model.teeth_strength[inner] * 3.0 / secant
+    drops = 0.5 * (secant - np.hstack([secant[:, 1:], np.zeros((inner.size, 1))])) * strains ** 2
+    np.testing.assert_allclose(net.lengths[inner] * drops.sum(axis=1), 0.1 * expected, rtol=1e-9)
+    # a second onset of the same facets changes nothing (it is the first tooth's only)
+    before = model.teeth_strength.copy()
+    model.onset(inner, 2.0 * u[:, ::-1])
+    np.testing.assert_array_equal(model.teeth_strength, before)
+
+
+def notched_strip(spacing: float, area: str):
+    """The 100 x 100 mm concrete strip of docs/materials.md's objectivity table, two 20 mm
+    notches (ligament 60 mm), pulled by clamped grips to separation."""
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    return load_scene(root / "scenes" / "concrete_beam.yaml", [
+        f"lattice.spacing={spacing}", "lattice.width=100", "lattice.height=100",
+        "loading.mode=tension", "loading.grips=clamped", "failure.stop_stress_ratio=0.01",
+        "lattice.notch=[[0, 0.5, 0.2, 0.5], [0.8, 0.5, 1.0, 0.5]]",
+        f"element.fracture_area={area}"])
+
+
+def where_the_energy_went(scene, ds) -> tuple[float, float, float]:
+    """Per G_F x ligament area: the energy dissipated, the broken facets' projected area (their
+    area times their ratio) and the energy their events released."""
+    network = build_network(scene)
+    facet = facets(network)[0] * network.lengths * 50.0
+    per = np.zeros(network.n_elements)
+    np.add.at(per, ds.break_element.values, ds.break_energy_released.values)
+    broken = ds.element_damage.values >= 1.0
+    ligament = 0.1 * 60.0 * 50.0
+    projected = facet[broken] * ds.element_fracture_area_ratio.values[broken]
+    return (float(ds.dissipated_energy[-1]) / ligament, float(projected.sum()) * 0.1 / ligament,
+            float(per[broken].sum()) / ligament)
+
+
+def test_a_tortuous_crack_dissipates_g_f_per_unit_of_its_mean_plane():
+    """The notched strip at 10 mm: with each facet's own area the crack dissipates 1.333 G_F
+    per ligament area (docs/materials.md); projected, 1.174: the broken facets' projected area
+    is 1.072 of the ligament and they release G_F times it within 2 % (the saw-tooth's
+    redistribution, as with their own areas); the peak moves by 0.5 %."""
+    own = run_scene(notched_strip(10.0, "facet"))
+    scene = notched_strip(10.0, "projected")
+    ds = run_scene(scene)
+    total, projected, broken = where_the_energy_went(scene, ds)
+    assert float(own.dissipated_energy[-1]) / (0.1 * 60 * 50) == pytest.approx(1.333, abs=5e-4)
+    assert (total, projected) == pytest.approx((1.174, 1.072), abs=5e-4)
+    assert 1.0 < broken / projected < 1.02
+    assert np.all(ds.element_fracture_area_ratio.values[ds.element_damage.values > 0] <= 1.0)
+    assert float(ds.failure_stress) / float(own.failure_stress) == pytest.approx(1.0, abs=0.01)

@@ -70,6 +70,10 @@ CONTRACT = (
              "teeth) up to the row", "softening"),
     Variable("element_damage", ("element",), "1", "damage at the last step: 1 - the "
              "element's secant stiffness over its own (1: broken)", "softening"),
+    Variable("element_fracture_area_ratio", ("element",), "1", "the area the element "
+             "dissipates its fracture energy over, over its facet's: 1, or its facet's "
+             "projection on the crack plane at its onset (element.fracture_area projected; NaN "
+             "where it never softened)", "softening"),
     Variable("break_tooth", ("break",), "1", "the saw-tooth step the event left the element "
              "in (element.teeth: it broke)", "softening"),
     Variable("burst_size", ("burst",), "1", "elements broken in each burst at one imposed load "

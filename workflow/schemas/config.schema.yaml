@@ -196,6 +196,14 @@ $defs:
         default: linear
       teeth: {type: integer, minimum: 1, maximum: 1000, description: 'facet: saw-tooth steps of the softening
           law (each a reduced stiffness and strength: one event)', default: 12}
+      fracture_area:
+        type: string
+        enum: [facet, projected]
+        description: 'facet: the area a facet dissipates G_F over: facet (its own, h t) or projected (its
+          projection on the crack plane, h t |n . p|, p the major principal stress direction at its nodes
+          at its onset: a tortuous crack dissipates G_F per unit area of its mean plane; after Berton
+          & Bolander 2006)'
+        default: facet
       criterion:
         type: string
         enum: [axial, absolute, combined, beam-particle, facet]
@@ -651,6 +659,12 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of element.teeth: the dataset''s dim ''teeth'''
+      element.fracture_area:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/fracture_area'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.fracture_area: the dataset''s dim ''fracture_area'''
       element.criterion:
         type: array
         items: {$ref: '#/$defs/scene_element/properties/criterion'}

@@ -209,6 +209,7 @@ class Driver:
         b.element.extend(int(e) for e in elements)
         b.stress.extend([stress] * elements.size)
         b.energy_released.extend([np.nan] * elements.size)
+        self.model.onset(elements, u)
         broke = self.model.fail(elements)  # a softening element may only lose a tooth
         b.tooth.extend(int(k) for k in np.where(self.model.intact[elements],
                                                 self.model.tooth[elements], self.model.teeth))
@@ -260,6 +261,7 @@ class Driver:
             "said": sorted(self._said), "peak": self.peak, "n_broken": self.n_broken,
             "floor_noted": self._floor_noted, "factorisations": self.factorisations,
             "elapsed": self._elapsed_before + time.perf_counter() - self._started})
+        state.update({f"model.{k}": v for k, v in self.model.softening_state().items()})
         for name in ("u_elastic", "elastic_end_forces"):
             if getattr(self, name) is not None:
                 state[name] = getattr(self, name)
@@ -271,6 +273,8 @@ class Driver:
         onto the model in their order, the solver's factor remade as it was (lem.solve), the
         records put back. Returns the loop's state."""
         order = np.asarray(state["breaks.element"], dtype=np.int64)
+        self.model.restore_softening({k[6:]: v for k, v in state.items()
+                                      if k.startswith("model.")})
         done = [self._first_broken]
 
         def break_to(count: int) -> None:
@@ -371,6 +375,7 @@ class Driver:
             properties={model.property_key: model.property_values},
             section_width=model.section_width(), sample_size=model.sample_size(),
             thickness=model.thickness, teeth=model.teeth, element_damage=model.damage(),
+            fracture_area_ratio=model.fracture_area_ratio(),
             history=self.history.frozen(),
             breaks=self.breaks.frozen(), broken_step=self.broken_step, u_final=u,
             gradient=gradient, forces=forces, chords=model.chords(u) if mechanical else None,

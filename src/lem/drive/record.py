@@ -141,6 +141,7 @@ class RunRecord:
     thickness: float  # out of plane (1: the paper's unit thickness)
     teeth: int  # saw-tooth steps of a failure (1: elastic-brittle)
     element_damage: np.ndarray  # (M,) 1 - the secant weight at the end (1: broken)
+    fracture_area_ratio: np.ndarray  # (M,) the area each dissipates G_F over / its facet's
     # the load path
     history: Rows
     breaks: BreakLog

@@ -290,6 +290,23 @@ class ElementModel(ABC):
             self.break_elements(broke)
         return broke
 
+    def onset(self, elements: np.ndarray, u: np.ndarray) -> None:
+        """Before ``elements`` fail at the state ``u`` (or one proportional to it by a positive
+        factor): a family whose softening is set by the state at its onset sets it here
+        (lem.elements.facet: the crack plane its fracture energy is projected on)."""
+
+    def softening_state(self) -> dict:
+        """The arrays :meth:`onset` set, for a checkpoint (lem.drive.checkpoint)."""
+        return {}
+
+    def restore_softening(self, state: dict) -> None:
+        """Put back what :meth:`softening_state` returned (before the breaks are replayed)."""
+
+    def fracture_area_ratio(self) -> np.ndarray:
+        """Per element, the area its fracture energy is dissipated over, over its own facet's
+        (1; lem.elements.facet's ``projected``: the facet's projection on its crack plane)."""
+        return np.ones(self.network.n_elements)
+
     def tooth_weights(self) -> np.ndarray | float:
         """Each element's secant weight on its current tooth (1: elastic-brittle)."""
         if self.teeth == 1:

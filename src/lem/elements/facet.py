@@ -16,7 +16,8 @@ The scene gives the material, E and nu, which lem.elements.calibration turns int
 alpha for the lattice at hand (the regular one: nu <= 1/3; a random one: nu <= 0.566). Its
 strength is the tensile strength f_t (element.threshold, a stress), its softening a law of
 the crack opening regularised by the element's length (lem.elements.softening: each element
-dissipates G_F per unit facet area, in mixed mode too), its failure surface the facet
+dissipates G_F per unit facet area, in mixed mode too; or per unit of the facet's projection
+on the crack plane, element.fracture_area projected), its failure surface the facet
 criterion (the energy's ellipse in tension and Mohr-Coulomb, lem.elements.criteria)."""
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ from .base import ElementModel
 from .beam import BeamModel
 from .calibration import AFFINE, DEFAULT_MIN_DISTANCE, RANDOM_SHEAR, affine_poisson, calibrate
 from .softening import LAWS, saw_tooth, snap_back_length
+from .virial import node_stress
 
 STRESS = "force / length^2"
 MATERIAL = {
@@ -83,6 +85,12 @@ class FacetModel(BeamModel):
                          "brittle (breaks at f_t)", choices=LAWS),
         "teeth": Key("int", 12, "facet: saw-tooth steps of the softening law (each a reduced "
                      "stiffness and strength: one event)", low=1, high=1000),
+        "fracture_area": Key("choice", "facet", "facet: the area a facet dissipates G_F over: "
+                             "facet (its own, h t) or projected (its projection on the crack "
+                             "plane, h t |n . p|, p the major principal stress direction at its "
+                             "nodes at its onset: a tortuous crack dissipates G_F per unit area "
+                             "of its mean plane; after Berton & Bolander 2006)",
+                             choices=("facet", "projected")),
     }
     property_key = "youngs_modulus"
     element_arrays = ("fracture_energy",)  # a phase's own G_F (cement, interfaces)
@@ -101,7 +109,8 @@ class FacetModel(BeamModel):
     def __init__(self, network, young: np.ndarray, poisson: float, thickness: float,
                  threshold: np.ndarray, linear: bool, residual: float = 0.0,
                  criterion: str | None = None, fracture_energy=np.inf, softening="brittle",
-                 teeth: int = 1, geometry: tuple | None = None, **criterion_keys):
+                 teeth: int = 1, geometry: tuple | None = None, fracture_area="facet",
+                 **criterion_keys):
         """``geometry``: the lattice's (kind, alpha, min_distance), whose shear curve E and nu
         are calibrated on (:func:`shear_curve`); None: the affine closed form, exact on the
         regular lattice (element.calibration affine)."""
@@ -125,6 +134,10 @@ class FacetModel(BeamModel):
         self.fracture_energy = np.asarray(fracture_energy, dtype=float) * np.ones(length.size)
         law = softening if np.all(np.isfinite(self.fracture_energy)) else "brittle"
         self.law = law
+        self.n_teeth = teeth
+        self.fracture_area = fracture_area
+        # the area each facet dissipates G_F over, over its own: NaN until its onset (projected)
+        self.area_ratio = np.full(length.size, np.nan if fracture_area == "projected" else 1.0)
         self.teeth_weight, self.teeth_strength = saw_tooth(
             law, teeth, modulus, threshold, self.fracture_energy, length)
         if not np.all(np.isfinite(self.teeth_strength)):
@@ -146,7 +159,8 @@ class FacetModel(BeamModel):
     def scene_arguments(cls, element, network, value):
         return {"young": value, "poisson": element.poissons_ratio,
                 "thickness": element.thickness, "fracture_energy": element.fracture_energy,
-                "softening": element.softening, "teeth": element.teeth}
+                "softening": element.softening, "teeth": element.teeth,
+                "fracture_area": element.fracture_area}
 
     @classmethod
     def shear_curve_wanted(cls, element) -> bool:
@@ -162,6 +176,51 @@ class FacetModel(BeamModel):
     @property
     def property_values(self):
         return self.young
+
+    def onset(self, elements: np.ndarray, u: np.ndarray) -> None:
+        """``projected``: at a facet's first tooth, its G_F becomes G_F |n . p| (n its normal,
+        the element's axis; p the major principal direction of the stress at its two nodes,
+        their cells' virial): the facet's share of the crack's mean plane, normal to p. So a
+        tortuous crack of facets dissipates G_F per unit area of that plane. Floored at twice
+        the snap-back limit's share (an element cannot dissipate less than its law allows)."""
+        if self.fracture_area != "projected" or self.teeth == 1:
+            return
+        new = elements[self.intact[elements] & (self.tooth[elements] == 0)
+                       & np.isnan(self.area_ratio[elements])]
+        if new.size == 0:
+            return
+        area = self.network.cell_area
+        sigma = node_stress(self.network, self.chords(u), self.end_forces(u))
+        i, j = self.node_i[new], self.node_j[new]
+        local = sigma[i] * area[i, None, None] + sigma[j] * area[j, None, None]
+        _, vectors = np.linalg.eigh(0.5 * (local + local.transpose(0, 2, 1)))
+        major = vectors[:, :, -1]  # eigh: ascending, the last the most tensile
+        axis = self.network.vectors[new, :2] / self.network.lengths[new, None]
+        share = np.abs(np.sum(axis * major, axis=1))
+        floor = 2.0 * self.network.lengths[new] / snap_back_length(
+            self.law, self.normal_modulus[new], self.threshold[new], self.fracture_energy[new])
+        self.area_ratio[new] = np.minimum(np.maximum(share, floor), 1.0)
+        self._retooth(new)
+
+    def _retooth(self, elements: np.ndarray) -> None:
+        """The saw-tooth of ``elements`` for their G_F times their area ratio."""
+        self.teeth_weight[elements], self.teeth_strength[elements] = saw_tooth(
+            self.law, self.n_teeth, self.normal_modulus[elements], self.threshold[elements],
+            self.fracture_energy[elements] * self.area_ratio[elements],
+            self.network.lengths[elements])
+
+    def softening_state(self) -> dict:
+        return {"area_ratio": self.area_ratio.copy()} if self.fracture_area == "projected" else {}
+
+    def restore_softening(self, state: dict) -> None:
+        if "area_ratio" in state:
+            self.area_ratio = np.asarray(state["area_ratio"], dtype=float).copy()
+            done = np.flatnonzero(np.isfinite(self.area_ratio))
+            if done.size:
+                self._retooth(done)
+
+    def fracture_area_ratio(self) -> np.ndarray:
+        return self.area_ratio.copy()
 
     def section_width(self):
         return self.facet

@@ -109,7 +109,8 @@ def softening_quantities(run: RunRecord) -> dict:
     each element's final damage and each event's tooth."""
     released = np.concatenate([[0.0], np.cumsum(np.nan_to_num(run.breaks.energy_released))])
     return {"dissipated_energy": released[run.history.failures],
-            "element_damage": run.element_damage, "break_tooth": run.breaks.tooth}
+            "element_damage": run.element_damage, "break_tooth": run.breaks.tooth,
+            "element_fracture_area_ratio": run.fracture_area_ratio}
 
 
 def stress_quantities(run: RunRecord) -> dict:
