@@ -13,6 +13,7 @@ from lem.drive.sample import build_model, build_network
 from lem.elements.calibration import RANDOM_SHEAR
 from lem.elements.facet import measure_shear_curve
 from lem.elements.softening import CORNERS, saw_tooth, snap_back_length, stress_at_strain
+from lem.elements.softening import ripple as softening_ripple
 from lem.geometry.dual import facets
 from lem.geometry.random_lattice import random_lattice
 
@@ -191,6 +192,12 @@ def test_the_saw_tooth_dissipates_g_f_per_facet_area(law, length):
         on_curve = first * (end / first) ** (np.arange(1, teeth) / teeth)
         ripple = strain[1:] / on_curve
         assert np.allclose(ripple, ripple[0], rtol=1e-9) and 1.0 < ripple[0] < 1.4
+        # softening.ripple is that factor; ~ (w_c E / (f_t l))^(1/(2N)) (the peaks' sum short
+        # of G_F by about 1/q, q = (eps_c / eps_0)^(1/N), made up by s^2 ~ q): within 1.1 %
+        s = softening_ripple(law, teeth, young, f_t, g_f, np.array([length]))[0]
+        assert s == pytest.approx(ripple[0], rel=1e-12)
+        wc = CORNERS[law][-1][0] * g_f[0] / f_t[0]
+        assert s == pytest.approx((wc * young[0] / (f_t[0] * length)) ** (0.5 / teeth), rel=0.011)
         stress = stress_at_strain(law, on_curve, young[0], f_t[0], g_f[0], length)
         np.testing.assert_allclose(strength[0, 1:] * f_t[0], ripple[0] * stress, rtol=1e-9)
     assert CORNERS[law][-1][1] == 0.0
@@ -365,6 +372,32 @@ def test_the_concrete_beam_with_projected_fracture_areas_the_docs_quote():
     assert peaks == pytest.approx([3881.7, 3841.2], abs=0.5)
     assert energies == pytest.approx([1.168, 1.062], abs=5e-4)
     assert shares == pytest.approx([0.991, 0.869], abs=5e-4)
+
+
+@pytest.mark.slow
+def test_the_saw_tooths_ripple_is_the_strips_strength_above_f_t():
+    """The teeth's strengths ride the ripple s = (w_c E_0 / (f_t l))^(1/(2N)) above the
+    softening curve (1.057 at 40 teeth, 1.014 at 160 for the 10 mm facets), and the peaks with
+    them (benchmarks/bench_teeth.py): the unnotched strip at 10 mm (projected areas) carries
+    1.0456 f_t with 40 teeth, 1.0170 with 160 (1.0089 by Richardson from 160 and 320); the
+    beam 3799.2 N with 160 (3881.7 with 40)."""
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    strengths = []
+    for teeth in (40, 160):
+        scene = load_scene(root / "scenes" / "concrete_beam.yaml", [
+            "lattice.spacing=10", "lattice.width=100", "lattice.height=100",
+            "loading.mode=tension", "loading.grips=clamped", "failure.stop_stress_ratio=0.01",
+            "lattice.notch=null", "element.fracture_area=projected", f"element.teeth={teeth}"])
+        strengths.append(float(run_scene(scene).failure_stress) / 3.0)
+    assert strengths == pytest.approx([1.0456, 1.0170], abs=5e-5)
+    ds = run_scene(load_scene(root / "scenes" / "concrete_beam.yaml", [
+        "lattice.spacing=10", "loading.contact=2", "element.fracture_area=projected",
+        "element.teeth=160"]))
+    assert abs(float(ds.peak_bending_load)) == pytest.approx(3799.2, abs=0.5)
+    # the run says how large its ripple is (its shortest facets': the largest s)
+    assert ds.attrs["saw_tooth_ripple"] == pytest.approx(1.0155, abs=5e-5)
 
 
 def test_a_cells_moduli_and_strength_are_per_area_whatever_its_thickness():

@@ -172,6 +172,9 @@ ATTRIBUTES = (
     Attribute("image", "packing.image: the labelled image the phases came from", "image"),
     Attribute("image_pixels", "packing.image: its width x height in pixels", "image"),
     Attribute("pixel_size", "packing.image: a pixel's width in lengths", "image"),
+    Attribute("saw_tooth_ripple", "the largest factor s the softening teeth ride above their "
+              "curve (~ (w_c E_0 / (f_t l))^(1/(2 element.teeth))): the peaks are biased up by "
+              "a part of s - 1; more teeth bring it down (docs/materials.md)", "softening"),
     Attribute("random_nodes", "nodes of the random lattice (lattice.kind random)", "random"),
     Attribute("packing_fraction", "area fraction of the disks in their box", "granular"),
     Attribute("packing_status", "why the packer stopped", "granular"),

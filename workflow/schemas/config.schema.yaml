@@ -195,7 +195,9 @@ $defs:
           linear, bilinear (Petersson), or brittle (breaks at f_t)'
         default: linear
       teeth: {type: integer, minimum: 1, maximum: 1000, description: 'facet: saw-tooth steps of the softening
-          law (each a reduced stiffness and strength: one event)', default: 12}
+          law (each a reduced stiffness and strength: one event); the teeth ride a ripple s ~ (w_c E /
+          (f_t l))^(1/(2 teeth)) above the law, which biases the peaks up (the result''s saw_tooth_ripple)',
+        default: 12}
       fracture_area:
         type: string
         enum: [facet, projected]

@@ -376,6 +376,7 @@ class Driver:
             section_width=model.section_width(), sample_size=model.sample_size(),
             thickness=model.thickness, teeth=model.teeth, element_damage=model.damage(),
             fracture_area_ratio=model.fracture_area_ratio(),
+            saw_tooth_ripple=model.saw_tooth_ripple(),
             history=self.history.frozen(),
             breaks=self.breaks.frozen(), broken_step=self.broken_step, u_final=u,
             gradient=gradient, forces=forces, chords=model.chords(u) if mechanical else None,

@@ -142,6 +142,7 @@ class RunRecord:
     teeth: int  # saw-tooth steps of a failure (1: elastic-brittle)
     element_damage: np.ndarray  # (M,) 1 - the secant weight at the end (1: broken)
     fracture_area_ratio: np.ndarray  # (M,) the area each dissipates G_F over / its facet's
+    saw_tooth_ripple: float  # the teeth's largest factor above the curve (NaN: no saw-tooth)
     # the load path
     history: Rows
     breaks: BreakLog

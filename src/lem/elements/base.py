@@ -307,6 +307,11 @@ class ElementModel(ABC):
         (1; lem.elements.facet's ``projected``: the facet's projection on its crack plane)."""
         return np.ones(self.network.n_elements)
 
+    def saw_tooth_ripple(self) -> float:
+        """The largest factor a softening family's teeth ride above its curve
+        (lem.elements.softening.ripple; NaN without a saw-tooth)."""
+        return float("nan")
+
     def tooth_weights(self) -> np.ndarray | float:
         """Each element's secant weight on its current tooth (1: elastic-brittle)."""
         if self.teeth == 1:

@@ -35,7 +35,7 @@ from ..solve.periodic import cell_system, tie_matrix
 from .base import ElementModel
 from .beam import BeamModel
 from .calibration import AFFINE, DEFAULT_MIN_DISTANCE, RANDOM_SHEAR, affine_poisson, calibrate
-from .softening import LAWS, saw_tooth, snap_back_length
+from .softening import LAWS, ripple, saw_tooth, snap_back_length
 from .virial import node_stress
 
 STRESS = "force / length^2"
@@ -84,7 +84,9 @@ class FacetModel(BeamModel):
                          "opening (lem.elements.softening): linear, bilinear (Petersson), or "
                          "brittle (breaks at f_t)", choices=LAWS),
         "teeth": Key("int", 12, "facet: saw-tooth steps of the softening law (each a reduced "
-                     "stiffness and strength: one event)", low=1, high=1000),
+                     "stiffness and strength: one event); the teeth ride a ripple s ~ (w_c E / "
+                     "(f_t l))^(1/(2 teeth)) above the law, which biases the peaks up (the "
+                     "result's saw_tooth_ripple)", low=1, high=1000),
         "fracture_area": Key("choice", "facet", "facet: the area a facet dissipates G_F over: "
                              "facet (its own, h t) or projected (its projection on the crack "
                              "plane, h t |n . p|, p the major principal stress direction at its "
@@ -221,6 +223,12 @@ class FacetModel(BeamModel):
 
     def fracture_area_ratio(self) -> np.ndarray:
         return self.area_ratio.copy()
+
+    def saw_tooth_ripple(self) -> float:
+        if self.teeth == 1:
+            return float("nan")
+        return float(np.max(ripple(self.law, self.n_teeth, self.normal_modulus, self.threshold,
+                                   self.fracture_energy, self.network.lengths)))
 
     def section_width(self):
         return self.facet

@@ -67,9 +67,23 @@ def saw_tooth(law: str, teeth: int, young: np.ndarray, f_t: np.ndarray, g_f: np.
     teeth (column k = 0 the elastic element: 1, 1). ``brittle``: one tooth (the element breaks
     at f_t). Energy-equivalent: each element dissipates G_F per unit facet area (NaN where it
     cannot: a snap-back, l > :func:`snap_back_length`)."""
+    return _teeth(law, teeth, young, f_t, g_f, length)[:2]
+
+
+def ripple(law: str, teeth: int, young: np.ndarray, f_t: np.ndarray, g_f: np.ndarray,
+           length: np.ndarray) -> np.ndarray:
+    """Per element, the factor s its teeth k >= 1 ride above the curve (their strains and
+    stresses s times the curve's point on their secant; ~ (w_c E / (f_t l))^(1/(2N))): the
+    first softened teeth carry up to s f_t, so the peaks a run climbs to are biased up by a
+    part of s - 1 (docs/materials.md, "The saw-tooth's own error"). 1 for one tooth."""
+    return _teeth(law, teeth, young, f_t, g_f, length)[2]
+
+
+def _teeth(law, teeth, young, f_t, g_f, length):
+    """:func:`saw_tooth`'s weights and strengths, and :func:`ripple`'s s."""
     m = young.size
     if law == "brittle" or teeth == 1:
-        return np.ones((m, 1)), np.ones((m, 1))
+        return np.ones((m, 1)), np.ones((m, 1)), np.ones(m)
     first = f_t / young
     last = CORNERS[law][-1][0] * g_f / f_t / length  # eps_c, where the curve ends
     k = np.arange(teeth)
@@ -91,4 +105,4 @@ def saw_tooth(law: str, teeth: int, young: np.ndarray, f_t: np.ndarray, g_f: np.
     strength = np.hstack([np.ones((m, 1)), stress[:, 1:] * scale[:, None] / f_t[:, None]])
     weight = secant / young[:, None]
     weight[never], strength[never] = 1.0, 1.0
-    return weight, strength
+    return weight, strength, np.where(never, 1.0, scale)

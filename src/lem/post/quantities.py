@@ -192,6 +192,8 @@ def run_attributes(run: RunRecord) -> dict:
         "n_elements": int(run.network.n_elements),
         "dofs_per_node": run.dofs,
     }
+    if APPLIES["softening"](run):
+        attrs["saw_tooth_ripple"] = run.saw_tooth_ripple
     attrs.update(run.network.attrs)
     attrs.update(run.scene.mode.attribute_values(run))  # the test's geometry (lem.loading)
     return attrs
