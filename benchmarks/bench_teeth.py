@@ -9,12 +9,16 @@ two counts (first order in 1/N, as the ripple).
 
     .venv/bin/python benchmarks/bench_teeth.py [--spacing 10] [--teeth 20 40 80 160 320]
                                                [--tests beam notched strip] [--set KEY=VALUE ...]
+                                               [--figure docs/figures/teeth.png]
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+from pathlib import Path
+
+import numpy as np
 
 import lem
 from bench_objectivity import F_T, G_F, THICKNESS, beam, notched, unnotched
@@ -30,7 +34,9 @@ def main() -> None:
                     choices=["beam", "notched", "strip"])
     ap.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE",
                     help="scene overrides for every run")
+    ap.add_argument("--figure", type=Path, help="the peaks against the events, per test")
     args = ap.parse_args()
+    curves = {}
     print("| test | teeth | peak | dissipated / (G_F ligament) | events | s |")
     print("|---|---|---|---|---|---|")
     for key, name, make, ligament, unit, peak_of in (
@@ -41,19 +47,54 @@ def main() -> None:
             ("strip", "strip", unnotched, 100.0, "f_t", lambda ds: float(ds.failure_stress) / F_T)):
         if key not in args.tests:
             continue
-        peaks = []
+        peaks, events, walls = [], [], []
         for teeth in args.teeth:
             start = time.perf_counter()
             ds = lem.run_scene(make(args.spacing, [*args.set, f"element.teeth={teeth}"]))
             wall = time.perf_counter() - start
             peaks.append(peak_of(ds))
+            events.append(ds.sizes["break"])
+            walls.append(wall)
             energy = float(ds.dissipated_energy[-1]) / (G_F * ligament * THICKNESS)
             print(f"| {name} | {teeth} | {peaks[-1]:.4f} {unit} | {energy:.3f} | "
                   f"{ds.sizes['break']} | {wall:.1f} |", flush=True)
+        limit = float("nan")
         if len(peaks) > 1:
             (n1, n2), (p1, p2) = args.teeth[-2:], peaks[-2:]
+            limit = (n2 * p2 - n1 * p1) / (n2 - n1)
             print(f"| {name} | inf (Richardson, {n1} and {n2}) | "
-                  f"{(n2 * p2 - n1 * p1) / (n2 - n1):.4f} {unit} | | | |", flush=True)
+                  f"{limit:.4f} {unit} | | | |", flush=True)
+        curves[name] = (unit, events, walls, peaks, limit)
+    if args.figure:
+        draw(curves, args)
+
+
+def draw(curves: dict, args) -> None:
+    """Accuracy against cost: each test's peak over the teeth's events (log), labelled by N,
+    with Richardson's limit dashed."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import matplotlib.ticker
+
+    fig, axes = plt.subplots(1, len(curves), figsize=(4.2 * len(curves), 3.6))
+    for ax, (name, (unit, events, walls, peaks, limit)) in zip(np.atleast_1d(axes),
+                                                                curves.items()):
+        ax.semilogx(events, peaks, "o-")
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        for n, x, y, w in zip(args.teeth, events, peaks, walls):
+            ax.annotate(f"{n} ({w:.0f} s)", (x, y), textcoords="offset points", xytext=(4, 4),
+                        fontsize=7)
+        if np.isfinite(limit):
+            ax.axhline(limit, ls="--", lw=0.8, color="k", label="N -> inf (Richardson)")
+            ax.legend(fontsize=7)
+        ax.set_xlabel("events (one per tooth)")
+        ax.set_ylabel(f"peak ({unit})")
+        ax.set_title(f"{name}, {args.spacing:g} mm", fontsize=9)
+    fig.tight_layout()
+    args.figure.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(args.figure, dpi=110)
 
 
 if __name__ == "__main__":
