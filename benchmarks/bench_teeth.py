@@ -5,10 +5,12 @@ cost grows as N; the teeth's strengths ride a ripple s = (w_c E_0 / (f_t l))^(1/
 the softening curve (lem.elements.softening), so the peaks fall towards the curve's as the
 teeth multiply. Per N: the peak, the energy dissipated per G_F x ligament area, the events and
 the wall time; below each test, Richardson's estimate of the peak at N -> inf from the last
-two counts (first order in 1/N, as the ripple).
+two counts (first order in 1/N, as the ripple). ``--fits ripple stretch`` runs each
+element.teeth_fit in turn (one figure, a curve each).
 
     .venv/bin/python benchmarks/bench_teeth.py [--spacing 10] [--teeth 20 40 80 160 320]
                                                [--tests beam notched strip] [--set KEY=VALUE ...]
+                                               [--fits ripple stretch]
                                                [--figure docs/figures/teeth.png]
 """
 
@@ -34,11 +36,21 @@ def main() -> None:
                     choices=["beam", "notched", "strip"])
     ap.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE",
                     help="scene overrides for every run")
+    ap.add_argument("--fits", nargs="+", default=["ripple"], choices=["ripple", "stretch"],
+                    help="element.teeth_fit of the runs, each in turn")
     ap.add_argument("--figure", type=Path, help="the peaks against the events, per test")
     args = ap.parse_args()
     curves = {}
-    print("| test | teeth | peak | dissipated / (G_F ligament) | events | s |")
-    print("|---|---|---|---|---|---|")
+    print("| fit | test | teeth | peak | dissipated / (G_F ligament) | events | s |")
+    print("|---|---|---|---|---|---|---|")
+    for fit in args.fits:
+        run_fit(fit, args, curves)
+    if args.figure:
+        draw(curves, args)
+
+
+def run_fit(fit: str, args, curves: dict) -> None:
+    """One teeth_fit's rows, and its curves (``curves[test][fit]``)."""
     for key, name, make, ligament, unit, peak_of in (
             ("beam", "beam", beam, 80.0, f"of the cohesive crack's {COHESIVE_PEAK} N",
              lambda ds: abs(float(ds.peak_bending_load)) / COHESIVE_PEAK),
@@ -50,28 +62,27 @@ def main() -> None:
         peaks, events, walls = [], [], []
         for teeth in args.teeth:
             start = time.perf_counter()
-            ds = lem.run_scene(make(args.spacing, [*args.set, f"element.teeth={teeth}"]))
+            ds = lem.run_scene(make(args.spacing, [*args.set, f"element.teeth={teeth}",
+                                                   f"element.teeth_fit={fit}"]))
             wall = time.perf_counter() - start
             peaks.append(peak_of(ds))
             events.append(ds.sizes["break"])
             walls.append(wall)
             energy = float(ds.dissipated_energy[-1]) / (G_F * ligament * THICKNESS)
-            print(f"| {name} | {teeth} | {peaks[-1]:.4f} {unit} | {energy:.3f} | "
+            print(f"| {fit} | {name} | {teeth} | {peaks[-1]:.4f} {unit} | {energy:.3f} | "
                   f"{ds.sizes['break']} | {wall:.1f} |", flush=True)
         limit = float("nan")
         if len(peaks) > 1:
             (n1, n2), (p1, p2) = args.teeth[-2:], peaks[-2:]
             limit = (n2 * p2 - n1 * p1) / (n2 - n1)
-            print(f"| {name} | inf (Richardson, {n1} and {n2}) | "
+            print(f"| {fit} | {name} | inf (Richardson, {n1} and {n2}) | "
                   f"{limit:.4f} {unit} | | | |", flush=True)
-        curves[name] = (unit, events, walls, peaks, limit)
-    if args.figure:
-        draw(curves, args)
+        curves.setdefault(name, {})[fit] = (unit, events, walls, peaks, limit)
 
 
 def draw(curves: dict, args) -> None:
-    """Accuracy against cost: each test's peak over the teeth's events (log), labelled by N,
-    with Richardson's limit dashed."""
+    """Accuracy against cost: each test's peak over the teeth's events (log), labelled by N
+    and wall time, a curve per fit, with Richardson's limit dashed."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -79,16 +90,17 @@ def draw(curves: dict, args) -> None:
     import matplotlib.ticker
 
     fig, axes = plt.subplots(1, len(curves), figsize=(4.2 * len(curves), 3.6))
-    for ax, (name, (unit, events, walls, peaks, limit)) in zip(np.atleast_1d(axes),
-                                                                curves.items()):
-        ax.semilogx(events, peaks, "o-")
+    for ax, (name, fits) in zip(np.atleast_1d(axes), curves.items()):
+        for fit, (unit, events, walls, peaks, limit) in fits.items():
+            line, = ax.semilogx(events, peaks, "o-", label=f"teeth_fit {fit}")
+            for n, x, y, w in zip(args.teeth, events, peaks, walls):
+                ax.annotate(f"{n} ({w:.0f} s)", (x, y), textcoords="offset points",
+                            xytext=(4, 4), fontsize=7)
+            if np.isfinite(limit):
+                ax.axhline(limit, ls="--", lw=0.8, color=line.get_color(),
+                           label=f"{fit}: N -> inf (Richardson)")
         ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-        for n, x, y, w in zip(args.teeth, events, peaks, walls):
-            ax.annotate(f"{n} ({w:.0f} s)", (x, y), textcoords="offset points", xytext=(4, 4),
-                        fontsize=7)
-        if np.isfinite(limit):
-            ax.axhline(limit, ls="--", lw=0.8, color="k", label="N -> inf (Richardson)")
-            ax.legend(fontsize=7)
+        ax.legend(fontsize=7)
         ax.set_xlabel("events (one per tooth)")
         ax.set_ylabel(f"peak ({unit})")
         ax.set_title(f"{name}, {args.spacing:g} mm", fontsize=9)

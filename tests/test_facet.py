@@ -203,6 +203,40 @@ def test_the_saw_tooth_dissipates_g_f_per_facet_area(law, length):
     assert CORNERS[law][-1][1] == 0.0
 
 
+@pytest.mark.parametrize("law", ["linear", "bilinear"])
+@pytest.mark.parametrize("length", [1.0, 5.0, 50.0])
+def test_the_stretched_saw_tooth_dissipates_g_f_with_no_tooth_above_f_t(law, length):
+    """teeth_fit stretch: the teeth's peaks on the law with its openings stretched by c
+    (G_F c in its corners), c found so that the drops sum to G_F; every tooth k >= 1 weaker
+    than f_t (ripple's first ones are s f_t), c > 1 and falling with the teeth as the ripple's
+    s^2 ~ q does."""
+    young, f_t, g_f = np.array([30000.0]), np.array([3.0]), np.array([0.1])
+    stretch = []
+    for teeth in (12, 40):
+        weight, strength = saw_tooth(law, teeth, young, f_t, g_f, np.array([length]), "stretch")
+        secant = weight[0] * young[0]
+        strain = strength[0] * f_t[0] / secant
+        drops = 0.5 * (secant - np.append(secant[1:], 0.0)) * strain ** 2
+        assert length * drops.sum() == pytest.approx(g_f[0], rel=1e-12)
+        assert strength[0, 0] == 1.0 and np.all(strength[0, 1:] < 1.0)
+        assert np.all(np.diff(weight[0]) < 0) and np.all(np.diff(strength[0]) < 0)
+        c = softening_ripple(law, teeth, young, f_t, g_f, np.array([length]), "stretch")[0]
+        # the teeth lie on the stretched law: its stress at their strains
+        np.testing.assert_allclose(
+            strength[0, 1:] * f_t[0],
+            stress_at_strain(law, strain[1:], young[0], f_t[0], c * g_f[0], length), rtol=1e-9)
+        q = (CORNERS[law][-1][0] * c * g_f[0] / f_t[0] * young[0] / (f_t[0] * length)) ** (
+            1 / teeth)
+        # the law's end over eps_0 to the power 1/N: c = q for the linear law (found, to
+        # round-off: c^(N - 1) = w_c E / (f_t l)), below it for the bilinear one
+        assert 1.0 < c <= q * (1 + 1e-12)
+        assert (c == pytest.approx(q, rel=1e-12)) == (law == "linear")
+        stretch.append(c)
+        ripple_first = saw_tooth(law, teeth, young, f_t, g_f, np.array([length]))[1][0, 1]
+        assert ripple_first > 1.0  # the ripple's first softened tooth is stronger than f_t
+    assert stretch[1] < stretch[0]
+
+
 def pulled_facet(model, angle: float):
     """The model's largest facet alone, its second node pulled 1e-4 along ``angle`` off the
     element's axis (opening and sliding mixed): the element and the displacements."""
@@ -398,6 +432,28 @@ def test_the_saw_tooths_ripple_is_the_strips_strength_above_f_t():
     assert abs(float(ds.peak_bending_load)) == pytest.approx(3799.2, abs=0.5)
     # the run says how large its ripple is (its shortest facets': the largest s)
     assert ds.attrs["saw_tooth_ripple"] == pytest.approx(1.0155, abs=5e-5)
+
+
+@pytest.mark.slow
+def test_the_stretched_teeth_reach_the_peaks_in_fewer_teeth():
+    """teeth_fit stretch (benchmarks/bench_teeth.py): with 40 teeth the concrete beam at 10 mm
+    (projected areas) peaks at 3780.4 N, where the ripple needs 320 (its 40 teeth:
+    3881.7 N; Richardson's limit from 160 and 320: 3774.2 N); the unnotched strip at
+    0.9932 f_t (the ripple's 40: 1.0456)."""
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    ds = run_scene(load_scene(root / "scenes" / "concrete_beam.yaml", [
+        "lattice.spacing=10", "loading.contact=2", "element.fracture_area=projected",
+        "element.teeth_fit=stretch"]))
+    assert abs(float(ds.peak_bending_load)) == pytest.approx(3780.4, abs=0.5)
+    assert ds.attrs["saw_tooth_ripple"] == pytest.approx(1.1349, abs=5e-5)  # c, not s
+    scene = load_scene(root / "scenes" / "concrete_beam.yaml", [
+        "lattice.spacing=10", "lattice.width=100", "lattice.height=100", "loading.mode=tension",
+        "loading.grips=clamped", "failure.stop_stress_ratio=0.01", "lattice.notch=null",
+        "element.fracture_area=projected", "element.teeth_fit=stretch"])
+    assert float(run_scene(scene).failure_stress) / 3.0 == pytest.approx(0.9932,
+                                                                          abs=5e-5)
 
 
 def test_a_cells_moduli_and_strength_are_per_area_whatever_its_thickness():

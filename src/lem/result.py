@@ -172,9 +172,11 @@ ATTRIBUTES = (
     Attribute("image", "packing.image: the labelled image the phases came from", "image"),
     Attribute("image_pixels", "packing.image: its width x height in pixels", "image"),
     Attribute("pixel_size", "packing.image: a pixel's width in lengths", "image"),
-    Attribute("saw_tooth_ripple", "the largest factor s the softening teeth ride above their "
-              "curve (~ (w_c E_0 / (f_t l))^(1/(2 element.teeth))): the peaks are biased up by "
-              "a part of s - 1; more teeth bring it down (docs/materials.md)", "softening"),
+    Attribute("saw_tooth_ripple", "how far the softening teeth stand off their law, the "
+              "largest over the elements: element.teeth_fit ripple, the factor s they ride above "
+              "it (~ (w_c E_0 / (f_t l))^(1/(2 element.teeth))), the peaks biased up by a part "
+              "of s - 1; stretch, the factor the law's openings are stretched by "
+              "(docs/materials.md)", "softening"),
     Attribute("random_nodes", "nodes of the random lattice (lattice.kind random)", "random"),
     Attribute("packing_fraction", "area fraction of the disks in their box", "granular"),
     Attribute("packing_status", "why the packer stopped", "granular"),

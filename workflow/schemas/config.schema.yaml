@@ -198,6 +198,14 @@ $defs:
           law (each a reduced stiffness and strength: one event); the teeth ride a ripple s ~ (w_c E /
           (f_t l))^(1/(2 teeth)) above the law, which biases the peaks up (the result''s saw_tooth_ripple)',
         default: 12}
+      teeth_fit:
+        type: string
+        enum: [ripple, stretch]
+        description: 'facet: how the teeth dissipate G_F: ripple (Rots'' energy-equivalent saw-tooth:
+          the teeth s times above the law, the first softened ones stronger than f_t) or stretch (the
+          teeth on the law with its openings stretched by the factor that makes them dissipate G_F: none
+          above f_t; the peaks converge in fewer teeth, docs/materials.md)'
+        default: ripple
       fracture_area:
         type: string
         enum: [facet, projected]
@@ -661,6 +669,12 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of element.teeth: the dataset''s dim ''teeth'''
+      element.teeth_fit:
+        type: array
+        items: {$ref: '#/$defs/scene_element/properties/teeth_fit'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of element.teeth_fit: the dataset''s dim ''teeth_fit'''
       element.fracture_area:
         type: array
         items: {$ref: '#/$defs/scene_element/properties/fracture_area'}

@@ -35,7 +35,7 @@ from ..solve.periodic import cell_system, tie_matrix
 from .base import ElementModel
 from .beam import BeamModel
 from .calibration import AFFINE, DEFAULT_MIN_DISTANCE, RANDOM_SHEAR, affine_poisson, calibrate
-from .softening import LAWS, ripple, saw_tooth, snap_back_length
+from .softening import FITS, LAWS, ripple, saw_tooth, snap_back_length
 from .virial import node_stress
 
 STRESS = "force / length^2"
@@ -87,6 +87,12 @@ class FacetModel(BeamModel):
                      "stiffness and strength: one event); the teeth ride a ripple s ~ (w_c E / "
                      "(f_t l))^(1/(2 teeth)) above the law, which biases the peaks up (the "
                      "result's saw_tooth_ripple)", low=1, high=1000),
+        "teeth_fit": Key("choice", "ripple", "facet: how the teeth dissipate G_F: ripple "
+                         "(Rots' energy-equivalent saw-tooth: the teeth s times above the law, "
+                         "the first softened ones stronger than f_t) or stretch (the teeth on "
+                         "the law with its openings stretched by the factor that makes them "
+                         "dissipate G_F: none above f_t; the peaks converge in fewer teeth, "
+                         "docs/materials.md)", choices=FITS),
         "fracture_area": Key("choice", "facet", "facet: the area a facet dissipates G_F over: "
                              "facet (its own, h t) or projected (its projection on the crack "
                              "plane, h t |n . p|, p the major principal stress direction at its "
@@ -112,7 +118,7 @@ class FacetModel(BeamModel):
                  threshold: np.ndarray, linear: bool, residual: float = 0.0,
                  criterion: str | None = None, fracture_energy=np.inf, softening="brittle",
                  teeth: int = 1, geometry: tuple | None = None, fracture_area="facet",
-                 **criterion_keys):
+                 teeth_fit="ripple", **criterion_keys):
         """``geometry``: the lattice's (kind, alpha, min_distance), whose shear curve E and nu
         are calibrated on (:func:`shear_curve`); None: the affine closed form, exact on the
         regular lattice (element.calibration affine)."""
@@ -137,11 +143,12 @@ class FacetModel(BeamModel):
         law = softening if np.all(np.isfinite(self.fracture_energy)) else "brittle"
         self.law = law
         self.n_teeth = teeth
+        self.teeth_fit = teeth_fit
         self.fracture_area = fracture_area
         # the area each facet dissipates G_F over, over its own: NaN until its onset (projected)
         self.area_ratio = np.full(length.size, np.nan if fracture_area == "projected" else 1.0)
         self.teeth_weight, self.teeth_strength = saw_tooth(
-            law, teeth, modulus, threshold, self.fracture_energy, length)
+            law, teeth, modulus, threshold, self.fracture_energy, length, teeth_fit)
         if not np.all(np.isfinite(self.teeth_strength)):
             limit = snap_back_length(law, modulus, threshold, self.fracture_energy)
             worst = int(np.argmax(np.where(np.isfinite(threshold), length / limit, 0.0)))
@@ -162,7 +169,7 @@ class FacetModel(BeamModel):
         return {"young": value, "poisson": element.poissons_ratio,
                 "thickness": element.thickness, "fracture_energy": element.fracture_energy,
                 "softening": element.softening, "teeth": element.teeth,
-                "fracture_area": element.fracture_area}
+                "fracture_area": element.fracture_area, "teeth_fit": element.teeth_fit}
 
     @classmethod
     def shear_curve_wanted(cls, element) -> bool:
@@ -209,7 +216,7 @@ class FacetModel(BeamModel):
         self.teeth_weight[elements], self.teeth_strength[elements] = saw_tooth(
             self.law, self.n_teeth, self.normal_modulus[elements], self.threshold[elements],
             self.fracture_energy[elements] * self.area_ratio[elements],
-            self.network.lengths[elements])
+            self.network.lengths[elements], self.teeth_fit)
 
     def softening_state(self) -> dict:
         return {"area_ratio": self.area_ratio.copy()} if self.fracture_area == "projected" else {}
@@ -228,7 +235,8 @@ class FacetModel(BeamModel):
         if self.teeth == 1:
             return float("nan")
         return float(np.max(ripple(self.law, self.n_teeth, self.normal_modulus, self.threshold,
-                                   self.fracture_energy, self.network.lengths)))
+                                   self.fracture_energy, self.network.lengths,
+                                   self.teeth_fit)))
 
     def section_width(self):
         return self.facet

@@ -17,7 +17,9 @@ where its secant meets its strength; the element then drops to tooth k + 1 at th
 after tooth N - 1 breaks. A drop dissipates 1/2 (E_k - E_{k+1}) eps_k^2 per unit volume (the
 energy released at fixed ends); with the teeth's peaks on the curve their sum is below G_F,
 so the strains of teeth k >= 1 are raised by one factor s that makes it G_F exactly (Rots'
-ripple band, energy-equivalent: f_t and G_F kept, the curve followed to O(1/N)). The curve
+ripple band, energy-equivalent: f_t and G_F kept, the curve followed to O(1/N); fit
+``ripple``), or the law's openings are stretched by the factor c that does (fit ``stretch``:
+the teeth on the stretched law, none stronger than f_t, the peaks converged in fewer teeth). The curve
 must not snap back in an element (its strain fall as its stress falls): l < E |dw/dsigma|
 on its steepest branch, 2 l_ch for the linear law, 1.2 l_ch for the bilinear one.
 """
@@ -62,47 +64,87 @@ def snap_back_length(law: str, young, f_t, g_f):
 
 
 def saw_tooth(law: str, teeth: int, young: np.ndarray, f_t: np.ndarray, g_f: np.ndarray,
-              length: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+              length: np.ndarray, fit: str = "ripple") -> tuple[np.ndarray, np.ndarray]:
     """(M, N) secant weights E_k / E and strength factors sigma_k / f_t of each element's
     teeth (column k = 0 the elastic element: 1, 1). ``brittle``: one tooth (the element breaks
-    at f_t). Energy-equivalent: each element dissipates G_F per unit facet area (NaN where it
-    cannot: a snap-back, l > :func:`snap_back_length`)."""
-    return _teeth(law, teeth, young, f_t, g_f, length)[:2]
+    at f_t). Energy-equivalent either way (``fit``, :data:`FITS`): each element dissipates G_F
+    per unit facet area (NaN where it cannot: a snap-back, l > :func:`snap_back_length`)."""
+    return _teeth(law, teeth, young, f_t, g_f, length, fit)[:2]
 
 
 def ripple(law: str, teeth: int, young: np.ndarray, f_t: np.ndarray, g_f: np.ndarray,
-           length: np.ndarray) -> np.ndarray:
-    """Per element, the factor s its teeth k >= 1 ride above the curve (their strains and
-    stresses s times the curve's point on their secant; ~ (w_c E / (f_t l))^(1/(2N))): the
-    first softened teeth carry up to s f_t, so the peaks a run climbs to are biased up by a
-    part of s - 1 (docs/materials.md, "The saw-tooth's own error"). 1 for one tooth."""
-    return _teeth(law, teeth, young, f_t, g_f, length)[2]
+           length: np.ndarray, fit: str = "ripple") -> np.ndarray:
+    """Per element, how far its teeth stand off the law. ``ripple``: the factor s its teeth
+    k >= 1 ride above the curve (their strains and stresses s times the curve's point on their
+    secant; ~ (w_c E / (f_t l))^(1/(2N))): the first softened teeth carry up to s f_t, so the
+    peaks a run climbs to are biased up by a part of s - 1 (docs/materials.md, "The
+    saw-tooth's own error"). ``stretch``: the factor c the law's openings are stretched by
+    (its teeth on it, none above f_t). 1 for one tooth."""
+    return _teeth(law, teeth, young, f_t, g_f, length, fit)[2]
 
 
-def _teeth(law, teeth, young, f_t, g_f, length):
-    """:func:`saw_tooth`'s weights and strengths, and :func:`ripple`'s s."""
-    m = young.size
-    if law == "brittle" or teeth == 1:
-        return np.ones((m, 1)), np.ones((m, 1)), np.ones(m)
+# how the teeth are made to dissipate G_F (docs/materials.md, "The saw-tooth's own error")
+FITS = ("ripple", "stretch")
+
+
+def _points(law, teeth, young, f_t, g_f, length):
+    """Tooth k's point on the law: the strain eps_0 q^k (geometric from f_t / E to the law's
+    end), the law's stress there, and the energy per unit facet area the teeth with their
+    peaks at those points would dissipate per unit volume (the drops 1/2 (E_k - E_k+1)
+    eps_k^2)."""
     first = f_t / young
     last = CORNERS[law][-1][0] * g_f / f_t / length  # eps_c, where the curve ends
     k = np.arange(teeth)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        strain = first[:, None] * (last / first)[:, None] ** (k / teeth)
-        stress = np.where(k == 0, f_t[:, None],
-                          stress_at_strain(law, strain, young[:, None], f_t[:, None],
-                                           g_f[:, None], length[:, None]))
-        secant = stress / strain
-        drops = 0.5 * (secant - np.hstack([secant[:, 1:], np.zeros((m, 1))]))
-        elastic = drops[:, 0] * strain[:, 0] ** 2
-        rest = np.sum(drops[:, 1:] * strain[:, 1:] ** 2, axis=1)
-        scale = np.sqrt((g_f / length - elastic) / rest)
+    strain = first[:, None] * (last / first)[:, None] ** (k / teeth)
+    stress = np.where(k == 0, f_t[:, None],
+                      stress_at_strain(law, strain, young[:, None], f_t[:, None], g_f[:, None],
+                                       length[:, None]))
+    secant = stress / strain
+    drops = 0.5 * (secant - np.hstack([secant[:, 1:], np.zeros((young.size, 1))]))
+    return strain, stress, secant, drops * strain ** 2
+
+
+def _teeth(law, teeth, young, f_t, g_f, length, fit):
+    """:func:`saw_tooth`'s weights and strengths, and :func:`ripple`'s factor.
+
+    ``ripple`` (Rots' energy-equivalent saw-tooth): the peaks on the law fall short of G_F, so
+    the strains of teeth k >= 1 are raised by one factor s along their secants. ``stretch``:
+    the peaks stay on a law whose openings are stretched by the factor c (G_F c in its
+    corners) that makes them dissipate G_F, found by bisection (the energy grows with c): no
+    tooth is stronger than f_t, the law is followed from below near f_t and a little above in
+    its tail."""
+    m = young.size
+    if law == "brittle" or teeth == 1:
+        return np.ones((m, 1)), np.ones((m, 1)), np.ones(m)
+    if fit not in FITS:
+        raise ValueError(f"fit {fit!r}; allowed: {', '.join(FITS)}")
     # an element that never breaks (f_t = inf: a Brazilian disk's bearing strips) stays on
     # its elastic tooth; one that would snap back has none (NaN)
     never = ~np.isfinite(f_t)
     snaps = ~never & (length >= snap_back_length(law, young, f_t, g_f))
-    scale = np.where(snaps, np.nan, scale)
-    strength = np.hstack([np.ones((m, 1)), stress[:, 1:] * scale[:, None] / f_t[:, None]])
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        if fit == "ripple":
+            strain, stress, secant, energy = _points(law, teeth, young, f_t, g_f, length)
+            factor = np.sqrt((g_f / length - energy[:, 0]) / np.sum(energy[:, 1:], axis=1))
+            stress = np.hstack([stress[:, :1], stress[:, 1:] * factor[:, None]])
+        else:
+            low, high = np.ones(m), np.full(m, 2.0)
+            for _ in range(60):  # bracket: double c until the teeth dissipate G_F
+                short = np.sum(_points(law, teeth, young, f_t, g_f * high, length)[3],
+                               axis=1) < g_f / length
+                if not np.any(short & ~never & ~snaps):
+                    break
+                low, high = np.where(short, high, low), np.where(short, 2.0 * high, high)
+            for _ in range(55):  # bisect to round-off
+                factor = 0.5 * (low + high)
+                short = np.sum(_points(law, teeth, young, f_t, g_f * factor, length)[3],
+                               axis=1) < g_f / length
+                low, high = np.where(short, factor, low), np.where(short, high, factor)
+            factor = 0.5 * (low + high)
+            strain, stress, secant, _ = _points(law, teeth, young, f_t, g_f * factor, length)
+    factor = np.where(snaps, np.nan, factor)
+    strength = np.hstack([np.ones((m, 1)), stress[:, 1:] / f_t[:, None]])
+    strength[snaps] = np.nan
     weight = secant / young[:, None]
     weight[never], strength[never] = 1.0, 1.0
-    return weight, strength, np.where(never, 1.0, scale)
+    return weight, strength, np.where(never, 1.0, factor)
