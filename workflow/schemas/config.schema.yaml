@@ -407,6 +407,13 @@ $defs:
           load as a laboratory''s packing does', default: 1.0}
       span: {type: number, exclusiveMinimum: 0, maximum: 1, description: 'bending: support span S as a
           fraction of the node span across the load', default: 0.8}
+      platen:
+        type: string
+        enum: [bonded, unilateral]
+        description: 'bending: the load platen''s contact: bonded (every contact node moves with the platen)
+          or unilateral (a node leaves it where the platen would pull it and comes back where it would
+          pass through the platen''s face: a platen pushes, lem.drive.contact; solver.method event)'
+        default: bonded
       load_span: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: 'four-point: distance
           between the two load points as a fraction of the support span S (third-point loading: 1/3)',
         default: 0.3333333333333333}
@@ -909,6 +916,12 @@ $defs:
         minItems: 1
         uniqueItems: true
         description: 'values of loading.span: the dataset''s dim ''span'''
+      loading.platen:
+        type: array
+        items: {$ref: '#/$defs/scene_loading/properties/platen'}
+        minItems: 1
+        uniqueItems: true
+        description: 'values of loading.platen: the dataset''s dim ''platen'''
       loading.load_span:
         type: array
         items: {$ref: '#/$defs/scene_loading/properties/load_span'}

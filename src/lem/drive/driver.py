@@ -81,6 +81,9 @@ class Driver:
         self._started = time.perf_counter()
         self._elapsed_before = 0.0  # s computed before a resume
         self._first_broken = broken_count(model)  # failure events before any (none)
+        # a unilateral platen's nodes that left it (lem.drive.contact), in the order they left
+        self.released = np.zeros(model.n_nodes, dtype=bool)
+        self.contact_changes = 0
 
     def _shed_pressure(self) -> None:
         """A confining pressure acts on the side nodes still joined to both grips and held
@@ -226,6 +229,25 @@ class Driver:
             self.system = StiffnessCache(self.model, new)
         self.constraints = new
 
+    def change_contact(self, node: int, release: bool) -> None:
+        """A unilateral platen lets ``node`` go (``release``) or takes it back: its dof along
+        the load freed or held again, the factor made afresh on the new free set (a handful of
+        times a run: the platen's nodes)."""
+        self.released[node] = release
+        self.contact_changes += 1
+        self._set_contact()
+
+    def _set_contact(self) -> None:
+        base, c, d = self.grips.constraints, self.constraints, self.model.dofs
+        fixed, template = c.fixed.copy(), c.template.copy()
+        dofs = d * self.grips.loaded_grip + self.grips.load_column
+        fixed[dofs] = base.fixed[dofs] & ~self.released[self.grips.loaded_grip]
+        template[dofs] = np.where(fixed[dofs], base.template[dofs], 0.0)
+        self.constraints = Constraints(fixed, template, c.scale)
+        self.factorisations += self.system.factorisations
+        self.system = self.solver.system(self.model, self.constraints)
+        self.structure = None  # another free set: its analysis serves no other point
+
     def settled(self, energy: float) -> None:
         """The equilibrium after a break at the same load: share out the energy released."""
         b = self.breaks
@@ -260,6 +282,7 @@ class Driver:
             "notes": [n.text for n in self.notes], "note_names": [n.name for n in self.notes],
             "said": sorted(self._said), "peak": self.peak, "n_broken": self.n_broken,
             "floor_noted": self._floor_noted, "factorisations": self.factorisations,
+            "contact.released": self.released, "contact.changes": self.contact_changes,
             "elapsed": self._elapsed_before + time.perf_counter() - self._started})
         state.update({f"model.{k}": v for k, v in self.model.softening_state().items()})
         for name in ("u_elastic", "elastic_end_forces"):
@@ -288,6 +311,11 @@ class Driver:
                 done[0] = count
 
         system = {k[7:]: v for k, v in state.items() if k.startswith("system.")}
+        released = np.asarray(state.get("contact.released", self.released), dtype=bool)
+        if released.any():  # the platen's contact as it was: its free set and a fresh system
+            self.released = released.copy()
+            self._set_contact()
+        self.contact_changes = int(state.get("contact.changes", 0))
         if not self.fixed_pattern:  # the cache of the constraints it was made for
             self.system = self.solver.system(
                 self.model, Constraints(np.asarray(system["fixed"], dtype=bool),

@@ -23,7 +23,11 @@ import numpy as np
 
 from ..outcomes import Outcome
 from ..solve.constraints import Constraints
+from .contact import contact_change
 from .driver import Driver
+
+# a unilateral platen's changes between two events, per contact node, before the set is kept
+CONTACT_CHANGES = 4
 
 
 def run_events(driver: Driver, sign: float,
@@ -42,6 +46,8 @@ def run_events(driver: Driver, sign: float,
     u1 = model.zeros()  # solution at unit strain along the load, warm start
     eps = 0.0  # strain magnitude reached so far
     events, leg, after_break = 0, 0, False
+    unilateral = getattr(scene.loading, "platen", "bonded") == "unilateral"
+    changes = 0  # the platen's contact changes since the last event
     if resume:
         u1 = np.array(resume["u1"], dtype=float)
         eps, events = float(resume["eps"]), int(resume["events"])
@@ -57,6 +63,17 @@ def run_events(driver: Driver, sign: float,
             h.converged[-1] = False
             h.outcome[-1] = int(eq.reason)
             break
+        if unilateral:  # settle the platen's contact on this stiffness before the next event
+            change = contact_change(driver.grips, driver.released, u1, eq.grad, sign)
+            if change is not None and changes < CONTACT_CHANGES * driver.grips.loaded_grip.size:
+                driver.change_contact(*change)
+                changes += 1
+                continue
+            if change is not None:
+                driver.note("contact_unsettled", "the unilateral platen's contact did not "
+                            f"settle after event {events} ({changes} changes): the last set "
+                            "was kept")
+            changes = 0
         sigma1 = driver.stress(eq)  # stress at unit strain (signed)
         lateral1 = driver.lateral(u1)  # lateral strain at unit strain
         gauge1 = driver.gauge(u1)  # the test's gauge at unit strain

@@ -29,6 +29,11 @@ BENDING = {
 }
 SPAN = Key("float", 0.8, "bending: support span S as a fraction of the node span across the "
            "load", low=0, high=1, low_open=True)
+PLATEN = Key("choice", "bonded", "bending: the load platen's contact: bonded (every contact "
+             "node moves with the platen) or unilateral (a node leaves it where the platen "
+             "would pull it and comes back where it would pass through the platen's face: a "
+             "platen pushes, lem.drive.contact; solver.method event)",
+             choices=("bonded", "unilateral"))
 REQUIRES = Requires(length_dofs=2, dofs_why="a beam bends: it needs two displacement dofs "
                     "per node", meshes=("lattice",),
                     mesh_why="the bonded models have no beam to bend")
@@ -140,13 +145,22 @@ class ThreePointBending(Loading):
     roles = BENDING
     help = ("bending: three-point bending, supports on the low side, the load on the high "
             "side's middle (docs/running.md)")
-    keys = {"span": SPAN, "contact": CONTACT}
+    keys = {"span": SPAN, "contact": CONTACT, "platen": PLATEN}
     requires = REQUIRES
     attributes = BEAM_ATTRIBUTES
     sign = -1.0  # towards the supports
     variables = (Variable("flexural_strength", (), FORCE_PER_LENGTH, "flexural strength "
                           "3 P_max S / (2 h^2), h the net section's depth (less the mid-span "
                           "notch)", "all"), CMOD)
+
+    def check(self, sections: dict, family, model, given: dict) -> dict:
+        """A unilateral platen settles its contact on the event method's unit solution."""
+        method = sections["solver"].method
+        if sections["loading"].platen == "unilateral" and method != "event":
+            raise SceneError(f"scene key 'loading.platen': unilateral with solver.method "
+                             f"{method}; allowed: unilateral with solver.method event, bonded "
+                             "with any")
+        return sections
 
     def grips(self, model, loading) -> Grips:
         return beam_grips(model, loading.axis, loading.span, loading.contact, (0.0,))
