@@ -165,6 +165,61 @@ def test_another_geometry_is_calibrated_on_its_own_cells():
     assert m["poisson_ratio"] == pytest.approx(0.2, abs=0.003)
 
 
+@pytest.mark.parametrize("poisson", [0.0, 0.2])
+@pytest.mark.parametrize("axis", ["x", "y"])
+def test_the_regular_cells_brittle_strength_is_its_facets_closed_form(axis, poisson):
+    """What f_t means on the facets (docs/materials.md, "What the facets' f_t is"): under a
+    uniaxial stress s along the load the affine strain (exact on the regular lattice's cell)
+    gives a facet of normal n and tangent m the strains e_n = n.e.n, g = m.e.n, and it fails
+    where E_0^2 (e_n^2 + alpha g^2) = f_t^2 (E_0 = E / (1 - nu), alpha = (1 - 3 nu) /
+    (1 + nu)). Along x the facets normal to the load fail first, at s = (1 - nu) f_t; along y
+    the facets at 60 degrees, at 2/sqrt(3) f_t for nu = 0 (a crack across inclined facets is
+    stronger by their inclination) and 1.0505 f_t for nu = 0.2. Brittle facets: the first
+    break is the peak."""
+    alpha, e0 = (1 - 3 * poisson) / (1 + poisson), 1 / (1 - poisson)
+    strain = np.diag([1.0, -poisson] if axis == "x" else [-poisson, 1.0])
+    largest = 0.0
+    for angle in (0.0, np.pi / 3, 2 * np.pi / 3):  # the lattice's three directions
+        n, m = np.array([np.cos(angle), np.sin(angle)]), np.array([-np.sin(angle), np.cos(angle)])
+        e_n, g = n @ strain @ n, m @ strain @ n
+        if e_n > 0:  # the tension branch
+            largest = max(largest, e0 * np.sqrt(e_n ** 2 + alpha * g ** 2))
+    scene = scene_from_dict({
+        "lattice": {"nx": 12, "ny": 14, "periodic": "xy"},
+        "element": {"type": "facet", "youngs_modulus": 30000.0, "poissons_ratio": poisson,
+                    "threshold": 3.0, "softening": "brittle", "thickness": 1.0},
+        "loading": {"mode": "tension", "axis": axis, "max_strain": 0.001},
+        "failure": {"rule": "most-critical"}, "solver": {"method": "event"}})
+    strength = float(run_scene(scene).failure_stress) / 3.0
+    assert strength == pytest.approx(1 / largest, rel=1e-9)
+    expected = {("x", 0.0): 1.0, ("y", 0.0): 2 / np.sqrt(3), ("x", 0.2): 0.8, ("y", 0.2): 1.0505}
+    assert strength == pytest.approx(expected[axis, poisson], abs=5e-5)
+
+
+def test_a_softening_cell_breaks_its_facets_tooth_by_tooth():
+    """A periodic cell's fracture follows the facets' saw-tooth (it broke them whole, as if
+    brittle, before): every event is a tooth, an element breaks after its last, and the cell
+    carries more than the brittle one (12^2 random cell, nu = 0.2, seed 1: 0.8389 f_t with 6
+    teeth against 0.7196 f_t brittle)."""
+    out = {}
+    for law, teeth in (("brittle", 1), ("linear", 6)):
+        element = {"type": "facet", "youngs_modulus": 30000.0, "poissons_ratio": 0.2,
+                   "threshold": 3.0, "thickness": 50.0, "softening": law}
+        if teeth > 1:
+            element.update({"fracture_energy": 0.1, "teeth": teeth, "teeth_fit": "stretch"})
+        ds = run_scene(scene_from_dict({
+            "lattice": {"kind": "random", "nx": 12, "ny": 12, "seed": 1, "periodic": "xy"},
+            "element": element, "loading": {"mode": "tension", "axis": "x", "max_strain": 0.01},
+            "failure": {"rule": "most-critical", "stop_stress_ratio": 0.01},
+            "solver": {"method": "event"}}))
+        events = np.bincount(ds.break_element.values)
+        assert events.max() == teeth  # no element has more events than teeth
+        assert np.count_nonzero(events == teeth) == int(ds.n_broken[-1])  # broken: all of them
+        out[law] = float(ds.failure_stress) / 3.0
+    assert ds.sizes["break"] > int(ds.n_broken[-1])  # teeth before breaks
+    assert out == pytest.approx({"brittle": 0.7196, "linear": 0.8389}, abs=5e-5)
+
+
 def test_poisson_ratios_past_the_lattice_are_refused():
     with pytest.raises(lem.SceneError, match="element.poissons_ratio.*nu <= 0.333"):
         run_scene(scene_from_dict({"lattice": {"nx": 6, "ny": 6},

@@ -39,7 +39,7 @@ class Fracture:
     strain: np.ndarray  # (rows,) signed mean strain along the load
     stress: np.ndarray  # (rows,) mean stress along the load
     n_broken: np.ndarray  # (rows,)
-    breaks: np.ndarray  # (B,) elements in the order they broke
+    breaks: np.ndarray  # (B,) the element of each event in order (a softening tooth or a break)
     status: str
     reason: Outcome
 
@@ -129,6 +129,8 @@ def fracture_cell(cell: Cell, sign: float) -> Fracture:
     scene, model = cell.scene, cell.model
     template, stretch, axis = cell.uniaxial()
     strain, stress, broken, breaks = [0.0], [0.0], [0], []
+    before = np.count_nonzero(~model.intact)
+    n_broken = lambda: int(np.count_nonzero(~model.intact) - before)  # noqa: E731
     eps, peak, status = 0.0, 0.0, ""
     while True:
         u, f, _ = cell.system(stretch).solve(sign * template)
@@ -136,7 +138,7 @@ def fracture_cell(cell: Cell, sign: float) -> Fracture:
         if breaks:  # the row just after the last break
             strain.append(sign * eps)
             stress.append(s1 * eps)
-            broken.append(len(breaks))
+            broken.append(n_broken())
             ratio = scene.failure.stop_stress_ratio
             if ratio > 0 and abs(s1 * eps) <= ratio * peak:
                 status = (f"sample failed: stress fell below {ratio:g} of its peak at event "
@@ -154,7 +156,7 @@ def fracture_cell(cell: Cell, sign: float) -> Fracture:
         if max(eps, next_event) > scene.loading.max_strain:
             strain.append(sign * scene.loading.max_strain)
             stress.append(s1 * scene.loading.max_strain)
-            broken.append(len(breaks))
+            broken.append(n_broken())
             status = f"reached max_strain after {len(breaks)} events"
             reason = Outcome.REACHED_END
             break
@@ -165,9 +167,11 @@ def fracture_cell(cell: Cell, sign: float) -> Fracture:
         eps = max(eps, next_event)
         strain.append(sign * eps)
         stress.append(s1 * eps)
-        broken.append(len(breaks))
+        broken.append(n_broken())
         peak = max(peak, abs(s1 * eps))
-        model.break_elements(np.array([best]))
+        # one event: a softening element's next tooth, or its break (ElementModel.fail)
+        model.onset(np.array([best]), u.reshape(-1, cell.d))
+        model.fail(np.array([best]))
         breaks.append(best)
     return Fracture(np.array(strain), np.array(stress), np.array(broken, dtype=np.int64),
                     np.array(breaks, dtype=np.int64), status, reason)
