@@ -20,6 +20,11 @@ import lem
 from lem.elements.softening import CORNERS
 from lem.reference.cohesive_beam import notched_beam
 
+# the shipped concrete beam's configuration before its scene took projected areas, stretched
+# teeth and the unilateral platen: the numbers docs/materials.md quotes were made with it
+FORMER = ["element.fracture_area=facet", "element.teeth_fit=ripple", "loading.platen=bonded",
+          "failure.stop_stress_ratio=0.02"]
+
 ROOT = Path(__file__).resolve().parents[1]
 E, NU, F_T, DEPTH, T = 30000.0, 0.2, 3.0, 100.0, 50.0
 
@@ -43,7 +48,7 @@ def main() -> None:
                            platen=20).peak_load
         peaks, start = [], time.perf_counter()
         for f_t, energy in ((F_T, g_f), (F_T / args.strength, g_f / args.energy)):
-            scene = lem.load_scene(ROOT / "scenes" / "concrete_beam.yaml", [
+            scene = lem.load_scene(ROOT / "scenes" / "concrete_beam.yaml", [*FORMER,
                 f"lattice.spacing={args.spacing}", f"loading.contact={20 / args.spacing}",
                 f"element.threshold={f_t}", f"element.fracture_energy={energy}"])
             peaks.append(abs(float(lem.run_scene(scene).peak_bending_load)))

@@ -20,6 +20,11 @@ import lem
 from lem.elements.softening import CORNERS
 from lem.reference.cohesive_beam import notched_beam
 
+# the shipped concrete beam's configuration before its scene took projected areas, stretched
+# teeth and the unilateral platen: the numbers docs/materials.md quotes were made with it
+FORMER = ["element.fracture_area=facet", "element.teeth_fit=ripple", "loading.platen=bonded",
+          "failure.stop_stress_ratio=0.02"]
+
 ROOT = Path(__file__).resolve().parents[1]
 E, NU, F_T, DEPTH, T = 30000.0, 0.2, 3.0, 100.0, 50.0
 
@@ -30,7 +35,7 @@ def g_f_of(size: float) -> float:
 
 
 def lattice_peak(spacing: float, f_t: float, g_f: float) -> float:
-    scene = lem.load_scene(ROOT / "scenes" / "concrete_beam.yaml", [
+    scene = lem.load_scene(ROOT / "scenes" / "concrete_beam.yaml", [*FORMER,
         f"lattice.spacing={spacing}", f"loading.contact={20 / spacing}",
         f"element.threshold={f_t}", f"element.fracture_energy={g_f}"])
     return abs(float(lem.run_scene(scene).peak_bending_load))

@@ -4,6 +4,7 @@ their peaks, the energy dissipated per unit ligament area over G_F and where it 
 broken facets' area over the ligament's, the energy of the broken facets and of those left
 damaged), with the wall time of each run. ``--set`` adds scene overrides to every run (e.g.
 ``element.fracture_area=projected``: the broken facets' projected area is then a column).
+Every run starts from FORMER, the scene's configuration the docs' tables were made with.
 
     .venv/bin/python benchmarks/bench_objectivity.py [--spacings 10 5 2.5] [--set KEY=VALUE ...]
 """
@@ -20,6 +21,11 @@ import lem
 from lem.drive.sample import build_network
 from lem.geometry.dual import facets
 
+# the shipped concrete beam's configuration before its scene took projected areas, stretched
+# teeth and the unilateral platen: the numbers docs/materials.md quotes were made with it
+FORMER = ["element.fracture_area=facet", "element.teeth_fit=ripple", "loading.platen=bonded",
+          "failure.stop_stress_ratio=0.02"]
+
 ROOT = Path(__file__).resolve().parents[1]
 G_F, F_T, THICKNESS = 0.1, 3.0, 50.0
 STRIP = ["lattice.width=100", "lattice.height=100", "loading.mode=tension",
@@ -28,19 +34,20 @@ STRIP = ["lattice.width=100", "lattice.height=100", "loading.mode=tension",
 
 def beam(spacing: float, extra=()):
     return lem.load_scene(ROOT / "scenes" / "concrete_beam.yaml",
-                          [f"lattice.spacing={spacing}", f"loading.contact={20 / spacing}",
-                           *extra])
+                          [*FORMER, f"lattice.spacing={spacing}",
+                           f"loading.contact={20 / spacing}", *extra])
 
 
 def notched(spacing: float, extra=()):
-    return lem.load_scene(ROOT / "scenes" / "concrete_beam.yaml", [
+    return lem.load_scene(ROOT / "scenes" / "concrete_beam.yaml", [*FORMER,
         f"lattice.spacing={spacing}", *STRIP,
         "lattice.notch=[[0, 0.5, 0.2, 0.5], [0.8, 0.5, 1.0, 0.5]]", *extra])
 
 
 def unnotched(spacing: float, extra=()):
     return lem.load_scene(ROOT / "scenes" / "concrete_beam.yaml",
-                          [f"lattice.spacing={spacing}", *STRIP, "lattice.notch=null", *extra])
+                          [*FORMER, f"lattice.spacing={spacing}", *STRIP, "lattice.notch=null",
+                           *extra])
 
 
 def where_it_went(scene, ds, ligament: float) -> tuple[float, float, float, float]:

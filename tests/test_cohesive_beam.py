@@ -13,6 +13,11 @@ from lem import load_scene, run_scene
 from lem.elements.softening import CORNERS
 from lem.reference.cohesive_beam import notched_beam, q4_stiffness
 
+# the shipped concrete beam's configuration before its scene took projected areas, stretched
+# teeth and the unilateral platen: the numbers docs/materials.md quotes were made with it
+FORMER = ["element.fracture_area=facet", "element.teeth_fit=ripple", "loading.platen=bonded",
+          "failure.stop_stress_ratio=0.02"]
+
 ROOT = Path(__file__).resolve().parents[1]
 E, NU, F_T, DEPTH, T = 30000.0, 0.2, 3.0, 100.0, 50.0
 LINEAR = CORNERS["linear"]
@@ -139,7 +144,7 @@ def test_a_mesh_that_misses_the_geometry_is_refused():
 def beam10():
     """scenes/concrete_beam.yaml at 10 mm (2 s)."""
     return run_scene(load_scene(ROOT / "scenes" / "concrete_beam.yaml",
-                                ["lattice.spacing=10", "loading.contact=2"]))
+                                [*FORMER, "lattice.spacing=10", "loading.contact=2"]))
 
 
 def test_the_lattice_beam_peaks_13_percent_above_the_cohesive_crack(beam10):

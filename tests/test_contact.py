@@ -17,9 +17,11 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def beam(spacing=10.0, *extra):
+    """The shipped beam at ``spacing`` with a bonded platen, stopped at 2 % of its peak."""
     return load_scene(ROOT / "scenes" / "concrete_beam.yaml",
                       [f"lattice.spacing={spacing}", f"loading.contact={20 / spacing}",
-                       "element.fracture_area=projected", "element.teeth_fit=stretch", *extra])
+                       "element.fracture_area=projected", "element.teeth_fit=stretch",
+                       "loading.platen=bonded", "failure.stop_stress_ratio=0.02", *extra])
 
 
 def platen_state(record):
@@ -60,6 +62,25 @@ def test_the_platen_changes_nothing_while_every_node_pushes():
     assert abs(float(b.peak_bending_load)) == pytest.approx(3719.05, abs=0.01)
     energies = [float(ds.dissipated_energy[-1]) / (0.1 * 80 * 50) for ds in (a, b)]
     assert energies == pytest.approx([1.044, 0.930], abs=5e-4)
+
+
+def test_a_grip_is_not_a_platen():
+    """loading.platen is the bending platen's: a strip's grips pull whatever it says."""
+    strip = ["lattice.width=100", "lattice.height=100", "loading.mode=tension",
+             "lattice.notch=null", "element.teeth=4"]
+    a = run_scene(beam(10.0, *strip))
+    b = run_scene(beam(10.0, *strip, "loading.platen=unilateral"))
+    for name in ("stress", "break_element", "dissipated_energy"):
+        assert np.array_equal(a[name].values, b[name].values, equal_nan=True), name
+
+
+def test_the_shipped_beam_dissipates_g_f_per_ligament_to_separation():
+    """scenes/concrete_beam.yaml as shipped (5 mm, projected areas, stretched teeth, the
+    unilateral platen, run to 0.1 % of its peak): 3719.05 N, 0.992 G_F per ligament area."""
+    ds = run_scene(load_scene(ROOT / "scenes" / "concrete_beam.yaml"))
+    assert ds.attrs["reason"] == "sample_failed"
+    assert abs(float(ds.peak_bending_load)) == pytest.approx(3719.05, abs=0.01)
+    assert float(ds.dissipated_energy[-1]) / (0.1 * 80 * 50) == pytest.approx(0.992, abs=5e-4)
 
 
 def test_unilateral_needs_the_event_method():

@@ -17,6 +17,11 @@ from lem.elements.softening import ripple as softening_ripple
 from lem.geometry.dual import facets
 from lem.geometry.random_lattice import random_lattice
 
+# the shipped concrete beam's configuration before its scene took projected areas, stretched
+# teeth and the unilateral platen: the numbers docs/materials.md quotes were made with it
+FORMER = ["element.fracture_area=facet", "element.teeth_fit=ripple", "loading.platen=bonded",
+          "failure.stop_stress_ratio=0.02"]
+
 INF = float("inf")
 
 
@@ -425,7 +430,7 @@ def test_the_concrete_beam_at_two_spacings_the_docs_quote():
     peaks, energies = [], []
     for spacing in (10.0, 5.0):
         ds = run_scene(load_scene(root / "scenes" / "concrete_beam.yaml",
-                                  [f"lattice.spacing={spacing}",
+                                  [*FORMER, f"lattice.spacing={spacing}",
                                    f"loading.contact={20 / spacing}"]))
         assert ds.attrs["reason"] == "sample_failed" and ds.bending_load.attrs["units"] == "N"
         peaks.append(abs(float(ds.peak_bending_load)))
@@ -448,8 +453,8 @@ def test_the_concrete_beam_with_projected_fracture_areas_the_docs_quote():
     peaks, energies, shares = [], [], []
     for spacing in (10.0, 5.0):
         scene = load_scene(root / "scenes" / "concrete_beam.yaml",
-                           [f"lattice.spacing={spacing}", f"loading.contact={20 / spacing}",
-                            "element.fracture_area=projected"])
+                           [*FORMER, f"lattice.spacing={spacing}",
+                            f"loading.contact={20 / spacing}", "element.fracture_area=projected"])
         ds = run_scene(scene)
         assert ds.attrs["reason"] == "sample_failed"
         peaks.append(abs(float(ds.peak_bending_load)))
@@ -475,13 +480,13 @@ def test_the_saw_tooths_ripple_is_the_strips_strength_above_f_t():
     root = Path(__file__).resolve().parents[1]
     strengths = []
     for teeth in (40, 160):
-        scene = load_scene(root / "scenes" / "concrete_beam.yaml", [
+        scene = load_scene(root / "scenes" / "concrete_beam.yaml", [*FORMER,
             "lattice.spacing=10", "lattice.width=100", "lattice.height=100",
             "loading.mode=tension", "loading.grips=clamped", "failure.stop_stress_ratio=0.01",
             "lattice.notch=null", "element.fracture_area=projected", f"element.teeth={teeth}"])
         strengths.append(float(run_scene(scene).failure_stress) / 3.0)
     assert strengths == pytest.approx([1.0456, 1.0170], abs=5e-5)
-    ds = run_scene(load_scene(root / "scenes" / "concrete_beam.yaml", [
+    ds = run_scene(load_scene(root / "scenes" / "concrete_beam.yaml", [*FORMER,
         "lattice.spacing=10", "loading.contact=2", "element.fracture_area=projected",
         "element.teeth=160"]))
     assert abs(float(ds.peak_bending_load)) == pytest.approx(3799.2, abs=0.5)
@@ -498,12 +503,12 @@ def test_the_stretched_teeth_reach_the_peaks_in_fewer_teeth():
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[1]
-    ds = run_scene(load_scene(root / "scenes" / "concrete_beam.yaml", [
+    ds = run_scene(load_scene(root / "scenes" / "concrete_beam.yaml", [*FORMER,
         "lattice.spacing=10", "loading.contact=2", "element.fracture_area=projected",
         "element.teeth_fit=stretch"]))
     assert abs(float(ds.peak_bending_load)) == pytest.approx(3780.4, abs=0.5)
     assert ds.attrs["saw_tooth_ripple"] == pytest.approx(1.1349, abs=5e-5)  # c, not s
-    scene = load_scene(root / "scenes" / "concrete_beam.yaml", [
+    scene = load_scene(root / "scenes" / "concrete_beam.yaml", [*FORMER,
         "lattice.spacing=10", "lattice.width=100", "lattice.height=100", "loading.mode=tension",
         "loading.grips=clamped", "failure.stop_stress_ratio=0.01", "lattice.notch=null",
         "element.fracture_area=projected", "element.teeth_fit=stretch"])
@@ -576,7 +581,7 @@ def notched_strip(spacing: float, area: str):
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[1]
-    return load_scene(root / "scenes" / "concrete_beam.yaml", [
+    return load_scene(root / "scenes" / "concrete_beam.yaml", [*FORMER,
         f"lattice.spacing={spacing}", "lattice.width=100", "lattice.height=100",
         "loading.mode=tension", "loading.grips=clamped", "failure.stop_stress_ratio=0.01",
         "lattice.notch=[[0, 0.5, 0.2, 0.5], [0.8, 0.5, 1.0, 0.5]]",

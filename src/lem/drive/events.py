@@ -46,7 +46,7 @@ def run_events(driver: Driver, sign: float,
     u1 = model.zeros()  # solution at unit strain along the load, warm start
     eps = 0.0  # strain magnitude reached so far
     events, leg, after_break = 0, 0, False
-    unilateral = getattr(scene.loading, "platen", "bonded") == "unilateral"
+    unilateral = scene.mode.unilateral(scene.loading)
     changes = 0  # the platen's contact changes since the last event
     if resume:
         u1 = np.array(resume["u1"], dtype=float)

@@ -147,6 +147,11 @@ class Loading:
         None."""
         return None
 
+    def unilateral(self, loading) -> bool:
+        """Whether its loaded grip only pushes, letting go of a node that it would pull
+        (lem.drive.contact): a platen's choice (three-point bending), never a grip's."""
+        return False
+
     def dead_loads(self, model, loading) -> np.ndarray | None:
         """Dead loads (N, dofs) the test applies besides its grips (a confining pressure),
         or None."""

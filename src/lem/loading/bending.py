@@ -162,6 +162,9 @@ class ThreePointBending(Loading):
                              "with any")
         return sections
 
+    def unilateral(self, loading) -> bool:
+        return loading.platen == "unilateral"
+
     def grips(self, model, loading) -> Grips:
         return beam_grips(model, loading.axis, loading.span, loading.contact, (0.0,))
 
