@@ -146,7 +146,8 @@ sweeps:
     lattice: {kind: random, width: 400.0, height: 100.0, spacing: 10.0,
               notch: [[0.5, 0.0, 0.5, 0.2]]}
     element: {type: facet, youngs_modulus: 30000.0, poissons_ratio: 0.2, thickness: 50.0,
-              threshold: 3.0, softening: linear, teeth: 40}
+              threshold: 3.0, softening: linear, teeth: 40, fracture_area: projected,
+              teeth_fit: stretch}
     loading: {mode: bending, span: 0.8, contact: 2.0, max_strain: 0.01}
     failure: {rule: most-critical, max_cycles: 1000000, stop_stress_ratio: 0.02}
     solver: {method: event}
@@ -161,7 +162,8 @@ sweeps:
     lattice: {kind: random, width: 175.0, height: 50.0, spacing: 2.5,
               notch: [[0.5, 0.0, 0.5, 0.5]]}
     element: {type: facet, youngs_modulus: 37000.0, poissons_ratio: 0.21, thickness: 50.0,
-              threshold: 3.9, fracture_energy: 0.1432, softening: bilinear, teeth: 40}
+              threshold: 3.9, fracture_energy: 0.1432, softening: bilinear, teeth: 40,
+              fracture_area: projected, teeth_fit: stretch}
     loading: {mode: bending, span: 0.7142857142857143, contact: 1.0, max_strain: 0.01}
     failure: {rule: most-critical, max_cycles: 1000000, stop_stress_ratio: 0.02}
     solver: {method: event}
@@ -177,7 +179,7 @@ sweeps:
     lattice: {kind: random, width: 175.0, height: 50.0, spacing: 5.0,
               notch: [[0.5, 0.0, 0.5, 0.5]]}
     element: {type: facet, youngs_modulus: 37000.0, poissons_ratio: 0.21, thickness: 50.0,
-              softening: bilinear, teeth: 40}
+              softening: bilinear, teeth: 40, fracture_area: projected, teeth_fit: stretch}
     loading: {mode: bending, span: 0.7142857142857143, contact: 0.5, max_strain: 0.01}
     failure: {rule: most-critical, max_cycles: 1000000, stop_stress_ratio: 0.02}
     solver: {method: event}

@@ -115,14 +115,14 @@ def test_the_default_calibration_fits_gregoire_and_predicts_the_100_mm_beam():
     runs = {p: lem.run_scene(point_scene(defaults, sweep, p)) for p in points(sweep)}
     ds = collect("calibrate_gregoire", sweep, defaults, runs)
     assert list(ds.observable.values) == list(OBSERVABLES)
-    assert float(ds.fitted_tensile_strength) == pytest.approx(2.235, abs=5e-4)
-    assert float(ds.fitted_fracture_energy) == pytest.approx(0.0661, abs=5e-5)
-    assert float(ds.fitted_tensile_strength_se) == pytest.approx(0.119, abs=5e-4)
-    assert float(ds.fitted_fracture_energy_se) == pytest.approx(0.205, abs=5e-4)
-    assert float(ds.fit_chi2) == pytest.approx(0.398, abs=5e-4)
+    assert float(ds.fitted_tensile_strength) == pytest.approx(2.398, abs=5e-4)
+    assert float(ds.fitted_fracture_energy) == pytest.approx(0.0704, abs=5e-5)
+    assert float(ds.fitted_tensile_strength_se) == pytest.approx(0.124, abs=5e-4)
+    assert float(ds.fitted_fracture_energy_se) == pytest.approx(0.190, abs=5e-4)
+    assert float(ds.fit_chi2) == pytest.approx(0.335, abs=5e-4)
     assert ds.fit_at_design_edge.values.tolist() == [0, 0]
     assert ds.used_in_fit.values.tolist() == [1] * 5
-    assert float(ds.surface_loo_error[0]) == pytest.approx(0.027, abs=5e-4)  # the peak's
+    assert float(ds.surface_loo_error[0]) == pytest.approx(0.023, abs=5e-4)  # the peak's
     pr = predict(defaults, sweep, ds)
     assert pr.verified_class.values.tolist() == [["within"] * 5]
     # the classes are compare's, against the band's own edges
@@ -130,8 +130,8 @@ def test_the_default_calibration_fits_gregoire_and_predicts_the_100_mm_beam():
                    pr.bending_load.values[0, 0][np.isfinite(pr.cmod.values[0, 0])], OPENINGS)
     assert [mine["peak_class"]] + [r[5] for r in mine["openings"]] == ["within"] * 5
     assert mine["peak"] == pytest.approx(float(pr.verified_load[0, 0]), rel=1e-12)
-    assert pr.verified_error.values[0] == pytest.approx([-0.024, 0.092, 0.142, 0.006, -0.063],
+    assert pr.verified_error.values[0] == pytest.approx([-0.026, 0.117, 0.058, 0.042, -0.100],
                                                         abs=5e-4)
-    assert pr.predicted_peak_load.values[:, 0] == pytest.approx([998.8, 1645.0], abs=0.05)
-    assert pr.predicted_peak_se.values[:, 0] == pytest.approx([0.083, 0.077], abs=5e-4)
+    assert pr.predicted_peak_load.values[:, 0] == pytest.approx([997.1, 1622.4], abs=0.05)
+    assert pr.predicted_peak_se.values[:, 0] == pytest.approx([0.081, 0.074], abs=5e-4)
     assert pr.converged.values.all()

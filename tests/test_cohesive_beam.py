@@ -221,10 +221,11 @@ def test_a_sized_sweep_takes_its_nodes_from_its_size():
 
 @pytest.mark.slow
 def test_the_default_material_size_effect_sweep_the_docs_quote():
-    """config.yaml's size_effect_material sweep (10 mm, D/l_ch 0.05, 0.3, 2, 8), its four
-    points run and collected here: the lattice over the cohesive crack 1.125, 1.133, 1.046,
-    1.078; Bazant's law, lattice B = 2.19 +- 0.34, D0 = 0.90 +- 0.32 l_ch, cohesive crack
-    B = 2.02 +- 0.21, D0 = 0.92 +- 0.22 l_ch (docs/materials.md)."""
+    """config.yaml's size_effect_material sweep (10 mm, D/l_ch 0.05, 0.3, 2, 8; projected
+    areas, stretched teeth), its four points run and collected here: the lattice over the
+    cohesive crack 1.0732, 1.0865, 1.0219, 1.0738; Bazant's law, lattice B = 2.076 +- 0.323,
+    D0 = 1.010 +- 0.368 l_ch, cohesive crack B = 2.02 +- 0.21, D0 = 0.92 +- 0.22 l_ch
+    (docs/materials.md)."""
     import yaml
 
     from lem.studies.size_effect import quasi_brittle_fit
@@ -238,11 +239,11 @@ def test_the_default_material_size_effect_sweep_the_docs_quote():
     variables, _ = quasi_brittle_fit(("fracture_energy",), (len(runs),), {}, runs,
                                      {(k,): p for k, p in enumerate(runs)})
     assert variables["size_ratio"][1] == pytest.approx([0.05, 0.3, 2.0, 8.0], rel=1e-12)
-    assert variables["peak_over_cohesive"][1] == pytest.approx([1.125, 1.133, 1.046, 1.078],
-                                                               abs=5e-4)
+    assert variables["peak_over_cohesive"][1] == pytest.approx([1.0732, 1.0865, 1.0219,
+                                                                1.0738], abs=5e-5)
     fit = [float(variables[k][1]) for k in ("bazant_b", "bazant_b_se", "bazant_d0",
                                             "bazant_d0_se")]
-    assert fit == pytest.approx([2.19, 0.34, 0.90, 0.32], abs=5e-3)
+    assert fit == pytest.approx([2.076, 0.323, 1.010, 0.368], abs=5e-4)
     fit = [float(variables[k][1]) for k in ("cohesive_bazant_b", "cohesive_bazant_b_se",
                                             "cohesive_bazant_d0", "cohesive_bazant_d0_se")]
     assert fit == pytest.approx([2.02, 0.21, 0.92, 0.22], abs=5e-3)

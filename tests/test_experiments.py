@@ -152,12 +152,13 @@ def test_the_experiment_wants_its_units_and_takes_any_law():
 
 
 @pytest.mark.slow
-def test_the_default_sweep_predicts_the_beam_30_to_48_percent_high(tmp_path):
-    """config.yaml's experiment_gregoire (2.5 mm, seeds 1 and 2), collected and drawn as the
-    workflow does: the published material (as_published 1), peaks 1516.5 and 1326.4 N (48.2
-    and 29.6 % above the band's middle), every post-peak load above the band, the lattice
-    1.138 times the cohesive crack; with the material the cohesive crack's fit locates, its
-    peaks 9.0 % above and 4.8 % below the band's middle (docs/experiments.md)."""
+def test_the_default_sweep_predicts_the_beam_21_to_37_percent_high(tmp_path):
+    """config.yaml's experiment_gregoire (2.5 mm, seeds 1 and 2; projected areas, stretched
+    teeth), collected and drawn as the workflow does: the published material (as_published
+    1), peaks 1403.6 and 1238.3 N (37.2 and 21.0 % above the band's middle), every post-peak
+    load above the band, the lattice 1.057 times the cohesive crack; with the material the
+    cohesive crack's fit locates, its peaks 0.7 % above and 11.0 % below the band's middle
+    (docs/experiments.md)."""
     import xarray as xr
     import yaml
 
@@ -172,23 +173,23 @@ def test_the_default_sweep_predicts_the_beam_30_to_48_percent_high(tmp_path):
     variables, coords = experiment_comparison(("seed",), (2,), {}, runs,
                                               {(k,): p for k, p in enumerate(runs)})
     assert list(variables["as_published"][1]) == [1, 1]
-    assert variables["predicted_peak_load"][1] == pytest.approx([1516.5, 1326.4], abs=0.1)
-    assert variables["peak_error"][1] == pytest.approx([0.482, 0.296], abs=5e-4)
+    assert variables["predicted_peak_load"][1] == pytest.approx([1403.6, 1238.3], abs=0.1)
+    assert variables["peak_error"][1] == pytest.approx([0.372, 0.210], abs=5e-4)
     assert list(variables["peak_class"][1]) == ["above", "above"]
     assert (variables["post_peak_class"][1] == "above").all()
     assert variables["cohesive_peak_load"][1] == pytest.approx([1249.4] * 2, abs=0.1)
     ratio = variables["predicted_peak_load"][1].mean() / 1249.45
-    assert ratio == pytest.approx(1.138, abs=5e-4)
+    assert ratio == pytest.approx(1.057, abs=5e-4)
     # the material the cohesive crack's fit locates (f_t 2.86 MPa, G_F 78 N/m; not the
-    # published one: as_published 0): the lattice's peaks at the band's top and inside it
+    # published one: as_published 0): the lattice's peaks inside the band and below it
     fitted = {"element": {**sweep["element"], "threshold": 2.86, "fracture_energy": 0.078}}
     others = {p: run_scene(point_scene(config["defaults"], {**sweep, **fitted}, p))
               for p in points(sweep)}
     moved, _ = experiment_comparison(("seed",), (2,), {}, others,
                                      {(k,): p for k, p in enumerate(others)})
     assert list(moved["as_published"][1]) == [0, 0]
-    assert moved["peak_error"][1] == pytest.approx([0.090, -0.048], abs=5e-4)
-    assert list(moved["peak_class"][1]) == ["above", "within"]
+    assert moved["peak_error"][1] == pytest.approx([0.007, -0.110], abs=5e-4)
+    assert list(moved["peak_class"][1]) == ["within", "below"]
     assert list(moved["post_peak_class"][1][0]) == ["above", "within", "within", "within"]
     assert list(moved["post_peak_class"][1][1]) == ["within"] * 4
     ds = xr.Dataset({k: (d, v, a) for k, (d, v, a) in variables.items()},

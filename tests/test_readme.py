@@ -65,7 +65,7 @@ def test_one_run_blocks(tmp_path):
         assert (work / name).is_file(), name
     assert drawn(work / "demo.png")
     assert "usage: lem" in out.stdout and out.stdout.count("lem: ") == 5
-    assert "peak_bending_load = -3927.78" in out.stdout  # the material's beam, as README says
+    assert "peak_bending_load = -3719.05" in out.stdout  # the material's beam, as README says
     _, code = blocks()["one-run-python"]
     env = {**os.environ, "MPLBACKEND": "Agg"}
     out = subprocess.run([sys.executable, "-c", code], cwd=work, capture_output=True,

@@ -14,7 +14,8 @@ sweeps:
     lattice: {kind: random, width: 175.0, height: 50.0, spacing: 1.25,
               notch: [[0.5, 0.0, 0.5, 0.5]]}
     element: {type: facet, youngs_modulus: 37000.0, poissons_ratio: 0.21, thickness: 50.0,
-              threshold: 3.9, fracture_energy: 0.1432, softening: bilinear, teeth: 40}
+              threshold: 3.9, fracture_energy: 0.1432, softening: bilinear, teeth: 40,
+              fracture_area: projected, teeth_fit: stretch}
     loading: {mode: bending, span: 0.7142857142857143, contact: 2.0, max_strain: 0.01}
     failure: {rule: most-critical, max_cycles: 1000000, stop_stress_ratio: 0.02}
     solver: {method: event}

@@ -14,7 +14,8 @@ sweeps:
     lattice: {kind: random, width: 400.0, height: 100.0, spacing: 5.0,
               notch: [[0.5, 0.0, 0.5, 0.2]]}
     element: {type: facet, youngs_modulus: 30000.0, poissons_ratio: 0.2, thickness: 50.0,
-              threshold: 3.0, softening: linear, teeth: 40}
+              threshold: 3.0, softening: linear, teeth: 40, fracture_area: projected,
+              teeth_fit: stretch}
     loading: {mode: bending, span: 0.8, contact: 4.0, max_strain: 0.01}
     failure: {rule: most-critical, max_cycles: 1000000, stop_stress_ratio: 0.02}
     solver: {method: event}
