@@ -107,6 +107,7 @@ def test_the_bilinear_law_balances_too_and_a_brittle_beam_snaps_back():
     assert errors == pytest.approx([0.194, 0.101], abs=5e-4)
 
 
+@pytest.mark.slow  # four cohesive crack solves to D/l_ch = 20 (8 s); in CI
 def test_a_small_beam_is_a_plastic_hinge_and_a_large_one_is_lefm():
     """D << l_ch: the ligament at f_t about its top, sigma_N = 6 M / (t (D - a)^2) -> 3 f_t
     (2.954 at D/l_ch = 1e-4); D >> l_ch: the peak tends to LEFM's with K_Ic = sqrt(E G_F),

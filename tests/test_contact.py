@@ -53,6 +53,7 @@ def test_a_unilateral_platen_pushes_or_lets_go_where_a_bonded_one_pulls():
     assert lag[free].max() > 1e-6  # the free ones lift off it
 
 
+@pytest.mark.slow  # two 5 mm beams to 2 % of the peak (13 s); in CI
 def test_the_platen_changes_nothing_while_every_node_pushes():
     """At 5 mm every platen node pushes up to the peak: the peak is the bonded run's bit for
     bit (3719.05 N, 1.0688 of the cohesive crack); the unilateral run then separates at 0.930
@@ -74,6 +75,7 @@ def test_a_grip_is_not_a_platen():
         assert np.array_equal(a[name].values, b[name].values, equal_nan=True), name
 
 
+@pytest.mark.slow  # the shipped beam to 0.1 % of its peak (5 s); in CI
 def test_the_shipped_beam_dissipates_g_f_per_ligament_to_separation():
     """scenes/concrete_beam.yaml as shipped (5 mm, projected areas, stretched teeth, the
     unilateral platen, run to 0.1 % of its peak): 3719.05 N, 0.992 G_F per ligament area."""

@@ -566,6 +566,7 @@ def test_schema_rejects_before_any_job(tmp_path, edit, key):
     assert not (tmp_path / "results").exists()
 
 
+@pytest.mark.slow  # snakemake plans the default config (10 s); in CI
 def test_a_sweep_key_typo_is_one_short_message(tmp_path):
     """A misspelled key names itself with its sweep and what is allowed there, in a few lines
     (not the schema)."""
@@ -593,6 +594,7 @@ def test_a_sweep_key_typo_is_one_short_message(tmp_path):
     assert "scene key 'loading." in text
 
 
+@pytest.mark.slow  # two snakemake plans of the default config (8 s); in CI
 def test_a_target_naming_no_sweep_lists_the_sweeps(tmp_path):
     out = snakemake(tmp_path, "-n", "results/figures/nosuch.png", check=False)
     text = out.stdout + out.stderr
