@@ -419,6 +419,36 @@ def test_the_crack_mouth_opens_as_tadas_handbook_says():
     assert ratios == pytest.approx([1.034, 1.041], abs=5e-4)
 
 
+def test_an_off_centre_notch_opens_by_its_local_bending_moment():
+    """A beam notched off mid-span (a mixed-mode test's geometry; S/D = 8, a/D = 0.3, the
+    regular lattice, elastic): the gauge straddles the notch's own mouth on the supports'
+    face, and the notch at 0.3 S opens 0.75 times the one at 0.4 S, the ratio of the bending
+    moments there (P/2 (S/2 - e)); measured 0.7459 on both sides of mid-span. The mid-span
+    section is uncut: notch_depth 0."""
+    from lem.drive.sample import build_sample
+    from lem.loading.bending import mouth_gauge
+
+    per_load = {}
+    for x in (0.3, 0.4, 0.6, 0.7):
+        scene = scene_from_dict({
+            "lattice": {"width": 800.0, "height": 100.0, "spacing": 5.0, "kind": "triangular",
+                        "notch": [x, 0, x, 0.3]},
+            "element": {"type": "facet", "youngs_modulus": 30000.0, "threshold": INF},
+            "loading": {"mode": "bending", "span": 1.0, "contact": 0.1, "max_strain": 1e-4,
+                        "steps": 1}, "solver": {"method": "linear"}})
+        ds = run_scene(scene)
+        assert ds.attrs["notch_depth"] == 0.0
+        per_load[x] = float(ds.cmod[-1]) / abs(float(ds.bending_load[-1]))
+        model, _ = build_sample(scene, True)
+        gauge = mouth_gauge(model, scene)
+        ends = model.network.positions[[gauge.node_a, gauge.node_b]]
+        mouth = x * model.network.positions[:, 0].max()
+        assert (ends[:, 1] == 0.0).all() and ends[0, 0] < mouth < ends[1, 0]
+        assert ends[1, 0] - ends[0, 0] <= 2 * 5.0
+    assert per_load[0.3] / per_load[0.4] == pytest.approx(0.75, rel=1e-2)
+    assert per_load[0.7] / per_load[0.6] == pytest.approx(0.75, rel=1e-2)
+
+
 @pytest.mark.slow
 def test_the_concrete_beam_at_two_spacings_the_docs_quote():
     """docs/materials.md's objectivity table (benchmarks/bench_objectivity.py) at D/10 and

@@ -51,6 +51,22 @@ def notch_cut(notches, axis: int) -> float:
     return cut
 
 
+def face_notch(notches, axis: int) -> tuple[float, float] | None:
+    """The notch cut into the supports' face nearest mid-span, anywhere along the beam (an
+    off-centre notch: a mixed-mode test): its mouth's position across the load and its depth,
+    fractions of the node spans; None for none."""
+    found = None
+    for seg in notches:
+        (x0, y0), (x1, y1) = (seg[0], seg[1]), (seg[2], seg[3])
+        along, across = ((y0, y1), (x0, x1)) if axis == 1 else ((x0, x1), (y0, y1))
+        if min(along) == 0.0:
+            notch = (across[0] if along[0] == 0.0 else across[1], max(along))
+            if found is None or (abs(notch[0] - 0.5), -notch[1]) < (abs(found[0] - 0.5),
+                                                                  -found[1]):
+                found = notch
+    return found
+
+
 def ligament(run) -> float:
     """The depth of a bent beam's net section: its depth (eq. 2's for the paper's families,
     a row holding a strip of sqrt(3)/2 a: the bending stiffness is Timoshenko's for it,
@@ -63,15 +79,17 @@ def ligament(run) -> float:
 
 def mouth_gauge(model, scene) -> Gauge | None:
     """A notched beam's crack-mouth opening (CMOD): the supports' face nodes nearest the
-    notch on either side, their displacement across the load apart; None without a notch."""
+    notch's mouth on either side (the notch nearest mid-span, :func:`face_notch`), their
+    displacement across the load apart; None without a notch in that face."""
     axis = 1 if scene.loading.axis == "y" else 0
-    if notch_cut(scene.lattice.notch, axis) == 0.0:
+    notch = face_notch(scene.lattice.notch, axis)
+    if notch is None or notch[1] == 0.0:
         return None
     net, cross = model.network, 1 - axis
     low = net.sides[scene.loading.axis][0]
-    middle = 0.5 * node_span(net.size, net.spacing, cross)
+    mouth = notch[0] * node_span(net.size, net.spacing, cross)
     place = net.positions[low, cross]
-    left, right = low[place < middle], low[place > middle]
+    left, right = low[place < mouth], low[place > mouth]
     if not (left.size and right.size):
         return None
     return Gauge(int(left[np.argmax(net.positions[left, cross])]),
