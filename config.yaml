@@ -167,6 +167,21 @@ sweeps:
     loading: {mode: bending, span: 0.7142857142857143, contact: 1.0, max_strain: 0.01}
     failure: {rule: most-critical, max_cycles: 1000000, stop_stress_ratio: 0.02}
     solver: {method: event}
+  experiment_garcia:   # a mixed-mode test predicted (docs/experiments.md): the beams notched
+    nx: [2]              # to a quarter of their depth 50 mm off mid-span that Garcia-Alvarez,
+    seeds: [1]           # Gettu & Carol (2012) analyse, their material as published; no
+    # cohesive crack beside them (it cracks at mid-span). Paper scale:
+    # workflow/presets/experiment_garcia.yaml (2.5 mm, 3 seeds)
+    figure: experiment
+    units: {length: mm, force: N}
+    lattice: {kind: random, width: 250.0, height: 80.0, spacing: 5.0,
+              notch: [[0.3, 0.0, 0.3, 0.25]]}
+    element: {type: facet, youngs_modulus: 33800.0, poissons_ratio: 0.2, thickness: 50.0,
+              threshold: 3.5, fracture_energy: 0.1252, softening: bilinear, teeth: 40,
+              fracture_area: projected, teeth_fit: stretch}
+    loading: {mode: bending, span: 0.8, contact: 1.0, max_strain: 0.01}
+    failure: {rule: most-critical, max_cycles: 1000000, stop_stress_ratio: 0.02}
+    solver: {method: event}
   calibrate_gregoire:   # calibration (docs/experiments.md): the facets' f_t and G_F fitted by
     nx: [2]              # least squares to Gregoire et al.'s 50 mm beams (the sweep above's
     seeds: [1]           # test) over a 3 x 3 design grid of lattice runs at 5 mm, then the

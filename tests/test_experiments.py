@@ -39,6 +39,27 @@ def test_the_band_is_the_files_rows_and_every_peak_lies_in_its_maxima():
     assert not cmod.flags.writeable  # shared by every caller
 
 
+def test_the_mixed_mode_band_is_its_files_rows_to_where_both_edges_are_given():
+    """garcia2012_mixed_mode: every tenth of pypd's rows where both edges are given (5075, to
+    CMOD 0.1273 mm), its peaks in [4893.85, 5404.85] N; where the file's two columns cross
+    the band is their lowest and highest; the openings past the band's last row are NaN
+    edges, not its end values."""
+    from lem.studies.experiment import edge_at
+
+    exp = experiment("garcia2012_mixed_mode")
+    with open(DATA / exp.file, newline="") as f:
+        rows = [r for r in csv.reader(line for line in f if not line.startswith("#"))][1:]
+    assert np.array(rows, dtype=float).shape == (5075, 3)
+    cmod, low, high = exp.band()
+    assert cmod.size == 5075 and np.all(np.diff(cmod) > 0) and np.all(low <= high)
+    assert cmod[-1] == pytest.approx(0.1272590227, abs=1e-10)
+    assert exp.peak_band() == (4893.85, 5404.85)
+    assert exp.geometry() == (250.0, 80.0, 200.0, 20.0, 50.0) and exp.offset == -50.0
+    # the first rows' two columns cross (the digitised curves' start): lowest and highest
+    assert (np.array(rows, dtype=float)[:, 1] > np.array(rows, dtype=float)[:, 2]).any()
+    assert np.isnan(edge_at(cmod, low)[2:]).all() and np.isfinite(edge_at(cmod, low)[:2]).all()
+
+
 def test_the_fracture_energy_is_the_model_codes_estimate_from_the_compressive_strength():
     """G_F = 143.2 N/m is fib Model Code 2010's 73 f_cm^0.18 at f_cm = 42.3 MPa to four digits
     (docs/experiments.md): an estimate from a compressive strength, not a measured fracture
@@ -198,3 +219,38 @@ def test_the_default_sweep_predicts_the_beam_21_to_37_percent_high(tmp_path):
     plot_experiment(xr.open_dataset(tmp_path / "experiment.nc"), list(runs.values()),
                     tmp_path / "e.png", tmp_path / "e.pdf", "experiment_gregoire")
     assert (tmp_path / "e.png").stat().st_size > 10_000
+
+
+@pytest.mark.slow  # one 5 mm beam (3 s); in CI
+def test_the_mixed_mode_beam_is_predicted_and_its_crack_turns_to_the_load():
+    """config.yaml's experiment_garcia (5 mm, seed 1): the run's notch is the experiment's (50
+    mm off mid-span, 20 mm deep), the lattice peaks at 5944.2 N, 15.4 % above the band's middle,
+    its loads at CMOD 0.05 and 0.1 mm 51.8 and 81.0 % above (the band stops at 0.127 mm: the
+    last two unreached), no cohesive crack beside it; the crack leaves the notch towards the
+    load point (mixed mode): its broken facets' mean x 9.4 mm nearer mid-span in the upper half
+    of the beam than in the lower (docs/experiments.md)."""
+    import yaml
+
+    from lem.studies.experiment import experiment_comparison, notch_offset
+    from lem.studies.sweep import point_scene, points
+
+    config = yaml.safe_load((ROOT / "config.yaml").read_text())
+    sweep = config["sweeps"]["experiment_garcia"]
+    runs = {p: run_scene(point_scene(config["defaults"], sweep, p)) for p in points(sweep)}
+    (run,) = runs.values()
+    assert notch_offset(run) == pytest.approx(-50.0, abs=1e-9)
+    assert notch_offset(run, depth=True) == pytest.approx(20.0, abs=1e-9)
+    variables, _ = experiment_comparison(("seed",), (1,), {}, runs, {(0,): next(iter(runs))})
+    assert variables["peak_error"][1][0] == pytest.approx(0.154, abs=5e-4)
+    assert variables["predicted_peak_load"][1][0] == pytest.approx(5944.2, abs=0.1)
+    assert variables["post_peak_error"][1][0][:2] == pytest.approx([0.518, 0.810], abs=5e-4)
+    assert list(variables["post_peak_class"][1][0]) == ["above", "above", "unreached",
+                                                        "unreached"]
+    assert np.isnan(variables["cohesive_peak_load"][1][0])
+    net_x, net_y = run.x.values, run.y.values
+    broken = run.broken_step.values >= 0
+    ends = run.node_i.values[broken], run.node_j.values[broken]
+    mid_x, mid_y = (0.5 * (net_x[ends[0]] + net_x[ends[1]]),
+                    0.5 * (net_y[ends[0]] + net_y[ends[1]]))
+    upper, lower = mid_x[mid_y > 40.0].mean(), mid_x[mid_y <= 40.0].mean()
+    assert upper - lower == pytest.approx(9.44, abs=0.005)

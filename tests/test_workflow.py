@@ -63,6 +63,8 @@ TINY = {
                                  "vary": {"element.fracture_energy": [0.1, 0.015]}},
         # the published beam at 5 mm (10 facets deep): its geometry is the experiment's
         "experiment_gregoire": {"nx": [2], "seeds": [1], "lattice": {"spacing": 5.0}},
+        # the mixed-mode beam at 10 mm (8 facets deep, the notch off mid-span)
+        "experiment_garcia": {"nx": [2], "seeds": [1], "lattice": {"spacing": 10.0}},
         # the calibration at 10 mm (5 facets deep): 3 x 3 design runs, then the predictions
         "calibrate_gregoire": {"nx": [2], "seeds": [1], "lattice": {"spacing": 10.0},
                                "loading": {"contact": 0.25}},
@@ -95,7 +97,7 @@ TINY = {
     "stability_map": False,  # its modes are tested in test_stability
 }
 N_POINTS = (3 + 3 + 4 + 4 + 2 + 8 + 4 + 2 + 2 + 4 + 2 + 1 + 4 + 4 + 2 + 2 + 4 + 2 + 3 + 6 + 2
-            + 8 + 1 + 2 + 1 + 9 + 2)  # sweep points
+            + 8 + 1 + 2 + 1 + 1 + 9 + 2)  # sweep points
 N_RUNS = N_POINTS + 7  # then the speed cases and the two references (spring, beam)
 
 
@@ -308,6 +310,12 @@ def test_size_effect_sweep(tiny_run):
     assert set(ds.peak_class.values.ravel()) <= {"within", "above", "below"}
     assert np.isfinite(ds.cohesive_peak_load.values).all()
     assert drawn(tiny_run / "results" / "figures" / "experiment_gregoire.png")
+    # the mixed-mode test: its notch off mid-span, no cohesive crack beside it
+    ds = xr.open_dataset(tiny_run / "results/experiment_garcia.nc")
+    assert ds.peak_error.attrs["experiment"] == "garcia2012_mixed_mode"
+    assert (ds.as_published.values == 1).all() and np.isnan(ds.cohesive_peak_load).all()
+    assert list(ds.post_peak_class.values.ravel()[2:]) == ["unreached"] * 2
+    assert drawn(tiny_run / "results" / "figures" / "experiment_garcia.png")
     # the calibration: fitted inside its box (on its f_t edge at 10 mm: the coarse lattice
     # asks for weaker facets than the grid's lowest, and says so), checked at the fitted
     # values, the 100 mm beam predicted
@@ -520,8 +528,8 @@ def test_config_override_adds_only_the_new_points(tiny_run):
     out = snakemake(tiny_run, "-n", "--cores", "2", "--configfile", str(tiny_run / "tiny.yaml"),
                     "--config", "defaults={'element': {'threshold': 0.02}}")
     n = int(re.search(r"link_point\s+(\d+)", out.stdout + out.stderr).group(1))
-    assert n == N_POINTS - (4 + 2 + 2 + 4 + 2 + 1 + 3 + 2 + 1 + 6 + 3 + 1 + 2 + 1 + 9 + 2)  # own
-    # thresholds
+    own = 4 + 2 + 2 + 4 + 2 + 1 + 3 + 2 + 1 + 6 + 3 + 1 + 2 + 1 + 1 + 9 + 2  # own thresholds
+    assert n == N_POINTS - own
 
 
 def test_a_new_seed_computes_only_its_points(tiny_run, tmp_path):

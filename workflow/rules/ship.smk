@@ -5,12 +5,13 @@
 # workflow/presets/confinement_granular.yaml (the default sweep of that name is its small version),
 # docs/figures/dem_variants_paper.png from workflow/presets/dem_paper.yaml (results/figures/
 # dem_variants.png of that run, copied under this name), docs/figures/brazilian_material_paper.png
-# from workflow/presets/brazilian_material.yaml.
+# from workflow/presets/brazilian_material.yaml, docs/figures/experiment_garcia_paper.png from
+# workflow/presets/experiment_garcia.yaml.
 
 SHIPPED = [s for s in ("size", "notch", "disorder", "removal", "beam", "fuse", "bursts",
                        "spring_vs_beam", "granular", "force_network", "notch_granular",
                        "models", "dem_variants", "models_failure", "size_effect", "size_effect_material",
-                       "experiment_gregoire", "calibrate_gregoire", "confinement", "edges",
+                       "experiment_gregoire", "experiment_garcia", "calibrate_gregoire", "confinement", "edges",
                        "lattices", "brazilian", "brazilian_material", "grains_image", "resolution") if s in SWEEPS]
 SHIPPED += ["speed_accuracy"] if SPEED else []
 SHIPPED += ["stability_map"] if config.get("stability_map", True) else []

@@ -23,7 +23,8 @@ CLASSES = ("within", "above", "below")  # a prediction against the measured band
 @dataclass(frozen=True)
 class Experiment:
     """A notched beam in three-point bending (mm, N, MPa): the beam, its material as
-    published, the measured band's file and the source."""
+    published, the measured band's file and the source; ``offset`` the notch's distance from
+    mid-span (negative: towards x = 0; a mixed-mode test)."""
 
     name: str
     source: str
@@ -38,8 +39,11 @@ class Experiment:
     tensile_strength: float
     fracture_energy: float  # N/mm
     material_source: str
+    offset: float = 0.0
 
     def geometry(self) -> tuple:
+        """(length, depth, span, notch, thickness): the beam as lem.reference.cohesive_beam
+        takes it (its notch at mid-span; ``offset`` apart)."""
         return (self.length, self.depth, self.span, self.notch, self.thickness)
 
     def material(self) -> tuple:
@@ -75,6 +79,19 @@ EXPERIMENTS = {e.name: e for e in (
                         "half_notched_beam.py, citing the paper); nu = 0.21 as reported for "
                         "this concrete; none checked against the paper here (no copy "
                         "offline); G_F is Model Code 2010's 73 f_cm^0.18 at 42.3 MPa"),
+    Experiment(
+        name="garcia2012_mixed_mode",
+        source="Garcia-Alvarez, Gettu & Carol (2012), Analysis of mixed-mode fracture in "
+               "concrete using interface elements and a cohesive crack model, Sadhana 37(1), "
+               "187-205: beams notched to a quarter of their depth 0.625 D off mid-span",
+        file="garcia2012_mixed_mode.csv",
+        length=250.0, depth=80.0, span=200.0, notch=20.0, thickness=50.0,
+        youngs_modulus=33800.0, poissons_ratio=0.2, tensile_strength=3.5,
+        fracture_energy=0.1252, offset=-50.0,
+        material_source="E = 33.8 GPa, nu = 0.2, f_t = 3.5 MPa, G_F = 125.2 N/m and the "
+                        "geometry as pypd's example of these tests enters them (github.com/"
+                        "mark-hobbs/pypd, examples/mixed_mode_fracture.py, citing the paper); "
+                        "none checked against the paper here (no copy offline)"),
 )}
 
 
@@ -86,7 +103,9 @@ def _read(file: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
              if line.strip() and not line.startswith("#")]
     table = np.loadtxt(lines[1:], delimiter=",", ndmin=2)
     keep = np.concatenate([[True], table[1:, 0] > np.maximum.accumulate(table[:-1, 0])])
-    columns = tuple(np.ascontiguousarray(c) for c in table[keep].T)
+    cmod, one, other = table[keep].T  # a digitised band's edges may cross: lowest, highest
+    columns = tuple(np.ascontiguousarray(c) for c in (cmod, np.minimum(one, other),
+                                                        np.maximum(one, other)))
     for column in columns:
         column.flags.writeable = False
     return columns
@@ -100,10 +119,12 @@ def experiment(name: str) -> Experiment:
     return EXPERIMENTS[name]
 
 
-def matching(geometry: tuple) -> Experiment | None:
-    """The shipped experiment of this beam (length, depth, span, notch, thickness), if any."""
+def matching(geometry: tuple, offset: float = 0.0) -> Experiment | None:
+    """The shipped experiment of this beam (length, depth, span, notch, thickness) with its
+    notch ``offset`` from mid-span, if any."""
     for e in EXPERIMENTS.values():
-        if np.allclose(geometry, e.geometry(), rtol=1e-9, atol=0.0):
+        if (np.allclose(geometry, e.geometry(), rtol=1e-9, atol=0.0)
+                and abs(offset - e.offset) <= 1e-9 * e.length):
             return e
     return None
 

@@ -1,14 +1,17 @@
 """A published experiment predicted (figure ``experiment``; the tests and their data:
 lem.reference.experiments): facet beams of a shipped test's geometry, each run's peak and its
 post-peak loads at a few crack-mouth openings set against the measured band, beside the
-cohesive crack of the same beam and material solved without the lattice
-(docs/experiments.md). A point whose material is not the published one is marked: it is then
-a fit or a sensitivity, not a prediction."""
+cohesive crack of the same beam and material solved without the lattice (none where the notch
+is off mid-span: the reference cracks there; docs/experiments.md). A point whose material is
+not the published one is marked: it is then a fit or a sensitivity, not a prediction."""
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 
+from ..loading.bending import face_notch
 from .size_effect import cohesive_curve, facet_beam
 
 OPENINGS = (0.05, 0.1, 0.15, 0.2)  # mm: the post-peak openings compared
@@ -19,13 +22,18 @@ def shipped_test(run, figure: str, previous=None) -> tuple:
     test as ``previous`` (the sweep's earlier runs'); one error naming the figure otherwise."""
     from ..reference.experiments import EXPERIMENTS, matching
 
-    beam = facet_beam(run, figure)
-    found = matching(beam[:5])
+    beam, offset = facet_beam(run, figure), notch_offset(run)
+    geometry = beam[:5]
+    if offset != 0.0:  # the mid-span section is uncut: the notch is the face's
+        geometry = geometry[:3] + (notch_offset(run, depth=True),) + geometry[4:]
+    found = matching(geometry, offset)
     if found is None:
-        shipped = "; ".join(f"{e.name}: {e.geometry()}" for e in EXPERIMENTS.values())
+        shipped = "; ".join(f"{e.name}: {e.geometry()}, offset {e.offset}"
+                            for e in EXPERIMENTS.values())
         raise ValueError(f"figure '{figure}': the beam (length, depth, span, notch, "
-                         f"thickness) = {beam[:5]} is no shipped experiment's; shipped: "
-                         f"{shipped} (lem.reference.experiments)")
+                         f"thickness) = {geometry}, its notch {offset} off mid-span, is no "
+                         f"shipped experiment's; shipped: {shipped} "
+                         "(lem.reference.experiments)")
     if previous is not None and found is not previous:
         raise ValueError(f"figure '{figure}': one experiment per sweep; got {previous.name} "
                          f"and {found.name}")
@@ -34,6 +42,27 @@ def shipped_test(run, figure: str, previous=None) -> tuple:
         raise ValueError(f"figure '{figure}': the experiments are in mm and N; the "
                          f"sweep's units are {units} (units: {{length: mm, force: N}})")
     return beam, found
+
+
+def notch_offset(run, depth: bool = False) -> float:
+    """A facet beam's face notch (the one its gauge straddles): its mouth's distance from
+    mid-span, or with ``depth`` its depth, in the scene's length unit (0: none)."""
+    scene = json.loads(run.attrs["scene"])
+    lat, axis = scene["lattice"], 1 if scene["loading"]["axis"] == "y" else 0
+    notch = face_notch(np.atleast_2d(np.asarray(lat["notch"], float)), axis) if lat["notch"] \
+        else None
+    if notch is None:
+        return 0.0
+    along, across = ("height", "width") if axis == 1 else ("width", "height")
+    return (notch[1] * float(lat[along]) if depth
+            else (notch[0] - 0.5) * float(lat[across]))
+
+
+def edge_at(band_cmod, edge) -> np.ndarray:
+    """A band's edge at the compared openings; NaN past the band's last row (not its end
+    value: the measured curves stop there)."""
+    openings = np.array(OPENINGS)
+    return np.where(openings <= band_cmod.max(), np.interp(openings, band_cmod, edge), np.nan)
 
 
 def experiment_comparison(dims, shape, coords, runs, point):
@@ -57,8 +86,9 @@ def experiment_comparison(dims, shape, coords, runs, point):
         post[ix] = [row[1] for row in mine["openings"]]
         post_error[ix] = [row[4] for row in mine["openings"]]
         post_class[ix] = [row[5] for row in mine["openings"]]
-        if beam not in solved:
-            curve = cohesive_curve(beam, beam[8], counts=(80, 100, 200))
+        if beam not in solved:  # the reference cracks at mid-span: none off it
+            curve = (cohesive_curve(beam, beam[8], counts=(80, 100, 200)) if exp.offset == 0.0
+                     else None)
             solved[beam] = (curve, None if curve is None else
                             compare(exp, curve.cmod, curve.load, OPENINGS))
         curve, theirs = solved[beam]
@@ -98,10 +128,12 @@ def experiment_comparison(dims, shape, coords, runs, point):
                               "peak bound (the band's lower edge's maximum)", **tag}),
         "measured_peak_high": ((), high, {"units": "N", "long_name": "the highest measured "
                                "peak bound (the band's upper edge's maximum)"}),
-        "measured_low": (("opening",), np.interp(OPENINGS, band_cmod, band_low), {
-            "units": "N", "long_name": "the band's lower edge at the opening"}),
-        "measured_high": (("opening",), np.interp(OPENINGS, band_cmod, band_high), {
-            "units": "N", "long_name": "the band's upper edge at the opening"}),
+        "measured_low": (("opening",), edge_at(band_cmod, band_low), {
+            "units": "N", "long_name": "the band's lower edge at the opening (NaN past its "
+            "last row)"}),
+        "measured_high": (("opening",), edge_at(band_cmod, band_high), {
+            "units": "N", "long_name": "the band's upper edge at the opening (NaN past its "
+            "last row)"}),
         "cohesive_cmod": (("cohesive_row",), curve_cmod, {"units": "mm", "long_name":
                           "the first point's cohesive crack: CMOD per tip position"}),
         "cohesive_load": (("cohesive_row",), curve_load, {"units": "N", "long_name":

@@ -28,8 +28,9 @@ def plot_experiment(ds, runs, path_png, path_pdf, title):
         ax.plot(run.cmod.values, np.abs(run.bending_load.values), "-" if mine else ":",
                 lw=0.8, color=f"C{k % 10}", label=f"lattice, h = {lat['spacing']:g} mm, seed "
                 f"{lat['seed']}" + ("" if mine else " (not the published material)"))
-    ax.plot(ds.cohesive_cmod.values, ds.cohesive_load.values, "--", color="k",
-            label="cohesive crack, same material (not the lattice)")
+    if ds.cohesive_load.size:  # none for a notch off mid-span
+        ax.plot(ds.cohesive_cmod.values, ds.cohesive_load.values, "--", color="k",
+                label="cohesive crack, same material (not the lattice)")
     ax.set_xlim(0, 1.05 * cmod.max())
     ax.set_xlabel("CMOD [mm]")
     ax.set_ylabel("load P [N]")
@@ -51,7 +52,8 @@ def plot_experiment(ds, runs, path_png, path_pdf, title):
     for row in lattice:
         ax.plot(x, row, "o", color="C0", ms=3)
     ax.plot([], [], "o", color="C0", ms=3, label="lattice, every point")
-    ax.plot(x, cohesive[0], "x", color="k", label="cohesive crack")
+    if np.isfinite(cohesive[0]).any():
+        ax.plot(x, cohesive[0], "x", color="k", label="cohesive crack")
     ax.axhline(0, color="0.3", lw=0.6)
     ax.set_xticks(x, names, fontsize=7)
     ax.set_ylabel("error against the band's middle")
