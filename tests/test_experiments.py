@@ -228,18 +228,19 @@ def test_the_mixed_mode_beam_is_predicted_and_its_crack_turns_to_the_load():
     its loads at CMOD 0.05 and 0.1 mm 51.8 and 81.0 % above (the band stops at 0.127 mm: the
     last two unreached), no cohesive crack beside it; the crack leaves the notch towards the
     load point (mixed mode): its broken facets' mean x 9.4 mm nearer mid-span in the upper half
-    of the beam than in the lower (docs/experiments.md)."""
+    of the beam than in the lower; its elastic P/CMOD 497 kN/mm (docs/experiments.md)."""
     import yaml
 
-    from lem.studies.experiment import experiment_comparison, notch_offset
+    from lem.studies.experiment import experiment_comparison, run_notch
     from lem.studies.sweep import point_scene, points
 
     config = yaml.safe_load((ROOT / "config.yaml").read_text())
     sweep = config["sweeps"]["experiment_garcia"]
     runs = {p: run_scene(point_scene(config["defaults"], sweep, p)) for p in points(sweep)}
     (run,) = runs.values()
-    assert notch_offset(run) == pytest.approx(-50.0, abs=1e-9)
-    assert notch_offset(run, depth=True) == pytest.approx(20.0, abs=1e-9)
+    assert run_notch(run) == pytest.approx((-50.0, 20.0), abs=1e-9)
+    # the elastic slope at the mouth docs/experiments.md quotes (the band's middle: 504)
+    assert abs(float(run.bending_load[1])) / float(run.cmod[1]) == pytest.approx(497e3, abs=500)
     variables, _ = experiment_comparison(("seed",), (1,), {}, runs, {(0,): next(iter(runs))})
     assert variables["peak_error"][1][0] == pytest.approx(0.154, abs=5e-4)
     assert variables["predicted_peak_load"][1][0] == pytest.approx(5944.2, abs=0.1)

@@ -445,8 +445,9 @@ def test_an_off_centre_notch_opens_by_its_local_bending_moment():
         mouth = x * model.network.positions[:, 0].max()
         assert (ends[:, 1] == 0.0).all() and ends[0, 0] < mouth < ends[1, 0]
         assert ends[1, 0] - ends[0, 0] <= 2 * 5.0
-    assert per_load[0.3] / per_load[0.4] == pytest.approx(0.75, rel=1e-2)
-    assert per_load[0.7] / per_load[0.6] == pytest.approx(0.75, rel=1e-2)
+    ratios = [per_load[0.3] / per_load[0.4], per_load[0.7] / per_load[0.6]]
+    assert ratios == pytest.approx([0.75, 0.75], rel=1e-2)  # the moments'
+    assert ratios == pytest.approx([0.7459, 0.7459], abs=5e-5)  # as measured, docs
 
 
 @pytest.mark.slow

@@ -39,32 +39,31 @@ REQUIRES = Requires(length_dofs=2, dofs_why="a beam bends: it needs two displace
                     mesh_why="the bonded models have no beam to bend")
 
 
-def notch_cut(notches, axis: int) -> float:
-    """How deep (a fraction of the node span along the load) notches cut into the supports'
-    face at mid-span (``[0.5, 0, 0.5, d]`` cuts d); 0 for none."""
-    cut = 0.0
+def _face_notches(notches, axis: int):
+    """Each notch cut into the supports' face: (its mouth's position across the load, its
+    depth, the span it covers across the load), fractions of the node spans."""
     for seg in notches:
         (x0, y0), (x1, y1) = (seg[0], seg[1]), (seg[2], seg[3])
         along, across = ((y0, y1), (x0, x1)) if axis == 1 else ((x0, x1), (y0, y1))
-        if min(along) == 0.0 and min(across) <= 0.5 <= max(across):
-            cut = max(cut, max(along))
-    return cut
+        if min(along) == 0.0:
+            yield (across[0] if along[0] == 0.0 else across[1], max(along),
+                   min(across), max(across))
+
+
+def notch_cut(notches, axis: int) -> float:
+    """How deep (a fraction of the node span along the load) notches cut into the supports'
+    face at mid-span (``[0.5, 0, 0.5, d]`` cuts d); 0 for none."""
+    return max((depth for _, depth, low, high in _face_notches(notches, axis)
+                if low <= 0.5 <= high), default=0.0)
 
 
 def face_notch(notches, axis: int) -> tuple[float, float] | None:
     """The notch cut into the supports' face nearest mid-span, anywhere along the beam (an
     off-centre notch: a mixed-mode test): its mouth's position across the load and its depth,
-    fractions of the node spans; None for none."""
-    found = None
-    for seg in notches:
-        (x0, y0), (x1, y1) = (seg[0], seg[1]), (seg[2], seg[3])
-        along, across = ((y0, y1), (x0, x1)) if axis == 1 else ((x0, x1), (y0, y1))
-        if min(along) == 0.0:
-            notch = (across[0] if along[0] == 0.0 else across[1], max(along))
-            if found is None or (abs(notch[0] - 0.5), -notch[1]) < (abs(found[0] - 0.5),
-                                                                  -found[1]):
-                found = notch
-    return found
+    fractions of the node spans (the deeper of two as near); None for none."""
+    found = min(_face_notches(notches, axis), key=lambda n: (abs(n[0] - 0.5), -n[1]),
+                default=None)
+    return None if found is None else found[:2]
 
 
 def ligament(run) -> float:

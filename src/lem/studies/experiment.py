@@ -22,10 +22,10 @@ def shipped_test(run, figure: str, previous=None) -> tuple:
     test as ``previous`` (the sweep's earlier runs'); one error naming the figure otherwise."""
     from ..reference.experiments import EXPERIMENTS, matching
 
-    beam, offset = facet_beam(run, figure), notch_offset(run)
+    beam, (offset, depth) = facet_beam(run, figure), run_notch(run)
     geometry = beam[:5]
     if offset != 0.0:  # the mid-span section is uncut: the notch is the face's
-        geometry = geometry[:3] + (notch_offset(run, depth=True),) + geometry[4:]
+        geometry = geometry[:3] + (depth,) + geometry[4:]
     found = matching(geometry, offset)
     if found is None:
         shipped = "; ".join(f"{e.name}: {e.geometry()}, offset {e.offset}"
@@ -44,18 +44,16 @@ def shipped_test(run, figure: str, previous=None) -> tuple:
     return beam, found
 
 
-def notch_offset(run, depth: bool = False) -> float:
+def run_notch(run) -> tuple[float, float]:
     """A facet beam's face notch (the one its gauge straddles): its mouth's distance from
-    mid-span, or with ``depth`` its depth, in the scene's length unit (0: none)."""
+    mid-span and its depth, in the scene's length unit ((0, 0): none)."""
     scene = json.loads(run.attrs["scene"])
     lat, axis = scene["lattice"], 1 if scene["loading"]["axis"] == "y" else 0
-    notch = face_notch(np.atleast_2d(np.asarray(lat["notch"], float)), axis) if lat["notch"] \
-        else None
+    notch = face_notch(lat["notch"] or (), axis)
     if notch is None:
-        return 0.0
+        return 0.0, 0.0
     along, across = ("height", "width") if axis == 1 else ("width", "height")
-    return (notch[1] * float(lat[along]) if depth
-            else (notch[0] - 0.5) * float(lat[across]))
+    return (notch[0] - 0.5) * float(lat[across]), notch[1] * float(lat[along])
 
 
 def edge_at(band_cmod, edge) -> np.ndarray:
