@@ -17,13 +17,22 @@ def rng():
     return np.random.default_rng(12345)
 
 
+# The longest files, longest first (CI mode, 2026-12-25: 417, 223, 154 and 112 s of 1360 s):
+# xdist (--dist loadfile --no-loadscope-reorder) hands the first two to the two workers, so
+# neither starts last and runs alone (its default order, by number of tests, started the
+# two-test SLURM file near the end)
+LONGEST_FIRST = ("test_workflow.py", "test_slurm.py", "test_stability.py", "test_cli.py")
+
+
 def pytest_collection_modifyitems(items):
     """The workflow end to end is slow: every test on the tiny workflow's results
     (tests/test_workflow.py ``tiny_run``) is marked so (``pytest -m "not slow"`` is the quick
-    loop)."""
+    loop). The longest files come first (LONGEST_FIRST), the rest in their order."""
     for item in items:
         if "tiny_run" in getattr(item, "fixturenames", ()):
             item.add_marker(pytest.mark.slow)
+    rank = {name: i for i, name in enumerate(LONGEST_FIRST)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))  # stable: order kept
 
 
 def drawn(path, least: int = 500) -> bool:

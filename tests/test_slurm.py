@@ -77,9 +77,9 @@ def cluster(tmp_path_factory):
         yield c
 
 
-def run(workdir, cfg, *args, env=None):
+def run(workdir, cfg, *args, targets=(), env=None):
     cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(workdir),
-           "--configfile", str(cfg), *args]
+           *targets, "--configfile", str(cfg), *args]
     out = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=ROOT, timeout=1200)
     assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
     return out
@@ -89,9 +89,12 @@ def test_sweep_on_slurm_equals_the_local_run(cluster, tmp_path):
     cfg = tmp_path / "small.yaml"
     cfg.write_text(yaml.safe_dump(CONFIG))
     on_slurm, local = tmp_path / "slurm", tmp_path / "local"
-    # the cluster command of docs/workflow.md, with this config
-    run(on_slurm, cfg, "--workflow-profile", "workflow/profiles/slurm", env=cluster.env)
-    run(local, cfg, "--cores", "2")
+    # the cluster command of docs/workflow.md, with this config, for the datasets compared
+    # (their figures are tested on the tiny workflow: here they were a third of the jobs)
+    datasets = [f"results/{name}.nc" for name in CONFIG["sweeps"]]
+    run(on_slurm, cfg, "--workflow-profile", "workflow/profiles/slurm", targets=datasets,
+        env=cluster.env)
+    run(local, cfg, "--cores", "2", targets=datasets)
     for name in CONFIG["sweeps"]:
         a = xr.open_dataset(on_slurm / "results" / f"{name}.nc").drop_vars("wall_time")
         b = xr.open_dataset(local / "results" / f"{name}.nc").drop_vars("wall_time")

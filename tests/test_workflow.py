@@ -673,7 +673,8 @@ def test_killed_run_resumes_to_the_same_datasets(tmp_path, tiny_run, how):
     cfg = write_config(tmp_path, KILL)
     sig = getattr(signal, how)
     done = _start_and_kill(tmp_path, cfg, sig, group=(how == "SIGKILL"))
-    again = ["--cores", "2", "--configfile", str(cfg)]
+    # the datasets compared (their figures are the tiny run's tests)
+    again = [f"results/{name}.nc" for name in SWEEPS] + ["--cores", "2", "--configfile", str(cfg)]
     if how == "SIGKILL":
         snakemake(tmp_path, "--unlock", "--configfile", str(cfg))
         again.append("--rerun-incomplete")
