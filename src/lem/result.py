@@ -176,7 +176,9 @@ ATTRIBUTES = (
               "largest over the elements: element.teeth_fit ripple, the factor s they ride above "
               "it (~ (w_c E_0 / (f_t l))^(1/(2 element.teeth))), the peaks biased up by a part "
               "of s - 1; stretch, the factor the law's openings are stretched by "
-              "(docs/materials.md)", "softening"),
+              "(docs/materials.md); at each facet's whole G_F: with element.fracture_area "
+              "projected an upper bound (both fall with the G_F a facet's share leaves it)",
+              "softening"),
     Attribute("random_nodes", "nodes of the random lattice (lattice.kind random)", "random"),
     Attribute("packing_fraction", "area fraction of the disks in their box", "granular"),
     Attribute("packing_status", "why the packer stopped", "granular"),
