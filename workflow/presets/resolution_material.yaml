@@ -2,7 +2,8 @@
 # millimetres (mean diameter 1 mm) and meshed at d/a = 4 ... 16 by facets with E, nu, f_t and
 # G_F per phase, so that a finer mesh is the same sample, not a larger one (docs/granular.md).
 #   snakemake --cores 2 results/figures/resolution_material.png --configfile workflow/presets/resolution_material.yaml
-# (the target before --configfile). About 3 min; the 16 run is 11977 nodes.
+# (the target before --configfile). About 7 min on one core; the 16 run is 11977 nodes. The
+# shipped beam's configuration: G_F over each facet's projected area, stretched teeth.
 sweeps:
   resolution_material:
     nx: [2]
@@ -15,7 +16,8 @@ sweeps:
     # a cement (E 10 GPa, f_t 3 MPa, G_F 0.01 N/mm), particles ten times stiffer that do not
     # break, particle-matrix interfaces a third as strong and a fifth as tough
     element: {type: facet, youngs_modulus: 10000.0, poissons_ratio: 0.2, thickness: 1.0,
-              threshold: 3.0, fracture_energy: 0.01, softening: linear, teeth: 20}
+              threshold: 3.0, fracture_energy: 0.01, softening: linear, teeth: 20,
+              fracture_area: projected, teeth_fit: stretch}
     phases: {particle: {youngs_modulus: 100000.0, threshold: .inf},
              particle_matrix: {threshold: 1.0, fracture_energy: 0.002}}
     loading: {max_strain: 0.01}

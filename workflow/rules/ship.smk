@@ -6,7 +6,8 @@
 # docs/figures/dem_variants_paper.png from workflow/presets/dem_paper.yaml (results/figures/
 # dem_variants.png of that run, copied under this name), docs/figures/brazilian_material_paper.png
 # from workflow/presets/brazilian_material.yaml, docs/figures/experiment_garcia_paper.png from
-# workflow/presets/experiment_garcia.yaml.
+# workflow/presets/experiment_garcia.yaml, docs/figures/resolution_material_paper.png from
+# workflow/presets/resolution_material.yaml.
 
 SHIPPED = [s for s in ("size", "notch", "disorder", "removal", "beam", "fuse", "bursts",
                        "spring_vs_beam", "granular", "force_network", "notch_granular",
