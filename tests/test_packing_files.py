@@ -184,6 +184,32 @@ def test_resolution_table_of_the_docs():
     assert abs(e32 - 3.778) <= 5e-4 and abs(float(finest.young_modulus) - 3.568) <= 5e-4
 
 
+
+@pytest.mark.slow  # two facet meshes of the preset (15 s); in CI
+def test_the_material_resolution_presets_coarse_strengths_the_docs_quote():
+    """docs/granular.md's material resolution study (workflow/presets/resolution_material.yaml:
+    projected areas, stretched teeth): sigma_Y 1.051 and 1.047 MPa at d/a 4 and 6, E 0.582 and
+    0.721 of d/a 16's 30574.5 MPa (its -0.418, -0.279); the finer meshes run in the preset."""
+    from pathlib import Path
+
+    import yaml
+
+    from lem.studies.sweep import anchor_files, merge_nested, point_scene, points
+
+    root = Path(__file__).resolve().parents[1]
+    config = merge_nested(yaml.safe_load((root / "config.yaml").read_text()), yaml.safe_load(
+        (root / "workflow" / "presets" / "resolution_material.yaml").read_text()))
+    sweep = config["sweeps"]["resolution_material"]
+    assert sweep["element"]["fracture_area"] == "projected"
+    anchor_files(sweep, str(root))
+    quoted = {4: (1.051, -0.418), 6: (1.047, -0.279)}
+    for point in points(sweep):
+        if point[3] in quoted:
+            ds = run_scene(point_scene(config.get("defaults"), sweep, point))
+            strength, e_gap = quoted[point[3]]
+            assert float(ds.failure_stress) == pytest.approx(strength, abs=5e-4), point
+            assert float(ds.young_modulus) / 30574.5371 - 1 == pytest.approx(e_gap, abs=5e-4)
+
 def test_a_coarse_granular_scene_says_what_it_would_need():
     """The resolution note: below d/a = 16 (E) and 6 (contact forces), with the cost at 16."""
     def notes(d):

@@ -23,9 +23,7 @@ def shipped_test(run, figure: str, previous=None) -> tuple:
     from ..reference.experiments import EXPERIMENTS, matching
 
     beam, (offset, depth) = facet_beam(run, figure), run_notch(run)
-    geometry = beam[:5]
-    if offset != 0.0:  # the mid-span section is uncut: the notch is the face's
-        geometry = geometry[:3] + (depth,) + geometry[4:]
+    geometry = (*beam[:3], depth, beam[4])  # the face notch's depth, at mid-span or off it
     found = matching(geometry, offset)
     if found is None:
         shipped = "; ".join(f"{e.name}: {e.geometry()}, offset {e.offset}"
